@@ -1,0 +1,35 @@
+cmake_minimum_required(VERSION 3.25)
+project(radcam VERSION 0.1.0 LANGUAGES CXX
+  DESCRIPTION "Targetless radar-camera calibration with synthetic data")
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
+endif()
+
+# Warnings are per target (radcam_warnings) so third-party code is not held to them.
+add_library(radcam_warnings INTERFACE)
+target_compile_options(radcam_warnings INTERFACE -Wall -Wextra)
+option(RADCAM_WERROR "Treat warnings as errors" OFF)
+if(RADCAM_WERROR)
+  target_compile_options(radcam_warnings INTERFACE -Werror)
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+
+add_subdirectory(core)
+add_subdirectory(apps)
+
+include(CTest)
+if(BUILD_TESTING)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,79 @@
+#include "radcam/core/decalibration.h"
+
+#include <cmath>
+
+#include "format.h"
+#include "radcam/core/error.h"
+
+namespace radcam {
+
+bool DecalibrationOptions::IsValid(std::string* why) const {
+  auto fail = [&](const std::string& message) {
+    if (why) *why = message;
+    return false;
+  };
+  const struct {
+    const char* axis;
+    double min, max;
+  } ranges[] = {{"tilt", tilt_min_deg, tilt_max_deg},
+                {"pan", pan_min_deg, pan_max_deg},
+                {"roll", roll_min_deg, roll_max_deg}};
+  for (const auto& r : ranges) {
+    const std::string prefix = std::string("decalibration.") + r.axis;
+    if (!std::isfinite(r.min) || !std::isfinite(r.max)) {
+      return fail(prefix + "_min_deg/_max_deg must be finite, got [" + detail::Num(r.min) + ", " +
+                  detail::Num(r.max) + "]");
+    }
+    if (r.min > r.max) {
+      return fail(prefix + "_min_deg (" + detail::Num(r.min) + ") is greater than " + prefix +
+                  "_max_deg (" + detail::Num(r.max) + ")");
+    }
+    // Tilt must stay clear of +-90 degrees, where pan and roll are no longer separable.
+    if (std::abs(r.min) >= 90 || std::abs(r.max) >= 90) {
+      return fail(prefix + " range [" + detail::Num(r.min) + ", " + detail::Num(r.max) +
+                  "] degrees must lie inside (-90, 90)");
+    }
+  }
+  if (!(translation_m >= 0) || !std::isfinite(translation_m)) {
+    return fail("decalibration.translation_m must be finite and >= 0 metres, got " +
+                detail::Num(translation_m));
+  }
+  return true;
+}
+
+Eigen::Isometry3d Decalibration::Transform() const {
+  Eigen::Isometry3d phi = Eigen::Isometry3d::Identity();
+  phi.linear() = RotationFromTiltPanRoll(angles);
+  phi.translation() = translation_m;
+  return phi;
+}
+
+Eigen::Quaterniond Decalibration::CorrectionQuaternion() const {
+  return CanonicalQuaternion(Eigen::Quaterniond(RotationFromTiltPanRoll(angles).transpose()));
+}
+
+Eigen::Isometry3d Decalibrate(const Decalibration& decalibration,
+                              const Eigen::Isometry3d& T_camera_radar) {
+  return decalibration.Transform() * T_camera_radar;
+}
+
+DecalibrationSampler::DecalibrationSampler(const DecalibrationOptions& options, std::uint64_t seed)
+    : options_(options), rng_(seed) {
+  std::string why;
+  if (!options_.IsValid(&why)) throw Error(why);
+}
+
+Decalibration DecalibrationSampler::Sample() {
+  Decalibration d;
+  d.angles.tilt_deg = rng_.Uniform(options_.tilt_min_deg, options_.tilt_max_deg);
+  d.angles.pan_deg = rng_.Uniform(options_.pan_min_deg, options_.pan_max_deg);
+  d.angles.roll_deg = rng_.Uniform(options_.roll_min_deg, options_.roll_max_deg);
+  for (int i = 0; i < 3; ++i) {
+    d.translation_m[i] = options_.translation_noise == TranslationNoise::kNormal
+                             ? rng_.Normal(0.0, options_.translation_m)
+                             : rng_.Uniform(-options_.translation_m, options_.translation_m);
+  }
+  return d;
+}
+
+}  // namespace radcam

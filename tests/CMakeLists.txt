@@ -1,0 +1,35 @@
+find_package(GTest REQUIRED)
+# OpenCV is the independent reference for the projection tests.
+find_package(OpenCV REQUIRED COMPONENTS core imgproc calib3d)
+include(GoogleTest)
+
+add_executable(radcam_core_tests
+  core/camera_test.cc
+  core/decalibration_test.cc
+  core/projection_test.cc
+  core/random_test.cc
+  core/rigid_test.cc
+  core/rotation_test.cc
+)
+target_link_libraries(radcam_core_tests PRIVATE radcam::core GTest::gtest_main ${OpenCV_LIBS}
+  radcam_warnings)
+gtest_discover_tests(radcam_core_tests DISCOVERY_TIMEOUT 60)
+
+add_test(NAME Cli.HelpVersionAndUsageErrors
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/cli_test.sh $<TARGET_FILE:radcam>)
+add_test(NAME Deps.RuntimeLibrariesComeFromDeclaredPackages
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_runtime_deps.sh ${PROJECT_SOURCE_DIR}/run
+    $<TARGET_FILE:radcam> $<TARGET_FILE:radcam_core_tests>)
+# libtorch (train/, eval/) calls whatever libblas.so.3 the alternatives system points at; the
+# reference BLAS is an order of magnitude slower than OpenBLAS.
+add_test(NAME Deps.BlasAlternativeIsOpenBlas
+  COMMAND bash -c "blas=$(readlink -f \"$(ldconfig -p | awk '/libblas.so.3 /{print $NF; exit}')\"); echo \"libblas.so.3 -> $blas\"; [[ $blas == *openblas* ]]")
+
+# The code stays clang-formatted (.clang-format at the root).
+file(GLOB_RECURSE RADCAM_SOURCES CONFIGURE_DEPENDS
+  ${PROJECT_SOURCE_DIR}/core/*.cc ${PROJECT_SOURCE_DIR}/core/*.h
+  ${PROJECT_SOURCE_DIR}/apps/*.cc ${PROJECT_SOURCE_DIR}/tests/*.cc)
+find_program(CLANG_FORMAT clang-format)
+if(CLANG_FORMAT)
+  add_test(NAME Style.ClangFormat COMMAND ${CLANG_FORMAT} --dry-run --Werror ${RADCAM_SOURCES})
+endif()
