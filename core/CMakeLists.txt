@@ -4,7 +4,9 @@ add_library(radcam_core
   src/projection.cc
   src/random.cc
   src/rigid.cc
+  src/road.cc
   src/rotation.cc
+  src/world_state.cc
 )
 add_library(radcam::core ALIAS radcam_core)
 target_include_directories(radcam_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -9,7 +9,9 @@ add_executable(radcam_core_tests
   core/projection_test.cc
   core/random_test.cc
   core/rigid_test.cc
+  core/road_test.cc
   core/rotation_test.cc
+  core/world_state_test.cc
 )
 target_link_libraries(radcam_core_tests PRIVATE radcam::core GTest::gtest_main ${OpenCV_LIBS}
   radcam_warnings)

@@ -1,0 +1,239 @@
+#include "radcam/core/road.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "format.h"
+#include "radcam/core/error.h"
+
+namespace radcam {
+namespace {
+
+constexpr double kRadToDeg = 180.0 / M_PI;
+
+double Side(Carriageway c) { return c == Carriageway::kForward ? -1.0 : 1.0; }
+
+}  // namespace
+
+bool RoadSpec::IsValid(std::string* why) const {
+  auto fail = [&](const std::string& message) {
+    if (why) *why = message;
+    return false;
+  };
+  auto positive = [&](const char* name, double v) {
+    return (v > 0 && std::isfinite(v))
+               ? true
+               : fail(std::string("road.") + name + " must be > 0 metres, got " + detail::Num(v));
+  };
+  auto non_negative = [&](const char* name, double v) {
+    return (v >= 0 && std::isfinite(v))
+               ? true
+               : fail(std::string("road.") + name + " must be >= 0 metres, got " + detail::Num(v));
+  };
+  if (lanes_per_direction < 1 || lanes_per_direction > 8) {
+    return fail("road.lanes_per_direction must be in [1, 8], got " +
+                std::to_string(lanes_per_direction));
+  }
+  if (!positive("lane_width_m", lane_width_m) ||
+      !non_negative("inner_edge_strip_m", inner_edge_strip_m) ||
+      !non_negative("median_width_m", median_width_m) ||
+      !non_negative("hard_shoulder_width_m", hard_shoulder_width_m) ||
+      !non_negative("verge_width_m", verge_width_m)) {
+    return false;
+  }
+  switch (alignment) {
+    case Alignment::kStraight:
+      return positive("length_m", length_m);
+    case Alignment::kArc: {
+      if (!positive("length_m", length_m) || !positive("curve_radius_m", curve_radius_m)) {
+        return false;
+      }
+      const double half_width = HalfWidthM();
+      if (curve_radius_m <= half_width) {
+        return fail("road.curve_radius_m (" + detail::Num(curve_radius_m) +
+                    ") must exceed the half width of the road (" + detail::Num(half_width) + " m)");
+      }
+      if (length_m / curve_radius_m >= 2 * M_PI) {
+        return fail("road.length_m (" + detail::Num(length_m) +
+                    ") closes a full circle of radius " + detail::Num(curve_radius_m));
+      }
+      return true;
+    }
+    case Alignment::kPolyline: {
+      if (polyline_m.size() < 2) {
+        return fail("road.polyline_m needs at least 2 points, got " +
+                    std::to_string(polyline_m.size()));
+      }
+      for (std::size_t i = 0; i < polyline_m.size(); ++i) {
+        if (!polyline_m[i].allFinite()) {
+          return fail("road.polyline_m[" + std::to_string(i) + "] is not finite");
+        }
+        if (i > 0 && (polyline_m[i] - polyline_m[i - 1]).norm() < 1.0) {
+          return fail("road.polyline_m[" + std::to_string(i) +
+                      "] is less than 1 m from the point before");
+        }
+      }
+      return true;
+    }
+  }
+  return true;
+}
+
+double RoadSpec::HalfWidthM() const {
+  return median_width_m / 2 + inner_edge_strip_m + lanes_per_direction * lane_width_m +
+         hard_shoulder_width_m + verge_width_m;
+}
+
+RoadGeometry::RoadGeometry(const RoadSpec& spec) : spec_(spec) {
+  std::string why;
+  if (!spec_.IsValid(&why)) throw Error(why);
+  if (spec_.alignment == Alignment::kPolyline) {
+    vertex_stations_.push_back(0.0);
+    for (std::size_t i = 1; i < spec_.polyline_m.size(); ++i) {
+      vertex_stations_.push_back(vertex_stations_.back() +
+                                 (spec_.polyline_m[i] - spec_.polyline_m[i - 1]).norm());
+    }
+    length_m_ = vertex_stations_.back();
+  } else {
+    length_m_ = spec_.length_m;
+  }
+}
+
+Eigen::Vector2d RoadGeometry::PointAt(double s, double lateral) const {
+  s = std::clamp(s, 0.0, length_m_);
+  const double h = HeadingDegAt(s) / kRadToDeg;
+  const Eigen::Vector2d left(-std::sin(h), std::cos(h));
+  switch (spec_.alignment) {
+    case Alignment::kStraight:
+      return Eigen::Vector2d(s, 0) + lateral * left;
+    case Alignment::kArc: {
+      const double R = spec_.curve_radius_m;
+      const double turn = s / R;
+      const double sign = spec_.curve_direction == CurveDirection::kLeft ? 1.0 : -1.0;
+      const Eigen::Vector2d on_line(R * std::sin(turn), sign * R * (1 - std::cos(turn)));
+      return on_line + lateral * left;
+    }
+    case Alignment::kPolyline: {
+      const auto it = std::upper_bound(vertex_stations_.begin(), vertex_stations_.end(), s);
+      const std::size_t i = std::min<std::size_t>(
+          std::max<std::ptrdiff_t>(it - vertex_stations_.begin(), 1), vertex_stations_.size() - 1);
+      const double t =
+          (s - vertex_stations_[i - 1]) / (vertex_stations_[i] - vertex_stations_[i - 1]);
+      const Eigen::Vector2d on_line =
+          spec_.polyline_m[i - 1] + t * (spec_.polyline_m[i] - spec_.polyline_m[i - 1]);
+      return on_line + lateral * left;
+    }
+  }
+  return Eigen::Vector2d::Zero();
+}
+
+double RoadGeometry::HeadingDegAt(double s) const {
+  s = std::clamp(s, 0.0, length_m_);
+  switch (spec_.alignment) {
+    case Alignment::kStraight:
+      return 0.0;
+    case Alignment::kArc: {
+      const double sign = spec_.curve_direction == CurveDirection::kLeft ? 1.0 : -1.0;
+      return sign * s / spec_.curve_radius_m * kRadToDeg;
+    }
+    case Alignment::kPolyline: {
+      auto segment_heading = [&](std::size_t i) {  // segment from vertex i-1 to i
+        const Eigen::Vector2d d = spec_.polyline_m[i] - spec_.polyline_m[i - 1];
+        return std::atan2(d.y(), d.x());
+      };
+      const std::size_t n = vertex_stations_.size();
+      const auto it = std::lower_bound(vertex_stations_.begin(), vertex_stations_.end(), s);
+      const std::size_t i = it - vertex_stations_.begin();
+      if (i < n && vertex_stations_[i] == s && i > 0 && i < n - 1) {
+        // At an inner vertex: the bisector, so offset lines meet there.
+        const double a = segment_heading(i), b = segment_heading(i + 1);
+        const double mid = a + std::remainder(b - a, 2 * M_PI) / 2;
+        return mid * kRadToDeg;
+      }
+      return segment_heading(std::clamp<std::size_t>(i, 1, n - 1)) * kRadToDeg;
+    }
+  }
+  return 0.0;
+}
+
+double RoadGeometry::LanesInnerEdgeOffset(Carriageway c) const {
+  return Side(c) * (spec_.median_width_m / 2 + spec_.inner_edge_strip_m);
+}
+
+double RoadGeometry::LanesOuterEdgeOffset(Carriageway c) const {
+  return LanesInnerEdgeOffset(c) + Side(c) * spec_.lanes_per_direction * spec_.lane_width_m;
+}
+
+double RoadGeometry::LaneCentreOffset(Carriageway c, int lane) const {
+  return LanesOuterEdgeOffset(c) - Side(c) * (lane + 0.5) * spec_.lane_width_m;
+}
+
+double RoadGeometry::ShoulderOuterEdgeOffset(Carriageway c) const {
+  return LanesOuterEdgeOffset(c) + Side(c) * spec_.hard_shoulder_width_m;
+}
+
+double RoadGeometry::VergeOuterEdgeOffset(Carriageway c) const {
+  return ShoulderOuterEdgeOffset(c) + Side(c) * spec_.verge_width_m;
+}
+
+double RoadGeometry::TravelHeadingDeg(Carriageway c, double s) const {
+  const double h = HeadingDegAt(s);
+  return c == Carriageway::kForward ? h : std::remainder(h + 180.0, 360.0);
+}
+
+std::vector<double> RoadGeometry::SampleStations(double max_spacing_m) const {
+  if (!(max_spacing_m > 0)) {
+    throw Error("SampleStations: spacing must be > 0 metres, got " + detail::Num(max_spacing_m));
+  }
+  std::vector<double> breaks = {0.0, length_m_};
+  if (spec_.alignment == Alignment::kPolyline) breaks = vertex_stations_;
+  std::vector<double> stations;
+  for (std::size_t i = 0; i + 1 < breaks.size(); ++i) {
+    const double span = breaks[i + 1] - breaks[i];
+    const int pieces = std::max(1, static_cast<int>(std::ceil(span / max_spacing_m)));
+    for (int k = 0; k < pieces; ++k) stations.push_back(breaks[i] + span * k / pieces);
+  }
+  stations.push_back(length_m_);
+  return stations;
+}
+
+std::pair<double, double> RoadGeometry::StationAndOffset(const Eigen::Vector2d& p) const {
+  switch (spec_.alignment) {
+    case Alignment::kStraight: {
+      return {std::clamp(p.x(), 0.0, length_m_), p.y()};
+    }
+    case Alignment::kArc: {
+      const double R = spec_.curve_radius_m;
+      const double sign = spec_.curve_direction == CurveDirection::kLeft ? 1.0 : -1.0;
+      const Eigen::Vector2d centre(0, sign * R);
+      const Eigen::Vector2d d = p - centre;
+      // Angle turned from the start, measured in the direction of travel.
+      const double turn = std::atan2(d.x(), -sign * d.y());
+      const double s = std::clamp(turn * R, 0.0, length_m_);
+      const double lateral = sign * (R - d.norm());
+      if (s == turn * R) return {s, lateral};
+      break;  // beyond an end: fall through to the general search
+    }
+    case Alignment::kPolyline:
+      break;
+  }
+  // General case: the nearest point over sampled segments, refined on the best one.
+  double best_s = 0, best_d2 = std::numeric_limits<double>::infinity();
+  const std::vector<double> stations = SampleStations(5.0);
+  for (std::size_t i = 0; i + 1 < stations.size(); ++i) {
+    const Eigen::Vector2d a = PointAt(stations[i]), b = PointAt(stations[i + 1]);
+    const Eigen::Vector2d ab = b - a;
+    const double t = std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+    const double d2 = (a + t * ab - p).squaredNorm();
+    if (d2 < best_d2) {
+      best_d2 = d2;
+      best_s = stations[i] + t * (stations[i + 1] - stations[i]);
+    }
+  }
+  const double h = HeadingDegAt(best_s) / kRadToDeg;
+  const Eigen::Vector2d left(-std::sin(h), std::cos(h));
+  return {best_s, (p - PointAt(best_s)).dot(left)};
+}
+
+}  // namespace radcam
