@@ -26,10 +26,20 @@ endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
-add_subdirectory(core)
+# The rooms, in dependency order (../shared/design/architecture.md). A room joins the build when
+# its CMakeLists.txt exists.
+foreach(room core radar_model render sim scenarios train eval)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${room}/CMakeLists.txt)
+    add_subdirectory(${room})
+  endif()
+endforeach()
 add_subdirectory(apps)
 
 include(CTest)
 if(BUILD_TESTING)
   add_subdirectory(tests)
+endif()
+option(RADCAM_BENCH "Build the benchmarks (./run bench)" ON)
+if(RADCAM_BENCH)
+  add_subdirectory(bench)
 endif()

@@ -17,6 +17,13 @@ target_link_libraries(radcam_core_tests PRIVATE radcam::core GTest::gtest_main $
   radcam_warnings)
 gtest_discover_tests(radcam_core_tests DISCOVERY_TIMEOUT 60)
 
+# Each room's tests live in tests/ROOM/ with their own CMakeLists.txt and executable.
+foreach(room radar_model render sim scenarios train eval)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${room}/CMakeLists.txt)
+    add_subdirectory(${room})
+  endif()
+endforeach()
+
 add_test(NAME Cli.HelpVersionAndUsageErrors
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/cli_test.sh $<TARGET_FILE:radcam>)
 add_test(NAME Deps.RuntimeLibrariesComeFromDeclaredPackages
@@ -30,7 +37,12 @@ add_test(NAME Deps.BlasAlternativeIsOpenBlas
 # The code stays clang-formatted (.clang-format at the root).
 file(GLOB_RECURSE RADCAM_SOURCES CONFIGURE_DEPENDS
   ${PROJECT_SOURCE_DIR}/core/*.cc ${PROJECT_SOURCE_DIR}/core/*.h
-  ${PROJECT_SOURCE_DIR}/apps/*.cc ${PROJECT_SOURCE_DIR}/tests/*.cc)
+  ${PROJECT_SOURCE_DIR}/radar_model/*.cc ${PROJECT_SOURCE_DIR}/radar_model/*.h
+  ${PROJECT_SOURCE_DIR}/render/*.cc ${PROJECT_SOURCE_DIR}/render/*.h
+  ${PROJECT_SOURCE_DIR}/sim/*.cc ${PROJECT_SOURCE_DIR}/sim/*.h
+  ${PROJECT_SOURCE_DIR}/scenarios/*.cc ${PROJECT_SOURCE_DIR}/scenarios/*.h
+  ${PROJECT_SOURCE_DIR}/apps/*.cc ${PROJECT_SOURCE_DIR}/apps/*.h
+  ${PROJECT_SOURCE_DIR}/bench/*.cc ${PROJECT_SOURCE_DIR}/tests/*.cc)
 find_program(CLANG_FORMAT clang-format)
 if(CLANG_FORMAT)
   add_test(NAME Style.ClangFormat COMMAND ${CLANG_FORMAT} --dry-run --Werror ${RADCAM_SOURCES})

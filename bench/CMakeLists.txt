@@ -1,0 +1,8 @@
+# Benchmarks print figures and never assert times. Each lives in bench/NAME/ with its own
+# CMakeLists.txt defining an executable named radcam_bench_NAME; `./run bench` runs them all.
+file(GLOB bench_dirs LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
+foreach(dir ${bench_dirs})
+  if(IS_DIRECTORY ${dir} AND EXISTS ${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()
