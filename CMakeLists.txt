@@ -26,10 +26,12 @@ endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
+# RADCAM_SKIP_ROOMS: rooms to leave out of this build tree (a list, e.g. "render;train").
+set(RADCAM_SKIP_ROOMS "" CACHE STRING "Rooms to leave out of the build")
 # The rooms, in dependency order (../shared/design/architecture.md). A room joins the build when
 # its CMakeLists.txt exists.
 foreach(room core radar_model render sim scenarios train eval)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${room}/CMakeLists.txt)
+  if(NOT room IN_LIST RADCAM_SKIP_ROOMS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${room}/CMakeLists.txt)
     add_subdirectory(${room})
   endif()
 endforeach()

@@ -2,7 +2,8 @@
 # CMakeLists.txt defining an executable named radcam_bench_NAME; `./run bench` runs them all.
 file(GLOB bench_dirs LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
 foreach(dir ${bench_dirs})
-  if(IS_DIRECTORY ${dir} AND EXISTS ${dir}/CMakeLists.txt)
+  get_filename_component(name ${dir} NAME)
+  if(IS_DIRECTORY ${dir} AND EXISTS ${dir}/CMakeLists.txt AND NOT name IN_LIST RADCAM_SKIP_ROOMS)
     add_subdirectory(${dir})
   endif()
 endforeach()

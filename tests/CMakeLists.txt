@@ -5,6 +5,7 @@ include(GoogleTest)
 
 add_executable(radcam_core_tests
   core/camera_test.cc
+  core/config_test.cc
   core/decalibration_test.cc
   core/projection_test.cc
   core/random_test.cc
@@ -19,7 +20,7 @@ gtest_discover_tests(radcam_core_tests DISCOVERY_TIMEOUT 60)
 
 # Each room's tests live in tests/ROOM/ with their own CMakeLists.txt and executable.
 foreach(room radar_model render sim scenarios train eval)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${room}/CMakeLists.txt)
+  if(NOT room IN_LIST RADCAM_SKIP_ROOMS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${room}/CMakeLists.txt)
     add_subdirectory(${room})
   endif()
 endforeach()

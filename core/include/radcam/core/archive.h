@@ -1,0 +1,77 @@
+#pragma once
+
+// One list of fields per config struct, for reading and writing alike (Drake's Serialize idiom):
+//
+//   struct RoadSpec {
+//     int lanes_per_direction = 4;
+//     template <class A> void Serialize(A* a) { a->Visit("lanes_per_direction",
+//     &lanes_per_direction); }
+//   };
+//
+// Readers reject unknown keys and wrong types; a field missing from the file keeps its default
+// unless the struct marks it Required().
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <type_traits>
+#include <utility>
+#include <vector>
+
+namespace radcam {
+
+// Enums are written by name. A struct's enum E needs, findable by ADL:
+//   const std::vector<std::pair<E, std::string_view>>& EnumNames(E);
+class Archive {
+ public:
+  virtual ~Archive() = default;
+
+  virtual void Visit(const char* key, double* value) = 0;
+  virtual void Visit(const char* key, int* value) = 0;
+  virtual void Visit(const char* key, std::uint64_t* value) = 0;
+  virtual void Visit(const char* key, bool* value) = 0;
+  virtual void Visit(const char* key, std::string* value) = 0;
+  virtual void Visit(const char* key, std::vector<double>* value) = 0;
+  virtual void Visit(const char* key, std::vector<std::string>* value) = 0;
+  virtual void Visit(const char* key, std::vector<Eigen::Vector2d>* value) = 0;
+  virtual void Visit(const char* key, Eigen::Vector3d* value) = 0;
+
+  // The next Visit of `key` fails when the key is absent (readers only).
+  virtual void Required(const char* key) = 0;
+  virtual bool is_reader() const = 0;
+
+  template <class E>
+  std::enable_if_t<std::is_enum_v<E>> Visit(const char* key, E* value) {
+    const auto& names = EnumNames(E{});
+    std::string name;
+    for (const auto& [e, n] : names) {
+      if (e == *value) name = std::string(n);
+    }
+    std::vector<std::string> allowed;
+    for (const auto& entry : names) allowed.emplace_back(entry.second);
+    VisitEnumName(key, &name, allowed);
+    for (const auto& [e, n] : names) {
+      if (n == name) *value = e;
+    }
+  }
+
+  // A nested struct: a map under `key`.
+  template <class T>
+  std::enable_if_t<std::is_class_v<T>> Visit(const char* key, T* value) {
+    if (BeginMap(key)) {
+      value->Serialize(this);
+      EndMap();
+    }
+  }
+
+ protected:
+  // Readers: validate the name against `allowed` (erroring with the list otherwise).
+  virtual void VisitEnumName(const char* key, std::string* name,
+                             const std::vector<std::string>& allowed) = 0;
+  // False when a reader has no such key (the struct keeps its defaults).
+  virtual bool BeginMap(const char* key) = 0;
+  virtual void EndMap() = 0;
+};
+
+}  // namespace radcam
