@@ -30,7 +30,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 set(RADCAM_SKIP_ROOMS "" CACHE STRING "Rooms to leave out of the build")
 # The rooms, in dependency order (../shared/design/architecture.md). A room joins the build when
 # its CMakeLists.txt exists.
-foreach(room core radar_model render sim scenarios train eval)
+foreach(room core radar_model render scenarios sim train eval)
   if(NOT room IN_LIST RADCAM_SKIP_ROOMS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${room}/CMakeLists.txt)
     add_subdirectory(${room})
   endif()

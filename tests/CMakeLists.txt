@@ -19,7 +19,7 @@ target_link_libraries(radcam_core_tests PRIVATE radcam::core GTest::gtest_main $
 gtest_discover_tests(radcam_core_tests DISCOVERY_TIMEOUT 60)
 
 # Each room's tests live in tests/ROOM/ with their own CMakeLists.txt and executable.
-foreach(room radar_model render sim scenarios train eval)
+foreach(room radar_model render scenarios sim train eval)
   if(NOT room IN_LIST RADCAM_SKIP_ROOMS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${room}/CMakeLists.txt)
     add_subdirectory(${room})
   endif()

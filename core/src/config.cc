@@ -575,6 +575,25 @@ ConfigDocument ConfigDocument::Resolve(Rng& rng, std::vector<DrawnValue>* drawn)
   return ConfigDocument(impl);
 }
 
+std::optional<std::string> ConfigDocument::ScalarAt(const std::string& path) const {
+  YAML::Node current = YAML::Clone(impl_->root);
+  std::size_t start = 0;
+  while (true) {
+    if (!current.IsMap()) return std::nullopt;
+    const std::size_t dot = path.find('.', start);
+    const std::string part =
+        path.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+    const YAML::Node& parent = current;
+    YAML::Node next = parent[part];
+    if (!next.IsDefined()) return std::nullopt;
+    current.reset(next);
+    if (dot == std::string::npos) break;
+    start = dot + 1;
+  }
+  if (!current.IsScalar()) return std::nullopt;
+  return current.Scalar();
+}
+
 bool ConfigDocument::HasDistributions() const { return ContainsDistribution(impl_->root); }
 
 std::unique_ptr<Archive> ConfigDocument::MakeReader() const {

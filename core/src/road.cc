@@ -16,6 +16,26 @@ double Side(Carriageway c) { return c == Carriageway::kForward ? -1.0 : 1.0; }
 
 }  // namespace
 
+const std::vector<std::pair<Alignment, std::string_view>>& EnumNames(Alignment) {
+  static const std::vector<std::pair<Alignment, std::string_view>> names = {
+      {Alignment::kStraight, "straight"},
+      {Alignment::kArc, "arc"},
+      {Alignment::kPolyline, "polyline"}};
+  return names;
+}
+
+const std::vector<std::pair<CurveDirection, std::string_view>>& EnumNames(CurveDirection) {
+  static const std::vector<std::pair<CurveDirection, std::string_view>> names = {
+      {CurveDirection::kLeft, "left"}, {CurveDirection::kRight, "right"}};
+  return names;
+}
+
+const std::vector<std::pair<Carriageway, std::string_view>>& EnumNames(Carriageway) {
+  static const std::vector<std::pair<Carriageway, std::string_view>> names = {
+      {Carriageway::kForward, "forward"}, {Carriageway::kBackward, "backward"}};
+  return names;
+}
+
 bool RoadSpec::IsValid(std::string* why) const {
   auto fail = [&](const std::string& message) {
     if (why) *why = message;

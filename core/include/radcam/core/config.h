@@ -11,6 +11,7 @@
 
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -38,6 +39,9 @@ class ConfigDocument {
   // draw is appended to *drawn. Malformed distributions throw radcam::Error with their origin.
   ConfigDocument Resolve(Rng& rng, std::vector<DrawnValue>* drawn) const;
   bool HasDistributions() const;
+
+  // The plain value at a dotted path ("sampling.seed"), if there is one.
+  std::optional<std::string> ScalarAt(const std::string& path) const;
 
   // Reads *object (a struct with Serialize) from the document's root map. Throws radcam::Error.
   template <class T>

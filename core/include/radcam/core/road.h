@@ -11,6 +11,7 @@
 
 #include <Eigen/Core>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -19,6 +20,11 @@ namespace radcam {
 enum class Alignment { kStraight, kArc, kPolyline };
 enum class CurveDirection { kLeft, kRight };
 enum class Carriageway { kForward, kBackward };
+
+// Names in config files: straight/arc/polyline, left/right, forward/backward.
+const std::vector<std::pair<Alignment, std::string_view>>& EnumNames(Alignment);
+const std::vector<std::pair<CurveDirection, std::string_view>>& EnumNames(CurveDirection);
+const std::vector<std::pair<Carriageway, std::string_view>>& EnumNames(Carriageway);
 
 struct RoadSpec {
   Alignment alignment = Alignment::kStraight;
@@ -36,6 +42,23 @@ struct RoadSpec {
   double hard_shoulder_width_m = 2.5;
   double verge_width_m = 1.5;  // unpaved, beyond the hard shoulder
   bool outer_barriers = true;  // guardrails at the outer edge of each verge
+
+  template <class A>
+  void Serialize(A* a) {
+    a->Visit("alignment", &alignment);
+    a->Visit("length_m", &length_m);
+    a->Visit("curve_radius_m", &curve_radius_m);
+    a->Visit("curve_direction", &curve_direction);
+    a->Visit("polyline_m", &polyline_m);
+    a->Visit("lanes_per_direction", &lanes_per_direction);
+    a->Visit("lane_width_m", &lane_width_m);
+    a->Visit("inner_edge_strip_m", &inner_edge_strip_m);
+    a->Visit("median_width_m", &median_width_m);
+    a->Visit("median_barrier", &median_barrier);
+    a->Visit("hard_shoulder_width_m", &hard_shoulder_width_m);
+    a->Visit("verge_width_m", &verge_width_m);
+    a->Visit("outer_barriers", &outer_barriers);
+  }
 
   // From the reference line to the outer edge of a verge, metres.
   double HalfWidthM() const;

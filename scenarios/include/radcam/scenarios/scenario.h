@@ -1,0 +1,287 @@
+#pragma once
+
+// A scenario: the road, the traffic, the sensor station, the environment and the sampling of one
+// episode, fully resolved (no distributions left). docs/scenario.md documents every key.
+
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "radcam/core/camera.h"
+#include "radcam/core/config.h"
+#include "radcam/core/road.h"
+#include "radcam/core/world_state.h"
+
+namespace radcam {
+
+// One vehicle class of the traffic mix. Sizes are drawn per vehicle type variant from normal
+// distributions truncated at two standard deviations.
+struct VehicleClassSpec {
+  double share = 0.0;  // of the flow; the shares of all classes are normalised
+  double length_m = 4.6;
+  double length_sd_m = 0.35;
+  double width_m = 1.82;
+  double width_sd_m = 0.07;
+  double height_m = 1.48;
+  double height_sd_m = 0.08;
+  double desired_speed_kmh = 130.0;  // mean of the free-flow speed the drivers want
+  double desired_speed_sd_kmh = 18.0;
+  double max_speed_kmh = 200.0;  // the vehicle's (or its limiter's) top speed
+  // Body colours as "#rrggbb" with relative weights (empty weights: all equal).
+  std::vector<std::string> colours = {"#8a8d91", "#1b1c1e", "#e8e8e6",
+                                      "#c3c6c8", "#1f3a66", "#8c1c1c"};
+  std::vector<double> colour_weights = {30, 25, 18, 12, 9, 6};
+
+  template <class A>
+  void Serialize(A* a) {
+    a->Visit("share", &share);
+    a->Visit("length_m", &length_m);
+    a->Visit("length_sd_m", &length_sd_m);
+    a->Visit("width_m", &width_m);
+    a->Visit("width_sd_m", &width_sd_m);
+    a->Visit("height_m", &height_m);
+    a->Visit("height_sd_m", &height_sd_m);
+    a->Visit("desired_speed_kmh", &desired_speed_kmh);
+    a->Visit("desired_speed_sd_kmh", &desired_speed_sd_kmh);
+    a->Visit("max_speed_kmh", &max_speed_kmh);
+    a->Visit("colours", &colours);
+    a->Visit("colour_weights", &colour_weights);
+  }
+};
+
+struct VehicleClasses {
+  VehicleClassSpec car = DefaultCar();
+  VehicleClassSpec van = DefaultVan();
+  VehicleClassSpec truck = DefaultTruck();
+  VehicleClassSpec truck_trailer = DefaultTruckTrailer();
+  VehicleClassSpec bus = DefaultBus();
+
+  const VehicleClassSpec& Of(VehicleClass c) const;
+
+  // Defaults: A9 near Munich, ~7.4 % heavy vehicles (design/sensors.md); sizes after SUMO's
+  // defaults and EU limits (width 2.55 m, height 4 m, articulated 16.5 m).
+  static VehicleClassSpec DefaultCar();
+  static VehicleClassSpec DefaultVan();
+  static VehicleClassSpec DefaultTruck();
+  static VehicleClassSpec DefaultTruckTrailer();
+  static VehicleClassSpec DefaultBus();
+
+  template <class A>
+  void Serialize(A* a) {
+    a->Visit("car", &car);
+    a->Visit("van", &van);
+    a->Visit("truck", &truck);
+    a->Visit("truck_trailer", &truck_trailer);
+    a->Visit("bus", &bus);
+  }
+};
+
+struct TrafficSpec {
+  double flow_forward_veh_h = 2400.0;   // vehicles per hour towards increasing s
+  double flow_backward_veh_h = 2400.0;  // vehicles per hour towards decreasing s
+  double speed_limit_kmh = 130.0;       // lane speed; desired speeds are relative to it
+  double step_length_s = 0.1;           // SUMO step
+  double warmup_s = 120.0;              // simulated before the first frame
+  int type_variants_per_class = 8;      // vehicle types per class, each with drawn sizes
+  VehicleClasses classes;
+  // Car following: empty / negative means SUMO's default.
+  std::string car_follow_model;  // e.g. "Krauss", "IDM"
+  double tau_s = -1.0;           // desired time headway
+  double sigma = -1.0;           // driver imperfection, 0..1
+  double accel_mps2 = -1.0;
+  double decel_mps2 = -1.0;
+
+  template <class A>
+  void Serialize(A* a) {
+    a->Visit("flow_forward_veh_h", &flow_forward_veh_h);
+    a->Visit("flow_backward_veh_h", &flow_backward_veh_h);
+    a->Visit("speed_limit_kmh", &speed_limit_kmh);
+    a->Visit("step_length_s", &step_length_s);
+    a->Visit("warmup_s", &warmup_s);
+    a->Visit("type_variants_per_class", &type_variants_per_class);
+    a->Visit("classes", &classes);
+    a->Visit("car_follow_model", &car_follow_model);
+    a->Visit("tau_s", &tau_s);
+    a->Visit("sigma", &sigma);
+    a->Visit("accel_mps2", &accel_mps2);
+    a->Visit("decel_mps2", &decel_mps2);
+  }
+};
+
+// Where a sensor sits on the gantry and where it looks, relative to the road at the station:
+// the viewing frame has x along the road in the station's viewing direction, y to the left,
+// z up. The sensor first looks along x, then turns by yaw (left positive), pitches down by
+// pitch, and rolls by roll about its viewing axis (the camera's z, docs/conventions.md).
+struct SensorPose {
+  double along_m = 0.0;    // offset along the viewing direction from the gantry
+  double lateral_m = 0.0;  // from the road's reference line, positive to the left of increasing s
+  double height_m = 1.0;   // above the gantry beam (negative: hung below it)
+  double yaw_deg = 0.0;
+  double pitch_deg = 0.0;  // positive looks down
+  double roll_deg = 0.0;
+
+  template <class A>
+  void Serialize(A* a) {
+    a->Visit("along_m", &along_m);
+    a->Visit("lateral_m", &lateral_m);
+    a->Visit("height_m", &height_m);
+    a->Visit("yaw_deg", &yaw_deg);
+    a->Visit("pitch_deg", &pitch_deg);
+    a->Visit("roll_deg", &roll_deg);
+  }
+};
+
+struct CameraSpec {
+  int width_px = 1920;  // Basler acA1920-50gc (Sony IMX174)
+  int height_px = 1200;
+  double focal_length_mm = 25.0;
+  double pixel_size_um = 5.86;
+  // Intrinsics in pixels instead of the focal length: all four or none (0).
+  double fx_px = 0.0;
+  double fy_px = 0.0;
+  double cx_px = 0.0;
+  double cy_px = 0.0;
+  std::vector<double> distortion;  // OpenCV k1 k2 p1 p2 k3; empty: none
+  SensorPose pose = {0.0, -4.0, 1.0, 0.0, 6.0, 0.0};
+
+  CameraModel Model() const;
+
+  template <class A>
+  void Serialize(A* a) {
+    a->Visit("width_px", &width_px);
+    a->Visit("height_px", &height_px);
+    a->Visit("focal_length_mm", &focal_length_mm);
+    a->Visit("pixel_size_um", &pixel_size_um);
+    a->Visit("fx_px", &fx_px);
+    a->Visit("fy_px", &fy_px);
+    a->Visit("cx_px", &cx_px);
+    a->Visit("cy_px", &cy_px);
+    a->Visit("distortion", &distortion);
+    a->Visit("pose", &pose);
+  }
+};
+
+struct RadarSpec {
+  SensorPose pose = {0.0, -3.4, 0.6, 0.0, 1.0, 0.0};
+
+  template <class A>
+  void Serialize(A* a) {
+    a->Visit("pose", &pose);
+  }
+};
+
+struct StationSpec {
+  double station_m = 450.0;                  // gantry position along the road reference line
+  Carriageway view = Carriageway::kForward;  // the sensors look along this carriageway's traffic
+  double gantry_height_m = 8.0;              // top of the gantry beam above the road
+  CameraSpec camera;
+  RadarSpec radar;
+
+  template <class A>
+  void Serialize(A* a) {
+    a->Visit("station_m", &station_m);
+    a->Visit("view", &view);
+    a->Visit("gantry_height_m", &gantry_height_m);
+    a->Visit("camera", &camera);
+    a->Visit("radar", &radar);
+  }
+};
+
+enum class Weather { kClear, kOvercast, kHaze, kFog, kRain };
+const std::vector<std::pair<Weather, std::string_view>>& EnumNames(Weather);
+
+struct EnvironmentSpec {
+  double time_of_day_h = 13.0;  // local solar time, hours
+  Weather weather = Weather::kClear;
+
+  template <class A>
+  void Serialize(A* a) {
+    a->Visit("time_of_day_h", &time_of_day_h);
+    a->Visit("weather", &weather);
+  }
+};
+
+struct SamplingSpec {
+  std::uint64_t seed = 0;  // required: everything random follows from it
+  int episodes = 1;        // each draws its own values of the scenario's distributions
+  int frames_per_episode = 100;
+  double frame_interval_s = 1.0;  // simulated time between frames
+  int image_width_px = 480;       // stored image size
+  int image_height_px = 300;
+
+  template <class A>
+  void Serialize(A* a) {
+    a->Required("seed");
+    a->Visit("seed", &seed);
+    a->Visit("episodes", &episodes);
+    a->Visit("frames_per_episode", &frames_per_episode);
+    a->Visit("frame_interval_s", &frame_interval_s);
+    a->Visit("image_width_px", &image_width_px);
+    a->Visit("image_height_px", &image_height_px);
+  }
+};
+
+struct Scenario {
+  std::string name;
+  std::string description;
+  RoadSpec road;
+  TrafficSpec traffic;
+  StationSpec station;
+  EnvironmentSpec environment;
+  SamplingSpec sampling;
+
+  // Not in the file: which episode this is and what its distributions drew.
+  int episode = 0;
+  std::vector<DrawnValue> drawn;
+
+  template <class A>
+  void Serialize(A* a) {
+    a->Required("name");
+    a->Visit("name", &name);
+    a->Visit("description", &description);
+    a->Visit("road", &road);
+    a->Visit("traffic", &traffic);
+    a->Visit("station", &station);
+    a->Visit("environment", &environment);
+    a->Visit("sampling", &sampling);
+  }
+
+  // Messages name the dotted key and its value ("traffic.step_length_s must be > 0 ...").
+  bool IsValid(std::string* why) const;
+
+  // Sensor poses in the world frame (x east, y north, z up), and the true extrinsic H.
+  Eigen::Isometry3d T_world_camera() const;
+  Eigen::Isometry3d T_world_radar() const;
+  Eigen::Isometry3d T_camera_radar() const;
+};
+
+// A scenario file with its command-line overrides, from which episodes are drawn.
+class ScenarioFile {
+ public:
+  // A path to a YAML file, or the name of a built-in scenario ("a9-gantry").
+  static ScenarioFile Open(const std::string& name_or_path);
+  static ScenarioFile FromString(const std::string& yaml, const std::string& name);
+
+  // "key.path=value", as given to --set.
+  void Set(const std::string& assignment);
+
+  // Draws, reads and validates episode `episode` (0-based). Throws radcam::Error naming
+  // file:line and the key for every problem.
+  Scenario Episode(int episode) const;
+
+  const std::string& name() const { return doc_.name(); }
+
+ private:
+  explicit ScenarioFile(ConfigDocument doc) : doc_(std::move(doc)) {}
+  ConfigDocument doc_;
+};
+
+// The built-in scenarios' folder and names.
+std::string BuiltinScenarioDir();
+std::vector<std::string> BuiltinScenarioNames();
+
+// The fully resolved scenario as YAML, loadable again as it is.
+std::string ToYaml(const Scenario& scenario);
+
+}  // namespace radcam

@@ -1,0 +1,215 @@
+#include "radcam/scenarios/scenario.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "radcam/core/error.h"
+#include "radcam/core/projection.h"
+#include "radcam/core/rigid.h"
+
+namespace radcam {
+namespace {
+
+namespace fs = std::filesystem;
+
+// A scenario file on disk, so that errors name a real path.
+class ScenarioFileTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("radcam_scenario_test_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string Write(const std::string& yaml) {
+    const std::string path = (dir_ / "scenario.yaml").string();
+    std::ofstream(path) << yaml;
+    return path;
+  }
+  std::string ErrorOf(const std::string& yaml) {
+    const std::string path = Write(yaml);
+    try {
+      ScenarioFile::Open(path).Episode(0);
+    } catch (const Error& e) {
+      std::string message = e.what();
+      // Report relative to the file so that expectations stay readable.
+      if (message.rfind(path, 0) == 0) message = "FILE" + message.substr(path.size());
+      return message;
+    }
+    return "no error";
+  }
+  fs::path dir_;
+};
+
+constexpr const char* kMinimal = "name: minimal\nsampling:\n  seed: 4\n";
+
+GTEST_TEST(Scenario, BuiltinsLoadAndValidate) {
+  const auto names = BuiltinScenarioNames();
+  for (const char* expected : {"a9-gantry", "a9-gantry-b", "perspectives"}) {
+    EXPECT_NE(std::find(names.begin(), names.end(), expected), names.end()) << expected;
+  }
+  for (const auto& name : names) {
+    const ScenarioFile file = ScenarioFile::Open(name);
+    const Scenario first = file.Episode(0);
+    EXPECT_EQ(first.name, name);
+    for (int e = 1; e < first.sampling.episodes; ++e) EXPECT_NO_THROW(file.Episode(e)) << name << e;
+  }
+}
+
+GTEST_TEST(Scenario, DefaultStationLooksAlongTheRoadAtTheTraffic) {
+  const Scenario s = ScenarioFile::Open("a9-gantry").Episode(0);
+  const CameraModel camera = s.station.camera.Model();
+  EXPECT_NEAR(camera.fx, 4266.2, 0.1);
+  const Eigen::Isometry3d T_camera_world = s.T_world_camera().inverse();
+  const RoadGeometry road(s.road);
+  // The forward carriageway's lanes 50 to 250 m ahead are in the image, in its lower part nearer
+  // the camera; the horizon (a point 10 km ahead) is in the upper half.
+  double previous_v = 1e9;
+  for (double ahead : {50.0, 100.0, 150.0, 250.0}) {
+    const Eigen::Vector2d p =
+        road.PointAt(s.station.station_m + ahead, road.LaneCentreOffset(Carriageway::kForward, 2));
+    const Projection pr = ProjectPoint(camera, T_camera_world, Eigen::Vector3d(p.x(), p.y(), 0));
+    EXPECT_TRUE(pr.in_image) << ahead << " m: " << pr.uv.transpose();
+    EXPECT_LT(pr.uv.y(), previous_v);
+    previous_v = pr.uv.y();
+  }
+  const Projection horizon = ProjectPoint(camera, T_camera_world, Eigen::Vector3d(10000, 0, 0));
+  EXPECT_LT(horizon.uv.y(), camera.height / 2.0);
+  // Camera height: gantry 8 m + 1 m.
+  EXPECT_NEAR(s.T_world_camera().translation().z(), 9.0, 1e-12);
+  // The radar's boresight points along the road, 1.5 degrees down.
+  const Eigen::Vector3d boresight = s.T_world_radar().linear().col(0);
+  EXPECT_NEAR(std::asin(-boresight.z()) * 180 / M_PI, 1.5, 1e-9);
+  EXPECT_GT(boresight.x(), 0.99);
+}
+
+GTEST_TEST(Scenario, TrueExtrinsicIsRigidAndConsistent) {
+  for (const char* name : {"a9-gantry", "a9-gantry-b", "perspectives"}) {
+    const Scenario s = ScenarioFile::Open(name).Episode(0);
+    const Eigen::Isometry3d H = s.T_camera_radar();
+    std::string why;
+    EXPECT_TRUE(IsValidRigidTransform(H.matrix(), &why)) << why;
+    // A point in front of the radar maps to the same world point through either sensor.
+    const Eigen::Vector3d p_radar(80, 2, 0);
+    EXPECT_LT((s.T_world_camera() * (H * p_radar) - s.T_world_radar() * p_radar).norm(), 1e-9);
+    // Camera and radar look the same way: radar x is roughly camera z.
+    EXPECT_GT(H.linear().col(0).z(), 0.95) << name;
+  }
+}
+
+GTEST_TEST(Scenario, BackwardViewLooksTowardsDecreasingStations) {
+  const Scenario s = ScenarioFile::Open("a9-gantry-b").Episode(0);
+  const RoadGeometry road(s.road);
+  const Eigen::Vector3d optical_axis = s.T_world_camera().linear().col(2);
+  const double heading = road.HeadingDegAt(s.station.station_m) * M_PI / 180;
+  const Eigen::Vector2d road_dir(std::cos(heading), std::sin(heading));
+  EXPECT_LT(optical_axis.head<2>().normalized().dot(road_dir), -0.99);
+}
+
+GTEST_TEST(Scenario, EpisodesDrawTheirOwnValuesReproducibly) {
+  const ScenarioFile file = ScenarioFile::Open("perspectives");
+  const Scenario a = file.Episode(0), b = file.Episode(1), a_again = file.Episode(0);
+  ASSERT_FALSE(a.drawn.empty());
+  EXPECT_EQ(a.drawn.size(), a_again.drawn.size());
+  for (std::size_t i = 0; i < a.drawn.size(); ++i) {
+    EXPECT_EQ(a.drawn[i].path, a_again.drawn[i].path);
+    EXPECT_EQ(a.drawn[i].value, a_again.drawn[i].value);
+  }
+  EXPECT_NE(a.station.gantry_height_m, b.station.gantry_height_m);
+  EXPECT_EQ(a.station.gantry_height_m, a_again.station.gantry_height_m);
+  // The recorded value is the value used.
+  for (const auto& d : a.drawn) {
+    if (d.path == "station.gantry_height_m") {
+      EXPECT_EQ(std::stod(d.value), a.station.gantry_height_m);
+    }
+  }
+  // Another seed, other draws.
+  ScenarioFile reseeded = ScenarioFile::Open("perspectives");
+  reseeded.Set("sampling.seed=99");
+  EXPECT_NE(reseeded.Episode(0).station.gantry_height_m, a.station.gantry_height_m);
+  EXPECT_THROW(file.Episode(a.sampling.episodes), Error);
+}
+
+GTEST_TEST(Scenario, ResolvedScenarioWritesBackAndReloadsIdentically) {
+  const Scenario s = ScenarioFile::Open("perspectives").Episode(3);
+  const std::string yaml = ToYaml(s);
+  const Scenario back = ScenarioFile::FromString(yaml, "resolved.yaml").Episode(0);
+  EXPECT_EQ(back.name, s.name);
+  EXPECT_EQ(back.road.lanes_per_direction, s.road.lanes_per_direction);
+  EXPECT_EQ(back.road.curve_radius_m, s.road.curve_radius_m);
+  EXPECT_EQ(back.station.camera.pose.yaw_deg, s.station.camera.pose.yaw_deg);
+  EXPECT_EQ(back.traffic.classes.bus.colours, s.traffic.classes.bus.colours);
+  EXPECT_TRUE(back.drawn.empty());
+  EXPECT_LT((back.T_camera_radar().matrix() - s.T_camera_radar().matrix()).cwiseAbs().maxCoeff(),
+            1e-15);
+}
+
+TEST_F(ScenarioFileTest, OverridesChangeValues) {
+  ScenarioFile file = ScenarioFile::Open(Write(kMinimal));
+  file.Set("road.lanes_per_direction=3");
+  file.Set("station.camera.pose.pitch_deg={uniform: [4, 5]}");
+  const Scenario s = file.Episode(0);
+  EXPECT_EQ(s.road.lanes_per_direction, 3);
+  EXPECT_GE(s.station.camera.pose.pitch_deg, 4);
+  EXPECT_LE(s.station.camera.pose.pitch_deg, 5);
+  ASSERT_EQ(s.drawn.size(), 1u);
+  EXPECT_EQ(s.drawn[0].path, "station.camera.pose.pitch_deg");
+}
+
+TEST_F(ScenarioFileTest, UnknownKeyNamesFileLineAndKey) {
+  EXPECT_EQ(
+      ErrorOf(
+          "name: x\nroad:\n  lanes_per_direction: 3\n  lane_widht_m: 3.5\nsampling: {seed: 1}\n"),
+      "FILE:4: road.lane_widht_m: unknown key 'lane_widht_m' in road (known keys: alignment, "
+      "curve_direction, curve_radius_m, hard_shoulder_width_m, inner_edge_strip_m, "
+      "lane_width_m, lanes_per_direction, length_m, median_barrier, median_width_m, "
+      "outer_barriers, polyline_m, verge_width_m)");
+}
+
+TEST_F(ScenarioFileTest, WrongTypeNamesFileLineKeyAndValue) {
+  EXPECT_EQ(ErrorOf("name: x\nsampling:\n  seed: 1\n  frames_per_episode: many\n"),
+            "FILE:4: sampling.frames_per_episode: expected an integer, got 'many'");
+}
+
+TEST_F(ScenarioFileTest, NegativeLaneCountNamesFileLineKeyAndValue) {
+  EXPECT_EQ(ErrorOf("name: x\nroad:\n  lanes_per_direction: -2\nsampling:\n  seed: 1\n"),
+            "FILE:3: road.lanes_per_direction must be in [1, 8], got -2");
+}
+
+TEST_F(ScenarioFileTest, MissingRequiredFieldNamesFileLineAndKey) {
+  EXPECT_EQ(ErrorOf("name: x\nsampling:\n  frames_per_episode: 5\n"),
+            "FILE:2: sampling: missing required key 'seed'");
+  EXPECT_EQ(ErrorOf("sampling:\n  seed: 5\n"), "FILE: missing required key 'name'");
+}
+
+TEST_F(ScenarioFileTest, UnparseableYamlNamesFileLineAndColumn) {
+  EXPECT_EQ(ErrorOf("name: x\nroad: {lanes_per_direction: 3\nsampling:\n  seed: 1\n"),
+            "FILE:3:9: YAML syntax error: end of map flow not found");
+}
+
+TEST_F(ScenarioFileTest, OutOfRangeValuesAndBadOverridesAreNamed) {
+  EXPECT_EQ(ErrorOf("name: x\nstation:\n  station_m: 5000\nsampling: {seed: 1}\n"),
+            "FILE:3: station.station_m must be in [0, 1200] metres (the road's length), got 5000");
+  EXPECT_EQ(
+      ErrorOf(
+          "name: x\ntraffic:\n  classes:\n    bus: {colours: ['#12345']}\nsampling: {seed: 1}\n"),
+      "FILE:4: traffic.classes.bus.colours[0] must be \"#rrggbb\", got '#12345'");
+  ScenarioFile file = ScenarioFile::Open(Write(kMinimal));
+  file.Set("traffic.step_length_s=0");
+  try {
+    file.Episode(0);
+    FAIL() << "a zero step length was accepted";
+  } catch (const Error& e) {
+    EXPECT_STREQ(e.what(),
+                 "--set traffic.step_length_s=0: traffic.step_length_s must be in [0.001, 1] "
+                 "seconds, got 0");
+  }
+  EXPECT_THROW(ScenarioFile::Open("no-such-scenario"), Error);
+}
+
+}  // namespace
+}  // namespace radcam
