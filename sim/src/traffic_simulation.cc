@@ -1,0 +1,356 @@
+#include "radcam/sim/traffic_simulation.h"
+
+#include <libsumo/Edge.h>
+#include <libsumo/Simulation.h>
+#include <libsumo/Vehicle.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "radcam/core/error.h"
+#include "radcam/core/random.h"
+
+namespace radcam {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::atomic<bool> g_simulation_alive{false};
+
+// Flow vehicles are named "<flow id>.<index>"; flows are "f<k>". The radcam id is
+// (k + 1) * kIdsPerFlow + index, stable whatever the frames at which a vehicle is seen.
+constexpr std::uint32_t kIdsPerFlow = 1000000;
+
+const char* SumoVehicleClass(VehicleClass c) {
+  switch (c) {
+    case VehicleClass::kCar:
+      return "passenger";
+    case VehicleClass::kVan:
+      return "delivery";
+    case VehicleClass::kTruck:
+      return "truck";
+    case VehicleClass::kTruckTrailer:
+      return "trailer";
+    case VehicleClass::kBus:
+      return "coach";
+  }
+  return "passenger";
+}
+
+std::string Num(double v) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof(buffer), "%.9g", v);
+  return buffer;
+}
+
+std::string Quote(const std::string& s) {
+  std::string out = "'";
+  for (char ch : s) out += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
+  return out + "'";
+}
+
+std::string Tail(const std::string& path, std::size_t max_chars) {
+  std::ifstream in(path);
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  std::string text = buffer.str();
+  if (text.size() > max_chars) text = "..." + text.substr(text.size() - max_chars);
+  while (!text.empty() && (text.back() == '\n' || text.back() == ' ')) text.pop_back();
+  return text;
+}
+
+void WriteFile(const fs::path& path, const std::string& text) {
+  std::ofstream out(path);
+  out << text;
+  if (!out) throw Error(path.string() + ": cannot write the SUMO input file");
+}
+
+std::string ShapeOf(const RoadGeometry& road, double lateral_m, bool reversed) {
+  // 10 m spacing keeps the chord error on a 700 m radius below 2 cm.
+  std::vector<double> stations = road.SampleStations(10.0);
+  if (reversed) std::reverse(stations.begin(), stations.end());
+  std::string shape;
+  for (double s : stations) {
+    const Eigen::Vector2d p = road.PointAt(s, lateral_m);
+    shape += (shape.empty() ? "" : " ") + Num(p.x()) + "," + Num(p.y());
+  }
+  return shape;
+}
+
+double TruncatedNormal(Rng& rng, double mean, double sd) {
+  if (sd == 0) return mean;
+  double v;
+  do {
+    v = rng.Normal(mean, sd);
+  } while (std::abs(v - mean) > 2 * sd);
+  return v;
+}
+
+std::uint64_t Fnv1a(const std::string& s) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char ch : s) h = (h ^ ch) * 1099511628211ull;
+  return h;
+}
+
+Eigen::Vector3f HexToLinear(const std::string& hex) {
+  Eigen::Vector3f rgb;
+  for (int i = 0; i < 3; ++i) {
+    const float srgb = std::stoi(hex.substr(1 + 2 * i, 2), nullptr, 16) / 255.0f;
+    rgb[i] = srgb <= 0.04045f ? srgb / 12.92f : std::pow((srgb + 0.055f) / 1.055f, 2.4f);
+  }
+  return rgb;
+}
+
+std::string PickColour(const VehicleClassSpec& spec, Rng& rng) {
+  double total = 0;
+  for (std::size_t i = 0; i < spec.colours.size(); ++i) {
+    total += spec.colour_weights.empty() ? 1.0 : spec.colour_weights[i];
+  }
+  double u = rng.Uniform01() * total;
+  for (std::size_t i = 0; i < spec.colours.size(); ++i) {
+    const double w = spec.colour_weights.empty() ? 1.0 : spec.colour_weights[i];
+    if (u < w) return spec.colours[i];
+    u -= w;
+  }
+  return spec.colours.back();
+}
+
+template <class F>
+auto Sumo(const char* what, F&& f) -> decltype(f()) {
+  try {
+    return f();
+  } catch (const Error&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw Error(std::string("SUMO failed while ") + what + ": " + e.what());
+  }
+}
+
+}  // namespace
+
+std::uint64_t TrafficSeed(const Scenario& scenario) {
+  return Rng::DeriveSeed(scenario.sampling.seed,
+                         0x5000u + static_cast<std::uint64_t>(scenario.episode));
+}
+
+SumoInputs WriteSumoInputs(const Scenario& scenario, const std::string& dir, std::uint64_t seed) {
+  const RoadGeometry road(scenario.road);
+  const fs::path folder(dir);
+  const double speed_mps = scenario.traffic.speed_limit_kmh / 3.6;
+  const int lanes = scenario.road.lanes_per_direction;
+  auto centre = [&](Carriageway c) {
+    return (road.LanesInnerEdgeOffset(c) + road.LanesOuterEdgeOffset(c)) / 2;
+  };
+  const Eigen::Vector2d f0 = road.PointAt(0, centre(Carriageway::kForward));
+  const Eigen::Vector2d f1 = road.PointAt(road.length_m(), centre(Carriageway::kForward));
+  const Eigen::Vector2d b0 = road.PointAt(road.length_m(), centre(Carriageway::kBackward));
+  const Eigen::Vector2d b1 = road.PointAt(0, centre(Carriageway::kBackward));
+
+  std::ostringstream nodes;
+  nodes << "<nodes>\n";
+  for (const auto& [id, p] :
+       {std::pair{"f0", f0}, std::pair{"f1", f1}, std::pair{"b0", b0}, std::pair{"b1", b1}}) {
+    nodes << "  <node id=\"" << id << "\" x=\"" << Num(p.x()) << "\" y=\"" << Num(p.y())
+          << "\" type=\"priority\"/>\n";
+  }
+  nodes << "</nodes>\n";
+  WriteFile(folder / "road.nod.xml", nodes.str());
+
+  std::ostringstream edges;
+  edges << "<edges>\n";
+  edges << "  <edge id=\"" << kForwardEdgeId << "\" from=\"f0\" to=\"f1\" numLanes=\"" << lanes
+        << "\" speed=\"" << Num(speed_mps) << "\" width=\"" << Num(scenario.road.lane_width_m)
+        << "\" spreadType=\"center\" shape=\""
+        << ShapeOf(road, centre(Carriageway::kForward), false) << "\"/>\n";
+  edges << "  <edge id=\"" << kBackwardEdgeId << "\" from=\"b0\" to=\"b1\" numLanes=\"" << lanes
+        << "\" speed=\"" << Num(speed_mps) << "\" width=\"" << Num(scenario.road.lane_width_m)
+        << "\" spreadType=\"center\" shape=\""
+        << ShapeOf(road, centre(Carriageway::kBackward), true) << "\"/>\n";
+  edges << "</edges>\n";
+  WriteFile(folder / "road.edg.xml", edges.str());
+
+  const std::string net = (folder / "road.net.xml").string();
+  const std::string log = (folder / "netconvert.log").string();
+  const std::string command =
+      "netconvert --node-files " + Quote((folder / "road.nod.xml").string()) + " --edge-files " +
+      Quote((folder / "road.edg.xml").string()) + " --output-file " + Quote(net) +
+      " --offset.disable-normalization true --no-turnarounds true --xml-validation never" +
+      " --no-internal-links true --geometry.remove false --seed " +
+      std::to_string(seed % 2147483647) + " > " + Quote(log) + " 2>&1";
+  const int rc = std::system(command.c_str());
+  if (rc != 0 || !fs::exists(net)) {
+    throw Error("netconvert failed (exit status " + std::to_string(rc) + ") building the road of " +
+                scenario.name + ": " + Tail(log, 600));
+  }
+
+  // Vehicle types: every class gets type_variants_per_class types with sizes drawn once.
+  const TrafficSpec& traffic = scenario.traffic;
+  Rng rng(Rng::DeriveSeed(seed, 1));
+  double share_sum = 0;
+  for (int c = 0; c < kNumVehicleClasses; ++c) {
+    share_sum += traffic.classes.Of(static_cast<VehicleClass>(c)).share;
+  }
+  std::ostringstream routes;
+  routes << "<routes>\n  <vTypeDistribution id=\"mix\">\n";
+  for (int c = 0; c < kNumVehicleClasses; ++c) {
+    const auto vc = static_cast<VehicleClass>(c);
+    const VehicleClassSpec& spec = traffic.classes.Of(vc);
+    if (spec.share <= 0) continue;
+    for (int k = 0; k < traffic.type_variants_per_class; ++k) {
+      const double length = TruncatedNormal(rng, spec.length_m, spec.length_sd_m);
+      const double width = TruncatedNormal(rng, spec.width_m, spec.width_sd_m);
+      const double height = TruncatedNormal(rng, spec.height_m, spec.height_sd_m);
+      routes << "    <vType id=\"" << ToString(vc) << "_" << k << "\" vClass=\""
+             << SumoVehicleClass(vc) << "\" length=\"" << Num(length) << "\" width=\"" << Num(width)
+             << "\" height=\"" << Num(height) << "\" maxSpeed=\"" << Num(spec.max_speed_kmh / 3.6)
+             << "\" speedFactor=\"normc(" << Num(spec.desired_speed_kmh / traffic.speed_limit_kmh)
+             << "," << Num(spec.desired_speed_sd_kmh / traffic.speed_limit_kmh) << ",0.2,3)\"";
+      if (!traffic.car_follow_model.empty()) {
+        routes << " carFollowModel=\"" << traffic.car_follow_model << "\"";
+      }
+      if (traffic.tau_s >= 0) routes << " tau=\"" << Num(traffic.tau_s) << "\"";
+      if (traffic.sigma >= 0) routes << " sigma=\"" << Num(traffic.sigma) << "\"";
+      if (traffic.accel_mps2 >= 0) routes << " accel=\"" << Num(traffic.accel_mps2) << "\"";
+      if (traffic.decel_mps2 >= 0) routes << " decel=\"" << Num(traffic.decel_mps2) << "\"";
+      routes << " probability=\"" << Num(spec.share / share_sum / traffic.type_variants_per_class)
+             << "\"/>\n";
+    }
+  }
+  routes << "  </vTypeDistribution>\n";
+  routes << "  <route id=\"r_forward\" edges=\"" << kForwardEdgeId << "\"/>\n";
+  routes << "  <route id=\"r_backward\" edges=\"" << kBackwardEdgeId << "\"/>\n";
+  // Poisson arrivals: SUMO's per-second insertion probability, split over several flows so that
+  // each stays at or below 0.5 (a flow inserts at most one vehicle per second).
+  int flow_index = 0;
+  for (const auto& [route, veh_h] : {std::pair{"r_forward", traffic.flow_forward_veh_h},
+                                     std::pair{"r_backward", traffic.flow_backward_veh_h}}) {
+    if (veh_h <= 0) continue;
+    const int parts = static_cast<int>(std::ceil(veh_h / 1800.0));
+    for (int k = 0; k < parts; ++k) {
+      routes << "  <flow id=\"f" << flow_index++ << "\" type=\"mix\" route=\"" << route
+             << "\" begin=\"0\" end=\"1e9\" probability=\"" << Num(veh_h / parts / 3600.0)
+             << "\" departLane=\"random\" departSpeed=\"desired\"/>\n";
+    }
+  }
+  routes << "</routes>\n";
+  const std::string route_file = (folder / "traffic.rou.xml").string();
+  WriteFile(route_file, routes.str());
+  return {net, route_file};
+}
+
+TrafficSimulation::TrafficSimulation(const Scenario& scenario)
+    : scenario_(scenario), road_(scenario.road), seed_(TrafficSeed(scenario)) {
+  if (g_simulation_alive.exchange(true)) {
+    throw Error("a SUMO simulation is already running in this process (libsumo allows one)");
+  }
+  try {
+    std::string pattern = (fs::temp_directory_path() / "radcam-sumo-XXXXXX").string();
+    if (!::mkdtemp(pattern.data())) throw Error("cannot create a work folder for SUMO: " + pattern);
+    work_dir_ = pattern;
+    const SumoInputs inputs = WriteSumoInputs(scenario_, work_dir_, seed_);
+    const std::vector<std::string> args = {"-n",
+                                           inputs.net_file,
+                                           "-r",
+                                           inputs.route_file,
+                                           "--step-length",
+                                           Num(scenario_.traffic.step_length_s),
+                                           "--seed",
+                                           std::to_string(seed_ % 2147483647),
+                                           "--xml-validation",
+                                           "never",
+                                           "--no-step-log",
+                                           "true",
+                                           "--no-warnings",
+                                           "true",
+                                           "--duration-log.disable",
+                                           "true",
+                                           "--time-to-teleport",
+                                           "-1",
+                                           "--collision.action",
+                                           "warn",
+                                           "--error-log",
+                                           (fs::path(work_dir_) / "sumo-errors.log").string()};
+    Sumo("loading the network", [&] { libsumo::Simulation::load(args); });
+    Sumo("warming up", [&] { libsumo::Simulation::step(scenario_.traffic.warmup_s); });
+  } catch (...) {
+    if (libsumo::Simulation::isLoaded()) libsumo::Simulation::close();
+    if (!work_dir_.empty() && !std::getenv("RADCAM_KEEP_SUMO_FILES")) {
+      std::error_code ec;
+      fs::remove_all(work_dir_, ec);
+    }
+    g_simulation_alive = false;
+    throw;
+  }
+}
+
+TrafficSimulation::~TrafficSimulation() {
+  try {
+    if (libsumo::Simulation::isLoaded()) libsumo::Simulation::close();
+  } catch (...) {
+    // Closing is best effort: the process state is gone with the simulation either way.
+  }
+  if (!std::getenv("RADCAM_KEEP_SUMO_FILES")) {
+    std::error_code ec;
+    fs::remove_all(work_dir_, ec);
+  }
+  g_simulation_alive = false;
+}
+
+double TrafficSimulation::time_s() const { return libsumo::Simulation::getTime(); }
+
+WorldState TrafficSimulation::Advance(double dt_s) {
+  if (!(dt_s >= 0)) throw Error("TrafficSimulation::Advance: dt must be >= 0 seconds");
+  const double step = scenario_.traffic.step_length_s;
+  const double target = time_s() + std::round(dt_s / step) * step;
+  Sumo("stepping", [&] { libsumo::Simulation::step(target); });
+  return Current();
+}
+
+WorldState TrafficSimulation::Current() const {
+  return Sumo("reading the vehicles", [&] {
+    WorldState world;
+    world.time_s = libsumo::Simulation::getTime();
+    const std::vector<std::string> ids = libsumo::Vehicle::getIDList();
+    world.vehicles.reserve(ids.size());
+    for (const std::string& sumo_id : ids) {
+      Vehicle v;
+      const std::size_t dot = sumo_id.find('.');
+      if (sumo_id.size() < 2 || sumo_id[0] != 'f' || dot == std::string::npos) {
+        throw Error("unexpected vehicle id '" + sumo_id + "' (radcam names its flows f<k>)");
+      }
+      v.id = static_cast<std::uint32_t>(std::stoul(sumo_id.substr(1, dot - 1)) + 1) * kIdsPerFlow +
+             static_cast<std::uint32_t>(std::stoul(sumo_id.substr(dot + 1)));
+      const std::string type = libsumo::Vehicle::getTypeID(sumo_id);
+      auto it = class_of_type_.find(type);
+      if (it == class_of_type_.end()) {
+        const auto cls = VehicleClassFromString(type.substr(0, type.rfind('_')));
+        if (!cls) throw Error("vehicle type '" + type + "' has no radcam class");
+        it = class_of_type_.emplace(type, *cls).first;
+      }
+      v.vehicle_class = it->second;
+      v.length_m = libsumo::Vehicle::getLength(sumo_id);
+      v.width_m = libsumo::Vehicle::getWidth(sumo_id);
+      v.height_m = libsumo::Vehicle::getHeight(sumo_id);
+      v.speed_mps = libsumo::Vehicle::getSpeed(sumo_id);
+      // SUMO reports the front bumper and a compass heading (0 = north, clockwise).
+      const libsumo::TraCIPosition front = libsumo::Vehicle::getPosition3D(sumo_id);
+      const double compass = libsumo::Vehicle::getAngle(sumo_id) * M_PI / 180;
+      v.centre_m = Eigen::Vector3d(front.x - v.length_m / 2 * std::sin(compass),
+                                   front.y - v.length_m / 2 * std::cos(compass), front.z);
+      v.heading_deg = std::remainder(90.0 - compass * 180 / M_PI, 360.0);
+      // Appearance from the vehicle's own id, not from when it was first seen.
+      Rng look(Rng::DeriveSeed(seed_, Fnv1a(sumo_id)));
+      v.colour_rgb = HexToLinear(PickColour(scenario_.traffic.classes.Of(v.vehicle_class), look));
+      v.body_variant = static_cast<std::uint32_t>(look.NextU64() >> 33);
+      world.vehicles.push_back(v);
+    }
+    return world;
+  });
+}
+
+}  // namespace radcam

@@ -1,0 +1,213 @@
+#include "radcam/sim/traffic_simulation.h"
+
+#include <gtest/gtest.h>
+#include <libsumo/Edge.h>
+#include <libsumo/Lane.h>
+
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <set>
+
+#include "radcam/core/error.h"
+
+namespace radcam {
+namespace {
+
+Scenario TestScenario(const std::string& extra_yaml = "") {
+  return ScenarioFile::FromString(
+             "name: sim-test\n"
+             "road: {length_m: 800, lanes_per_direction: 3, lane_width_m: 3.5}\n"
+             "traffic: {flow_forward_veh_h: 3000, flow_backward_veh_h: 2000, warmup_s: 60, "
+             "step_length_s: 0.2}\n"
+             "station: {station_m: 300}\n"
+             "sampling: {seed: 11}\n" +
+                 extra_yaml,
+             "sim-test.yaml")
+      .Episode(0);
+}
+
+Scenario Curved(double radius_m, const char* direction) {
+  ScenarioFile file = ScenarioFile::FromString(
+      "name: curve\nroad: {alignment: arc, length_m: 900, lanes_per_direction: 4}\n"
+      "traffic: {warmup_s: 60, step_length_s: 0.2}\nsampling: {seed: 5}\n",
+      "curve.yaml");
+  file.Set("road.curve_radius_m=" + std::to_string(radius_m));
+  file.Set(std::string("road.curve_direction=") + direction);
+  return file.Episode(0);
+}
+
+GTEST_TEST(TrafficSimulation, NetworkHasTheConfiguredLanesWhereTheRoadSaysTheyAre) {
+  const Scenario s = TestScenario();
+  TrafficSimulation sim(s);
+  const RoadGeometry& road = sim.road();
+  for (const auto& [edge, carriageway] : {std::pair{kForwardEdgeId, Carriageway::kForward},
+                                          std::pair{kBackwardEdgeId, Carriageway::kBackward}}) {
+    ASSERT_EQ(libsumo::Edge::getLaneNumber(edge), 3);
+    for (int lane = 0; lane < 3; ++lane) {
+      const std::string id = std::string(edge) + "_" + std::to_string(lane);
+      EXPECT_DOUBLE_EQ(libsumo::Lane::getWidth(id), 3.5) << id;
+      // Every shape point of SUMO's lane lies on radcam's lane centre line.
+      for (const auto& p : libsumo::Lane::getShape(id).value) {
+        const auto [station, lateral] = road.StationAndOffset({p.x, p.y});
+        EXPECT_NEAR(lateral, road.LaneCentreOffset(carriageway, lane), 0.01)
+            << id << " at " << station;
+      }
+    }
+  }
+}
+
+GTEST_TEST(TrafficSimulation, BothDirectionsCarryVehiclesAfterWarmup) {
+  TrafficSimulation sim(TestScenario());
+  EXPECT_NEAR(sim.time_s(), 60.0, 1e-9);
+  const WorldState world = sim.Current();
+  int forward = 0, backward = 0;
+  for (const Vehicle& v : world.vehicles) {
+    (std::cos(v.heading_deg * M_PI / 180) > 0 ? forward : backward)++;
+  }
+  // 3000 and 2000 veh/h over 800 m at ~30 m/s: about 22 and 15 vehicles.
+  EXPECT_GE(forward, 8);
+  EXPECT_GE(backward, 5);
+  std::set<std::uint32_t> ids;
+  for (const Vehicle& v : world.vehicles) {
+    EXPECT_TRUE(ids.insert(v.id).second) << "duplicate id " << v.id;
+    EXPECT_NE(v.id, 0u);
+    EXPECT_GT(v.length_m, 2.5);
+    EXPECT_GT(v.speed_mps, 5.0);
+    EXPECT_GE(v.colour_rgb.minCoeff(), 0.0f);
+    EXPECT_LE(v.colour_rgb.maxCoeff(), 1.0f);
+  }
+}
+
+// Vehicle centres (from SUMO's front bumper) lie on a lane centre line and point along the lane.
+void ExpectVehiclesOnLanes(const Scenario& s) {
+  TrafficSimulation sim(s);
+  const RoadGeometry& road = sim.road();
+  int checked = 0;
+  for (int frame = 0; frame < 30; ++frame) {
+    const WorldState world = sim.Advance(1.0);
+    for (const Vehicle& v : world.vehicles) {
+      const auto [station, lateral] = road.StationAndOffset(v.centre_m.head<2>());
+      if (station < v.length_m || station > road.length_m() - v.length_m) continue;  // entering
+      const Carriageway c = lateral < 0 ? Carriageway::kForward : Carriageway::kBackward;
+      double nearest = 1e9;
+      for (int lane = 0; lane < s.road.lanes_per_direction; ++lane) {
+        nearest = std::min(nearest, std::abs(lateral - road.LaneCentreOffset(c, lane)));
+      }
+      EXPECT_LT(nearest, 0.5) << "vehicle " << v.id << " at s=" << station
+                              << " lateral=" << lateral;
+      const double heading_error =
+          std::remainder(v.heading_deg - road.TravelHeadingDeg(c, station), 360.0);
+      EXPECT_LT(std::abs(heading_error), 2.0) << "vehicle " << v.id << " at s=" << station;
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 500);
+}
+
+GTEST_TEST(TrafficSimulation, VehiclesFollowTheLanesOfAStraightRoad) {
+  ExpectVehiclesOnLanes(TestScenario());
+}
+
+GTEST_TEST(TrafficSimulation, VehiclesFollowTheLanesOfALeftCurve) {
+  ExpectVehiclesOnLanes(Curved(600, "left"));
+}
+
+GTEST_TEST(TrafficSimulation, VehiclesFollowTheLanesOfARightCurve) {
+  ExpectVehiclesOnLanes(Curved(1500, "right"));
+}
+
+GTEST_TEST(TrafficSimulation, ClassMixMatchesTheConfiguredShares) {
+  const Scenario s = TestScenario("");
+  ScenarioFile file = ScenarioFile::FromString(
+      "name: mix\nroad: {length_m: 400, lanes_per_direction: 3}\n"
+      "traffic:\n  flow_forward_veh_h: 3600\n  flow_backward_veh_h: 3600\n  warmup_s: 0\n"
+      "  step_length_s: 0.5\n  classes:\n    car: {share: 0.5}\n    van: {share: 0.2}\n"
+      "    truck: {share: 0.1}\n    truck_trailer: {share: 0.15}\n    bus: {share: 0.05}\n"
+      "station: {station_m: 100}\nsampling: {seed: 21}\n",
+      "mix.yaml");
+  TrafficSimulation sim(file.Episode(0));
+  std::map<std::uint32_t, VehicleClass> seen;
+  for (int t = 0; t < 1500; ++t) {
+    for (const Vehicle& v : sim.Advance(1.0).vehicles) seen.emplace(v.id, v.vehicle_class);
+  }
+  std::map<VehicleClass, int> counts;
+  for (const auto& [id, c] : seen) ++counts[c];
+  const double n = static_cast<double>(seen.size());
+  ASSERT_GT(n, 2000);  // 1500 s at 7200 veh/h, less what is still queued for insertion
+  const std::map<VehicleClass, double> shares = {{VehicleClass::kCar, 0.5},
+                                                 {VehicleClass::kVan, 0.2},
+                                                 {VehicleClass::kTruck, 0.1},
+                                                 {VehicleClass::kTruckTrailer, 0.15},
+                                                 {VehicleClass::kBus, 0.05}};
+  for (const auto& [c, share] : shares) {
+    // Sampling error sqrt(p (1 - p) / n) is at most 0.01 here; allow three percentage points.
+    EXPECT_NEAR(counts[c] / n, share, 0.03) << ToString(c) << ": " << counts[c] << " of " << n;
+    std::cout << ToString(c) << ": " << counts[c] / n << " (configured " << share << ")\n";
+  }
+}
+
+std::vector<WorldState> Simulate(const Scenario& s, int frames) {
+  TrafficSimulation sim(s);
+  std::vector<WorldState> out;
+  for (int i = 0; i < frames; ++i) out.push_back(sim.Advance(0.5));
+  return out;
+}
+
+bool Identical(const std::vector<WorldState>& a, const std::vector<WorldState>& b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    if (a[i].time_s != b[i].time_s || a[i].vehicles.size() != b[i].vehicles.size()) return false;
+    for (std::size_t k = 0; k < a[i].vehicles.size(); ++k) {
+      const Vehicle &u = a[i].vehicles[k], &v = b[i].vehicles[k];
+      if (u.id != v.id || u.vehicle_class != v.vehicle_class || u.centre_m != v.centre_m ||
+          u.heading_deg != v.heading_deg || u.length_m != v.length_m ||
+          u.speed_mps != v.speed_mps || u.colour_rgb != v.colour_rgb ||
+          u.body_variant != v.body_variant) {
+        return false;
+      }
+    }
+  }
+  return true;
+}
+
+GTEST_TEST(TrafficSimulation, SameSeedSameWorldsOtherSeedOtherWorlds) {
+  const Scenario s = TestScenario();
+  const auto first = Simulate(s, 20);
+  const auto second = Simulate(s, 20);
+  EXPECT_TRUE(Identical(first, second));
+  Scenario other = s;
+  other.sampling.seed = 12;
+  EXPECT_FALSE(Identical(first, Simulate(other, 20)));
+}
+
+GTEST_TEST(TrafficSimulation, OneSimulationAtATimeAndWorkFolderCleanedUp) {
+  std::string dir;
+  {
+    TrafficSimulation sim(TestScenario());
+    dir = sim.work_dir();
+    EXPECT_TRUE(std::filesystem::exists(dir + "/road.net.xml"));
+    EXPECT_THROW(TrafficSimulation second(TestScenario()), Error);
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir));
+  TrafficSimulation again(TestScenario());  // the slot is free again
+}
+
+GTEST_TEST(TrafficSimulation, SumoErrorsBecomeRadcamErrorsWithContext) {
+  const Scenario s = TestScenario("");
+  Scenario bad = s;
+  bad.traffic.car_follow_model = "NoSuchModel";
+  try {
+    TrafficSimulation sim(bad);
+    FAIL() << "SUMO accepted an unknown car-following model";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("SUMO failed while loading the network"),
+              std::string::npos)
+        << e.what();
+  }
+  TrafficSimulation after(s);  // a failed start leaves no simulation behind
+}
+
+}  // namespace
+}  // namespace radcam
