@@ -6,6 +6,7 @@
 #include <iostream>
 #include <string>
 
+#include "commands.h"
 #include "radcam/core/error.h"
 #include "radcam_version.h"
 
@@ -24,6 +25,7 @@ int main(int argc, char** argv) {
       "radcam"};
   app.set_version_flag("--version", std::string("radcam ") + RADCAM_VERSION);
   app.require_subcommand(0, 1);
+  radcam::apps::AddScenarioCommand(app);
 
   try {
     app.parse(argc, argv);
