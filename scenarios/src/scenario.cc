@@ -222,6 +222,25 @@ bool Scenario::IsValid(std::string* why) const {
   c.DefaultOr("traffic.accel_mps2", t.accel_mps2, 0.1, 20, "m/s^2");
   c.DefaultOr("traffic.decel_mps2", t.decel_mps2, 0.1, 20, "m/s^2");
 
+  if (!sumo_net_file.empty()) {
+    if (!std::filesystem::is_regular_file(sumo_net_file)) {
+      c.Fail("sumo_net_file '" + sumo_net_file + "' is not a file");
+    }
+    if (t.forward_route.empty() && t.backward_route.empty()) {
+      c.Fail("traffic.forward_route: with sumo_net_file, name the edges of at least one route");
+    }
+    if (t.forward_route.empty() && t.flow_forward_veh_h > 0) {
+      c.Fail("traffic.forward_route is empty but traffic.flow_forward_veh_h is " +
+             Num(t.flow_forward_veh_h));
+    }
+    if (t.backward_route.empty() && t.flow_backward_veh_h > 0) {
+      c.Fail("traffic.backward_route is empty but traffic.flow_backward_veh_h is " +
+             Num(t.flow_backward_veh_h));
+    }
+  } else if (!t.forward_route.empty() || !t.backward_route.empty()) {
+    c.Fail("traffic.forward_route: routes are only for a user network (sumo_net_file)");
+  }
+
   const StationSpec& s = station;
   c.InRange("station.station_m", s.station_m, 0, geometry.length_m(), "metres (the road's length)");
   c.InRange("station.gantry_height_m", s.gantry_height_m, 1, 50, "metres");
@@ -343,13 +362,21 @@ Scenario ScenarioFile::Episode(int episode) const {
   std::vector<DrawnValue> drawn;
   const ConfigDocument resolved = doc_.Resolve(rng, &drawn);
   resolved.Read(&s);
-  std::string why;
-  if (!s.IsValid(&why)) resolved.ThrowInvalid(why);
   if (episode < 0 || episode >= s.sampling.episodes) {
     throw Error(doc_.OriginOf("sampling.episodes") + ": episode " + std::to_string(episode) +
                 " does not exist (sampling.episodes = " + std::to_string(s.sampling.episodes) +
                 ")");
   }
+  // A relative network path is relative to the scenario file (or the working folder when the
+  // scenario did not come from a file).
+  if (!s.sumo_net_file.empty() && std::filesystem::path(s.sumo_net_file).is_relative() &&
+      std::filesystem::is_regular_file(doc_.name())) {
+    s.sumo_net_file = (std::filesystem::path(doc_.name()).parent_path() / s.sumo_net_file)
+                          .lexically_normal()
+                          .string();
+  }
+  std::string why;
+  if (!s.IsValid(&why)) resolved.ThrowInvalid(why);
   s.episode = episode;
   s.drawn = std::move(drawn);
   return s;

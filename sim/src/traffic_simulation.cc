@@ -174,18 +174,21 @@ SumoInputs WriteSumoInputs(const Scenario& scenario, const std::string& dir, std
   edges << "</edges>\n";
   WriteFile(folder / "road.edg.xml", edges.str());
 
-  const std::string net = (folder / "road.net.xml").string();
-  const std::string log = (folder / "netconvert.log").string();
-  const std::string command =
-      "netconvert --node-files " + Quote((folder / "road.nod.xml").string()) + " --edge-files " +
-      Quote((folder / "road.edg.xml").string()) + " --output-file " + Quote(net) +
-      " --offset.disable-normalization true --no-turnarounds true --xml-validation never" +
-      " --no-internal-links true --geometry.remove false --seed " +
-      std::to_string(seed % 2147483647) + " > " + Quote(log) + " 2>&1";
-  const int rc = std::system(command.c_str());
-  if (rc != 0 || !fs::exists(net)) {
-    throw Error("netconvert failed (exit status " + std::to_string(rc) + ") building the road of " +
-                scenario.name + ": " + Tail(log, 600));
+  std::string net = scenario.sumo_net_file;
+  if (net.empty()) {
+    net = (folder / "road.net.xml").string();
+    const std::string log = (folder / "netconvert.log").string();
+    const std::string command =
+        "netconvert --node-files " + Quote((folder / "road.nod.xml").string()) + " --edge-files " +
+        Quote((folder / "road.edg.xml").string()) + " --output-file " + Quote(net) +
+        " --offset.disable-normalization true --no-turnarounds true --xml-validation never" +
+        " --no-internal-links true --geometry.remove false --seed " +
+        std::to_string(seed % 2147483647) + " > " + Quote(log) + " 2>&1";
+    const int rc = std::system(command.c_str());
+    if (rc != 0 || !fs::exists(net)) {
+      throw Error("netconvert failed (exit status " + std::to_string(rc) +
+                  ") building the road of " + scenario.name + ": " + Tail(log, 600));
+    }
   }
 
   // Vehicle types: every class gets type_variants_per_class types with sizes drawn once.
@@ -222,8 +225,20 @@ SumoInputs WriteSumoInputs(const Scenario& scenario, const std::string& dir, std
     }
   }
   routes << "  </vTypeDistribution>\n";
-  routes << "  <route id=\"r_forward\" edges=\"" << kForwardEdgeId << "\"/>\n";
-  routes << "  <route id=\"r_backward\" edges=\"" << kBackwardEdgeId << "\"/>\n";
+  auto edges_of = [](const std::vector<std::string>& route, const char* built) {
+    if (route.empty()) return std::string(built);
+    std::string joined;
+    for (const auto& e : route) joined += (joined.empty() ? "" : " ") + e;
+    return joined;
+  };
+  if (traffic.flow_forward_veh_h > 0) {
+    routes << "  <route id=\"r_forward\" edges=\""
+           << edges_of(traffic.forward_route, kForwardEdgeId) << "\"/>\n";
+  }
+  if (traffic.flow_backward_veh_h > 0) {
+    routes << "  <route id=\"r_backward\" edges=\""
+           << edges_of(traffic.backward_route, kBackwardEdgeId) << "\"/>\n";
+  }
   // Poisson arrivals: SUMO's per-second insertion probability, split over several flows so that
   // each stays at or below 0.5 (a flow inserts at most one vehicle per second).
   int flow_index = 0;

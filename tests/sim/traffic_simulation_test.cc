@@ -4,6 +4,7 @@
 #include <libsumo/Edge.h>
 #include <libsumo/Lane.h>
 
+#include <unistd.h>
 #include <cmath>
 #include <filesystem>
 #include <iostream>
@@ -192,6 +193,33 @@ GTEST_TEST(TrafficSimulation, OneSimulationAtATimeAndWorkFolderCleanedUp) {
   }
   EXPECT_FALSE(std::filesystem::exists(dir));
   TrafficSimulation again(TestScenario());  // the slot is free again
+}
+
+GTEST_TEST(TrafficSimulation, RunsOnAUserSuppliedNetwork) {
+  // A user's network: here one netconvert built from another road, in a folder of its own.
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("radcam_user_net_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const Scenario base = TestScenario();
+  const SumoInputs inputs = WriteSumoInputs(base, dir.string(), 7);
+  ScenarioFile file = ScenarioFile::FromString(
+      "name: user-net\nroad: {length_m: 800, lanes_per_direction: 3, lane_width_m: 3.5}\n"
+      "sumo_net_file: " +
+          inputs.net_file +
+          "\ntraffic: {flow_forward_veh_h: 3000, flow_backward_veh_h: 0, forward_route: [forward], "
+          "warmup_s: 40}\nsampling: {seed: 3}\n",
+      "user-net.yaml");
+  {
+    TrafficSimulation sim(file.Episode(0));
+    const WorldState world = sim.Current();
+    EXPECT_GT(world.vehicles.size(), 5u);
+    for (const Vehicle& v : world.vehicles) EXPECT_LT(v.centre_m.y(), 0.0);  // forward only
+  }
+  file.Set("traffic.forward_route=[]");
+  EXPECT_THROW(file.Episode(0), Error);
+  file.Set("sumo_net_file=" + (dir / "missing.net.xml").string());
+  EXPECT_THROW(file.Episode(0), Error);
+  std::filesystem::remove_all(dir);
 }
 
 GTEST_TEST(TrafficSimulation, SumoErrorsBecomeRadcamErrorsWithContext) {

@@ -85,6 +85,9 @@ struct TrafficSpec {
   double warmup_s = 120.0;              // simulated before the first frame
   int type_variants_per_class = 8;      // vehicle types per class, each with drawn sizes
   VehicleClasses classes;
+  // With road.sumo_net_file: the edges each carriageway's flow drives along (SUMO edge ids).
+  std::vector<std::string> forward_route;
+  std::vector<std::string> backward_route;
   // Car following: empty / negative means SUMO's default.
   std::string car_follow_model;  // e.g. "Krauss", "IDM"
   double tau_s = -1.0;           // desired time headway
@@ -101,6 +104,8 @@ struct TrafficSpec {
     a->Visit("warmup_s", &warmup_s);
     a->Visit("type_variants_per_class", &type_variants_per_class);
     a->Visit("classes", &classes);
+    a->Visit("forward_route", &forward_route);
+    a->Visit("backward_route", &backward_route);
     a->Visit("car_follow_model", &car_follow_model);
     a->Visit("tau_s", &tau_s);
     a->Visit("sigma", &sigma);
@@ -226,6 +231,10 @@ struct Scenario {
   std::string name;
   std::string description;
   RoadSpec road;
+  // A SUMO network of the user's instead of the one built from `road` (relative paths are taken
+  // from the scenario file's folder). `road` still describes what the renderer draws and the
+  // frame the station is placed in, so the two should agree.
+  std::string sumo_net_file;
   TrafficSpec traffic;
   StationSpec station;
   EnvironmentSpec environment;
@@ -241,6 +250,7 @@ struct Scenario {
     a->Visit("name", &name);
     a->Visit("description", &description);
     a->Visit("road", &road);
+    a->Visit("sumo_net_file", &sumo_net_file);
     a->Visit("traffic", &traffic);
     a->Visit("station", &station);
     a->Visit("environment", &environment);
