@@ -340,6 +340,20 @@ class Reader final : public Archive {
       for (int i = 0; i < 3; ++i) (*value)[i] = AsDouble(n[i], Index(path, i));
     }
   }
+  void Visit(const char* key, Eigen::Matrix4d* value) override {
+    if (const YAML::Node n = Child(key)) {
+      const std::string path = Join(Top().path, key);
+      if (!n.IsSequence() || n.size() != 4)
+        Fail(path, "expected 4 rows of 4 numbers, got " + Describe(n));
+      for (int r = 0; r < 4; ++r) {
+        const YAML::Node row = n[r];
+        if (!row.IsSequence() || row.size() != 4) {
+          Fail(Index(path, r), "expected a row of 4 numbers, got " + Describe(row));
+        }
+        for (int c = 0; c < 4; ++c) (*value)(r, c) = AsDouble(row[c], Index(Index(path, r), c));
+      }
+    }
+  }
   void Required(const char* key) override { required_ = key; }
   bool is_reader() const override { return true; }
 
@@ -374,8 +388,26 @@ class Reader final : public Archive {
     return true;
   }
   void EndMap() override { Finish(); }
+  bool BeginList(const char* key, std::size_t* size) override {
+    const YAML::Node n = Child(key);
+    if (!n) return false;
+    const std::string path = Join(Top().path, key);
+    if (!n.IsSequence()) Fail(path, "expected a list, got " + Describe(n));
+    *size = n.size();
+    lists_.push_back({n, path});
+    return true;
+  }
+  void BeginItem(std::size_t index) override {
+    const auto& [list, path] = lists_.back();
+    const YAML::Node item = list[index];
+    if (!item.IsMap()) Fail(Index(path, index), "expected a map of keys, got " + Describe(item));
+    stack_.push_back({item, Index(path, index), {}});
+  }
+  void EndItem() override { Finish(); }
+  void EndList() override { lists_.pop_back(); }
 
  private:
+  std::vector<std::pair<YAML::Node, std::string>> lists_;
   struct Frame {
     YAML::Node node;
     std::string path;
@@ -473,6 +505,15 @@ class Writer final : public Archive {
     out_ << YAML::Key << key << YAML::Value << YAML::Flow << YAML::BeginSeq << Shortest(v->x())
          << Shortest(v->y()) << Shortest(v->z()) << YAML::EndSeq;
   }
+  void Visit(const char* key, Eigen::Matrix4d* v) override {
+    out_ << YAML::Key << key << YAML::Value << YAML::BeginSeq;
+    for (int r = 0; r < 4; ++r) {
+      out_ << YAML::Flow << YAML::BeginSeq;
+      for (int c = 0; c < 4; ++c) out_ << Shortest((*v)(r, c));
+      out_ << YAML::EndSeq;
+    }
+    out_ << YAML::EndSeq;
+  }
   void Required(const char*) override {}
   bool is_reader() const override { return false; }
 
@@ -485,6 +526,13 @@ class Writer final : public Archive {
     return true;
   }
   void EndMap() override { out_ << YAML::EndMap; }
+  bool BeginList(const char* key, std::size_t*) override {
+    out_ << YAML::Key << key << YAML::Value << YAML::BeginSeq;
+    return true;
+  }
+  void BeginItem(std::size_t) override { out_ << YAML::BeginMap; }
+  void EndItem() override { out_ << YAML::EndMap; }
+  void EndList() override { out_ << YAML::EndSeq; }
 
  private:
   YAML::Emitter out_;

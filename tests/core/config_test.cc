@@ -220,5 +220,51 @@ GTEST_TEST(Config, WritesBackWhatItReads) {
   EXPECT_NE(yaml.find("height_m: 0.1\n"), std::string::npos) << yaml;
 }
 
+struct Rig {
+  int id = 0;
+  Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
+  template <class A>
+  void Serialize(A* a) {
+    a->Visit("id", &id);
+    a->Visit("T", &T);
+  }
+};
+struct Rigs {
+  std::vector<Rig> rigs;
+  template <class A>
+  void Serialize(A* a) {
+    a->Visit("rigs", &rigs);
+  }
+};
+
+GTEST_TEST(Config, ListsOfStructsAndMatrices) {
+  Rigs r;
+  r.rigs.resize(2);
+  r.rigs[1].id = 7;
+  r.rigs[1].T(0, 3) = -0.25;
+  Rigs back;
+  ConfigDocument::FromString(ToYaml(r), "rigs.yaml").Read(&back);
+  ASSERT_EQ(back.rigs.size(), 2u);
+  EXPECT_EQ(back.rigs[1].id, 7);
+  EXPECT_EQ(back.rigs[1].T, r.rigs[1].T);
+  try {
+    ConfigDocument::FromString("rigs:\n  - id: 1\n  - id: 2\n    colour: red\n", "rigs.yaml")
+        .Read(&back);
+    FAIL() << "unknown key in a list item accepted";
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("rigs.yaml:4: rigs[1].colour: unknown key 'colour'", 0),
+              0u)
+        << e.what();
+  }
+  try {
+    ConfigDocument::FromString(
+        "rigs:\n  - T: [[1, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]]\n", "rigs.yaml")
+        .Read(&back);
+    FAIL() << "a 3-column row accepted";
+  } catch (const Error& e) {
+    EXPECT_STREQ(e.what(), "rigs.yaml:2: rigs[0].T[0]: expected a row of 4 numbers, got a list");
+  }
+}
+
 }  // namespace
 }  // namespace radcam

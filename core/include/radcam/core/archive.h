@@ -36,6 +36,7 @@ class Archive {
   virtual void Visit(const char* key, std::vector<std::string>* value) = 0;
   virtual void Visit(const char* key, std::vector<Eigen::Vector2d>* value) = 0;
   virtual void Visit(const char* key, Eigen::Vector3d* value) = 0;
+  virtual void Visit(const char* key, Eigen::Matrix4d* value) = 0;  // four rows of four
 
   // The next Visit of `key` fails when the key is absent (readers only).
   virtual void Required(const char* key) = 0;
@@ -65,6 +66,20 @@ class Archive {
     }
   }
 
+  // A list of structs: a sequence of maps under `key`.
+  template <class T>
+  std::enable_if_t<std::is_class_v<T>> Visit(const char* key, std::vector<T>* list) {
+    std::size_t size = list->size();
+    if (!BeginList(key, &size)) return;
+    list->resize(size);
+    for (std::size_t i = 0; i < size; ++i) {
+      BeginItem(i);
+      (*list)[i].Serialize(this);
+      EndItem();
+    }
+    EndList();
+  }
+
  protected:
   // Readers: validate the name against `allowed` (erroring with the list otherwise).
   virtual void VisitEnumName(const char* key, std::string* name,
@@ -72,6 +87,11 @@ class Archive {
   // False when a reader has no such key (the struct keeps its defaults).
   virtual bool BeginMap(const char* key) = 0;
   virtual void EndMap() = 0;
+  // Readers set *size; false when absent.
+  virtual bool BeginList(const char* key, std::size_t* size) = 0;
+  virtual void BeginItem(std::size_t index) = 0;
+  virtual void EndItem() = 0;
+  virtual void EndList() = 0;
 };
 
 }  // namespace radcam
