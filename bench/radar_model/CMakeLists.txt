@@ -1,0 +1,2 @@
+add_executable(radcam_bench_radar_model radar_model_bench.cc)
+target_link_libraries(radcam_bench_radar_model PRIVATE radcam::radar_model radcam_warnings)

@@ -1,0 +1,99 @@
+#pragma once
+
+// Every parameter of the statistical traffic radar (docs/radar-model.md), with its unit and its
+// default; where a default comes from is said in that document (sensors.md of the design notes,
+// or an assumption). Per-class arrays are indexed by radcam::VehicleClass
+// (car, van, truck, truck_trailer, bus).
+
+#include <array>
+#include <cstdint>
+#include <string>
+
+#include "radcam/core/world_state.h"
+
+namespace radcam::radar {
+
+// Radar cross-section of one vehicle class: log-normal in square metres, i.e. normal in dBsm.
+struct RcsDistribution {
+  double mean_dbsm = 10.0;  // class mean, dBsm (10 log10 of m^2)
+  double sigma_dbsm = 2.0;  // spread between vehicles of the class, dB (fixed per vehicle)
+};
+
+struct RadarOptions {
+  // --- Field of view (radar frame: x along the boresight, y left, z up) ---
+  double min_range_m = 0.5;       // slant range from the radar origin, metres
+  double max_range_m = 200.0;     // slant range, metres; Pd drops to 0 beyond it
+  double azimuth_fov_deg = 32.0;  // full width, degrees, symmetric about the boresight (+-16)
+
+  // --- Output geometry ---
+  // false: a 2D traffic radar (range and azimuth only); the reported z is that of the point at
+  // the measured range and azimuth lying reflection_height_m above the road (world z = 0).
+  // true: the elevation is measured too, with elevation_sigma_deg noise.
+  bool output_3d = false;
+  double reflection_height_m = 0.5;  // height of the scattering centres above the road, metres
+
+  // --- Measurement noise (applied in polar coordinates) ---
+  double range_sigma_m = 0.25;             // metres
+  double azimuth_sigma_deg = 0.3;          // degrees
+  double elevation_sigma_deg = 1.0;        // degrees, 3D output only
+  double velocity_sigma_mps = 0.1;         // on each of vx, vy (radar frame), metres per second
+  double radial_velocity_sigma_mps = 0.1;  // on the range rate, metres per second
+
+  // --- Resolution: returns closer than both of these merge into one detection (0 disables) ---
+  double range_resolution_m = 0.6;      // metres (c / 2B for the 250 MHz 24 GHz ISM band)
+  double azimuth_resolution_deg = 2.0;  // degrees
+
+  // --- Detection probability ---
+  // Reflectors slower than this radially (absolute range rate) are not reported, m/s.
+  double min_radial_speed_mps = 0.1;
+  // SNR margin (dB) = 10 log10(rcs / reference_rcs_m2) - 40 log10(range / max_range_m) + offset,
+  // detected when margin + N(0, detection_noise_sigma_db) > 0; the offset makes
+  // Pd(max_range_m, reference_rcs_m2) = pd_at_max_range.
+  double reference_rcs_m2 = 10.0;         // square metres
+  double pd_at_max_range = 0.5;           // probability in (0, 1)
+  double detection_noise_sigma_db = 3.0;  // dB, > 0
+
+  // --- Radar cross-section ---
+  // Per class (car, van, truck, truck_trailer, bus): the vehicle's mean RCS is fixed for the
+  // vehicle (drawn from its id and vehicle_rcs_seed); each scan adds rcs_fluctuation_sigma_db.
+  std::array<RcsDistribution, kNumVehicleClasses> rcs_by_class = {{
+      {10.0, 2.0},  // car
+      {13.0, 2.0},  // van
+      {17.0, 2.0},  // truck
+      {20.0, 2.0},  // truck_trailer
+      {18.0, 2.0},  // bus
+  }};
+  double rcs_fluctuation_sigma_db = 3.0;  // scan-to-scan, per scattering centre, dB
+  std::uint64_t vehicle_rcs_seed = 0;     // seed of the per-vehicle RCS offsets
+
+  // --- Where the reflection lies ---
+  // Scatter of a scattering centre along the vehicle's visible outline, metres, per class.
+  std::array<double, kNumVehicleClasses> scatter_sigma_m = {{0.3, 0.4, 0.6, 0.8, 0.6}};
+
+  // --- Multi-detections: scattering centres per vehicle ---
+  // A vehicle of length L has 1 + floor((L - single_detection_length_m) /
+  // multi_detection_spacing_m) scattering centres (at least 1, at most max_detections_per_vehicle)
+  // along its visible side.
+  double single_detection_length_m = 6.0;  // metres
+  double multi_detection_spacing_m = 4.0;  // metres
+  int max_detections_per_vehicle = 4;
+
+  // --- Occlusion ---
+  bool occlusion = true;  // shadowing by nearer vehicles reduces Pd by the covered azimuth fraction
+  // A nearer vehicle only shadows when its roof is above the line of sight to the middle of the
+  // farther vehicle's height (a radar on a gantry sees over cars).
+  bool occlusion_uses_height = true;
+
+  // --- False positives (clutter) ---
+  double clutter_mean_per_scan = 2.0;              // Poisson mean, detections per scan
+  double clutter_static_fraction = 0.5;            // share placed on the static segments, in [0, 1]
+  double clutter_rcs_mean_dbsm = 0.0;              // dBsm
+  double clutter_rcs_sigma_db = 5.0;               // dB
+  double clutter_radial_velocity_sigma_mps = 0.3;  // clutter range rate ~ N(0, this), m/s
+
+  // True when every field is in range; otherwise false and *why (if given) names the field as
+  // "radar.FIELD" and the bad value.
+  bool IsValid(std::string* why) const;
+};
+
+}  // namespace radcam::radar

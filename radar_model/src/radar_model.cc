@@ -1,0 +1,513 @@
+#include "radcam/radar_model/radar_model.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "radcam/core/error.h"
+#include "radcam/core/rigid.h"
+
+namespace radcam::radar {
+namespace {
+
+constexpr double kDegToRad = M_PI / 180.0;
+constexpr double kRadToDeg = 180.0 / M_PI;
+
+double NormalCdf(double x) { return 0.5 * std::erfc(-x / std::sqrt(2.0)); }
+
+// Inverse of NormalCdf by bisection; called once per model, so exactness beats speed.
+double NormalQuantile(double p) {
+  double lo = -40.0, hi = 40.0;
+  for (int i = 0; i < 200; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (NormalCdf(mid) < p ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+// A standard normal variate that is a pure function of (seed, id): Box-Muller on two SplitMix64
+// outputs. Gives each vehicle the same RCS offset in every scan without per-vehicle state.
+double HashedNormal(std::uint64_t seed, std::uint64_t id) {
+  const std::uint64_t a = Rng::DeriveSeed(seed, 2 * id);
+  const std::uint64_t b = Rng::DeriveSeed(seed, 2 * id + 1);
+  const double u1 = static_cast<double>((a >> 11) + 1) * 0x1.0p-53;  // (0, 1]
+  const double u2 = static_cast<double>(b >> 11) * 0x1.0p-53;        // [0, 1)
+  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
+}
+
+// Poisson variate (Knuth's product of uniforms), in chunks of mean <= 30 so exp(-mean) stays
+// representable; a sum of Poisson variates is Poisson with the summed mean.
+int Poisson(double mean, Rng& rng) {
+  int n = 0;
+  double remaining = mean;
+  while (remaining > 0) {
+    const double chunk = std::min(remaining, 30.0);
+    remaining -= chunk;
+    const double limit = std::exp(-chunk);
+    double product = rng.Uniform01();
+    while (product > limit) {
+      ++n;
+      product *= rng.Uniform01();
+    }
+  }
+  return n;
+}
+
+double Sign(double x) { return x < 0 ? -1.0 : 1.0; }
+
+// The closest point of segment ab to p, and its parameter t in [0, 1].
+Eigen::Vector2d ClosestOnSegment(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
+                                 const Eigen::Vector2d& p, double* t) {
+  const Eigen::Vector2d ab = b - a;
+  const double len2 = ab.squaredNorm();
+  *t = len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+  return a + *t * ab;
+}
+
+// A vehicle as the scan sees it: footprint, visible outline, azimuth extent, occlusion.
+struct Target {
+  const Vehicle* vehicle = nullptr;
+  Eigen::Vector2d centre, forward, left, to_radar;  // world x y
+  double half_length = 0, half_width = 0;
+  // The footprint edges facing the radar as a polyline (1 to 3 points), and the arc length of
+  // the point nearest to the radar along it.
+  Eigen::Vector2d outline[3];
+  int outline_points = 0;
+  double outline_length = 0, near_arc = 0;
+  Eigen::Vector2d near_point;
+  double near_distance = 0;  // ground distance from the radar to near_point, metres
+  bool in_front = false;     // all corners ahead of the radar (x > 0 in the radar frame)
+  double azimuth_lo = 0, azimuth_hi = 0;  // radar frame, radians, at half the vehicle's height
+  double occluded_fraction = 0;
+};
+
+Eigen::Vector2d OutlinePoint(const Target& t, double s) {
+  for (int i = 0; i + 1 < t.outline_points; ++i) {
+    const double len = (t.outline[i + 1] - t.outline[i]).norm();
+    if (s <= len || i + 2 == t.outline_points) {
+      const double f = len > 0 ? std::clamp(s / len, 0.0, 1.0) : 0.0;
+      return t.outline[i] + f * (t.outline[i + 1] - t.outline[i]);
+    }
+    s -= len;
+  }
+  return t.near_point;
+}
+
+// A detected scattering centre (or a merged group of them), before measurement noise.
+struct Return {
+  double range_m, azimuth_rad, elevation_rad;
+  double rcs_m2;
+  Eigen::Vector3d velocity_radar;  // m/s
+  double radial_mps;
+  std::uint32_t vehicle_id;
+};
+
+}  // namespace
+
+double Detection::AzimuthDeg() const {
+  return std::atan2(position_m.y(), position_m.x()) * kRadToDeg;
+}
+
+RadarModel::RadarModel(const RadarOptions& options, const Eigen::Isometry3d& T_world_radar,
+                       std::vector<Segment2d> static_segments_world)
+    : options_(options) {
+  std::string why;
+  if (!options_.IsValid(&why)) throw Error(why);
+  // Checked and re-orthonormalised, so that rounding in a configured pose does not drift.
+  T_world_radar_ = ToRigidTransform(T_world_radar.matrix(), "T_world_radar");
+  T_radar_world_ = T_world_radar_.inverse(Eigen::Isometry);
+  snr_offset_db_ = options_.detection_noise_sigma_db * NormalQuantile(options_.pd_at_max_range);
+
+  // Static segments, cut into pieces of at most 1 m; the pieces in view carry the clutter.
+  double total = 0;
+  for (std::size_t i = 0; i < static_segments_world.size(); ++i) {
+    const auto& [a, b] = static_segments_world[i];
+    if (!a.allFinite() || !b.allFinite()) {
+      throw Error("radar static segment " + std::to_string(i) + " is not finite");
+    }
+    const int pieces = std::max(1, static_cast<int>(std::ceil((b - a).norm() / 1.0)));
+    for (int k = 0; k < pieces; ++k) {
+      const Eigen::Vector2d p = a + (b - a) * (static_cast<double>(k) / pieces);
+      const Eigen::Vector2d q = a + (b - a) * (static_cast<double>(k + 1) / pieces);
+      auto in_view = [&](const Eigen::Vector2d& w) {
+        return InFieldOfView(T_radar_world_ *
+                             Eigen::Vector3d(w.x(), w.y(), options_.reflection_height_m));
+      };
+      if ((q - p).norm() > 0 && in_view(p) && in_view(q)) {
+        total += (q - p).norm();
+        static_pieces_.push_back({p, q, total});
+      }
+    }
+  }
+}
+
+bool RadarModel::InFieldOfView(const Eigen::Vector3d& p) const {
+  const double range = p.norm();
+  if (range < options_.min_range_m || range > options_.max_range_m) return false;
+  return std::abs(std::atan2(p.y(), p.x())) <= 0.5 * options_.azimuth_fov_deg * kDegToRad;
+}
+
+double RadarModel::PlaneElevation(double range_m, double azimuth_rad, bool* reachable) const {
+  // The elevation at which the ray (range, azimuth) meets the plane reflection_height_m above the
+  // road: t_z + r (a cos el + b sin el) = h, with a, b from the world z row of R.
+  const Eigen::Matrix3d& R = T_world_radar_.linear();
+  const double a = R(2, 0) * std::cos(azimuth_rad) + R(2, 1) * std::sin(azimuth_rad);
+  const double b = R(2, 2);
+  const double amplitude = std::hypot(a, b);
+  if (reachable) *reachable = false;
+  if (!(amplitude > 1e-12 && range_m > 0)) return 0.0;
+  const double c = (options_.reflection_height_m - T_world_radar_.translation().z()) / range_m;
+  const double phi = std::atan2(b, a);
+  if (reachable) *reachable = std::abs(c) <= amplitude;
+  // Out of reach (|c| > amplitude): the ray's closest approach to the plane.
+  const double delta = std::acos(std::clamp(c / amplitude, -1.0, 1.0));
+  // Of the two solutions, the one nearest the boresight plane with |el| <= 90 degrees.
+  double best = 0.0, best_abs = 1e9;
+  for (double candidate : {phi + delta, phi - delta}) {
+    candidate = std::remainder(candidate, 2.0 * M_PI);
+    if (std::abs(candidate) <= 0.5 * M_PI + 1e-12 && std::abs(candidate) < best_abs) {
+      best = candidate;
+      best_abs = std::abs(candidate);
+    }
+  }
+  return best;
+}
+
+Eigen::Vector3d RadarModel::PointFromPolar(double range_m, double azimuth_rad,
+                                           double elevation_rad) const {
+  const double el = options_.output_3d ? elevation_rad : PlaneElevation(range_m, azimuth_rad);
+  return range_m * Eigen::Vector3d(std::cos(el) * std::cos(azimuth_rad),
+                                   std::cos(el) * std::sin(azimuth_rad), std::sin(el));
+}
+
+double RadarModel::DetectionProbability(double range_m, double rcs_m2) const {
+  if (!(range_m >= options_.min_range_m && range_m <= options_.max_range_m) || !(rcs_m2 > 0)) {
+    return 0.0;
+  }
+  const double margin_db = 10.0 * std::log10(rcs_m2 / options_.reference_rcs_m2) -
+                           40.0 * std::log10(range_m / options_.max_range_m) + snr_offset_db_;
+  return NormalCdf(margin_db / options_.detection_noise_sigma_db);
+}
+
+double RadarModel::MeanDetectionProbability(double range_m, VehicleClass vehicle_class) const {
+  if (!(range_m >= options_.min_range_m && range_m <= options_.max_range_m)) return 0.0;
+  const RcsDistribution& rcs = options_.rcs_by_class[static_cast<int>(vehicle_class)];
+  const double margin_db = rcs.mean_dbsm - 10.0 * std::log10(options_.reference_rcs_m2) -
+                           40.0 * std::log10(range_m / options_.max_range_m) + snr_offset_db_;
+  const double sigma_db =
+      std::sqrt(std::pow(options_.detection_noise_sigma_db, 2) + std::pow(rcs.sigma_dbsm, 2) +
+                std::pow(options_.rcs_fluctuation_sigma_db, 2));
+  return NormalCdf(margin_db / sigma_db);
+}
+
+int RadarModel::ScatteringCentres(double length_m) const {
+  if (!(length_m > options_.single_detection_length_m)) return 1;
+  const double extra = std::floor((length_m - options_.single_detection_length_m) /
+                                  options_.multi_detection_spacing_m);
+  return static_cast<int>(
+      std::min<double>(1.0 + extra, static_cast<double>(options_.max_detections_per_vehicle)));
+}
+
+Detection RadarModel::MakeClutter(Rng& rng) const {
+  const double half_fov = 0.5 * options_.azimuth_fov_deg * kDegToRad;
+  const double rmin = options_.min_range_m, rmax = options_.max_range_m;
+  Detection d;
+  d.vehicle_id = 0;
+  bool placed = false;
+  if (!static_pieces_.empty() && rng.Uniform01() < options_.clutter_static_fraction) {
+    // On a static structure, uniform over its length in view, with the measurement noise.
+    const double total = static_pieces_.back().cumulative_length_m;
+    for (int attempt = 0; attempt < 16 && !placed; ++attempt) {
+      const double u = rng.Uniform01() * total;
+      const auto it = std::upper_bound(
+          static_pieces_.begin(), static_pieces_.end(), u,
+          [](double value, const Piece& piece) { return value < piece.cumulative_length_m; });
+      const Piece& piece = it == static_pieces_.end() ? static_pieces_.back() : *it;
+      const Eigen::Vector2d w = piece.a + rng.Uniform01() * (piece.b - piece.a);
+      const Eigen::Vector3d p =
+          T_radar_world_ * Eigen::Vector3d(w.x(), w.y(), options_.reflection_height_m);
+      const double r = p.norm() + rng.Normal(0.0, options_.range_sigma_m);
+      const double az =
+          std::atan2(p.y(), p.x()) + rng.Normal(0.0, options_.azimuth_sigma_deg * kDegToRad);
+      const double el =
+          std::asin(std::clamp(p.z() / p.norm(), -1.0, 1.0)) +
+          (options_.output_3d ? rng.Normal(0.0, options_.elevation_sigma_deg * kDegToRad) : 0.0);
+      if (r < rmin || r > rmax || std::abs(az) > half_fov) continue;
+      d.position_m = PointFromPolar(r, az, el);
+      placed = true;
+    }
+  }
+  if (!placed) {
+    // Uniform over the field of view's area: azimuth uniform, range with density ~ r, on the
+    // reflection plane in both outputs (clutter has no true elevation to measure); ranges too
+    // short to reach the plane (under the radar's height) are drawn again.
+    double az = 0, r = rmax, el = 0;
+    for (int attempt = 0; attempt < 64; ++attempt) {
+      az = rng.Uniform(-half_fov, half_fov);
+      r = std::sqrt(rng.Uniform01() * (rmax * rmax - rmin * rmin) + rmin * rmin);
+      bool reachable = false;
+      el = PlaneElevation(r, az, &reachable);
+      if (reachable) break;
+    }
+    d.position_m =
+        r * Eigen::Vector3d(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
+  }
+  d.rcs_dbsm = rng.Normal(options_.clutter_rcs_mean_dbsm, options_.clutter_rcs_sigma_db);
+  d.radial_velocity_mps = rng.Normal(0.0, options_.clutter_radial_velocity_sigma_mps);
+  const Eigen::Vector2d direction = d.position_m.head<2>().normalized();
+  d.velocity_mps = d.radial_velocity_mps * direction;
+  return d;
+}
+
+std::vector<Detection> RadarModel::Scan(const WorldState& world, Rng& rng) const {
+  const RadarOptions& o = options_;
+  const Eigen::Vector3d radar_world = T_world_radar_.translation();
+  const Eigen::Vector2d radar_ground = radar_world.head<2>();
+  const double radar_height = radar_world.z();
+  const double half_fov = 0.5 * o.azimuth_fov_deg * kDegToRad;
+  const double height_drop = std::abs(o.reflection_height_m - radar_height);
+  const double max_ground =
+      std::sqrt(std::max(0.0, o.max_range_m * o.max_range_m - height_drop * height_drop));
+
+  // 1. The vehicles that can matter (their nearest point within the maximum range).
+  std::vector<Target> targets;
+  targets.reserve(world.vehicles.size());
+  for (const Vehicle& v : world.vehicles) {
+    if (v.id == 0) {
+      throw Error("radar scan: vehicle id 0 is reserved for clutter (vehicle " +
+                  std::to_string(&v - world.vehicles.data()) + " of the world state)");
+    }
+    Target t;
+    t.vehicle = &v;
+    t.centre = v.centre_m.head<2>();
+    t.forward = v.Forward();
+    t.left = v.Left();
+    t.half_length = 0.5 * std::max(0.0, v.length_m);
+    t.half_width = 0.5 * std::max(0.0, v.width_m);
+    t.to_radar = radar_ground - t.centre;
+    const double lx = t.to_radar.dot(t.forward), ly = t.to_radar.dot(t.left);
+    t.near_point = t.centre + t.forward * std::clamp(lx, -t.half_length, t.half_length) +
+                   t.left * std::clamp(ly, -t.half_width, t.half_width);
+    t.near_distance = (t.near_point - radar_ground).norm();
+    if (!(t.near_distance <= max_ground)) continue;
+
+    const Eigen::Vector2d fl = t.forward * t.half_length, lw = t.left * t.half_width;
+    const Eigen::Vector2d corners[4] = {t.centre + fl + lw, t.centre - fl + lw, t.centre - fl - lw,
+                                        t.centre + fl - lw};
+    // Edge i runs from corner i to corner i+1: left side, rear, right side, front.
+    const bool visible[4] = {(ly > t.half_width), (lx < -t.half_length), (ly < -t.half_width),
+                             (lx > t.half_length)};
+    int first = -1, count = 0;
+    for (int i = 0; i < 4; ++i) count += visible[i];
+    for (int i = 0; i < 4 && count > 0; ++i) {
+      if (visible[i] && !visible[(i + 3) % 4]) first = i;
+    }
+    if (count > 0 && first >= 0) {
+      t.outline_points = count + 1;
+      for (int k = 0; k <= count; ++k) t.outline[k] = corners[(first + k) % 4];
+      double arc = 0, best = 1e300;
+      for (int k = 0; k < count; ++k) {
+        double f;
+        const Eigen::Vector2d q =
+            ClosestOnSegment(t.outline[k], t.outline[k + 1], radar_ground, &f);
+        const double len = (t.outline[k + 1] - t.outline[k]).norm();
+        const double dist = (q - radar_ground).squaredNorm();
+        if (dist < best) {
+          best = dist;
+          t.near_arc = arc + f * len;
+        }
+        arc += len;
+      }
+      t.outline_length = arc;
+    } else {  // the radar is above the footprint: no edge faces it
+      t.outline_points = 1;
+      t.outline[0] = t.near_point;
+    }
+
+    t.in_front = true;
+    double lo = 1e9, hi = -1e9;
+    for (const Eigen::Vector2d& c : corners) {
+      const Eigen::Vector3d p =
+          T_radar_world_ * Eigen::Vector3d(c.x(), c.y(), v.centre_m.z() + 0.5 * v.height_m);
+      if (p.x() <= 0) t.in_front = false;
+      const double az = std::atan2(p.y(), p.x());
+      lo = std::min(lo, az);
+      hi = std::max(hi, az);
+    }
+    t.azimuth_lo = lo;
+    t.azimuth_hi = hi;
+    targets.push_back(t);
+  }
+
+  // 2. Occlusion: the share of each vehicle's azimuth extent covered by nearer vehicles.
+  if (o.occlusion && targets.size() > 1) {
+    std::vector<int> order(targets.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
+    std::sort(order.begin(), order.end(),
+              [&](int a, int b) { return targets[a].near_distance < targets[b].near_distance; });
+    std::vector<std::pair<double, double>> covered;
+    for (std::size_t k = 1; k < order.size(); ++k) {
+      Target& target = targets[order[k]];
+      if (!target.in_front) continue;
+      const double width = target.azimuth_hi - target.azimuth_lo;
+      const double sight_height = target.vehicle->centre_m.z() + 0.5 * target.vehicle->height_m;
+      covered.clear();
+      for (std::size_t j = 0; j < k; ++j) {
+        const Target& blocker = targets[order[j]];
+        if (!blocker.in_front || !(blocker.near_distance < target.near_distance)) continue;
+        const double lo = std::max(blocker.azimuth_lo, target.azimuth_lo);
+        const double hi = std::min(blocker.azimuth_hi, target.azimuth_hi);
+        if (hi < lo) continue;
+        if (o.occlusion_uses_height && target.near_distance > 0) {
+          // Height of the line of sight above the road where it passes the nearer vehicle.
+          const double ray = radar_height + (sight_height - radar_height) *
+                                                (blocker.near_distance / target.near_distance);
+          const double roof = blocker.vehicle->centre_m.z() + blocker.vehicle->height_m;
+          if (ray >= roof) continue;
+        }
+        covered.emplace_back(lo, hi);
+      }
+      if (covered.empty()) continue;
+      if (width <= 1e-12) {  // a point target: hidden when any shadow holds it
+        target.occluded_fraction = 1.0;
+        continue;
+      }
+      std::sort(covered.begin(), covered.end());
+      double sum = 0, start = covered[0].first, end = covered[0].second;
+      for (std::size_t j = 1; j < covered.size(); ++j) {
+        if (covered[j].first > end) {
+          sum += end - start;
+          start = covered[j].first;
+          end = covered[j].second;
+        } else {
+          end = std::max(end, covered[j].second);
+        }
+      }
+      sum += end - start;
+      target.occluded_fraction = std::clamp(sum / width, 0.0, 1.0);
+    }
+  }
+
+  // 3. Scattering centres, their RCS in this scan, and the detection draw.
+  std::vector<Return> returns;
+  const Eigen::Matrix3d R_radar_world = T_radar_world_.linear();
+  for (const Target& t : targets) {
+    const Vehicle& v = *t.vehicle;
+    const int cls = static_cast<int>(v.vehicle_class);
+    const double sigma_scatter = o.scatter_sigma_m[cls];
+    const double vehicle_rcs_dbsm =
+        o.rcs_by_class[cls].mean_dbsm +
+        o.rcs_by_class[cls].sigma_dbsm * HashedNormal(o.vehicle_rcs_seed, v.id);
+    const Eigen::Vector3d velocity_world(v.speed_mps * t.forward.x(), v.speed_mps * t.forward.y(),
+                                         0.0);
+    const int centres = ScatteringCentres(v.length_m);
+    const double side = Sign(t.to_radar.dot(t.left));    // the long side nearer the radar
+    const double end = Sign(t.to_radar.dot(t.forward));  // the end nearer the radar
+    for (int k = 0; k < centres; ++k) {
+      Eigen::Vector2d point;
+      if (k == 0) {  // on the visible outline, around the point nearest to the radar
+        const double s =
+            std::clamp(t.near_arc + rng.Normal(0.0, sigma_scatter), 0.0, t.outline_length);
+        point = OutlinePoint(t, s);
+      } else {  // further along the visible long side
+        const double along =
+            std::clamp(k * v.length_m / centres + rng.Normal(0.0, sigma_scatter), 0.0, v.length_m);
+        point = t.centre + side * t.half_width * t.left + end * (t.half_length - along) * t.forward;
+      }
+      const Eigen::Vector3d p_world(point.x(), point.y(), v.centre_m.z() + o.reflection_height_m);
+      const Eigen::Vector3d p = T_radar_world_ * p_world;
+      const double range = p.norm();
+      if (range < o.min_range_m || range > o.max_range_m) continue;
+      const double azimuth = std::atan2(p.y(), p.x());
+      if (std::abs(azimuth) > half_fov) continue;
+      const double radial = velocity_world.dot((p_world - radar_world) / range);
+      if (std::abs(radial) < o.min_radial_speed_mps) continue;
+      const double rcs_dbsm = vehicle_rcs_dbsm + rng.Normal(0.0, o.rcs_fluctuation_sigma_db);
+      const double rcs_m2 = std::pow(10.0, rcs_dbsm / 10.0);
+      const double pd = DetectionProbability(range, rcs_m2) * (1.0 - t.occluded_fraction);
+      if (!(rng.Uniform01() < pd)) continue;
+      returns.push_back({range, azimuth, std::asin(std::clamp(p.z() / range, -1.0, 1.0)), rcs_m2,
+                         R_radar_world * velocity_world, radial, v.id});
+    }
+  }
+
+  // 4. Returns closer than the resolution in both range and azimuth merge (power-weighted).
+  std::sort(returns.begin(), returns.end(),
+            [](const Return& a, const Return& b) { return a.range_m < b.range_m; });
+  std::vector<Return> merged;
+  merged.reserve(returns.size());
+  {
+    std::vector<char> used(returns.size(), 0);
+    const double res_az = o.azimuth_resolution_deg * kDegToRad;
+    for (std::size_t i = 0; i < returns.size(); ++i) {
+      if (used[i]) continue;
+      Return sum = returns[i];
+      double weight = sum.rcs_m2, strongest = sum.rcs_m2;
+      sum.range_m *= weight;
+      sum.azimuth_rad *= weight;
+      sum.elevation_rad *= weight;
+      sum.velocity_radar *= weight;
+      sum.radial_mps *= weight;
+      for (std::size_t j = i + 1;
+           j < returns.size() && returns[j].range_m - returns[i].range_m < o.range_resolution_m;
+           ++j) {
+        if (used[j] || !(std::abs(returns[j].azimuth_rad - returns[i].azimuth_rad) < res_az)) {
+          continue;
+        }
+        used[j] = 1;
+        const Return& r = returns[j];
+        sum.range_m += r.rcs_m2 * r.range_m;
+        sum.azimuth_rad += r.rcs_m2 * r.azimuth_rad;
+        sum.elevation_rad += r.rcs_m2 * r.elevation_rad;
+        sum.velocity_radar += r.rcs_m2 * r.velocity_radar;
+        sum.radial_mps += r.rcs_m2 * r.radial_mps;
+        weight += r.rcs_m2;
+        if (r.rcs_m2 > strongest) {
+          strongest = r.rcs_m2;
+          sum.vehicle_id = r.vehicle_id;
+        }
+      }
+      sum.range_m /= weight;
+      sum.azimuth_rad /= weight;
+      sum.elevation_rad /= weight;
+      sum.velocity_radar /= weight;
+      sum.radial_mps /= weight;
+      sum.rcs_m2 = weight;
+      merged.push_back(sum);
+    }
+  }
+
+  // 5. Measurement noise in polar coordinates; what the noise pushes out of view is not reported.
+  std::vector<Detection> detections;
+  detections.reserve(merged.size() + static_cast<std::size_t>(2 * o.clutter_mean_per_scan + 4));
+  for (const Return& r : merged) {
+    const double range = r.range_m + rng.Normal(0.0, o.range_sigma_m);
+    const double azimuth = r.azimuth_rad + rng.Normal(0.0, o.azimuth_sigma_deg * kDegToRad);
+    const double elevation =
+        o.output_3d ? r.elevation_rad + rng.Normal(0.0, o.elevation_sigma_deg * kDegToRad) : 0.0;
+    Detection d;
+    d.velocity_mps =
+        r.velocity_radar.head<2>() + Eigen::Vector2d(rng.Normal(0.0, o.velocity_sigma_mps),
+                                                     rng.Normal(0.0, o.velocity_sigma_mps));
+    d.radial_velocity_mps = r.radial_mps + rng.Normal(0.0, o.radial_velocity_sigma_mps);
+    if (range < o.min_range_m || range > o.max_range_m || std::abs(azimuth) > half_fov) continue;
+    d.position_m = PointFromPolar(range, azimuth, elevation);
+    d.rcs_dbsm = 10.0 * std::log10(r.rcs_m2);
+    d.vehicle_id = r.vehicle_id;
+    detections.push_back(d);
+  }
+
+  // 6. Clutter.
+  const int clutter = Poisson(o.clutter_mean_per_scan, rng);
+  for (int i = 0; i < clutter; ++i) detections.push_back(MakeClutter(rng));
+
+  // By range, then azimuth: nothing about the truth.
+  std::sort(detections.begin(), detections.end(), [](const Detection& a, const Detection& b) {
+    const double ra = a.RangeM(), rb = b.RangeM();
+    if (ra != rb) return ra < rb;
+    return a.position_m.y() < b.position_m.y();
+  });
+  return detections;
+}
+
+}  // namespace radcam::radar
