@@ -1,8 +1,11 @@
 find_package(yaml-cpp REQUIRED)
+find_package(OpenCV REQUIRED COMPONENTS core imgcodecs)
 
 add_library(radcam_core
   src/camera.cc
   src/config.cc
+  src/csv.cc
+  src/dataset.cc
   src/decalibration.cc
   src/projection.cc
   src/random.cc
@@ -14,4 +17,7 @@ add_library(radcam_core
 add_library(radcam::core ALIAS radcam_core)
 target_include_directories(radcam_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 # Eigen types are part of core's interface, so Eigen is PUBLIC (header-only, no link cost).
-target_link_libraries(radcam_core PUBLIC Eigen3::Eigen PRIVATE yaml-cpp radcam_warnings)
+# cv::Mat appears in the dataset API, so opencv_core is PUBLIC; image codecs stay PRIVATE.
+target_link_libraries(radcam_core PUBLIC Eigen3::Eigen opencv_core PRIVATE yaml-cpp opencv_imgcodecs
+  radcam_warnings)
+target_include_directories(radcam_core SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})

@@ -6,6 +6,7 @@ include(GoogleTest)
 add_executable(radcam_core_tests
   core/camera_test.cc
   core/config_test.cc
+  core/dataset_test.cc
   core/decalibration_test.cc
   core/projection_test.cc
   core/random_test.cc

@@ -23,6 +23,12 @@ namespace radcam {
 struct DrawnValue {
   std::string path;   // e.g. "camera.height_m"
   std::string value;  // as written back to YAML
+
+  template <class A>
+  void Serialize(A* a) {
+    a->Visit("path", &path);
+    a->Visit("value", &value);
+  }
 };
 
 class ConfigDocument {

@@ -1,0 +1,200 @@
+#include "radcam/core/dataset.h"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "radcam/core/csv.h"
+#include "radcam/core/error.h"
+
+namespace radcam {
+namespace {
+
+namespace fs = std::filesystem;
+
+class DatasetTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("radcam_dataset_test_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  static DatasetInfo Info() {
+    DatasetInfo info;
+    info.source = DatasetSource::kSynthetic;
+    info.name = "unit";
+    info.generator = "dataset_test";
+    info.fingerprint = "job-1";
+    info.seed = 5;
+    return info;
+  }
+  static RigRecord Rig() {
+    RigRecord rig;
+    rig.id = 3;
+    CameraModel c = CameraModel::FromFocalLength(25, 5.86, 1920, 1200).Rescaled(48, 30);
+    rig.camera = CameraRecord::From(c);
+    rig.T_camera_radar(0, 3) = 0.5;
+    rig.episode = 0;
+    rig.drawn = {{"station.gantry_height_m", "8.5"}};
+    return rig;
+  }
+  static cv::Mat Image() {
+    cv::Mat image(30, 48, CV_8UC3, cv::Scalar(10, 20, 30));
+    image.at<cv::Vec3b>(4, 7) = cv::Vec3b(200, 100, 50);
+    return image;
+  }
+  void WriteTwoFrames() {
+    DatasetWriter w(dir_.string(), Info());
+    w.PutRig(Rig());
+    RadarRecord r;
+    r.position_m = {80.25, -3.5, 0.5};
+    r.vx_mps = -30;
+    r.vy_mps = 0.1;
+    r.rcs_dbsm = 12.5;
+    FrameTruth truth;
+    TruthVehicle v;
+    v.id = 1000001;
+    v.vehicle_class = VehicleClass::kTruckTrailer;
+    v.centre_m = {530, -8, 0};
+    v.length_m = 16.5;
+    v.box_u0 = 3;
+    v.box_u1 = 9;
+    v.visible_fraction = 0.75;
+    truth.vehicles = {v};
+    truth.detection_vehicle = {1000001, 0};
+    w.WriteFrame({"000000", 90.0, 3, "", "", "", ""}, Image(), {r, r}, &truth);
+    w.WriteFrame({"000001", 91.0, 3, "", "", "", ""}, Image(), {}, &truth);
+  }
+  std::string ErrorOpening() {
+    try {
+      Dataset::Open(dir_.string());
+    } catch (const Error& e) {
+      return e.what();
+    }
+    return "no error";
+  }
+  void Overwrite(const std::string& rel, const std::string& text) {
+    std::ofstream(dir_ / rel, std::ios::trunc) << text;
+  }
+  fs::path dir_;
+};
+
+TEST_F(DatasetTest, WritesAndReadsBack) {
+  WriteTwoFrames();
+  const Dataset d = Dataset::Open(dir_.string());
+  EXPECT_EQ(d.info().name, "unit");
+  EXPECT_EQ(d.info().source, DatasetSource::kSynthetic);
+  ASSERT_EQ(d.frames().size(), 2u);
+  const FrameEntry& f = d.frames()[0];
+  EXPECT_EQ(f.id, "000000");
+  EXPECT_EQ(f.time_s, 90.0);
+  EXPECT_EQ(f.image, "images/000000.png");
+  const RigRecord& rig = d.rig(3);
+  EXPECT_EQ(rig.T_camera_radar, Rig().T_camera_radar);
+  EXPECT_DOUBLE_EQ(rig.camera.fx_px, Rig().camera.fx_px);
+  ASSERT_EQ(rig.drawn.size(), 1u);
+  EXPECT_EQ(rig.drawn[0].value, "8.5");
+  const cv::Mat image = d.ReadImage(f);
+  EXPECT_EQ(cv::norm(image, Image(), cv::NORM_INF), 0);  // PNG is lossless
+  const auto radar = d.ReadRadar(f);
+  ASSERT_EQ(radar.size(), 2u);
+  EXPECT_EQ(radar[0].position_m, Eigen::Vector3d(80.25, -3.5, 0.5));
+  EXPECT_EQ(radar[0].rcs_dbsm, 12.5);
+  const FrameTruth truth = d.ReadTruth(f);
+  ASSERT_EQ(truth.vehicles.size(), 1u);
+  EXPECT_EQ(truth.vehicles[0].vehicle_class, VehicleClass::kTruckTrailer);
+  EXPECT_EQ(truth.vehicles[0].box_u1, 9);
+  EXPECT_EQ(truth.detection_vehicle, (std::vector<std::uint32_t>{1000001, 0}));
+  EXPECT_TRUE(d.ReadRadar(d.frames()[1]).empty());
+}
+
+TEST_F(DatasetTest, InterruptedAppendIsNotAFrameAndResumeContinues) {
+  WriteTwoFrames();
+  std::ofstream(dir_ / "frames.csv", std::ios::app) << "000002,92.000,3,images/000002.png,rad";
+  EXPECT_EQ(Dataset::Open(dir_.string()).frames().size(), 2u);
+  DatasetWriter resumed(dir_.string(), Info());
+  EXPECT_EQ(resumed.frame_count(), 2u);
+  EXPECT_TRUE(resumed.HasFrame("000001"));
+  resumed.WriteFrame({"000002", 92.0, 3, "", "", "", ""}, Image(), {}, nullptr);
+  EXPECT_EQ(Dataset::Open(dir_.string()).frames().size(), 3u);
+}
+
+TEST_F(DatasetTest, AnotherJobsFolderIsRefused) {
+  WriteTwoFrames();
+  DatasetInfo other = Info();
+  other.fingerprint = "job-2";
+  try {
+    DatasetWriter w(dir_.string(), other);
+    FAIL() << "wrote into another job's dataset";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("holds a dataset made by another job (dataset_test)"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+TEST_F(DatasetTest, MissingImageNamesManifestLine) {
+  WriteTwoFrames();
+  fs::remove(dir_ / "images/000001.png");
+  EXPECT_EQ(ErrorOpening(),
+            (dir_ / "frames.csv").string() +
+                ":3: image file 'images/000001.png' of frame '000001' does not exist");
+}
+
+TEST_F(DatasetTest, MalformedRadarRowsNameFileAndLine) {
+  WriteTwoFrames();
+  const Dataset d = Dataset::Open(dir_.string());
+  Overwrite("radar/000000.csv", "x_m,y_m,z_m\n10,1,0\n12,nan,0\n");
+  try {
+    d.ReadRadar(d.frames()[0]);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()), (dir_ / "radar/000000.csv").string() +
+                                         ":3: column 'y_m': expected a finite number, got 'nan'");
+  }
+  Overwrite("radar/000000.csv", "x_m,y_m,z_m\n10,1\n");
+  EXPECT_THROW(d.ReadRadar(d.frames()[0]), Error);
+  Overwrite("radar/000000.csv", "x_m,y_m,z_m,doppler\n10,1,0,3\n");
+  try {
+    d.ReadRadar(d.frames()[0]);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find(":1: unknown column 'doppler'"), std::string::npos);
+  }
+}
+
+TEST_F(DatasetTest, WrongVersionAndBadExtrinsicAreNamed) {
+  WriteTwoFrames();
+  std::ifstream in(dir_ / "dataset.yaml");
+  std::string yaml((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::string v2 = yaml;
+  v2.replace(v2.find("format_version: 1"), 17, "format_version: 2");
+  Overwrite("dataset.yaml", v2);
+  EXPECT_EQ(ErrorOpening(), (dir_ / "dataset.yaml").string() +
+                                ":2: format_version 2 is not supported (this radcam reads 1)");
+  std::string bad = yaml;
+  bad.replace(bad.find("[1, 0, 0, 0.5]"), 14, "[2, 0, 0, 0.5]");
+  Overwrite("dataset.yaml", bad);
+  const std::string why = ErrorOpening();
+  EXPECT_NE(why.find("rigs[0].T_camera_radar: rotation is not orthonormal"), std::string::npos)
+      << why;
+}
+
+GTEST_TEST(Csv, StrictParsing) {
+  const CsvTable t = CsvTable::Parse("a,b\r\n1, 2\n\n3,4\n", "t.csv");
+  EXPECT_EQ(t.rows(), 2u);
+  EXPECT_EQ(t.Number(0, 1), 2);
+  EXPECT_EQ(t.line(1), 4);
+  EXPECT_THROW(CsvTable::Parse("", "t.csv"), Error);
+  EXPECT_THROW(CsvTable::Parse("a,a\n", "t.csv"), Error);
+  EXPECT_THROW(CsvTable::Parse("a,b\n1,2,3\n", "t.csv"), Error);
+  EXPECT_THROW(CsvTable::Parse("a\n1e999\n", "t.csv").Number(0, 0), Error);
+}
+
+}  // namespace
+}  // namespace radcam
