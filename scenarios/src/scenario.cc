@@ -263,6 +263,12 @@ bool Scenario::IsValid(std::string* why) const {
   }
   CheckPose(c, "station.camera.pose", cam.pose);
   CheckPose(c, "station.radar.pose", s.radar.pose);
+  std::string radar_why;
+  if (!s.radar.model.IsValid(&radar_why)) {
+    // The radar names its fields "radar.FIELD"; here they live under station.radar.model.
+    if (radar_why.rfind("radar.", 0) == 0) radar_why = "station.radar.model." + radar_why.substr(6);
+    c.Fail(radar_why);
+  }
   for (const auto& [key, pose] : {std::pair{"station.camera.pose", cam.pose},
                                   std::pair{"station.radar.pose", s.radar.pose}}) {
     if (s.gantry_height_m + pose.height_m < 0.5) {

@@ -208,6 +208,13 @@ TEST_F(ScenarioFileTest, OutOfRangeValuesAndBadOverridesAreNamed) {
                  "--set traffic.step_length_s=0: traffic.step_length_s must be in [0.001, 1] "
                  "seconds, got 0");
   }
+  EXPECT_EQ(ErrorOf("name: x\nstation:\n  radar:\n    model:\n      azimuth_fov_deg: "
+                    "200\nsampling: {seed: 1}\n"),
+            "FILE:5: station.radar.model.azimuth_fov_deg must be in (0, 180] degrees, got 200");
+  EXPECT_EQ(ErrorOf("name: x\nstation:\n  radar:\n    model:\n      rcs_by_class: {lorry: "
+                    "{mean_dbsm: 3}}\nsampling: {seed: 1}\n"),
+            "FILE:5: station.radar.model.rcs_by_class.lorry: unknown key 'lorry' in "
+            "station.radar.model.rcs_by_class (known keys: bus, car, truck, truck_trailer, van)");
   EXPECT_THROW(ScenarioFile::Open("no-such-scenario"), Error);
 }
 

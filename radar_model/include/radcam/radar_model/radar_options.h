@@ -17,6 +17,24 @@ namespace radcam::radar {
 struct RcsDistribution {
   double mean_dbsm = 10.0;  // class mean, dBsm (10 log10 of m^2)
   double sigma_dbsm = 2.0;  // spread between vehicles of the class, dB (fixed per vehicle)
+
+  template <class A>
+  void Serialize(A* a) {
+    a->Visit("mean_dbsm", &mean_dbsm);
+    a->Visit("sigma_dbsm", &sigma_dbsm);
+  }
+};
+
+// Per-class arrays appear in config files as maps by class name (car: ..., bus: ...).
+template <class T>
+struct PerClass {
+  std::array<T, kNumVehicleClasses>* values;
+  template <class A>
+  void Serialize(A* a) {
+    for (int c = 0; c < kNumVehicleClasses; ++c) {
+      a->Visit(std::string(ToString(static_cast<VehicleClass>(c))).c_str(), &(*values)[c]);
+    }
+  }
 };
 
 struct RadarOptions {
@@ -94,6 +112,42 @@ struct RadarOptions {
   // True when every field is in range; otherwise false and *why (if given) names the field as
   // "radar.FIELD" and the bad value.
   bool IsValid(std::string* why) const;
+
+  template <class A>
+  void Serialize(A* a) {
+    a->Visit("min_range_m", &min_range_m);
+    a->Visit("max_range_m", &max_range_m);
+    a->Visit("azimuth_fov_deg", &azimuth_fov_deg);
+    a->Visit("output_3d", &output_3d);
+    a->Visit("reflection_height_m", &reflection_height_m);
+    a->Visit("range_sigma_m", &range_sigma_m);
+    a->Visit("azimuth_sigma_deg", &azimuth_sigma_deg);
+    a->Visit("elevation_sigma_deg", &elevation_sigma_deg);
+    a->Visit("velocity_sigma_mps", &velocity_sigma_mps);
+    a->Visit("radial_velocity_sigma_mps", &radial_velocity_sigma_mps);
+    a->Visit("range_resolution_m", &range_resolution_m);
+    a->Visit("azimuth_resolution_deg", &azimuth_resolution_deg);
+    a->Visit("min_radial_speed_mps", &min_radial_speed_mps);
+    a->Visit("reference_rcs_m2", &reference_rcs_m2);
+    a->Visit("pd_at_max_range", &pd_at_max_range);
+    a->Visit("detection_noise_sigma_db", &detection_noise_sigma_db);
+    PerClass<RcsDistribution> rcs{&rcs_by_class};
+    a->Visit("rcs_by_class", &rcs);
+    a->Visit("rcs_fluctuation_sigma_db", &rcs_fluctuation_sigma_db);
+    a->Visit("vehicle_rcs_seed", &vehicle_rcs_seed);
+    PerClass<double> scatter{&scatter_sigma_m};
+    a->Visit("scatter_sigma_m", &scatter);
+    a->Visit("single_detection_length_m", &single_detection_length_m);
+    a->Visit("multi_detection_spacing_m", &multi_detection_spacing_m);
+    a->Visit("max_detections_per_vehicle", &max_detections_per_vehicle);
+    a->Visit("occlusion", &occlusion);
+    a->Visit("occlusion_uses_height", &occlusion_uses_height);
+    a->Visit("clutter_mean_per_scan", &clutter_mean_per_scan);
+    a->Visit("clutter_static_fraction", &clutter_static_fraction);
+    a->Visit("clutter_rcs_mean_dbsm", &clutter_rcs_mean_dbsm);
+    a->Visit("clutter_rcs_sigma_db", &clutter_rcs_sigma_db);
+    a->Visit("clutter_radial_velocity_sigma_mps", &clutter_radial_velocity_sigma_mps);
+  }
 };
 
 }  // namespace radcam::radar

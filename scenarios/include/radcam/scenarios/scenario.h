@@ -12,6 +12,7 @@
 #include "radcam/core/config.h"
 #include "radcam/core/road.h"
 #include "radcam/core/world_state.h"
+#include "radcam/radar_model/radar_options.h"
 
 namespace radcam {
 
@@ -169,10 +170,12 @@ struct CameraSpec {
 
 struct RadarSpec {
   SensorPose pose = {0.0, -3.4, 0.6, 0.0, 1.0, 0.0};
+  radar::RadarOptions model;  // docs/radar-model.md
 
   template <class A>
   void Serialize(A* a) {
     a->Visit("pose", &pose);
+    a->Visit("model", &model);
   }
 };
 
