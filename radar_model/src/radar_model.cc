@@ -55,43 +55,20 @@ int Poisson(double mean, Rng& rng) {
 
 double Sign(double x) { return x < 0 ? -1.0 : 1.0; }
 
-// The closest point of segment ab to p, and its parameter t in [0, 1].
-Eigen::Vector2d ClosestOnSegment(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
-                                 const Eigen::Vector2d& p, double* t) {
-  const Eigen::Vector2d ab = b - a;
-  const double len2 = ab.squaredNorm();
-  *t = len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
-  return a + *t * ab;
-}
-
 // A vehicle as the scan sees it: footprint, visible outline, azimuth extent, occlusion.
 struct Target {
   const Vehicle* vehicle = nullptr;
   Eigen::Vector2d centre, forward, left, to_radar;  // world x y
   double half_length = 0, half_width = 0;
-  // The footprint edges facing the radar as a polyline (1 to 3 points), and the arc length of
-  // the point nearest to the radar along it.
+  // The footprint edges facing the radar as a polyline (1 to 3 points).
   Eigen::Vector2d outline[3];
   int outline_points = 0;
-  double outline_length = 0, near_arc = 0;
   Eigen::Vector2d near_point;
   double near_distance = 0;  // ground distance from the radar to near_point, metres
   bool in_front = false;     // all corners ahead of the radar (x > 0 in the radar frame)
   double azimuth_lo = 0, azimuth_hi = 0;  // radar frame, radians, at half the vehicle's height
   double occluded_fraction = 0;
 };
-
-Eigen::Vector2d OutlinePoint(const Target& t, double s) {
-  for (int i = 0; i + 1 < t.outline_points; ++i) {
-    const double len = (t.outline[i + 1] - t.outline[i]).norm();
-    if (s <= len || i + 2 == t.outline_points) {
-      const double f = len > 0 ? std::clamp(s / len, 0.0, 1.0) : 0.0;
-      return t.outline[i] + f * (t.outline[i + 1] - t.outline[i]);
-    }
-    s -= len;
-  }
-  return t.near_point;
-}
 
 // A detected scattering centre (or a merged group of them), before measurement noise.
 struct Return {
@@ -305,20 +282,6 @@ std::vector<Detection> RadarModel::Scan(const WorldState& world, Rng& rng) const
     if (count > 0 && first >= 0) {
       t.outline_points = count + 1;
       for (int k = 0; k <= count; ++k) t.outline[k] = corners[(first + k) % 4];
-      double arc = 0, best = 1e300;
-      for (int k = 0; k < count; ++k) {
-        double f;
-        const Eigen::Vector2d q =
-            ClosestOnSegment(t.outline[k], t.outline[k + 1], radar_ground, &f);
-        const double len = (t.outline[k + 1] - t.outline[k]).norm();
-        const double dist = (q - radar_ground).squaredNorm();
-        if (dist < best) {
-          best = dist;
-          t.near_arc = arc + f * len;
-        }
-        arc += len;
-      }
-      t.outline_length = arc;
     } else {  // the radar is above the footprint: no edge faces it
       t.outline_points = 1;
       t.outline[0] = t.near_point;
@@ -405,10 +368,29 @@ std::vector<Detection> RadarModel::Scan(const WorldState& world, Rng& rng) const
     const double end = Sign(t.to_radar.dot(t.forward));  // the end nearer the radar
     for (int k = 0; k < centres; ++k) {
       Eigen::Vector2d point;
-      if (k == 0) {  // on the visible outline, around the point nearest to the radar
-        const double s =
-            std::clamp(t.near_arc + rng.Normal(0.0, sigma_scatter), 0.0, t.outline_length);
-        point = OutlinePoint(t, s);
+      if (k == 0) {
+        // On the visible outline, around the middle of the silhouette the radar sees: across
+        // the line of sight, the outline runs monotonically from one edge of the silhouette to
+        // the other, so a point drawn across the silhouette maps to one point of the outline.
+        // (The point nearest to the radar would be a corner for any view not straight on.)
+        point = t.near_point;
+        if (t.outline_points > 1) {
+          const Eigen::Vector2d los = (t.centre - radar_ground).normalized();
+          const Eigen::Vector2d across(-los.y(), los.x());
+          auto c = [&](int i) { return (t.outline[i] - radar_ground).dot(across); };
+          const double c0 = c(0), c1 = c(t.outline_points - 1);
+          const double lo = std::min(c0, c1), hi = std::max(c0, c1);
+          const double target =
+              std::clamp(0.5 * (c0 + c1) + rng.Normal(0.0, sigma_scatter), lo, hi);
+          for (int i = 0; i + 1 < t.outline_points; ++i) {
+            const double a = c(i), b = c(i + 1);
+            if ((target - a) * (target - b) <= 0 || i + 2 == t.outline_points) {
+              const double f = b == a ? 0.0 : std::clamp((target - a) / (b - a), 0.0, 1.0);
+              point = t.outline[i] + f * (t.outline[i + 1] - t.outline[i]);
+              break;
+            }
+          }
+        }
       } else {  // further along the visible long side
         const double along =
             std::clamp(k * v.length_m / centres + rng.Normal(0.0, sigma_scatter), 0.0, v.length_m);

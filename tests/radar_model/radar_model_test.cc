@@ -333,6 +333,31 @@ GTEST_TEST(RadarModel, ReflectionsLieOnTheFaceTowardsTheRadar) {
   }
 }
 
+// Seen slightly from the side, the reflection still centres on the silhouette (the rear face
+// seen almost head-on), not on the footprint corner nearest to the radar: a car 100 m ahead and
+// 4 m to the right has its detections, on average, within 0.15 m of its centre line, where the
+// near corner is 0.9 m off it.
+GTEST_TEST(RadarModel, ReflectionsCentreOnTheSilhouetteNotTheNearCorner) {
+  RadarOptions o;
+  o.clutter_mean_per_scan = 0;
+  o.azimuth_sigma_deg = 0;
+  const RadarModel model(o, LevelRadar());
+  for (const double side : {-4.0, 4.0}) {
+    Vehicle car = Oncoming(1, 100, side);
+    car.heading_deg = 0;  // driving away: the radar sees its rear
+    WorldState world;
+    world.vehicles.push_back(car);
+    Rng rng(8);
+    double sum = 0, n = 0;
+    for (int i = 0; i < 2000; ++i) {
+      for (const Detection& d : model.Scan(world, rng)) sum += d.position_m.y(), n += 1;
+    }
+    ASSERT_GT(n, 1500);
+    // Scatter sd 0.3 m over ~2000 draws: the mean is within 0.01 m of where the model aims.
+    EXPECT_NEAR(sum / n, side, 0.15) << "car at y = " << side;
+  }
+}
+
 // --- Multi-detections ------------------------------------------------------------------------
 
 // One vehicle per scan, 30..150 m, in one of the lanes: cars give at most one detection (one
