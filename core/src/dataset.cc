@@ -23,8 +23,8 @@ namespace fs = std::filesystem;
 
 const std::vector<std::string> kFrameColumns = {"frame", "time_s", "rig",
                                                 "image", "radar",  "truth"};
-const std::vector<std::string> kRadarColumns = {"x_m",    "y_m",    "z_m",
-                                                "vx_mps", "vy_mps", "rcs_dbsm"};
+const std::vector<std::string> kRadarColumns = {"x_m",    "y_m",      "z_m",   "vx_mps",
+                                                "vy_mps", "rcs_dbsm", "vr_mps"};
 const std::vector<std::string> kTruthColumns = {
     "id",          "class",    "x_m",     "y_m",      "z_m",
     "heading_deg", "length_m", "width_m", "height_m", "speed_mps",
@@ -240,12 +240,14 @@ std::vector<RadarRecord> Dataset::ReadRadar(const FrameEntry& frame) const {
   t.CheckColumns({"x_m", "y_m", "z_m"}, kRadarColumns);
   const int x = t.Column("x_m"), y = t.Column("y_m"), z = t.Column("z_m");
   const int vx = t.Column("vx_mps"), vy = t.Column("vy_mps"), rcs = t.Column("rcs_dbsm");
+  const int vr = t.Column("vr_mps");
   std::vector<RadarRecord> out(t.rows());
   for (std::size_t r = 0; r < t.rows(); ++r) {
     out[r].position_m = {t.Number(r, x), t.Number(r, y), t.Number(r, z)};
     if (vx >= 0) out[r].vx_mps = t.Number(r, vx);
     if (vy >= 0) out[r].vy_mps = t.Number(r, vy);
     if (rcs >= 0) out[r].rcs_dbsm = t.Number(r, rcs);
+    if (vr >= 0) out[r].vr_mps = t.Number(r, vr);
   }
   return out;
 }
@@ -300,12 +302,42 @@ FrameTruth Dataset::ReadTruth(const FrameEntry& frame) const {
 }
 
 std::string RadarCsv(const std::vector<RadarRecord>& radar) {
-  std::string out = "x_m,y_m,z_m,vx_mps,vy_mps,rcs_dbsm\n";
+  // Optional columns appear only when measured: a missing value is never written as 0.
+  auto any = [&](double RadarRecord::*field) {
+    for (const RadarRecord& r : radar) {
+      if (std::isfinite(r.*field)) return true;
+    }
+    return false;
+  };
+  const struct {
+    const char* name;
+    double RadarRecord::*field;
+    int decimals;
+  } optional[] = {{"vx_mps", &RadarRecord::vx_mps, 3},
+                  {"vy_mps", &RadarRecord::vy_mps, 3},
+                  {"rcs_dbsm", &RadarRecord::rcs_dbsm, 2},
+                  {"vr_mps", &RadarRecord::vr_mps, 3}};
+  std::string out = "x_m,y_m,z_m";
+  std::vector<int> present;
+  for (int i = 0; i < 4; ++i) {
+    if (radar.empty() || any(optional[i].field)) {
+      present.push_back(i);
+      out += std::string(",") + optional[i].name;
+    }
+  }
+  out += "\n";
   for (const RadarRecord& r : radar) {
     out += Fixed(r.position_m.x(), 4) + "," + Fixed(r.position_m.y(), 4) + "," +
-           Fixed(r.position_m.z(), 4) + "," + Fixed(std::isfinite(r.vx_mps) ? r.vx_mps : 0.0, 3) +
-           "," + Fixed(std::isfinite(r.vy_mps) ? r.vy_mps : 0.0, 3) + "," +
-           Fixed(std::isfinite(r.rcs_dbsm) ? r.rcs_dbsm : 0.0, 2) + "\n";
+           Fixed(r.position_m.z(), 4);
+    for (int i : present) {
+      const double v = r.*(optional[i].field);
+      if (!std::isfinite(v)) {
+        throw Error("radar detection with " + std::string(optional[i].name) +
+                    " missing while other detections of the scan have it");
+      }
+      out += "," + Fixed(v, optional[i].decimals);
+    }
+    out += "\n";
   }
   return out;
 }
@@ -342,6 +374,16 @@ DatasetWriter::DatasetWriter(const std::string& folder, const DatasetInfo& info)
                   "); refusing to mix them: choose another --out folder or remove it");
     }
     info_.rigs = existing.rigs;
+    // Temporary files of an interrupted run are never part of the dataset.
+    std::vector<fs::path> stale;
+    for (const char* sub : {"", "images", "radar", "truth"}) {
+      for (const auto& entry : fs::directory_iterator(fs::path(folder_) / sub, ec)) {
+        if (entry.path().filename().string().find(".tmp-") != std::string::npos) {
+          stale.push_back(entry.path());
+        }
+      }
+    }
+    for (const fs::path& p : stale) fs::remove(p, ec);
     if (fs::exists(manifest)) {
       std::string text = ReadText(manifest.string());
       if (!text.empty() && text.back() != '\n') {

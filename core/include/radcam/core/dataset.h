@@ -123,6 +123,7 @@ struct RadarRecord {
   double vx_mps = kNotMeasured;  // NaN: the file has no such column
   double vy_mps = kNotMeasured;
   double rcs_dbsm = kNotMeasured;
+  double vr_mps = kNotMeasured;  // radial velocity (range rate), m/s
 };
 
 struct TruthVehicle {
