@@ -1,0 +1,3 @@
+add_executable(radcam_train_tests sample_test.cc)
+target_link_libraries(radcam_train_tests PRIVATE radcam::train GTest::gtest_main radcam_warnings)
+gtest_discover_tests(radcam_train_tests DISCOVERY_TIMEOUT 60)
