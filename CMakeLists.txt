@@ -25,6 +25,9 @@ if(RADCAM_WERROR)
 endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+# Imported targets are directory-scoped: find torch here so that train/, eval/ and their tests
+# all see it.
+find_package(Torch REQUIRED)
 
 # RADCAM_SKIP_ROOMS: rooms to leave out of this build tree (a list, e.g. "render;train").
 set(RADCAM_SKIP_ROOMS "" CACHE STRING "Rooms to leave out of the build")

@@ -1,3 +1,5 @@
-add_executable(radcam_train_tests sample_test.cc)
+add_executable(radcam_train_tests cascade_test.cc network_test.cc sample_test.cc)
 target_link_libraries(radcam_train_tests PRIVATE radcam::train GTest::gtest_main radcam_warnings)
-gtest_discover_tests(radcam_train_tests DISCOVERY_TIMEOUT 60)
+# Share the library's precompiled torch header.
+target_precompile_headers(radcam_train_tests REUSE_FROM radcam_train)
+gtest_discover_tests(radcam_train_tests DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 300)

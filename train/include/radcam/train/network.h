@@ -1,0 +1,57 @@
+#pragma once
+
+// The paper's two-stream network (method.md, "Network"); coarse and fine stages are identical.
+// Torch headers stay in train/ and eval/.
+
+#include <torch/torch.h>
+
+#include <cstdint>
+#include <string>
+
+namespace radcam::train {
+
+struct NetworkOptions {
+  int width_px = 240;  // input size, both streams
+  int height_px = 150;
+  double dropout = 0.5;
+};
+
+// RGB stream: MobileNet v1 (width 1.0) up to conv_dw_3_relu (TF "same" padding, ReLU6, batch
+// norm), then two MlpConv blocks (5x5, 1x1, 1x1 convolutions, 16 maps, PReLU after each).
+// Radar stream: 2x2 max-pool. Each stream -> FC 50 + PReLU; concatenated -> FC 512 + PReLU ->
+// dropout -> FC 256 + PReLU -> FC 4 (linear). PReLU has one slope per channel / feature.
+class CalibNetImpl : public torch::nn::Module {
+ public:
+  explicit CalibNetImpl(const NetworkOptions& options = {});
+
+  // rgb: N x 3 x H x W (standardised), radar: N x 1 x H x W (inverse depth). Returns N x 4, the
+  // unnormalised quaternion (w, x, y, z) of the correction.
+  torch::Tensor forward(const torch::Tensor& rgb, const torch::Tensor& radar);
+
+  // Orthogonal weights (the paper), zero biases, PReLU slopes 0.25, from an explicit seed.
+  void Initialise(std::uint64_t seed);
+
+  const NetworkOptions& options() const { return options_; }
+  torch::nn::Sequential backbone{nullptr};  // the MobileNet part (loadable on its own)
+  torch::nn::Sequential mlpconv{nullptr};
+  torch::nn::Sequential rgb_embedding{nullptr}, radar_embedding{nullptr}, head{nullptr};
+
+ private:
+  NetworkOptions options_;
+};
+TORCH_MODULE(CalibNet);
+
+std::int64_t ParameterCount(const torch::nn::Module& module);
+
+// Mean over the batch of ||q - q_hat|| (the paper's loss).
+torch::Tensor EuclideanLoss(const torch::Tensor& q_hat, const torch::Tensor& q);
+// Mean of 1 - |q . q_hat / ||q_hat||| + alpha |1 - ||q_hat|||.
+torch::Tensor GeodesicLoss(const torch::Tensor& q_hat, const torch::Tensor& q,
+                           double alpha = 0.005);
+
+// Backbone weights from a file written by SaveBackbone (e.g. after synthetic pretraining, or
+// converted from ImageNet weights elsewhere). Throws radcam::Error naming the file.
+void SaveBackbone(CalibNet& net, const std::string& path);
+void LoadBackbone(CalibNet& net, const std::string& path);
+
+}  // namespace radcam::train
