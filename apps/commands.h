@@ -8,5 +8,10 @@
 namespace radcam::apps {
 
 void AddScenarioCommand(CLI::App& app);
+void AddInspectCommand(CLI::App& app);
+void AddImportCommand(CLI::App& app);
+void AddTrainCommand(CLI::App& app);
+// Sets *exit_code (e.g. 130 when interrupted) after running.
+void AddGenerateCommand(CLI::App& app, int* exit_code);
 
 }  // namespace radcam::apps

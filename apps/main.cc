@@ -25,7 +25,12 @@ int main(int argc, char** argv) {
       "radcam"};
   app.set_version_flag("--version", std::string("radcam ") + RADCAM_VERSION);
   app.require_subcommand(0, 1);
+  int exit_code = 0;
   radcam::apps::AddScenarioCommand(app);
+  radcam::apps::AddGenerateCommand(app, &exit_code);
+  radcam::apps::AddInspectCommand(app);
+  radcam::apps::AddImportCommand(app);
+  radcam::apps::AddTrainCommand(app);
 
   try {
     app.parse(argc, argv);
@@ -42,5 +47,5 @@ int main(int argc, char** argv) {
     return kExitFailure;
   }
   if (app.get_subcommands().empty()) std::cout << app.help();
-  return 0;
+  return exit_code;
 }

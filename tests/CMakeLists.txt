@@ -1,6 +1,6 @@
 find_package(GTest REQUIRED)
 # OpenCV is the independent reference for the projection tests.
-find_package(OpenCV REQUIRED COMPONENTS core imgproc calib3d)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc calib3d imgcodecs)
 include(GoogleTest)
 
 add_executable(radcam_core_tests
@@ -48,4 +48,15 @@ file(GLOB_RECURSE RADCAM_SOURCES CONFIGURE_DEPENDS
 find_program(CLANG_FORMAT clang-format)
 if(CLANG_FORMAT)
   add_test(NAME Style.ClangFormat COMMAND ${CLANG_FORMAT} --dry-run --Werror ${RADCAM_SOURCES})
+endif()
+
+# The radcam binary end to end: generate (SUMO + OSMesa + radar), import, inspect.
+if(TARGET radcam_render)
+  find_package(nlohmann_json REQUIRED)
+  add_executable(radcam_apps_tests apps/generate_test.cc apps/import_test.cc)
+  target_compile_definitions(radcam_apps_tests PRIVATE RADCAM_BINARY="$<TARGET_FILE:radcam>")
+  target_link_libraries(radcam_apps_tests PRIVATE radcam::scenarios radcam::core ${OpenCV_LIBS}
+    opencv_imgcodecs nlohmann_json::nlohmann_json GTest::gtest_main radcam_warnings)
+  add_dependencies(radcam_apps_tests radcam)
+  gtest_discover_tests(radcam_apps_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endif()

@@ -14,29 +14,46 @@ closure="$(apt-cache depends --recurse --installed --no-recommends --no-suggests
   sed -n 's/^\([^ <][^ ]*\)$/\1/p; s/^ *\(Pre\)\{0,1\}Depends: \([^<][^ ]*\)$/\2/p' |
   sed 's/:.*$//' | sort -u)"
 
-status=0
-checked=0
+# lib name -> resolved path, over all binaries.
+declare -A path_of
 for binary in "$@"; do
   while read -r lib path; do
-    [ -n "$path" ] || continue
-    real="$(readlink -f "$path")"
-    owner="$(dpkg -S "$real" 2>/dev/null || dpkg -S "$path" 2>/dev/null || true)"
-    owner="${owner%%:*}"
-    checked=$((checked + 1))
-    if [ -z "$owner" ]; then
-      echo "FAIL: $(basename "$binary") loads $lib ($real), which no Debian package owns"
-      status=1
-      continue
-    fi
-    if grep -qxF "$owner" <<<"$closure"; then continue; fi
-    priority="$(dpkg-query -W -f='${Priority}' "$owner" 2>/dev/null || true)"
-    case "$priority" in
-      required | important) continue ;;
-    esac
-    echo "FAIL: $(basename "$binary") loads $lib from package $owner (priority ${priority:-?}),"\
-      "which ./run deps does not install"
-    status=1
+    [ -n "$path" ] && path_of["$lib"]="$(readlink -f "$path")"
   done < <(ldd "$binary" | awk '/=>/ && $3 ~ /^\// {print $1, $3} !/=>/ && $1 ~ /^\// {print $1, $1}')
 done
-echo "checked $checked libraries of $# binaries against ${#declared[@]} declared packages"
+
+# One dpkg -S for all paths: "package[:arch]: /path".
+declare -A owner_of
+while IFS= read -r line; do
+  pkg="${line%%: /*}"
+  file="/${line#*: /}"
+  owner_of["$file"]="${pkg%%:*}"
+done < <(dpkg -S "${path_of[@]}" 2>/dev/null || true)
+# Files dpkg knows under their /usr-merged name only.
+for lib in "${!path_of[@]}"; do
+  file="${path_of[$lib]}"
+  if [ -z "${owner_of[$file]:-}" ]; then
+    alt="$(dpkg -S "${file#/usr}" 2>/dev/null | head -n1 || true)"
+    [ -n "$alt" ] && owner_of["$file"]="$(echo "${alt%%: /*}" | sed 's/:.*$//')"
+  fi
+done
+
+status=0
+for lib in "${!path_of[@]}"; do
+  file="${path_of[$lib]}"
+  owner="${owner_of[$file]:-}"
+  if [ -z "$owner" ]; then
+    echo "FAIL: $lib ($file) is owned by no Debian package"
+    status=1
+    continue
+  fi
+  if grep -qxF "$owner" <<<"$closure"; then continue; fi
+  priority="$(dpkg-query -W -f='${Priority}' "$owner" 2>/dev/null || true)"
+  case "$priority" in
+    required | important) continue ;;
+  esac
+  echo "FAIL: $lib comes from package $owner (priority ${priority:-?}), which ./run deps does not install"
+  status=1
+done
+echo "checked ${#path_of[@]} libraries of $# binaries against ${#declared[@]} declared packages"
 exit "$status"

@@ -1,0 +1,86 @@
+// radcam train --data DIR[,DIR...] --val DIR --out MODEL [--config train.yaml]
+//              [--stage coarse|fine|cascade] [--epochs N] [--init-from MODEL] [--resume] ...
+
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+#include "commands.h"
+#include "radcam/core/error.h"
+#include "radcam/train/trainer.h"
+
+namespace radcam::apps {
+namespace {
+
+std::vector<std::string> SplitCommas(const std::vector<std::string>& values) {
+  std::vector<std::string> out;
+  for (const auto& v : values) {
+    std::stringstream in(v);
+    std::string part;
+    while (std::getline(in, part, ',')) {
+      if (!part.empty()) out.push_back(part);
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+void AddTrainCommand(CLI::App& app) {
+  struct Args {
+    std::vector<std::string> data, val;
+    std::string out, config, stage = "cascade", init_from, device;
+    int epochs = 0, threads = -1, batch_size = 0;
+    long long seed = -1;
+    bool resume = false;
+  };
+  auto args = std::make_shared<Args>();
+  CLI::App* cmd = app.add_subcommand("train", "Train the coarse + fine calibration cascade");
+  cmd->add_option("--data", args->data, "training dataset folder(s), comma-separated or repeated")
+      ->required();
+  cmd->add_option("--val", args->val, "validation dataset folder(s)")->required();
+  cmd->add_option("--out", args->out, "model folder (weights, config, normalisation, logs, curves)")
+      ->required();
+  cmd->add_option("--config", args->config, "training config YAML (defaults: the paper's regime)");
+  cmd->add_option("--stage", args->stage, "coarse, fine (needs MODEL/coarse.pt) or cascade")
+      ->check(CLI::IsMember({"coarse", "fine", "cascade"}));
+  cmd->add_option("--epochs", args->epochs, "maximum epochs per stage")->check(CLI::PositiveNumber);
+  cmd->add_option("--batch-size", args->batch_size, "batch size")->check(CLI::PositiveNumber);
+  cmd->add_option("--init-from", args->init_from, "start from this model's weights (fine-tuning)");
+  cmd->add_flag("--resume", args->resume, "continue an interrupted run from MODEL's checkpoints");
+  cmd->add_option("--device", args->device, "cpu or cuda")->check(CLI::IsMember({"cpu", "cuda"}));
+  cmd->add_option("--threads", args->threads, "torch threads (0: all cores)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--seed", args->seed, "seed")->check(CLI::NonNegativeNumber);
+  cmd->callback([args] {
+    train::TrainRequest req;
+    req.train_data = SplitCommas(args->data);
+    req.val_data = SplitCommas(args->val);
+    req.out = args->out;
+    req.init_from = args->init_from;
+    req.resume = args->resume;
+    req.stage = args->stage == "coarse" ? train::Stage::kCoarse
+                : args->stage == "fine" ? train::Stage::kFine
+                                        : train::Stage::kCascade;
+    if (!args->config.empty()) req.options = train::LoadTrainOptions(args->config);
+    if (args->epochs > 0) req.options.epochs = args->epochs;
+    if (args->batch_size > 0) req.options.batch_size = args->batch_size;
+    if (!args->device.empty()) req.options.device = args->device;
+    if (args->threads >= 0) req.options.threads = args->threads;
+    if (args->seed >= 0) req.options.seed = static_cast<std::uint64_t>(args->seed);
+    const auto summaries =
+        train::Train(req, [](const std::string& line) { std::cerr << line << "\n"; });
+    for (const auto& s : summaries) {
+      std::printf(
+          "%s: %d epochs, best epoch %d, val loss %.4f, val total error %.2f deg, %lld/%lld "
+          "samples, "
+          "%.0f samples/s, %.0f s\n",
+          s.stage.c_str(), s.epochs_run, s.best_epoch, s.best_val_loss, s.best_val_total_deg,
+          static_cast<long long>(s.train_samples), static_cast<long long>(s.val_samples),
+          s.samples_per_second, s.seconds);
+    }
+    std::printf("model written to %s\n", args->out.c_str());
+  });
+}
+
+}  // namespace radcam::apps

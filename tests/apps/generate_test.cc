@@ -1,0 +1,264 @@
+// radcam generate end to end, through the real binary: SUMO, OSMesa and the radar model.
+
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <set>
+#include <thread>
+
+#include "radcam/core/dataset.h"
+#include "radcam/core/error.h"
+#include "radcam/core/projection.h"
+#include "radcam/scenarios/scenario.h"
+
+extern char** environ;
+
+namespace radcam {
+namespace {
+
+namespace fs = std::filesystem;
+
+class GenerateTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("radcam_generate_test_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  // Small and quick: the default scenario at 240x150 with a short warm-up.
+  static std::vector<std::string> Args(const std::string& out, int frames) {
+    return {"generate",
+            "--scenario",
+            "a9-gantry",
+            "--out",
+            out,
+            "--frames",
+            std::to_string(frames),
+            "--set",
+            "sampling.image_width_px=240",
+            "--set",
+            "sampling.image_height_px=150",
+            "--set",
+            "traffic.warmup_s=60"};
+  }
+  static int Run(std::vector<std::string> args, const std::string& env = "") {
+    std::string command = env + " " RADCAM_BINARY;
+    for (const auto& a : args) command += " '" + a + "'";
+    command += " > /dev/null 2>&1";
+    const int status = std::system(command.c_str());
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  }
+  static std::string Bytes(const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  }
+  // Every file of two datasets, byte for byte.
+  static void ExpectSameFiles(const fs::path& a, const fs::path& b) {
+    std::map<std::string, std::string> fa, fb;
+    for (const auto& [root, files] : {std::pair{a, &fa}, std::pair{b, &fb}}) {
+      for (const auto& e : fs::recursive_directory_iterator(root)) {
+        if (e.is_regular_file()) (*files)[fs::relative(e.path(), root).string()] = Bytes(e.path());
+      }
+    }
+    ASSERT_EQ(fa.size(), fb.size());
+    for (const auto& [name, bytes] : fa) {
+      ASSERT_TRUE(fb.count(name)) << name;
+      EXPECT_TRUE(fb[name] == bytes) << name << " differs";
+    }
+  }
+  // Starts radcam with `args`, sends `signal` once frames.csv lists `frames` frames, and returns
+  // the wait status.
+  static int SignalAfterFrames(std::vector<std::string> args, const fs::path& out, int frames,
+                               int signal) {
+    args.insert(args.begin(), RADCAM_BINARY);
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
+    posix_spawn_file_actions_addopen(&actions, 2, "/dev/null", O_WRONLY, 0);
+    pid_t pid = 0;
+    EXPECT_EQ(posix_spawn(&pid, RADCAM_BINARY, &actions, nullptr, argv.data(), environ), 0);
+    posix_spawn_file_actions_destroy(&actions);
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+    while (std::chrono::steady_clock::now() < deadline) {
+      const std::string manifest = Bytes(out / "frames.csv");
+      if (std::count(manifest.begin(), manifest.end(), '\n') >= frames + 1) break;  // + header
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    ::kill(pid, signal);
+    int status = 0;
+    ::waitpid(pid, &status, 0);
+    return status;
+  }
+  fs::path dir_;
+};
+
+TEST_F(GenerateTest, DefaultScenarioGivesAConsistentDataset) {
+  const fs::path out = dir_ / "data";
+  ASSERT_EQ(Run(Args(out.string(), 8)), 0);
+  const Dataset d = Dataset::Open(out.string());  // checks that every listed file exists
+  ASSERT_EQ(d.frames().size(), 8u);
+  EXPECT_EQ(d.info().source, DatasetSource::kSynthetic);
+
+  // The rig's extrinsic is the one the scenario implies.
+  ScenarioFile file = ScenarioFile::Open("a9-gantry");
+  const Scenario s = file.Episode(0);
+  const RigRecord& rig = d.rig(0);
+  EXPECT_LT((rig.T_camera_radar - s.T_camera_radar().matrix()).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_EQ(rig.camera.width_px, 240);
+  EXPECT_NEAR(rig.camera.fx_px, 4266.2 / 8, 0.1);
+
+  const CameraModel camera = rig.camera.Model();
+  const Eigen::Isometry3d H(rig.T_camera_radar);
+  int linked = 0, inside = 0, clutter = 0;
+  for (const FrameEntry& f : d.frames()) {
+    EXPECT_EQ(d.ReadImage(f).cols, 240);
+    const auto radar = d.ReadRadar(f);
+    const FrameTruth truth = d.ReadTruth(f);
+    ASSERT_EQ(truth.detection_vehicle.size(), radar.size());
+    std::map<std::uint32_t, TruthVehicle> by_id;
+    for (const TruthVehicle& v : truth.vehicles) by_id[v.id] = v;
+    for (std::size_t i = 0; i < radar.size(); ++i) {
+      const std::uint32_t vid = truth.detection_vehicle[i];
+      if (vid == 0) {
+        ++clutter;
+        continue;
+      }
+      ASSERT_TRUE(by_id.count(vid)) << "detection of unknown vehicle " << vid;
+      const TruthVehicle& v = by_id[vid];
+      const Projection p = ProjectPoint(camera, H, radar[i].position_m);
+      if (!p.in_image || v.box_u0 < 0) continue;
+      ++linked;
+      // Within the box, or within the radar's noise (0.25 m, 0.3 deg: ~1 px here) of it.
+      const double margin = 2.0;
+      const bool in = p.uv.x() >= v.box_u0 - margin && p.uv.x() < v.box_u1 + margin &&
+                      p.uv.y() >= v.box_v0 - margin && p.uv.y() < v.box_v1 + margin;
+      inside += in;
+      if (!in && std::getenv("RADCAM_DEBUG_TEST")) {
+        std::cout << f.id << " vehicle " << vid << " " << ToString(v.vehicle_class) << " vis "
+                  << v.visible_fraction << " box [" << v.box_u0 << "," << v.box_v0 << ","
+                  << v.box_u1 << "," << v.box_v1 << ") uv " << p.uv.transpose() << " range "
+                  << radar[i].position_m.norm() << "\n";
+      }
+    }
+  }
+  std::cout << inside << " of " << linked << " detections of visible vehicles lie in their box; "
+            << clutter << " clutter\n";
+  EXPECT_GT(linked, 30);
+  EXPECT_GT(inside, 0.8 * linked) << inside << " of " << linked;
+  EXPECT_GT(clutter, 0);
+}
+
+TEST_F(GenerateTest, KilledRunResumesToTheSameFiles) {
+  const fs::path whole = dir_ / "whole", resumed = dir_ / "resumed";
+  ASSERT_EQ(Run(Args(whole.string(), 12)), 0);
+
+  // Start the same job and kill it hard once a few frames are listed.
+  SignalAfterFrames(Args(resumed.string(), 12), resumed, 4, SIGKILL);
+  const std::size_t listed = Dataset::Open(resumed.string()).frames().size();
+  EXPECT_GE(listed, 4u);
+  EXPECT_LT(listed, 12u) << "the run finished before it was killed";
+
+  ASSERT_EQ(Run(Args(resumed.string(), 12)), 0);
+  ExpectSameFiles(whole, resumed);
+}
+
+TEST_F(GenerateTest, InterruptedBySigintStopsCleanlyAndResumes) {
+  const fs::path out = dir_ / "data";
+  const int status = SignalAfterFrames(Args(out.string(), 40), out, 2, SIGINT);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 130);  // 128 + SIGINT: stopped after a whole frame
+  const std::size_t listed = Dataset::Open(out.string()).frames().size();
+  EXPECT_GT(listed, 0u);
+  EXPECT_LT(listed, 40u);
+  for (const auto& e : fs::recursive_directory_iterator(out)) {
+    EXPECT_EQ(e.path().string().find(".tmp-"), std::string::npos) << e.path();
+  }
+  ASSERT_EQ(Run(Args(out.string(), 40)), 0);
+  EXPECT_EQ(Dataset::Open(out.string()).frames().size(), 40u);
+}
+
+TEST_F(GenerateTest, AnotherSeedIntoTheSameFolderIsRefused) {
+  const fs::path out = dir_ / "data";
+  ASSERT_EQ(Run(Args(out.string(), 2)), 0);
+  std::vector<std::string> other = Args(out.string(), 2);
+  other.push_back("--seed");
+  other.push_back("99");
+  EXPECT_EQ(Run(other), 1);
+  EXPECT_EQ(Dataset::Open(out.string()).frames().size(), 2u);
+}
+
+TEST_F(GenerateTest, ShardsAreDisjointReproducibleAndTogetherTheWhole) {
+  const fs::path whole = dir_ / "whole", s0 = dir_ / "s0", s1 = dir_ / "s1", s0b = dir_ / "s0b";
+  ASSERT_EQ(Run(Args(whole.string(), 8)), 0);
+  for (const auto& [folder, shard] :
+       {std::pair{s0, "0/2"}, std::pair{s1, "1/2"}, std::pair{s0b, "0/2"}}) {
+    std::vector<std::string> a = Args(folder.string(), 8);
+    a.push_back("--shard");
+    a.push_back(shard);
+    ASSERT_EQ(Run(a), 0) << shard;
+  }
+  const Dataset d0 = Dataset::Open(s0.string()), d1 = Dataset::Open(s1.string());
+  std::set<std::string> ids0, ids1;
+  for (const auto& f : d0.frames()) ids0.insert(f.id);
+  for (const auto& f : d1.frames()) ids1.insert(f.id);
+  EXPECT_EQ(ids0.size(), 4u);
+  EXPECT_EQ(ids1.size(), 4u);
+  for (const auto& id : ids0) EXPECT_FALSE(ids1.count(id)) << id;
+  // Reproducible: the same shard twice gives the same files.
+  ExpectSameFiles(s0, s0b);
+  // Read together they are the unsharded dataset, frame for frame.
+  const Dataset both = Dataset::Open(std::vector<std::string>{s0.string(), s1.string()});
+  const Dataset all = Dataset::Open(whole.string());
+  ASSERT_EQ(both.frames().size(), 8u);
+  for (const FrameEntry& f : all.frames()) {
+    const auto it = std::find_if(both.frames().begin(), both.frames().end(),
+                                 [&](const FrameEntry& g) { return g.id == f.id; });
+    ASSERT_NE(it, both.frames().end()) << f.id;
+    EXPECT_EQ(Bytes(fs::path(it->folder) / it->radar), Bytes(whole / f.radar)) << f.id;
+    EXPECT_EQ(Bytes(fs::path(it->folder) / it->image), Bytes(whole / f.image)) << f.id;
+  }
+}
+
+TEST_F(GenerateTest, ShardAutoReadsSlurmAndKubernetesIndices) {
+  const fs::path slurm = dir_ / "slurm", k8s = dir_ / "k8s";
+  std::vector<std::string> a = Args(slurm.string(), 6);
+  a.push_back("--shard");
+  a.push_back("auto");
+  ASSERT_EQ(Run(a, "SLURM_ARRAY_TASK_ID=7 SLURM_ARRAY_TASK_MIN=5 SLURM_ARRAY_TASK_COUNT=3"), 0);
+  const Dataset ds = Dataset::Open(slurm.string());
+  EXPECT_EQ(ds.info().shard_index, 2);
+  EXPECT_EQ(ds.info().shard_count, 3);
+  EXPECT_EQ(ds.frames().size(), 2u);
+
+  std::vector<std::string> b = Args(k8s.string(), 6);
+  b.insert(b.end(), {"--shard", "auto", "--shard-count", "2"});
+  ASSERT_EQ(Run(b, "JOB_COMPLETION_INDEX=1"), 0);
+  EXPECT_EQ(Dataset::Open(k8s.string()).info().shard_index, 1);
+  std::vector<std::string> c = Args((dir_ / "none").string(), 6);
+  c.insert(c.end(), {"--shard", "auto"});
+  EXPECT_EQ(Run(c, "JOB_COMPLETION_INDEX=1"), 1);  // N is missing
+  EXPECT_EQ(Run(c, "env -u SLURM_ARRAY_TASK_ID -u JOB_COMPLETION_INDEX"), 1);
+  std::vector<std::string> bad = Args((dir_ / "bad").string(), 6);
+  bad.insert(bad.end(), {"--shard", "2/2"});
+  EXPECT_EQ(Run(bad), 1);
+}
+
+}  // namespace
+}  // namespace radcam
