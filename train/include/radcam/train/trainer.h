@@ -1,0 +1,86 @@
+#pragma once
+
+// Training of one stage or the whole cascade (method.md): samples from radcam datasets, Adam,
+// reduce-on-plateau, early stopping, checkpoints every epoch, CSV logs and learning curves.
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "radcam/train/sample.h"
+
+namespace radcam::train {
+
+struct TrainOptions {
+  int epochs = 100;  // at most; early stopping usually ends sooner
+  int batch_size = 16;
+  double learning_rate = 0.002;    // Adam
+  double lr_factor = 0.2;          // reduce on plateau ...
+  int lr_patience_epochs = 5;      // ... after this many epochs without validation improvement
+  int early_stop_epochs = 10;      // stop after this many epochs without improvement
+  std::string loss = "euclidean";  // or "geodesic"
+  double geodesic_alpha = 0.005;
+  double dropout = 0.5;
+  int samples_per_frame = 1;   // decalibrated samples drawn from each frame
+  std::uint64_t seed = 1;      // samples, initialisation, shuffling
+  int threads = 0;             // torch intra-op threads; 0: all cores
+  int loader_threads = 1;      // threads building samples and batches beside the network
+  std::string device = "cpu";  // "cpu" or "cuda"
+  SampleOptions sample;
+
+  template <class A>
+  void Serialize(A* a) {
+    a->Visit("epochs", &epochs);
+    a->Visit("batch_size", &batch_size);
+    a->Visit("learning_rate", &learning_rate);
+    a->Visit("lr_factor", &lr_factor);
+    a->Visit("lr_patience_epochs", &lr_patience_epochs);
+    a->Visit("early_stop_epochs", &early_stop_epochs);
+    a->Visit("loss", &loss);
+    a->Visit("geodesic_alpha", &geodesic_alpha);
+    a->Visit("dropout", &dropout);
+    a->Visit("samples_per_frame", &samples_per_frame);
+    a->Visit("seed", &seed);
+    a->Visit("threads", &threads);
+    a->Visit("loader_threads", &loader_threads);
+    a->Visit("device", &device);
+    a->Visit("sample", &sample);
+  }
+  // Messages name "train.KEY" and the value.
+  bool IsValid(std::string* why) const;
+};
+
+// Reads a training config file strictly (unknown keys and bad values name file:line).
+TrainOptions LoadTrainOptions(const std::string& path);
+
+enum class Stage { kCoarse, kFine, kCascade };
+
+struct TrainRequest {
+  std::vector<std::string> train_data;  // dataset folders (shards or several datasets)
+  std::vector<std::string> val_data;
+  std::string out;  // the model folder
+  Stage stage = Stage::kCascade;
+  std::string init_from;  // a model folder whose weights start this run
+  bool resume = false;    // continue from out's checkpoints
+  TrainOptions options;
+};
+
+struct StageSummary {
+  std::string stage;
+  int epochs_run = 0;
+  int best_epoch = 0;
+  double best_val_loss = 0;
+  double best_val_total_deg = 0;  // mean total angle error of the predicted correction
+  std::int64_t train_samples = 0, val_samples = 0;
+  double seconds = 0;
+  double samples_per_second = 0;
+};
+
+// Trains and writes the model folder; progress goes to `log` (one line per epoch). Throws
+// radcam::Error for bad input (empty datasets, no usable sample, a corrupt checkpoint, CUDA
+// asked for but unavailable).
+std::vector<StageSummary> Train(const TrainRequest& request,
+                                const std::function<void(const std::string&)>& log);
+
+}  // namespace radcam::train

@@ -1,0 +1,654 @@
+#include "radcam/train/trainer.h"
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <deque>
+#include <filesystem>
+#include <fstream>
+#include <mutex>
+#include <numeric>
+#include <sstream>
+#include <thread>
+
+#include "radcam/core/config.h"
+#include "radcam/core/csv.h"
+#include "radcam/core/dataset.h"
+#include "radcam/core/error.h"
+#include "radcam/core/rigid.h"
+#include "radcam/core/rotation.h"
+#include "radcam/train/cascade.h"
+#include "radcam/train/network.h"
+
+namespace radcam::train {
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+std::string Num(double v) {
+  char b[32];
+  std::snprintf(b, sizeof(b), "%.10g", v);
+  return b;
+}
+
+struct Frame {
+  cv::Mat image;       // network size, CV_8UC3 BGR
+  CameraModel camera;  // as stored
+  Eigen::Isometry3d H_gt;
+  std::vector<Eigen::Vector3d> points;
+};
+
+struct Item {
+  int frame = 0;
+  cv::Mat radar;        // network size, CV_32F inverse depth
+  Eigen::Isometry3d H;  // the extrinsic the radar image was projected with
+  Eigen::Quaterniond label;
+};
+
+struct Normalisation {
+  double mean[3] = {0, 0, 0}, stddev[3] = {1, 1, 1};  // per BGR channel, of pixel / 255
+  double radar_scale = 1.0;                           // multiplies inverse depth (1 / metres)
+  template <class A>
+  void Serialize(A* a) {
+    std::vector<double> m(mean, mean + 3), s(stddev, stddev + 3);
+    a->Visit("mean_bgr", &m);
+    a->Visit("std_bgr", &s);
+    a->Visit("radar_scale", &radar_scale);
+    for (int i = 0; i < 3 && m.size() == 3 && s.size() == 3; ++i) mean[i] = m[i], stddev[i] = s[i];
+  }
+};
+
+// Loads every frame of the datasets, in parallel, images resized once to the network size.
+std::vector<Frame> LoadFrames(const std::vector<std::string>& folders, const SampleOptions& so,
+                              int threads, const std::function<void(const std::string&)>& log) {
+  const Dataset d = Dataset::Open(folders);
+  if (d.frames().empty()) throw Error("dataset " + folders.front() + " has no frames");
+  std::vector<Frame> frames(d.frames().size());
+  std::vector<std::exception_ptr> errors(std::max(1, threads));
+  auto work = [&](int t) {
+    try {
+      for (std::size_t i = t; i < frames.size(); i += errors.size()) {
+        const FrameEntry& e = d.frames()[i];
+        const RigRecord& rig = d.rig(e.rig_id);
+        Frame& f = frames[i];
+        f.camera = rig.camera.Model();
+        f.H_gt = ToRigidTransform(rig.T_camera_radar, "T_camera_radar");
+        const cv::Mat image = d.ReadImage(e);
+        cv::resize(image, f.image, cv::Size(so.width_px, so.height_px), 0, 0,
+                   image.cols >= so.width_px ? cv::INTER_AREA : cv::INTER_LINEAR);
+        for (const RadarRecord& r : d.ReadRadar(e)) f.points.push_back(r.position_m);
+      }
+    } catch (...) {
+      errors[t] = std::current_exception();
+    }
+  };
+  std::vector<std::thread> pool;
+  for (std::size_t t = 1; t < errors.size(); ++t) pool.emplace_back(work, static_cast<int>(t));
+  work(0);
+  for (auto& th : pool) th.join();
+  for (auto& e : errors) {
+    if (e) std::rethrow_exception(e);
+  }
+  log("loaded " + std::to_string(frames.size()) + " frames from " + folders.front() +
+      (folders.size() > 1 ? " and " + std::to_string(folders.size() - 1) + " more" : ""));
+  return frames;
+}
+
+// The dataset D: samples_per_frame decalibrated samples per frame, each from its own seed, so the
+// result does not depend on the thread count.
+std::vector<Item> BuildItems(const std::vector<Frame>& frames, const TrainOptions& o,
+                             std::uint64_t seed, const std::string& what) {
+  const SampleBuilder builder(o.sample);
+  const int per = o.samples_per_frame;
+  std::vector<std::optional<Item>> slots(frames.size() * per);
+  const int threads = std::max(1, o.loader_threads + 1);
+  std::vector<std::thread> pool;
+  for (int t = 0; t < threads; ++t) {
+    pool.emplace_back([&, t] {
+      for (std::size_t k = t; k < slots.size(); k += threads) {
+        const Frame& f = frames[k / per];
+        Rng rng(Rng::DeriveSeed(seed, k));
+        if (auto s = builder.Build(cv::Mat(), f.camera, f.H_gt, f.points, rng)) {
+          slots[k] = Item{static_cast<int>(k / per), std::move(s->radar),
+                          Decalibrate(s->decalibration, f.H_gt), s->label};
+        }
+      }
+    });
+  }
+  for (auto& th : pool) th.join();
+  std::vector<Item> items;
+  for (auto& s : slots) {
+    if (s) items.push_back(std::move(*s));
+  }
+  if (items.empty()) {
+    throw Error(what + ": no frame has " + std::to_string(o.sample.min_projected) +
+                " detections in the image after any of " + std::to_string(o.sample.max_draws) +
+                " decalibrations (the paper's filter); more traffic, a denser radar or a lower "
+                "sample.min_projected would help");
+  }
+  return items;
+}
+
+Normalisation ComputeNormalisation(const std::vector<Frame>& frames,
+                                   const std::vector<Item>& items) {
+  Normalisation n;
+  double sum[3] = {0, 0, 0}, sq[3] = {0, 0, 0};
+  double count = 0;
+  for (const Frame& f : frames) {
+    cv::Scalar mean, stddev;
+    cv::meanStdDev(f.image, mean, stddev);
+    for (int c = 0; c < 3; ++c) {
+      const double m = mean[c] / 255.0, s = stddev[c] / 255.0;
+      sum[c] += m;
+      sq[c] += s * s + m * m;
+    }
+    ++count;
+  }
+  for (int c = 0; c < 3; ++c) {
+    n.mean[c] = sum[c] / count;
+    n.stddev[c] = std::max(1e-3, std::sqrt(std::max(0.0, sq[c] / count - n.mean[c] * n.mean[c])));
+  }
+  double inv_depth = 0, cells = 0;
+  for (const Item& it : items) {
+    for (int v = 0; v < it.radar.rows; ++v) {
+      for (int u = 0; u < it.radar.cols; ++u) {
+        const float x = it.radar.at<float>(v, u);
+        if (x > 0) inv_depth += x, cells += 1;
+      }
+    }
+  }
+  n.radar_scale = cells > 0 && inv_depth > 0 ? cells / inv_depth : 1.0;  // nonzero cells ~ 1
+  return n;
+}
+
+struct Batch {
+  torch::Tensor rgb, radar, label;
+};
+
+Batch MakeBatch(const std::vector<Frame>& frames, const std::vector<Item>& items,
+                const std::vector<int>& index, std::size_t begin, std::size_t end,
+                const Normalisation& n) {
+  const int B = static_cast<int>(end - begin);
+  const int H = items[index[begin]].radar.rows, W = items[index[begin]].radar.cols;
+  Batch b;
+  b.rgb = torch::empty({B, 3, H, W});
+  b.radar = torch::empty({B, 1, H, W});
+  b.label = torch::empty({B, 4});
+  auto rgb = b.rgb.accessor<float, 4>();
+  for (int k = 0; k < B; ++k) {
+    const Item& it = items[index[begin + k]];
+    const cv::Mat& image = frames[it.frame].image;
+    for (int v = 0; v < H; ++v) {
+      const cv::Vec3b* row = image.ptr<cv::Vec3b>(v);
+      for (int u = 0; u < W; ++u) {
+        for (int c = 0; c < 3; ++c) {
+          rgb[k][c][v][u] = static_cast<float>((row[u][c] / 255.0 - n.mean[c]) / n.stddev[c]);
+        }
+      }
+    }
+    cv::Mat scaled = it.radar * n.radar_scale;
+    std::memcpy(b.radar[k].data_ptr<float>(), scaled.ptr<float>(), sizeof(float) * H * W);
+    const Eigen::Quaterniond q = CanonicalQuaternion(it.label);
+    b.label[k] = torch::tensor({static_cast<float>(q.w()), static_cast<float>(q.x()),
+                                static_cast<float>(q.y()), static_cast<float>(q.z())});
+  }
+  return b;
+}
+
+// Batches of one epoch, assembled on a loader thread while the network trains on the last one.
+class Loader {
+ public:
+  Loader(const std::vector<Frame>& frames, const std::vector<Item>& items, std::vector<int> order,
+         int batch, const Normalisation& n)
+      : thread_([this, &frames, &items, order = std::move(order), batch, n] {
+          for (std::size_t b = 0; b < order.size(); b += batch) {
+            Batch next = MakeBatch(frames, items, order, b, std::min(order.size(), b + batch), n);
+            std::unique_lock<std::mutex> lock(mutex_);
+            space_.wait(lock, [this] { return queue_.size() < 3 || stop_; });
+            if (stop_) return;
+            queue_.push_back(std::move(next));
+            ready_.notify_one();
+          }
+          std::lock_guard<std::mutex> lock(mutex_);
+          done_ = true;
+          ready_.notify_one();
+        }) {}
+  ~Loader() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      stop_ = true;
+      space_.notify_all();
+    }
+    thread_.join();
+  }
+  bool Next(Batch* out) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    ready_.wait(lock, [this] { return !queue_.empty() || done_; });
+    if (queue_.empty()) return false;
+    *out = std::move(queue_.front());
+    queue_.pop_front();
+    space_.notify_one();
+    return true;
+  }
+
+ private:
+  std::mutex mutex_;
+  std::condition_variable ready_, space_;
+  std::deque<Batch> queue_;
+  bool done_ = false, stop_ = false;
+  std::thread thread_;
+};
+
+struct EpochState {
+  int epoch = 0;  // last completed
+  double best_val_loss = 1e300;
+  int best_epoch = 0;
+  int bad_for_lr = 0, bad_for_stop = 0;
+  double lr = 0;
+  template <class A>
+  void Serialize(A* a) {
+    a->Visit("epoch", &epoch);
+    a->Visit("best_val_loss", &best_val_loss);
+    a->Visit("best_epoch", &best_epoch);
+    a->Visit("bad_for_lr", &bad_for_lr);
+    a->Visit("bad_for_stop", &bad_for_stop);
+    a->Visit("lr", &lr);
+  }
+};
+
+struct Metrics {
+  double loss = 0, tilt = 0, pan = 0, roll = 0, total = 0;
+};
+
+torch::Tensor Loss(const TrainOptions& o, const torch::Tensor& pred, const torch::Tensor& label) {
+  return o.loss == "geodesic" ? GeodesicLoss(pred, label, o.geodesic_alpha)
+                              : EuclideanLoss(pred, label);
+}
+
+std::vector<Eigen::Quaterniond> Predict(CalibNet& net, const std::vector<Frame>& frames,
+                                        const std::vector<Item>& items, const Normalisation& n,
+                                        int batch, const torch::Device& device) {
+  torch::NoGradGuard no_grad;
+  net->eval();
+  std::vector<int> order(items.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::vector<Eigen::Quaterniond> out;
+  for (std::size_t b = 0; b < order.size(); b += batch) {
+    const Batch x = MakeBatch(frames, items, order, b, std::min(order.size(), b + batch), n);
+    const torch::Tensor q =
+        net->forward(x.rgb.to(device), x.radar.to(device)).to(torch::kCPU).to(torch::kDouble);
+    auto a = q.accessor<double, 2>();
+    for (int k = 0; k < q.size(0); ++k) out.emplace_back(a[k][0], a[k][1], a[k][2], a[k][3]);
+  }
+  return out;
+}
+
+Metrics Evaluate(CalibNet& net, const std::vector<Frame>& frames, const std::vector<Item>& items,
+                 const Normalisation& n, const TrainOptions& o, const torch::Device& device) {
+  const auto pred = Predict(net, frames, items, n, 64, device);
+  Metrics m;
+  torch::Tensor p = torch::empty({static_cast<long>(items.size()), 4}), l = torch::empty_like(p);
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    const Eigen::Quaterniond q = CanonicalQuaternion(items[i].label);
+    p[i] = torch::tensor({pred[i].w(), pred[i].x(), pred[i].y(), pred[i].z()}).to(torch::kFloat);
+    l[i] = torch::tensor({q.w(), q.x(), q.y(), q.z()}).to(torch::kFloat);
+    const double norm = pred[i].coeffs().norm();
+    const Eigen::Matrix3d R_pred =
+        norm > 1e-12 ? pred[i].normalized().toRotationMatrix() : Eigen::Matrix3d::Identity();
+    const RotationError e = RotationErrorDeg(R_pred, q.toRotationMatrix());
+    m.tilt += e.tilt_deg, m.pan += e.pan_deg, m.roll += e.roll_deg, m.total += e.total_deg;
+  }
+  const double k = static_cast<double>(items.size());
+  m.loss = Loss(o, p, l).item<double>();
+  m.tilt /= k, m.pan /= k, m.roll /= k, m.total /= k;
+  return m;
+}
+
+template <class T>
+void SaveAtomically(T& object, const fs::path& path) {
+  const fs::path tmp = path.string() + ".tmp";
+  torch::save(object, tmp.string());
+  fs::rename(tmp, path);
+}
+
+template <class T>
+void LoadChecked(T& object, const fs::path& path) {
+  try {
+    torch::load(object, path.string());
+  } catch (const c10::Error& e) {
+    throw Error(path.string() + ": corrupt or not a radcam checkpoint (" +
+                std::string(e.what_without_backtrace()).substr(0, 160) + ")");
+  }
+}
+
+// The learning curves of the stages as a PNG: train and validation loss against epoch.
+void PlotCurves(const fs::path& model) {
+  const int W = 720, H = 300, pad = 45;
+  cv::Mat img(H, W * 1, CV_8UC3, cv::Scalar(255, 255, 255));
+  struct Series {
+    std::vector<double> train, val;
+    std::string name;
+  };
+  std::vector<Series> all;
+  for (const char* stage : {"coarse", "fine"}) {
+    const fs::path csv = model / stage / "log.csv";
+    if (!fs::exists(csv)) continue;
+    const CsvTable t = CsvTable::Read(csv.string());
+    Series s;
+    s.name = stage;
+    for (std::size_t r = 0; r < t.rows(); ++r) {
+      s.train.push_back(t.Number(r, t.Column("train_loss")));
+      s.val.push_back(t.Number(r, t.Column("val_loss")));
+    }
+    all.push_back(s);
+  }
+  double max_y = 1e-9;
+  std::size_t max_x = 1;
+  for (const auto& s : all) {
+    for (double v : s.train) max_y = std::max(max_y, v);
+    for (double v : s.val) max_y = std::max(max_y, v);
+    max_x = std::max(max_x, s.train.size());
+  }
+  cv::rectangle(img, {pad, 10}, {W - 10, H - pad}, cv::Scalar(0, 0, 0), 1);
+  auto point = [&](std::size_t i, double v) {
+    return cv::Point(pad + static_cast<int>((W - 10 - pad) * (i + 1.0) / max_x),
+                     H - pad - static_cast<int>((H - pad - 10) * v / max_y));
+  };
+  const cv::Scalar colours[2][2] = {{{200, 120, 30}, {30, 120, 200}},
+                                    {{40, 160, 40}, {40, 40, 200}}};
+  for (std::size_t k = 0; k < all.size(); ++k) {
+    for (int which = 0; which < 2; ++which) {
+      const auto& v = which == 0 ? all[k].train : all[k].val;
+      for (std::size_t i = 1; i < v.size(); ++i) {
+        cv::line(img, point(i - 1, v[i - 1]), point(i, v[i]), colours[k][which], 2, cv::LINE_AA);
+      }
+      cv::putText(img, all[k].name + (which == 0 ? " train" : " validation"),
+                  {W - 220, 30 + 18 * static_cast<int>(2 * k + which)}, cv::FONT_HERSHEY_SIMPLEX,
+                  0.45, colours[k][which], 1, cv::LINE_AA);
+    }
+  }
+  cv::putText(img,
+              "loss (0 .. " + Num(max_y) + ") against epoch (1 .. " + std::to_string(max_x) + ")",
+              {pad, H - 15}, cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+  std::vector<uchar> png;
+  cv::imencode(".png", img, png);
+  WriteFileAtomically((model / "learning_curves.png").string(),
+                      std::string(png.begin(), png.end()));
+}
+
+StageSummary TrainStage(const std::string& name, const fs::path& model, const TrainOptions& o,
+                        const std::vector<Frame>& train_frames,
+                        const std::vector<Item>& train_items, const std::vector<Frame>& val_frames,
+                        const std::vector<Item>& val_items, const Normalisation& norm,
+                        const std::string& init_weights, bool resume, const torch::Device& device,
+                        const std::function<void(const std::string&)>& log) {
+  const fs::path dir = model / name;
+  fs::create_directories(dir);
+  NetworkOptions no;
+  no.width_px = o.sample.width_px;
+  no.height_px = o.sample.height_px;
+  no.dropout = o.dropout;
+  CalibNet net(no);
+  net->Initialise(Rng::DeriveSeed(o.seed, name == "coarse" ? 11 : 12));
+  if (!init_weights.empty()) LoadChecked(net, init_weights);
+  net->to(device);
+  torch::optim::Adam adam(net->parameters(), torch::optim::AdamOptions(o.learning_rate));
+  EpochState state;
+  state.lr = o.learning_rate;
+  const fs::path state_file = dir / "state.yaml", log_file = dir / "log.csv";
+  std::vector<std::string> log_rows;
+  if (resume && fs::exists(state_file)) {
+    ConfigDocument::FromFile(state_file.string()).Read(&state);
+    LoadChecked(net, dir / "last.pt");
+    LoadChecked(adam, dir / "optimizer.pt");
+    net->to(device);
+    // Keep the log rows of completed epochs only (a crash may have logged one more).
+    const CsvTable t = CsvTable::Read(log_file.string());
+    for (std::size_t r = 0; r < t.rows() && static_cast<int>(r) < state.epoch; ++r) {
+      std::string row;
+      for (std::size_t c = 0; c < t.header().size(); ++c)
+        row += (c ? "," : "") + t.Text(r, static_cast<int>(c));
+      log_rows.push_back(row);
+    }
+    log(name + ": resuming after epoch " + std::to_string(state.epoch));
+  }
+  for (auto& group : adam.param_groups())
+    static_cast<torch::optim::AdamOptions&>(group.options()).lr(state.lr);
+  const std::string header =
+      "epoch,train_loss,val_loss,val_tilt_deg,val_pan_deg,val_roll_deg,val_total_deg,lr,seconds";
+  auto write_log = [&] {
+    std::string text = header + "\n";
+    for (const auto& r : log_rows) text += r + "\n";
+    WriteFileAtomically(log_file.string(), text);
+  };
+
+  StageSummary summary;
+  summary.stage = name;
+  summary.train_samples = static_cast<std::int64_t>(train_items.size());
+  summary.val_samples = static_cast<std::int64_t>(val_items.size());
+  const auto stage_start = Clock::now();
+  double trained_samples = 0, training_seconds = 0;
+  for (int epoch = state.epoch + 1; epoch <= o.epochs; ++epoch) {
+    if (state.bad_for_stop >= o.early_stop_epochs) break;
+    const auto t0 = Clock::now();
+    std::vector<int> order(train_items.size());
+    std::iota(order.begin(), order.end(), 0);
+    Rng shuffle(Rng::DeriveSeed(o.seed, 1000 + epoch));
+    for (std::size_t i = order.size(); i > 1; --i)
+      std::swap(order[i - 1], order[shuffle.NextU64() % i]);
+    net->train();
+    double loss_sum = 0;
+    long batches = 0;
+    {
+      Loader loader(train_frames, train_items, order, o.batch_size, norm);
+      Batch b;
+      while (loader.Next(&b)) {
+        adam.zero_grad();
+        const torch::Tensor loss =
+            Loss(o, net->forward(b.rgb.to(device), b.radar.to(device)), b.label.to(device));
+        loss.backward();
+        adam.step();
+        loss_sum += loss.item<double>();
+        ++batches;
+      }
+    }
+    const double train_s = std::chrono::duration<double>(Clock::now() - t0).count();
+    trained_samples += static_cast<double>(train_items.size());
+    training_seconds += train_s;
+    const Metrics v = Evaluate(net, val_frames, val_items, norm, o, device);
+    const double seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+    if (v.loss < state.best_val_loss - 1e-9) {
+      state.best_val_loss = v.loss;
+      state.best_epoch = epoch;
+      state.bad_for_lr = state.bad_for_stop = 0;
+      SaveAtomically(net, dir / "best.pt");
+      summary.best_val_total_deg = v.total;
+    } else {
+      ++state.bad_for_stop;
+      if (++state.bad_for_lr >= o.lr_patience_epochs) {
+        state.lr *= o.lr_factor;
+        state.bad_for_lr = 0;
+        for (auto& group : adam.param_groups())
+          static_cast<torch::optim::AdamOptions&>(group.options()).lr(state.lr);
+      }
+    }
+    state.epoch = epoch;
+    char row[256];
+    std::snprintf(row, sizeof(row), "%d,%.6f,%.6f,%.4f,%.4f,%.4f,%.4f,%.6g,%.2f", epoch,
+                  loss_sum / std::max(1L, batches), v.loss, v.tilt, v.pan, v.roll, v.total,
+                  state.lr, seconds);
+    log_rows.push_back(row);
+    write_log();
+    SaveAtomically(net, dir / "last.pt");
+    SaveAtomically(adam, dir / "optimizer.pt");
+    WriteFileAtomically(state_file.string(), ToYaml(state));
+    const double eta = seconds * (o.epochs - epoch);
+    char line[256];
+    std::snprintf(line, sizeof(line),
+                  "%s epoch %d/%d: train loss %.4f, val loss %.4f, val error tilt %.2f pan %.2f "
+                  "roll %.2f total %.2f deg, "
+                  "lr %.2g, %.1f s (%.0f samples/s), ETA <= %.0f s",
+                  name.c_str(), epoch, o.epochs, loss_sum / std::max(1L, batches), v.loss, v.tilt,
+                  v.pan, v.roll, v.total, state.lr, seconds,
+                  train_items.size() / std::max(1e-9, train_s), eta);
+    log(line);
+  }
+  if (!fs::exists(dir / "best.pt"))
+    throw Error(name + ": no epoch was trained (epochs = " + std::to_string(o.epochs) + ")");
+  fs::copy_file(dir / "best.pt", model / (name + ".pt"), fs::copy_options::overwrite_existing);
+  summary.epochs_run = state.epoch;
+  summary.best_epoch = state.best_epoch;
+  summary.best_val_loss = state.best_val_loss;
+  summary.seconds = std::chrono::duration<double>(Clock::now() - stage_start).count();
+  summary.samples_per_second = training_seconds > 0 ? trained_samples / training_seconds : 0;
+  return summary;
+}
+
+// D': each sample corrected by the coarse network, re-projected and relabelled with the residual.
+std::vector<Item> Residuals(CalibNet& coarse, const std::vector<Frame>& frames,
+                            const std::vector<Item>& items, const Normalisation& n,
+                            const SampleOptions& so, const torch::Device& device) {
+  const auto pred = Predict(coarse, frames, items, n, 64, device);
+  std::vector<Item> out(items.size());
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    const Frame& f = frames[items[i].frame];
+    const Eigen::Quaterniond q_hat =
+        pred[i].coeffs().norm() > 1e-12 ? pred[i].normalized() : Eigen::Quaterniond::Identity();
+    out[i].frame = items[i].frame;
+    out[i].H = ApplyCorrection(q_hat, items[i].H);
+    out[i].radar = RadarImage(f.camera.Rescaled(so.width_px, so.height_px), out[i].H, f.points);
+    out[i].label = ResidualLabel(items[i].label, q_hat);
+  }
+  return out;
+}
+
+}  // namespace
+
+bool TrainOptions::IsValid(std::string* why) const {
+  auto fail = [&](const std::string& m) {
+    if (why) *why = m;
+    return false;
+  };
+  if (epochs < 1) return fail("train.epochs must be >= 1, got " + std::to_string(epochs));
+  if (batch_size < 1)
+    return fail("train.batch_size must be >= 1, got " + std::to_string(batch_size));
+  if (!(learning_rate > 0) || !std::isfinite(learning_rate))
+    return fail("train.learning_rate must be > 0, got " + Num(learning_rate));
+  if (!(lr_factor > 0 && lr_factor <= 1))
+    return fail("train.lr_factor must be in (0, 1], got " + Num(lr_factor));
+  if (lr_patience_epochs < 1)
+    return fail("train.lr_patience_epochs must be >= 1, got " + std::to_string(lr_patience_epochs));
+  if (early_stop_epochs < 1)
+    return fail("train.early_stop_epochs must be >= 1, got " + std::to_string(early_stop_epochs));
+  if (loss != "euclidean" && loss != "geodesic")
+    return fail("train.loss must be euclidean or geodesic, got '" + loss + "'");
+  if (!(geodesic_alpha >= 0))
+    return fail("train.geodesic_alpha must be >= 0, got " + Num(geodesic_alpha));
+  if (!(dropout >= 0 && dropout < 1))
+    return fail("train.dropout must be in [0, 1), got " + Num(dropout));
+  if (samples_per_frame < 1)
+    return fail("train.samples_per_frame must be >= 1, got " + std::to_string(samples_per_frame));
+  if (threads < 0) return fail("train.threads must be >= 0, got " + std::to_string(threads));
+  if (loader_threads < 0 || loader_threads > 64)
+    return fail("train.loader_threads must be in [0, 64], got " + std::to_string(loader_threads));
+  if (device != "cpu" && device != "cuda")
+    return fail("train.device must be cpu or cuda, got '" + device + "'");
+  std::string s;
+  if (!sample.IsValid(&s)) return fail("train." + s);
+  return true;
+}
+
+TrainOptions LoadTrainOptions(const std::string& path) {
+  const ConfigDocument doc = ConfigDocument::FromFile(path);
+  TrainOptions o;
+  doc.Read(&o);
+  std::string why;
+  if (!o.IsValid(&why)) {
+    // "train.sample.x" lives at "sample.x" in the file.
+    doc.ThrowInvalid(why.rfind("train.", 0) == 0 ? why.substr(6) : why);
+  }
+  return o;
+}
+
+std::vector<StageSummary> Train(const TrainRequest& req,
+                                const std::function<void(const std::string&)>& log) {
+  const TrainOptions& o = req.options;
+  std::string why;
+  if (!o.IsValid(&why)) throw Error(why);
+  if (req.train_data.empty()) throw Error("no training data given (--data)");
+  if (req.val_data.empty()) throw Error("no validation data given (--val)");
+  if (o.device == "cuda" && !torch::cuda::is_available()) {
+    throw Error(
+        "--device cuda: CUDA is not available to this build (Debian's libtorch is CPU-only; build "
+        "radcam "
+        "against a CUDA libtorch through CMAKE_PREFIX_PATH and run on a machine with a GPU)");
+  }
+  const torch::Device device(o.device == "cuda" ? torch::kCUDA : torch::kCPU);
+  torch::set_num_threads(o.threads > 0 ? o.threads
+                                       : static_cast<int>(std::thread::hardware_concurrency()));
+  const fs::path model(req.out);
+  fs::create_directories(model);
+
+  const auto train_frames = LoadFrames(req.train_data, o.sample, o.loader_threads + 1, log);
+  const auto val_frames = LoadFrames(req.val_data, o.sample, o.loader_threads + 1, log);
+  const auto train_items =
+      BuildItems(train_frames, o, Rng::DeriveSeed(o.seed, 1), req.train_data.front());
+  const auto val_items =
+      BuildItems(val_frames, o, Rng::DeriveSeed(o.seed, 2), req.val_data.front());
+  log("samples: " + std::to_string(train_items.size()) + " for training, " +
+      std::to_string(val_items.size()) + " for validation (frames with fewer than " +
+      std::to_string(o.sample.min_projected) + " projected detections after " +
+      std::to_string(o.sample.max_draws) + " draws are dropped)");
+
+  Normalisation norm;
+  const fs::path norm_file = model / "normalisation.yaml";
+  if ((req.resume || req.stage == Stage::kFine) && fs::exists(norm_file)) {
+    ConfigDocument::FromFile(norm_file.string()).Read(&norm);
+  } else if (!req.init_from.empty() && fs::exists(fs::path(req.init_from) / "normalisation.yaml")) {
+    ConfigDocument::FromFile((fs::path(req.init_from) / "normalisation.yaml").string()).Read(&norm);
+  } else {
+    norm = ComputeNormalisation(train_frames, train_items);
+  }
+  WriteFileAtomically(norm_file.string(), ToYaml(norm));
+  TrainOptions written = o;
+  WriteFileAtomically((model / "train.yaml").string(),
+                      "# the training config of this model\n" + ToYaml(written));
+
+  std::vector<StageSummary> summaries;
+  auto init = [&](const char* stage) {
+    if (req.init_from.empty()) return std::string();
+    const fs::path p = fs::path(req.init_from) / (std::string(stage) + ".pt");
+    if (!fs::exists(p))
+      throw Error("--init-from " + req.init_from + ": no " + stage + ".pt in that model folder");
+    return p.string();
+  };
+  if (req.stage != Stage::kFine) {
+    summaries.push_back(TrainStage("coarse", model, o, train_frames, train_items, val_frames,
+                                   val_items, norm, init("coarse"), req.resume, device, log));
+    PlotCurves(model);
+  }
+  if (req.stage != Stage::kCoarse) {
+    NetworkOptions no;
+    no.width_px = o.sample.width_px;
+    no.height_px = o.sample.height_px;
+    no.dropout = o.dropout;
+    CalibNet coarse(no);
+    if (!fs::exists(model / "coarse.pt"))
+      throw Error(req.out + ": the fine stage needs a trained coarse.pt there");
+    LoadChecked(coarse, model / "coarse.pt");
+    coarse->to(device);
+    const auto train_fine = Residuals(coarse, train_frames, train_items, norm, o.sample, device);
+    const auto val_fine = Residuals(coarse, val_frames, val_items, norm, o.sample, device);
+    summaries.push_back(TrainStage("fine", model, o, train_frames, train_fine, val_frames, val_fine,
+                                   norm, init("fine"), req.resume, device, log));
+    PlotCurves(model);
+  }
+  return summaries;
+}
+
+}  // namespace radcam::train
