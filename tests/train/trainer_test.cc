@@ -1,0 +1,189 @@
+#include "radcam/train/trainer.h"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "radcam/core/csv.h"
+#include "radcam/core/dataset.h"
+#include "radcam/core/error.h"
+
+namespace radcam::train {
+namespace {
+
+namespace fs = std::filesystem;
+
+class TrainerTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("radcam_trainer_test_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  // A hand-made dataset: noise images and `points` radar detections ahead of the camera.
+  std::string MakeDataset(const std::string& name, int frames, int points, std::uint64_t seed) {
+    const fs::path out = dir_ / name;
+    fs::remove_all(out);
+    DatasetInfo info;
+    info.fingerprint = name;
+    DatasetWriter w(out.string(), info);
+    RigRecord rig;
+    rig.camera =
+        CameraRecord::From(CameraModel::FromFocalLength(25, 5.86, 1920, 1200).Rescaled(96, 60));
+    rig.T_camera_radar.topLeftCorner<3, 3>() << 0, -1, 0, 0, 0, -1, 1, 0, 0;
+    w.PutRig(rig);
+    Rng rng(seed);
+    for (int f = 0; f < frames; ++f) {
+      cv::Mat image(60, 96, CV_8UC3);
+      cv::randu(image, 0, 255);
+      std::vector<RadarRecord> radar(points);
+      for (auto& r : radar)
+        r.position_m = {rng.Uniform(60, 200), rng.Uniform(-6, 6), rng.Uniform(-2, 1)};
+      w.WriteFrame({"f" + std::to_string(f), 1.0 * f, 0, "", "", "", ""}, image, radar, nullptr);
+    }
+    return out.string();
+  }
+  TrainRequest Request(int epochs) {
+    TrainRequest r;
+    r.train_data = {MakeDataset("train", 12, 40, 1)};
+    r.val_data = {MakeDataset("val", 6, 40, 2)};
+    r.out = (dir_ / "model").string();
+    r.options.epochs = epochs;
+    r.options.batch_size = 4;
+    r.options.threads = 1;
+    r.options.sample.width_px = 64;
+    r.options.sample.height_px = 40;
+    return r;
+  }
+  static std::vector<std::string> Column(const fs::path& csv, const std::string& name) {
+    const CsvTable t = CsvTable::Read(csv.string());
+    std::vector<std::string> out;
+    for (std::size_t r = 0; r < t.rows(); ++r) out.push_back(t.Text(r, t.Column(name)));
+    return out;
+  }
+  static std::string ErrorOf(const TrainRequest& r) {
+    try {
+      Train(r, [](const std::string&) {});
+    } catch (const Error& e) {
+      return e.what();
+    }
+    return "no error";
+  }
+  fs::path dir_;
+};
+
+TEST_F(TrainerTest, CascadeWritesTheModelFolder) {
+  TrainRequest r = Request(2);
+  std::vector<std::string> lines;
+  const auto summaries = Train(r, [&](const std::string& l) { lines.push_back(l); });
+  ASSERT_EQ(summaries.size(), 2u);
+  EXPECT_EQ(summaries[0].stage, "coarse");
+  EXPECT_EQ(summaries[1].stage, "fine");
+  EXPECT_EQ(summaries[0].train_samples, 12);
+  for (const char* f :
+       {"coarse.pt", "fine.pt", "train.yaml", "normalisation.yaml", "learning_curves.png",
+        "coarse/log.csv", "fine/log.csv", "coarse/last.pt", "coarse/optimizer.pt"}) {
+    EXPECT_TRUE(fs::exists(fs::path(r.out) / f)) << f;
+  }
+  EXPECT_EQ(Column(fs::path(r.out) / "coarse/log.csv", "epoch"),
+            (std::vector<std::string>{"1", "2"}));
+  EXPECT_EQ(Column(fs::path(r.out) / "fine/log.csv", "epoch"),
+            (std::vector<std::string>{"1", "2"}));
+  bool epoch_line = false;
+  for (const auto& l : lines) epoch_line = epoch_line || l.rfind("coarse epoch 2/2:", 0) == 0;
+  EXPECT_TRUE(epoch_line);
+  // The config written beside the weights reads back.
+  EXPECT_EQ(LoadTrainOptions((fs::path(r.out) / "train.yaml").string()).sample.width_px, 64);
+}
+
+TEST_F(TrainerTest, ResumedRunContinuesAtTheNextEpoch) {
+  TrainRequest r = Request(2);
+  r.stage = Stage::kCoarse;
+  Train(r, [](const std::string&) {});
+  const auto first_losses = Column(fs::path(r.out) / "coarse/log.csv", "train_loss");
+  r.options.epochs = 4;
+  r.resume = true;
+  std::vector<std::string> lines;
+  Train(r, [&](const std::string& l) { lines.push_back(l); });
+  EXPECT_EQ(Column(fs::path(r.out) / "coarse/log.csv", "epoch"),
+            (std::vector<std::string>{"1", "2", "3", "4"}));
+  const auto losses = Column(fs::path(r.out) / "coarse/log.csv", "train_loss");
+  EXPECT_EQ(losses[0], first_losses[0]);  // the first epochs are kept, not redone
+  EXPECT_EQ(losses[1], first_losses[1]);
+  bool resumed = false;
+  for (const auto& l : lines) resumed = resumed || l == "coarse: resuming after epoch 2";
+  EXPECT_TRUE(resumed);
+}
+
+TEST_F(TrainerTest, SeededTrainingOnOneThreadIsReproducible) {
+  TrainRequest a = Request(2);
+  a.stage = Stage::kCoarse;
+  Train(a, [](const std::string&) {});
+  const auto losses_a = Column(fs::path(a.out) / "coarse/log.csv", "val_loss");
+  fs::rename(a.out, dir_ / "model_a");
+  Train(a, [](const std::string&) {});
+  EXPECT_EQ(Column(fs::path(a.out) / "coarse/log.csv", "val_loss"), losses_a);
+  TrainRequest b = a;
+  b.out = (dir_ / "model_b").string();
+  b.options.seed = 2;
+  Train(b, [](const std::string&) {});
+  EXPECT_NE(Column(fs::path(b.out) / "coarse/log.csv", "val_loss"), losses_a);
+}
+
+TEST_F(TrainerTest, BadInputGivesClearErrors) {
+  TrainRequest r = Request(1);
+  r.train_data = {MakeDataset("empty", 0, 40, 3)};
+  EXPECT_NE(ErrorOf(r).find("has no frames"), std::string::npos) << ErrorOf(r);
+  r = Request(1);
+  r.train_data = {MakeDataset("sparse", 5, 6, 4)};
+  EXPECT_NE(ErrorOf(r).find("no frame has 10 detections in the image"), std::string::npos)
+      << ErrorOf(r);
+  r = Request(1);
+  r.options.learning_rate = -0.1;
+  EXPECT_EQ(ErrorOf(r), "train.learning_rate must be > 0, got -0.1");
+  r = Request(1);
+  r.options.device = "cuda";
+  EXPECT_NE(ErrorOf(r).find("--device cuda: CUDA is not available"), std::string::npos)
+      << ErrorOf(r);
+
+  const fs::path config = dir_ / "train.yaml";
+  std::ofstream(config) << "epochs: 3\nsample:\n  widht_px: 64\n";
+  try {
+    LoadTrainOptions(config.string());
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()).rfind(config.string() + ":3: sample.widht_px: unknown key", 0),
+              0u)
+        << e.what();
+  }
+  std::ofstream(config, std::ios::trunc) << "learning_rate: -1\n";
+  try {
+    LoadTrainOptions(config.string());
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_STREQ(e.what(), (config.string() + ":1: learning_rate must be > 0, got -1").c_str());
+  }
+}
+
+TEST_F(TrainerTest, CorruptCheckpointIsRefused) {
+  TrainRequest r = Request(1);
+  r.stage = Stage::kCoarse;
+  Train(r, [](const std::string&) {});
+  const fs::path last = fs::path(r.out) / "coarse/last.pt";
+  const auto size = fs::file_size(last);
+  fs::resize_file(last, size / 2);  // truncated, as by a full disk
+  r.options.epochs = 2;
+  r.resume = true;
+  EXPECT_NE(ErrorOf(r).find("coarse/last.pt: corrupt or not a radcam checkpoint"),
+            std::string::npos)
+      << ErrorOf(r);
+}
+
+}  // namespace
+}  // namespace radcam::train
