@@ -1,0 +1,4 @@
+add_executable(radcam_bench_train train_bench.cc)
+target_compile_definitions(radcam_bench_train PRIVATE RADCAM_BENCH_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+target_link_libraries(radcam_bench_train PRIVATE radcam::train radcam_warnings)
+target_precompile_headers(radcam_bench_train REUSE_FROM radcam_train)
