@@ -17,6 +17,7 @@
 #include "progress.h"
 #include "radcam/core/dataset.h"
 #include "radcam/core/error.h"
+#include "radcam/core/format.h"
 #include "radcam/core/random.h"
 #include "radcam/radar_model/barriers.h"
 #include "radcam/radar_model/radar_model.h"
@@ -191,11 +192,6 @@ std::string Hex(std::uint64_t v) {
   return buffer;
 }
 
-std::uint64_t Fnv(const std::string& s, std::uint64_t h = 1469598103934665603ull) {
-  for (unsigned char c : s) h = (h ^ c) * 1099511628211ull;
-  return h;
-}
-
 struct GenerateArgs {
   std::string scenario;
   std::string out;
@@ -252,8 +248,8 @@ int Generate(const GenerateArgs& args) {
   info.generator = command;
   // The job's identity: the resolved first episode (which holds the seed and every override),
   // the episode count and the shard.
-  info.fingerprint = Hex(Fnv(ToYaml(first) + "|" + std::to_string(shard.index) + "/" +
-                             std::to_string(shard.count) + "|" + args.image_format));
+  info.fingerprint = Hex(HashText(ToYaml(first) + "|" + std::to_string(shard.index) + "/" +
+                                  std::to_string(shard.count) + "|" + args.image_format));
   DatasetWriter writer(args.out, info);
   const long already = static_cast<long>(writer.frame_count());
 

@@ -2,8 +2,8 @@
 
 #include <cmath>
 
-#include "format.h"
 #include "radcam/core/error.h"
+#include "radcam/core/format.h"
 
 namespace radcam {
 
@@ -11,11 +11,11 @@ CameraModel CameraModel::FromFocalLength(double focal_length_mm, double pixel_si
                                          int height) {
   if (!(focal_length_mm > 0) || !std::isfinite(focal_length_mm)) {
     throw Error("camera.focal_length_mm must be a positive number, got " +
-                detail::Num(focal_length_mm));
+                FormatNumber(focal_length_mm));
   }
   if (!(pixel_size_um > 0) || !std::isfinite(pixel_size_um)) {
     throw Error("camera.pixel_size_um must be a positive number, got " +
-                detail::Num(pixel_size_um));
+                FormatNumber(pixel_size_um));
   }
   CameraModel c;
   c.width = width;
@@ -73,11 +73,12 @@ bool CameraModel::IsValid(std::string* why) const {
                 {"distortion.k3", distortion.k3, false}};
   for (const auto& f : fields) {
     if (!std::isfinite(f.value)) {
-      return fail(std::string("camera.") + f.name + " must be finite, got " + detail::Num(f.value));
+      return fail(std::string("camera.") + f.name + " must be finite, got " +
+                  FormatNumber(f.value));
     }
     if (f.positive && !(f.value > 0)) {
       return fail(std::string("camera.") + f.name + " must be > 0 pixels, got " +
-                  detail::Num(f.value));
+                  FormatNumber(f.value));
     }
   }
   return true;

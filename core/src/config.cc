@@ -11,8 +11,8 @@
 #include <set>
 #include <sstream>
 
-#include "format.h"
 #include "radcam/core/error.h"
+#include "radcam/core/format.h"
 
 namespace radcam {
 

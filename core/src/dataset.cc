@@ -11,9 +11,9 @@
 #include <opencv2/imgcodecs.hpp>
 #include <sstream>
 
-#include "format.h"
 #include "radcam/core/csv.h"
 #include "radcam/core/error.h"
+#include "radcam/core/format.h"
 #include "radcam/core/rigid.h"
 
 namespace radcam {

@@ -2,8 +2,8 @@
 
 #include <cmath>
 
-#include "format.h"
 #include "radcam/core/error.h"
+#include "radcam/core/format.h"
 
 namespace radcam {
 
@@ -21,22 +21,22 @@ bool DecalibrationOptions::IsValid(std::string* why) const {
   for (const auto& r : ranges) {
     const std::string prefix = std::string("decalibration.") + r.axis;
     if (!std::isfinite(r.min) || !std::isfinite(r.max)) {
-      return fail(prefix + "_min_deg/_max_deg must be finite, got [" + detail::Num(r.min) + ", " +
-                  detail::Num(r.max) + "]");
+      return fail(prefix + "_min_deg/_max_deg must be finite, got [" + FormatNumber(r.min) + ", " +
+                  FormatNumber(r.max) + "]");
     }
     if (r.min > r.max) {
-      return fail(prefix + "_min_deg (" + detail::Num(r.min) + ") is greater than " + prefix +
-                  "_max_deg (" + detail::Num(r.max) + ")");
+      return fail(prefix + "_min_deg (" + FormatNumber(r.min) + ") is greater than " + prefix +
+                  "_max_deg (" + FormatNumber(r.max) + ")");
     }
     // Tilt must stay clear of +-90 degrees, where pan and roll are no longer separable.
     if (std::abs(r.min) >= 90 || std::abs(r.max) >= 90) {
-      return fail(prefix + " range [" + detail::Num(r.min) + ", " + detail::Num(r.max) +
+      return fail(prefix + " range [" + FormatNumber(r.min) + ", " + FormatNumber(r.max) +
                   "] degrees must lie inside (-90, 90)");
     }
   }
   if (!(translation_m >= 0) || !std::isfinite(translation_m)) {
     return fail("decalibration.translation_m must be finite and >= 0 metres, got " +
-                detail::Num(translation_m));
+                FormatNumber(translation_m));
   }
   return true;
 }

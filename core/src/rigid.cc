@@ -3,15 +3,15 @@
 #include <Eigen/SVD>
 #include <cmath>
 
-#include "format.h"
 #include "radcam/core/error.h"
+#include "radcam/core/format.h"
 
 namespace radcam {
 namespace {
 
 std::string Element(int row, int col, double value) {
   return "element (" + std::to_string(row) + ", " + std::to_string(col) + ") is " +
-         detail::Num(value);
+         FormatNumber(value);
 }
 
 }  // namespace
@@ -36,12 +36,12 @@ bool IsValidRigidTransform(const Eigen::Matrix4d& T, std::string* why, double to
   const double orthonormality =
       (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
   if (orthonormality > tolerance) {
-    return fail("rotation is not orthonormal: max |R^T R - I| = " + detail::Num(orthonormality) +
-                " (tolerance " + detail::Num(tolerance) + ")");
+    return fail("rotation is not orthonormal: max |R^T R - I| = " + FormatNumber(orthonormality) +
+                " (tolerance " + FormatNumber(tolerance) + ")");
   }
   const double det = R.determinant();
   if (std::abs(det - 1.0) > tolerance) {
-    return fail("rotation has determinant " + detail::Num(det) +
+    return fail("rotation has determinant " + FormatNumber(det) +
                 " (a reflection, not a rotation, when -1)");
   }
   return true;

@@ -4,8 +4,8 @@
 #include <cmath>
 #include <limits>
 
-#include "format.h"
 #include "radcam/core/error.h"
+#include "radcam/core/format.h"
 
 namespace radcam {
 namespace {
@@ -44,12 +44,12 @@ bool RoadSpec::IsValid(std::string* why) const {
   auto positive = [&](const char* name, double v) {
     return (v > 0 && std::isfinite(v))
                ? true
-               : fail(std::string("road.") + name + " must be > 0 metres, got " + detail::Num(v));
+               : fail(std::string("road.") + name + " must be > 0 metres, got " + FormatNumber(v));
   };
   auto non_negative = [&](const char* name, double v) {
     return (v >= 0 && std::isfinite(v))
                ? true
-               : fail(std::string("road.") + name + " must be >= 0 metres, got " + detail::Num(v));
+               : fail(std::string("road.") + name + " must be >= 0 metres, got " + FormatNumber(v));
   };
   if (lanes_per_direction < 1 || lanes_per_direction > 8) {
     return fail("road.lanes_per_direction must be in [1, 8], got " +
@@ -71,12 +71,13 @@ bool RoadSpec::IsValid(std::string* why) const {
       }
       const double half_width = HalfWidthM();
       if (curve_radius_m <= half_width) {
-        return fail("road.curve_radius_m (" + detail::Num(curve_radius_m) +
-                    ") must exceed the half width of the road (" + detail::Num(half_width) + " m)");
+        return fail("road.curve_radius_m (" + FormatNumber(curve_radius_m) +
+                    ") must exceed the half width of the road (" + FormatNumber(half_width) +
+                    " m)");
       }
       if (length_m / curve_radius_m >= 2 * M_PI) {
-        return fail("road.length_m (" + detail::Num(length_m) +
-                    ") closes a full circle of radius " + detail::Num(curve_radius_m));
+        return fail("road.length_m (" + FormatNumber(length_m) +
+                    ") closes a full circle of radius " + FormatNumber(curve_radius_m));
       }
       return true;
     }
@@ -204,7 +205,7 @@ double RoadGeometry::TravelHeadingDeg(Carriageway c, double s) const {
 
 std::vector<double> RoadGeometry::SampleStations(double max_spacing_m) const {
   if (!(max_spacing_m > 0)) {
-    throw Error("SampleStations: spacing must be > 0 metres, got " + detail::Num(max_spacing_m));
+    throw Error("SampleStations: spacing must be > 0 metres, got " + FormatNumber(max_spacing_m));
   }
   std::vector<double> breaks = {0.0, length_m_};
   if (spec_.alignment == Alignment::kPolyline) breaks = vertex_stations_;

@@ -4,8 +4,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "format.h"
 #include "radcam/core/error.h"
+#include "radcam/core/format.h"
 
 namespace radcam {
 namespace {
@@ -59,9 +59,9 @@ Eigen::Vector4d ToWxyz(const Eigen::Quaterniond& q) {
 Eigen::Quaterniond FromWxyz(const Eigen::Vector4d& wxyz) {
   const double norm = wxyz.norm();
   if (!std::isfinite(norm) || norm == 0) {
-    throw Error("quaternion (w, x, y, z) = (" + detail::Num(wxyz[0]) + ", " + detail::Num(wxyz[1]) +
-                ", " + detail::Num(wxyz[2]) + ", " + detail::Num(wxyz[3]) +
-                ") is not a rotation: its norm is " + detail::Num(norm));
+    throw Error("quaternion (w, x, y, z) = (" + FormatNumber(wxyz[0]) + ", " +
+                FormatNumber(wxyz[1]) + ", " + FormatNumber(wxyz[2]) + ", " +
+                FormatNumber(wxyz[3]) + ") is not a rotation: its norm is " + FormatNumber(norm));
   }
   return Eigen::Quaterniond(wxyz[0] / norm, wxyz[1] / norm, wxyz[2] / norm, wxyz[3] / norm);
 }
@@ -94,7 +94,7 @@ Eigen::Quaterniond AverageRotations(const std::vector<Eigen::Quaterniond>& rotat
   for (std::size_t i = 0; i < rotations.size(); ++i) {
     const double w = weights.empty() ? 1.0 : weights[i];
     if (!(w >= 0) || !std::isfinite(w)) {
-      throw Error("AverageRotations: weight " + std::to_string(i) + " is " + detail::Num(w) +
+      throw Error("AverageRotations: weight " + std::to_string(i) + " is " + FormatNumber(w) +
                   ", must be finite and >= 0");
     }
     const Eigen::Vector4d q = ToWxyz(rotations[i].normalized());

@@ -2,18 +2,11 @@
 #include <cstdio>
 #include <string>
 
+#include "radcam/core/format.h"
 #include "radcam/radar_model/radar_options.h"
 
 namespace radcam::radar {
-namespace {
-
-std::string Num(double value) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof(buffer), "%.10g", value);
-  return buffer;
-}
-
-}  // namespace
+namespace {}  // namespace
 
 bool RadarOptions::IsValid(std::string* why) const {
   auto fail = [&](const std::string& message) {
@@ -26,7 +19,7 @@ bool RadarOptions::IsValid(std::string* why) const {
     if (ok && std::isfinite(value)) return true;
     std::string message = "radar." + name + " must be " + condition;
     if (*unit) message += std::string(" ") + unit;
-    return fail(message + ", got " + Num(value));
+    return fail(message + ", got " + FormatNumber(value));
   };
   auto positive = [&](const std::string& name, double v, const char* unit) {
     return check(v > 0, name, "> 0", v, unit);
@@ -43,8 +36,8 @@ bool RadarOptions::IsValid(std::string* why) const {
     return false;
   }
   if (!(min_range_m < max_range_m)) {
-    return fail("radar.min_range_m must be < radar.max_range_m (" + Num(max_range_m) +
-                " metres), got " + Num(min_range_m));
+    return fail("radar.min_range_m must be < radar.max_range_m (" + FormatNumber(max_range_m) +
+                " metres), got " + FormatNumber(min_range_m));
   }
   if (!check(azimuth_fov_deg > 0 && azimuth_fov_deg <= 180, "azimuth_fov_deg", "in (0, 180]",
              azimuth_fov_deg, "degrees")) {

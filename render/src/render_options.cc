@@ -1,4 +1,5 @@
 #include "radcam/render/render_options.h"
+#include "radcam/core/format.h"
 
 #include <algorithm>
 #include <cmath>
@@ -8,16 +9,7 @@
 #include "radcam/core/random.h"
 
 namespace radcam::render {
-namespace {
-
-std::string Num(double v) {
-  std::ostringstream s;
-  s.precision(10);
-  s << v;
-  return s.str();
-}
-
-}  // namespace
+namespace {}  // namespace
 
 std::string_view ToString(Preset p) {
   switch (p) {
@@ -52,40 +44,44 @@ bool RenderOptions::IsValid(std::string* why) const {
     return fail("render.supersampling must be in [1, 4], got " + std::to_string(supersampling));
   }
   if (!std::isfinite(time_of_day_h) || time_of_day_h < 0 || time_of_day_h >= 24) {
-    return fail("render.time_of_day_h must be in [0, 24) hours, got " + Num(time_of_day_h));
+    return fail("render.time_of_day_h must be in [0, 24) hours, got " +
+                FormatNumber(time_of_day_h));
   }
   if (day_of_year < 1 || day_of_year > 366) {
     return fail("render.day_of_year must be in [1, 366], got " + std::to_string(day_of_year));
   }
   if (!in_range(latitude_deg, -90, 90)) {
-    return fail("render.latitude_deg must be in [-90, 90] degrees, got " + Num(latitude_deg));
+    return fail("render.latitude_deg must be in [-90, 90] degrees, got " +
+                FormatNumber(latitude_deg));
   }
   if (!in_range(overcast, 0, 1)) {
-    return fail("render.overcast must be in [0, 1], got " + Num(overcast));
+    return fail("render.overcast must be in [0, 1], got " + FormatNumber(overcast));
   }
   if (!std::isfinite(fog_visibility_m) || !(fog_visibility_m > 0)) {
-    return fail("render.fog_visibility_m must be > 0 metres, got " + Num(fog_visibility_m));
+    return fail("render.fog_visibility_m must be > 0 metres, got " +
+                FormatNumber(fog_visibility_m));
   }
   if (!in_range(exposure_ev, -8, 8)) {
-    return fail("render.exposure_ev must be in [-8, 8] EV, got " + Num(exposure_ev));
+    return fail("render.exposure_ev must be in [-8, 8] EV, got " + FormatNumber(exposure_ev));
   }
   if (!std::isfinite(vignetting) || vignetting < 0 || vignetting >= 1) {
-    return fail("render.vignetting must be in [0, 1), got " + Num(vignetting));
+    return fail("render.vignetting must be in [0, 1), got " + FormatNumber(vignetting));
   }
   if (!in_range(blur_px, 0, 20)) {
-    return fail("render.blur_px must be in [0, 20] pixels, got " + Num(blur_px));
+    return fail("render.blur_px must be in [0, 20] pixels, got " + FormatNumber(blur_px));
   }
   if (!in_range(noise_sigma, 0, 50)) {
-    return fail("render.noise_sigma must be in [0, 50] grey levels, got " + Num(noise_sigma));
+    return fail("render.noise_sigma must be in [0, 50] grey levels, got " +
+                FormatNumber(noise_sigma));
   }
   if (!std::isfinite(vehicle_lights) || vehicle_lights > 100) {
     return fail("render.vehicle_lights must be finite and <= 100 (negative = automatic), got " +
-                Num(vehicle_lights));
+                FormatNumber(vehicle_lights));
   }
   for (std::size_t i = 0; i < gantry_stations_m.size(); ++i) {
     if (!std::isfinite(gantry_stations_m[i])) {
       return fail("render.gantry_stations_m[" + std::to_string(i) + "] must be finite, got " +
-                  Num(gantry_stations_m[i]));
+                  FormatNumber(gantry_stations_m[i]));
     }
   }
   for (std::size_t i = 0; i < vehicle_meshes.size(); ++i) {

@@ -1,4 +1,5 @@
 #include "radcam/scenarios/scenario.h"
+#include "radcam/core/format.h"
 
 #include <cmath>
 #include <filesystem>
@@ -12,12 +13,6 @@
 
 namespace radcam {
 namespace {
-
-std::string Num(double v) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof(buffer), "%.10g", v);
-  return buffer;
-}
 
 Eigen::Matrix3d Rz(double deg) {
   return Eigen::AngleAxisd(deg * M_PI / 180, Eigen::Vector3d::UnitZ()).toRotationMatrix();
@@ -47,14 +42,17 @@ class Checker {
     ok_ = false;
   }
   void Positive(const std::string& key, double v, const char* unit) {
-    if (!(v > 0) || !std::isfinite(v)) Fail(key + " must be > 0 " + unit + ", got " + Num(v));
+    if (!(v > 0) || !std::isfinite(v))
+      Fail(key + " must be > 0 " + unit + ", got " + FormatNumber(v));
   }
   void NonNegative(const std::string& key, double v, const char* unit) {
-    if (!(v >= 0) || !std::isfinite(v)) Fail(key + " must be >= 0 " + unit + ", got " + Num(v));
+    if (!(v >= 0) || !std::isfinite(v))
+      Fail(key + " must be >= 0 " + unit + ", got " + FormatNumber(v));
   }
   void InRange(const std::string& key, double v, double lo, double hi, const char* unit) {
     if (!(v >= lo && v <= hi)) {
-      Fail(key + " must be in [" + Num(lo) + ", " + Num(hi) + "] " + unit + ", got " + Num(v));
+      Fail(key + " must be in [" + FormatNumber(lo) + ", " + FormatNumber(hi) + "] " + unit +
+           ", got " + FormatNumber(v));
     }
   }
   void DefaultOr(const std::string& key, double v, double lo, double hi, const char* unit) {
@@ -231,11 +229,11 @@ bool Scenario::IsValid(std::string* why) const {
     }
     if (t.forward_route.empty() && t.flow_forward_veh_h > 0) {
       c.Fail("traffic.forward_route is empty but traffic.flow_forward_veh_h is " +
-             Num(t.flow_forward_veh_h));
+             FormatNumber(t.flow_forward_veh_h));
     }
     if (t.backward_route.empty() && t.flow_backward_veh_h > 0) {
       c.Fail("traffic.backward_route is empty but traffic.flow_backward_veh_h is " +
-             Num(t.flow_backward_veh_h));
+             FormatNumber(t.flow_backward_veh_h));
     }
   } else if (!t.forward_route.empty() || !t.backward_route.empty()) {
     c.Fail("traffic.forward_route: routes are only for a user network (sumo_net_file)");
@@ -272,7 +270,7 @@ bool Scenario::IsValid(std::string* why) const {
   for (const auto& [key, pose] : {std::pair{"station.camera.pose", cam.pose},
                                   std::pair{"station.radar.pose", s.radar.pose}}) {
     if (s.gantry_height_m + pose.height_m < 0.5) {
-      c.Fail(std::string(key) + ".height_m (" + Num(pose.height_m) +
+      c.Fail(std::string(key) + ".height_m (" + FormatNumber(pose.height_m) +
              ") puts the sensor less than 0.5 m above the road");
     }
     const double half = road.HalfWidthM() + 20;

@@ -1,4 +1,5 @@
 #include "radcam/sim/traffic_simulation.h"
+#include "radcam/core/format.h"
 
 #include <libsumo/Edge.h>
 #include <libsumo/Simulation.h>
@@ -42,12 +43,6 @@ const char* SumoVehicleClass(VehicleClass c) {
   return "passenger";
 }
 
-std::string Num(double v) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof(buffer), "%.9g", v);
-  return buffer;
-}
-
 std::string Quote(const std::string& s) {
   std::string out = "'";
   for (char ch : s) out += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
@@ -77,7 +72,7 @@ std::string ShapeOf(const RoadGeometry& road, double lateral_m, bool reversed) {
   std::string shape;
   for (double s : stations) {
     const Eigen::Vector2d p = road.PointAt(s, lateral_m);
-    shape += (shape.empty() ? "" : " ") + Num(p.x()) + "," + Num(p.y());
+    shape += (shape.empty() ? "" : " ") + FormatNumber(p.x()) + "," + FormatNumber(p.y());
   }
   return shape;
 }
@@ -89,12 +84,6 @@ double TruncatedNormal(Rng& rng, double mean, double sd) {
     v = rng.Normal(mean, sd);
   } while (std::abs(v - mean) > 2 * sd);
   return v;
-}
-
-std::uint64_t Fnv1a(const std::string& s) {
-  std::uint64_t h = 1469598103934665603ull;
-  for (unsigned char ch : s) h = (h ^ ch) * 1099511628211ull;
-  return h;
 }
 
 Eigen::Vector3f HexToLinear(const std::string& hex) {
@@ -155,8 +144,8 @@ SumoInputs WriteSumoInputs(const Scenario& scenario, const std::string& dir, std
   nodes << "<nodes>\n";
   for (const auto& [id, p] :
        {std::pair{"f0", f0}, std::pair{"f1", f1}, std::pair{"b0", b0}, std::pair{"b1", b1}}) {
-    nodes << "  <node id=\"" << id << "\" x=\"" << Num(p.x()) << "\" y=\"" << Num(p.y())
-          << "\" type=\"priority\"/>\n";
+    nodes << "  <node id=\"" << id << "\" x=\"" << FormatNumber(p.x()) << "\" y=\""
+          << FormatNumber(p.y()) << "\" type=\"priority\"/>\n";
   }
   nodes << "</nodes>\n";
   WriteFile(folder / "road.nod.xml", nodes.str());
@@ -164,12 +153,12 @@ SumoInputs WriteSumoInputs(const Scenario& scenario, const std::string& dir, std
   std::ostringstream edges;
   edges << "<edges>\n";
   edges << "  <edge id=\"" << kForwardEdgeId << "\" from=\"f0\" to=\"f1\" numLanes=\"" << lanes
-        << "\" speed=\"" << Num(speed_mps) << "\" width=\"" << Num(scenario.road.lane_width_m)
-        << "\" spreadType=\"center\" shape=\""
+        << "\" speed=\"" << FormatNumber(speed_mps) << "\" width=\""
+        << FormatNumber(scenario.road.lane_width_m) << "\" spreadType=\"center\" shape=\""
         << ShapeOf(road, centre(Carriageway::kForward), false) << "\"/>\n";
   edges << "  <edge id=\"" << kBackwardEdgeId << "\" from=\"b0\" to=\"b1\" numLanes=\"" << lanes
-        << "\" speed=\"" << Num(speed_mps) << "\" width=\"" << Num(scenario.road.lane_width_m)
-        << "\" spreadType=\"center\" shape=\""
+        << "\" speed=\"" << FormatNumber(speed_mps) << "\" width=\""
+        << FormatNumber(scenario.road.lane_width_m) << "\" spreadType=\"center\" shape=\""
         << ShapeOf(road, centre(Carriageway::kBackward), true) << "\"/>\n";
   edges << "</edges>\n";
   WriteFile(folder / "road.edg.xml", edges.str());
@@ -209,19 +198,22 @@ SumoInputs WriteSumoInputs(const Scenario& scenario, const std::string& dir, std
       const double width = TruncatedNormal(rng, spec.width_m, spec.width_sd_m);
       const double height = TruncatedNormal(rng, spec.height_m, spec.height_sd_m);
       routes << "    <vType id=\"" << ToString(vc) << "_" << k << "\" vClass=\""
-             << SumoVehicleClass(vc) << "\" length=\"" << Num(length) << "\" width=\"" << Num(width)
-             << "\" height=\"" << Num(height) << "\" maxSpeed=\"" << Num(spec.max_speed_kmh / 3.6)
-             << "\" speedFactor=\"normc(" << Num(spec.desired_speed_kmh / traffic.speed_limit_kmh)
-             << "," << Num(spec.desired_speed_sd_kmh / traffic.speed_limit_kmh) << ",0.2,3)\"";
+             << SumoVehicleClass(vc) << "\" length=\"" << FormatNumber(length) << "\" width=\""
+             << FormatNumber(width) << "\" height=\"" << FormatNumber(height) << "\" maxSpeed=\""
+             << FormatNumber(spec.max_speed_kmh / 3.6) << "\" speedFactor=\"normc("
+             << FormatNumber(spec.desired_speed_kmh / traffic.speed_limit_kmh) << ","
+             << FormatNumber(spec.desired_speed_sd_kmh / traffic.speed_limit_kmh) << ",0.2,3)\"";
       if (!traffic.car_follow_model.empty()) {
         routes << " carFollowModel=\"" << traffic.car_follow_model << "\"";
       }
-      if (traffic.tau_s >= 0) routes << " tau=\"" << Num(traffic.tau_s) << "\"";
-      if (traffic.sigma >= 0) routes << " sigma=\"" << Num(traffic.sigma) << "\"";
-      if (traffic.accel_mps2 >= 0) routes << " accel=\"" << Num(traffic.accel_mps2) << "\"";
-      if (traffic.decel_mps2 >= 0) routes << " decel=\"" << Num(traffic.decel_mps2) << "\"";
-      routes << " probability=\"" << Num(spec.share / share_sum / traffic.type_variants_per_class)
-             << "\"/>\n";
+      if (traffic.tau_s >= 0) routes << " tau=\"" << FormatNumber(traffic.tau_s) << "\"";
+      if (traffic.sigma >= 0) routes << " sigma=\"" << FormatNumber(traffic.sigma) << "\"";
+      if (traffic.accel_mps2 >= 0)
+        routes << " accel=\"" << FormatNumber(traffic.accel_mps2) << "\"";
+      if (traffic.decel_mps2 >= 0)
+        routes << " decel=\"" << FormatNumber(traffic.decel_mps2) << "\"";
+      routes << " probability=\""
+             << FormatNumber(spec.share / share_sum / traffic.type_variants_per_class) << "\"/>\n";
     }
   }
   routes << "  </vTypeDistribution>\n";
@@ -248,7 +240,7 @@ SumoInputs WriteSumoInputs(const Scenario& scenario, const std::string& dir, std
     const int parts = static_cast<int>(std::ceil(veh_h / 1800.0));
     for (int k = 0; k < parts; ++k) {
       routes << "  <flow id=\"f" << flow_index++ << "\" type=\"mix\" route=\"" << route
-             << "\" begin=\"0\" end=\"1e9\" probability=\"" << Num(veh_h / parts / 3600.0)
+             << "\" begin=\"0\" end=\"1e9\" probability=\"" << FormatNumber(veh_h / parts / 3600.0)
              << "\" departLane=\"random\" departSpeed=\"desired\"/>\n";
     }
   }
@@ -273,7 +265,7 @@ TrafficSimulation::TrafficSimulation(const Scenario& scenario)
                                            "-r",
                                            inputs.route_file,
                                            "--step-length",
-                                           Num(scenario_.traffic.step_length_s),
+                                           FormatNumber(scenario_.traffic.step_length_s),
                                            "--seed",
                                            std::to_string(seed_ % 2147483647),
                                            "--xml-validation",
@@ -359,7 +351,7 @@ WorldState TrafficSimulation::Current() const {
                                    front.y - v.length_m / 2 * std::cos(compass), front.z);
       v.heading_deg = std::remainder(90.0 - compass * 180 / M_PI, 360.0);
       // Appearance from the vehicle's own id, not from when it was first seen.
-      Rng look(Rng::DeriveSeed(seed_, Fnv1a(sumo_id)));
+      Rng look(Rng::DeriveSeed(seed_, HashText(sumo_id)));
       v.colour_rgb = HexToLinear(PickColour(scenario_.traffic.classes.Of(v.vehicle_class), look));
       v.body_variant = static_cast<std::uint32_t>(look.NextU64() >> 33);
       world.vehicles.push_back(v);

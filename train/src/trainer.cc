@@ -1,4 +1,5 @@
 #include "radcam/train/trainer.h"
+#include "radcam/core/format.h"
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -29,12 +30,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
-
-std::string Num(double v) {
-  char b[32];
-  std::snprintf(b, sizeof(b), "%.10g", v);
-  return b;
-}
 
 struct Frame {
   cv::Mat image;       // network size, CV_8UC3 BGR
@@ -372,9 +367,10 @@ void PlotCurves(const fs::path& model) {
                   0.45, colours[k][which], 1, cv::LINE_AA);
     }
   }
-  cv::putText(img,
-              "loss (0 .. " + Num(max_y) + ") against epoch (1 .. " + std::to_string(max_x) + ")",
-              {pad, H - 15}, cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+  cv::putText(
+      img,
+      "loss (0 .. " + FormatNumber(max_y) + ") against epoch (1 .. " + std::to_string(max_x) + ")",
+      {pad, H - 15}, cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
   std::vector<uchar> png;
   cv::imencode(".png", img, png);
   WriteFileAtomically((model / "learning_curves.png").string(),
@@ -538,9 +534,9 @@ bool TrainOptions::IsValid(std::string* why) const {
   if (batch_size < 1)
     return fail("train.batch_size must be >= 1, got " + std::to_string(batch_size));
   if (!(learning_rate > 0) || !std::isfinite(learning_rate))
-    return fail("train.learning_rate must be > 0, got " + Num(learning_rate));
+    return fail("train.learning_rate must be > 0, got " + FormatNumber(learning_rate));
   if (!(lr_factor > 0 && lr_factor <= 1))
-    return fail("train.lr_factor must be in (0, 1], got " + Num(lr_factor));
+    return fail("train.lr_factor must be in (0, 1], got " + FormatNumber(lr_factor));
   if (lr_patience_epochs < 1)
     return fail("train.lr_patience_epochs must be >= 1, got " + std::to_string(lr_patience_epochs));
   if (early_stop_epochs < 1)
@@ -548,9 +544,9 @@ bool TrainOptions::IsValid(std::string* why) const {
   if (loss != "euclidean" && loss != "geodesic")
     return fail("train.loss must be euclidean or geodesic, got '" + loss + "'");
   if (!(geodesic_alpha >= 0))
-    return fail("train.geodesic_alpha must be >= 0, got " + Num(geodesic_alpha));
+    return fail("train.geodesic_alpha must be >= 0, got " + FormatNumber(geodesic_alpha));
   if (!(dropout >= 0 && dropout < 1))
-    return fail("train.dropout must be in [0, 1), got " + Num(dropout));
+    return fail("train.dropout must be in [0, 1), got " + FormatNumber(dropout));
   if (samples_per_frame < 1)
     return fail("train.samples_per_frame must be >= 1, got " + std::to_string(samples_per_frame));
   if (threads < 0) return fail("train.threads must be >= 0, got " + std::to_string(threads));
