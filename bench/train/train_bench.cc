@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   const int steps = argc > 2 ? std::atoi(argv[2]) : 20;
   const int batch = 16;
   torch::set_num_threads(threads);
+  if (!std::getenv("RADCAM_DEFAULT_MALLOC")) radcam::train::KeepFreedMemoryForReuse();
   torch::manual_seed(1);
   radcam::train::CalibNet net;
   net->Initialise(1);

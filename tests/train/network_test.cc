@@ -36,6 +36,32 @@ GTEST_TEST(CalibNet, OutputShapeAndParameterCount) {
   EXPECT_EQ(ParameterCount(*net), 2'483'868);
 }
 
+// The depthwise layer is Conv2d(C, C, 3, groups = C): the same outputs and gradients.
+GTEST_TEST(DepthwiseConv3x3, EqualsGroupedConvolution) {
+  torch::manual_seed(3);
+  for (const int stride : {1, 2}) {
+    const int padding = stride == 1 ? 1 : 0;
+    DepthwiseConv3x3 fast(8, stride, padding);
+    torch::nn::Conv2d reference(
+        torch::nn::Conv2dOptions(8, 8, 3).stride(stride).padding(padding).groups(8).bias(false));
+    {
+      torch::NoGradGuard no_grad;
+      reference->weight.copy_(fast->weight);
+    }
+    const torch::Tensor x = torch::randn({2, 8, 11, 14}, torch::requires_grad());
+    const torch::Tensor x2 = x.detach().clone().requires_grad_(true);
+    const torch::Tensor a = fast->forward(x), b = reference->forward(x2);
+    ASSERT_EQ(a.sizes(), b.sizes());
+    EXPECT_LT((a - b).abs().max().item<double>(), 1e-5);
+    const torch::Tensor upstream = torch::randn(a.sizes());
+    (a * upstream).sum().backward();
+    (b * upstream).sum().backward();
+    EXPECT_LT((x.grad() - x2.grad()).abs().max().item<double>(), 1e-5) << "stride " << stride;
+    EXPECT_LT((fast->weight.grad() - reference->weight.grad()).abs().max().item<double>(), 1e-4)
+        << "stride " << stride;
+  }
+}
+
 GTEST_TEST(CalibNet, OverfitsAHandfulOfSamples) {
   torch::set_num_threads(1);
   torch::manual_seed(1);

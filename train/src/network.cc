@@ -1,5 +1,9 @@
 #include "radcam/train/network.h"
 
+#include <malloc.h>
+
+#include <cmath>
+
 #include "radcam/core/error.h"
 
 namespace radcam::train {
@@ -12,11 +16,15 @@ namespace nn = torch::nn;
 // ((0, 1), (0, 1)) and 'valid', which is the same.
 void ConvBnRelu6(nn::Sequential& s, int in, int out, int kernel, int stride, int groups) {
   if (stride == 2) s->push_back(nn::ZeroPad2d(nn::ZeroPad2dOptions({0, 1, 0, 1})));
-  s->push_back(nn::Conv2d(nn::Conv2dOptions(in, out, kernel)
-                              .stride(stride)
-                              .padding(stride == 2 ? 0 : kernel / 2)
-                              .groups(groups)
-                              .bias(false)));
+  if (groups > 1 && groups == in && in == out && kernel == 3) {
+    s->push_back(DepthwiseConv3x3(in, stride, stride == 2 ? 0 : 1));
+  } else {
+    s->push_back(nn::Conv2d(nn::Conv2dOptions(in, out, kernel)
+                                .stride(stride)
+                                .padding(stride == 2 ? 0 : kernel / 2)
+                                .groups(groups)
+                                .bias(false)));
+  }
   s->push_back(nn::BatchNorm2d(nn::BatchNorm2dOptions(out).eps(1e-3).momentum(0.01)));
   s->push_back(nn::Hardtanh(nn::HardtanhOptions().min_val(0).max_val(6)));  // ReLU6
 }
@@ -33,7 +41,62 @@ void LinearPrelu(nn::Sequential& s, int in, int out) {
 
 int SameStride2(int n) { return (n + 1) / 2; }
 
+// The slice of a padded input that kernel tap (i, j) sees, for an output of h x w.
+torch::Tensor Tap(const torch::Tensor& x, int i, int j, int64_t stride, int64_t h, int64_t w) {
+  return x.slice(2, i, i + stride * (h - 1) + 1, stride)
+      .slice(3, j, j + stride * (w - 1) + 1, stride);
+}
+
+struct DepthwiseFunction : public torch::autograd::Function<DepthwiseFunction> {
+  static torch::Tensor forward(torch::autograd::AutogradContext* ctx, const torch::Tensor& x,
+                               const torch::Tensor& weight, int64_t stride) {
+    const int64_t h = (x.size(2) - 3) / stride + 1, w = (x.size(3) - 3) / stride + 1;
+    const int64_t c = x.size(1);
+    torch::Tensor y = torch::zeros({x.size(0), c, h, w}, x.options());
+    for (int i = 0; i < 3; ++i) {
+      for (int j = 0; j < 3; ++j) {
+        y.addcmul_(Tap(x, i, j, stride, h, w), weight.select(2, i).select(2, j).view({1, c, 1, 1}));
+      }
+    }
+    ctx->save_for_backward({x, weight});
+    ctx->saved_data["stride"] = stride;
+    return y;
+  }
+  static torch::autograd::tensor_list backward(torch::autograd::AutogradContext* ctx,
+                                               torch::autograd::tensor_list grads) {
+    const auto saved = ctx->get_saved_variables();
+    const torch::Tensor &x = saved[0], &weight = saved[1];
+    const int64_t stride = ctx->saved_data["stride"].toInt();
+    const torch::Tensor g = grads[0].contiguous();
+    const int64_t h = g.size(2), w = g.size(3), c = x.size(1);
+    torch::Tensor gx = torch::zeros_like(x), gw = torch::zeros_like(weight);
+    for (int i = 0; i < 3; ++i) {
+      for (int j = 0; j < 3; ++j) {
+        Tap(gx, i, j, stride, h, w)
+            .addcmul_(g, weight.select(2, i).select(2, j).view({1, c, 1, 1}));
+        gw.select(2, i).select(2, j).view({c}).copy_(
+            (g * Tap(x, i, j, stride, h, w)).sum({0, 2, 3}));
+      }
+    }
+    return {gx, gw, torch::Tensor()};
+  }
+};
+
 }  // namespace
+
+DepthwiseConv3x3Impl::DepthwiseConv3x3Impl(int channels, int stride, int padding)
+    : stride_(stride), padding_(padding) {
+  weight = register_parameter("weight", torch::empty({channels, 1, 3, 3}));
+  nn::init::kaiming_uniform_(weight, std::sqrt(5.0));
+}
+
+torch::Tensor DepthwiseConv3x3Impl::forward(const torch::Tensor& input) {
+  namespace F = torch::nn::functional;
+  const torch::Tensor x =
+      padding_ > 0 ? F::pad(input, F::PadFuncOptions({padding_, padding_, padding_, padding_}))
+                   : input;
+  return DepthwiseFunction::apply(x, weight, static_cast<int64_t>(stride_));
+}
 
 CalibNetImpl::CalibNetImpl(const NetworkOptions& o) : options_(o) {
   if (o.width_px < 8 || o.height_px < 8) {
@@ -91,6 +154,8 @@ void CalibNetImpl::Initialise(std::uint64_t seed) {
     if (auto* conv = m->as<nn::Conv2d>()) {
       nn::init::orthogonal_(conv->weight);
       if (conv->bias.defined()) nn::init::zeros_(conv->bias);
+    } else if (auto* depthwise = m->as<DepthwiseConv3x3>()) {
+      nn::init::orthogonal_(depthwise->weight);
     } else if (auto* linear = m->as<nn::Linear>()) {
       nn::init::orthogonal_(linear->weight);
       nn::init::zeros_(linear->bias);
@@ -98,6 +163,12 @@ void CalibNetImpl::Initialise(std::uint64_t seed) {
       nn::init::constant_(prelu->weight, 0.25);
     }
   }
+}
+
+void KeepFreedMemoryForReuse() {
+  mallopt(M_MMAP_MAX, 0);              // large blocks from the heap, not fresh mappings
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);  // do not give freed heap back to the kernel
+  mallopt(M_TOP_PAD, 256 << 20);       // grow the heap in large steps
 }
 
 std::int64_t ParameterCount(const torch::nn::Module& module) {

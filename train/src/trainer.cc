@@ -585,6 +585,7 @@ std::vector<StageSummary> Train(const TrainRequest& req,
         "against a CUDA libtorch through CMAKE_PREFIX_PATH and run on a machine with a GPU)");
   }
   const torch::Device device(o.device == "cuda" ? torch::kCUDA : torch::kCPU);
+  KeepFreedMemoryForReuse();
   torch::set_num_threads(o.threads > 0 ? o.threads
                                        : static_cast<int>(std::thread::hardware_concurrency()));
   const fs::path model(req.out);

@@ -10,6 +10,21 @@
 
 namespace radcam::train {
 
+// A 3x3 depthwise convolution without bias: the function and weights (C x 1 x 3 x 3) of
+// Conv2d(C, C, 3, groups = C), computed as nine shifted, per-channel weighted slices with a
+// hand-written backward. libtorch's CPU backend runs grouped convolutions group by group, which
+// made these three layers most of the network's time.
+class DepthwiseConv3x3Impl : public torch::nn::Module {
+ public:
+  DepthwiseConv3x3Impl(int channels, int stride, int padding);
+  torch::Tensor forward(const torch::Tensor& x);
+  torch::Tensor weight;
+
+ private:
+  int stride_, padding_;
+};
+TORCH_MODULE(DepthwiseConv3x3);
+
 struct NetworkOptions {
   int width_px = 240;  // input size, both streams
   int height_px = 150;
@@ -42,6 +57,11 @@ class CalibNetImpl : public torch::nn::Module {
 TORCH_MODULE(CalibNet);
 
 std::int64_t ParameterCount(const torch::nn::Module& module);
+
+// Makes glibc keep freed memory for reuse instead of returning large blocks to the kernel:
+// libtorch allocates every activation anew, and with glibc's defaults each batch page-faults
+// its tens of megabytes back in (measured: 3x slower training). Call once before training.
+void KeepFreedMemoryForReuse();
 
 // Mean over the batch of ||q - q_hat|| (the paper's loss).
 torch::Tensor EuclideanLoss(const torch::Tensor& q_hat, const torch::Tensor& q);
