@@ -171,6 +171,31 @@ TEST_F(TrainerTest, BadInputGivesClearErrors) {
   }
 }
 
+// --init-from starts from another model's weights: with a vanishing learning rate the new
+// model's first validation loss is the old model's best (up to batch norm's running statistics,
+// which the epoch still updates), unlike a fresh model's.
+TEST_F(TrainerTest, InitFromStartsFromAnotherModel) {
+  TrainRequest a = Request(2);
+  a.stage = Stage::kCoarse;
+  a.options.dropout = 0;
+  const auto first = Train(a, [](const std::string&) {});
+  TrainRequest b = a;
+  b.out = (dir_ / "finetuned").string();
+  b.init_from = a.out;
+  b.options.epochs = 1;
+  b.options.learning_rate = 1e-12;
+  const auto second = Train(b, [](const std::string&) {});
+  EXPECT_NEAR(second[0].best_val_loss, first[0].best_val_loss, 0.005);
+  TrainRequest fresh = b;
+  fresh.out = (dir_ / "fresh").string();
+  fresh.init_from.clear();
+  const auto control = Train(fresh, [](const std::string&) {});
+  EXPECT_GT(std::abs(control[0].best_val_loss - first[0].best_val_loss), 0.02);
+  TrainRequest c = b;
+  c.init_from = (dir_ / "no-such-model").string();
+  EXPECT_NE(ErrorOf(c).find("no coarse.pt in that model folder"), std::string::npos) << ErrorOf(c);
+}
+
 TEST_F(TrainerTest, CorruptCheckpointIsRefused) {
   TrainRequest r = Request(1);
   r.stage = Stage::kCoarse;
