@@ -180,7 +180,13 @@ render::RenderOptions RenderOptionsFor(const Scenario& s) {
       break;
   }
   render::RenderOptions o = render::WithPreset(render::RenderOptions{}, preset);
-  o.time_of_day_h = s.environment.time_of_day_h;
+  const EnvironmentSpec& env = s.environment;
+  o.time_of_day_h = env.time_of_day_h;
+  if (env.fog_visibility_m > 0) o.fog_visibility_m = env.fog_visibility_m;
+  o.exposure_ev = env.exposure_ev;
+  o.noise_sigma = env.noise_sigma;
+  o.blur_px = env.blur_px;
+  o.vignetting = env.vignetting;
   o.scenery_seed =
       Rng::DeriveSeed(s.sampling.seed, 0x5ce0u + static_cast<std::uint64_t>(s.episode));
   return o;

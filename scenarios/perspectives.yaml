@@ -41,6 +41,9 @@ station:
 environment:
   time_of_day_h: {uniform: [7, 18]}
   weather: {choice: [clear, overcast, haze], weights: [3, 2, 1]}
+  exposure_ev: {normal: [0, 0.4], min: -1.2, max: 1.2}
+  noise_sigma: {uniform: [0.5, 3]}
+  blur_px: {choice: [0, 0, 0.5, 1]}
 
 sampling:
   seed: 3

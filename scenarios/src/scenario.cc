@@ -277,7 +277,16 @@ bool Scenario::IsValid(std::string* why) const {
     c.InRange(std::string(key) + ".lateral_m", pose.lateral_m, -half, half, "metres");
   }
 
-  c.InRange("environment.time_of_day_h", environment.time_of_day_h, 0, 24, "hours");
+  const EnvironmentSpec& env = environment;
+  c.InRange("environment.time_of_day_h", env.time_of_day_h, 0, 23.999, "hours");
+  if (env.fog_visibility_m != -1.0) {
+    c.InRange("environment.fog_visibility_m", env.fog_visibility_m, 10, 1e6,
+              "metres (or -1: the weather's)");
+  }
+  c.InRange("environment.exposure_ev", env.exposure_ev, -8, 8, "EV");
+  c.InRange("environment.noise_sigma", env.noise_sigma, 0, 50, "grey levels");
+  c.InRange("environment.blur_px", env.blur_px, 0, 20, "pixels");
+  c.InRange("environment.vignetting", env.vignetting, 0, 0.99, "");
 
   const SamplingSpec& p = sampling;
   c.InRange("sampling.episodes", p.episodes, 1, 1e6, "");

@@ -199,14 +199,26 @@ struct StationSpec {
 enum class Weather { kClear, kOvercast, kHaze, kFog, kRain };
 const std::vector<std::pair<Weather, std::string_view>>& EnumNames(Weather);
 
+// Light, weather and camera effects for the renderer (docs/renderer.md). Like every number in a
+// scenario, each may be a distribution, which is how a family of scenes gets varied looks.
 struct EnvironmentSpec {
   double time_of_day_h = 13.0;  // local solar time, hours
   Weather weather = Weather::kClear;
+  double fog_visibility_m = -1.0;  // meteorological visibility, metres; -1: the weather's
+  double exposure_ev = 0.0;        // exposure compensation, EV
+  double noise_sigma = 1.0;        // sensor noise, 8-bit grey levels
+  double blur_px = 0.0;            // Gaussian blur, pixels
+  double vignetting = 0.15;        // darkening at the corners, 0..1
 
   template <class A>
   void Serialize(A* a) {
     a->Visit("time_of_day_h", &time_of_day_h);
     a->Visit("weather", &weather);
+    a->Visit("fog_visibility_m", &fog_visibility_m);
+    a->Visit("exposure_ev", &exposure_ev);
+    a->Visit("noise_sigma", &noise_sigma);
+    a->Visit("blur_px", &blur_px);
+    a->Visit("vignetting", &vignetting);
   }
 };
 
