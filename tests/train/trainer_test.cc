@@ -9,6 +9,8 @@
 #include "radcam/core/csv.h"
 #include "radcam/core/dataset.h"
 #include "radcam/core/error.h"
+#include "radcam/train/cascade.h"
+#include "radcam/train/model.h"
 
 namespace radcam::train {
 namespace {
@@ -194,6 +196,30 @@ TEST_F(TrainerTest, InitFromStartsFromAnotherModel) {
   TrainRequest c = b;
   c.init_from = (dir_ / "no-such-model").string();
   EXPECT_NE(ErrorOf(c).find("no coarse.pt in that model folder"), std::string::npos) << ErrorOf(c);
+}
+
+TEST_F(TrainerTest, TrainedModelRunsTheCascadeOnAFrame) {
+  TrainRequest r = Request(1);
+  Train(r, [](const std::string&) {});
+  const CascadeModel model = CascadeModel::Load(r.out, 1);
+  EXPECT_TRUE(model.has_fine());
+  EXPECT_EQ(model.sample().width_px, 64);
+  const Dataset d = Dataset::Open(r.val_data.front());
+  const FrameEntry& f = d.frames()[0];
+  std::vector<Eigen::Vector3d> points;
+  for (const auto& p : d.ReadRadar(f)) points.push_back(p.position_m);
+  const CameraModel camera = d.rig(0).camera.Model();
+  const Eigen::Isometry3d H(d.rig(0).T_camera_radar);
+  const auto e = model.Run(d.ReadImage(f), camera, H, points);
+  // The estimate is the cascade formula of method.md with the two predicted corrections.
+  EXPECT_LT(
+      (e.H_fine.matrix() - CascadeEstimate(e.q_coarse, e.q_fine, H).matrix()).cwiseAbs().maxCoeff(),
+      1e-12);
+  EXPECT_NEAR(e.q_coarse.norm(), 1.0, 1e-12);
+  // Deterministic inference.
+  const auto again = model.Run(d.ReadImage(f), camera, H, points);
+  EXPECT_EQ(again.q_fine.coeffs(), e.q_fine.coeffs());
+  EXPECT_THROW(CascadeModel::Load((dir_ / "nothing").string()), Error);
 }
 
 TEST_F(TrainerTest, CorruptCheckpointIsRefused) {

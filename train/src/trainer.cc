@@ -23,7 +23,9 @@
 #include "radcam/core/rigid.h"
 #include "radcam/core/rotation.h"
 #include "radcam/train/cascade.h"
+#include "radcam/train/model.h"
 #include "radcam/train/network.h"
+#include "tensors.h"
 
 namespace radcam::train {
 namespace {
@@ -43,19 +45,6 @@ struct Item {
   cv::Mat radar;        // network size, CV_32F inverse depth
   Eigen::Isometry3d H;  // the extrinsic the radar image was projected with
   Eigen::Quaterniond label;
-};
-
-struct Normalisation {
-  double mean[3] = {0, 0, 0}, stddev[3] = {1, 1, 1};  // per BGR channel, of pixel / 255
-  double radar_scale = 1.0;                           // multiplies inverse depth (1 / metres)
-  template <class A>
-  void Serialize(A* a) {
-    std::vector<double> m(mean, mean + 3), s(stddev, stddev + 3);
-    a->Visit("mean_bgr", &m);
-    a->Visit("std_bgr", &s);
-    a->Visit("radar_scale", &radar_scale);
-    for (int i = 0; i < 3 && m.size() == 3 && s.size() == 3; ++i) mean[i] = m[i], stddev[i] = s[i];
-  }
 };
 
 // Loads every frame of the datasets, in parallel, images resized once to the network size.
@@ -174,20 +163,9 @@ Batch MakeBatch(const std::vector<Frame>& frames, const std::vector<Item>& items
   b.rgb = torch::empty({B, 3, H, W});
   b.radar = torch::empty({B, 1, H, W});
   b.label = torch::empty({B, 4});
-  auto rgb = b.rgb.accessor<float, 4>();
   for (int k = 0; k < B; ++k) {
     const Item& it = items[index[begin + k]];
-    const cv::Mat& image = frames[it.frame].image;
-    for (int v = 0; v < H; ++v) {
-      const cv::Vec3b* row = image.ptr<cv::Vec3b>(v);
-      for (int u = 0; u < W; ++u) {
-        for (int c = 0; c < 3; ++c) {
-          rgb[k][c][v][u] = static_cast<float>((row[u][c] / 255.0 - n.mean[c]) / n.stddev[c]);
-        }
-      }
-    }
-    cv::Mat scaled = it.radar * n.radar_scale;
-    std::memcpy(b.radar[k].data_ptr<float>(), scaled.ptr<float>(), sizeof(float) * H * W);
+    FillInputs(frames[it.frame].image, it.radar, n, b.rgb[k], b.radar[k]);
     const Eigen::Quaterniond q = CanonicalQuaternion(it.label);
     b.label[k] = torch::tensor({static_cast<float>(q.w()), static_cast<float>(q.x()),
                                 static_cast<float>(q.y()), static_cast<float>(q.z())});

@@ -1,0 +1,59 @@
+#pragma once
+
+// A trained model folder (coarse.pt, fine.pt, normalisation.yaml, train.yaml) for inference:
+// the cascade of method.md on one frame. No torch in this header.
+
+#include <Eigen/Geometry>
+#include <memory>
+#include <opencv2/core.hpp>
+#include <string>
+#include <vector>
+
+#include "radcam/core/camera.h"
+#include "radcam/train/sample.h"
+
+namespace radcam::train {
+
+// How images and radar inputs are standardised (computed on the training set).
+struct Normalisation {
+  double mean[3] = {0, 0, 0}, stddev[3] = {1, 1, 1};  // per BGR channel, of pixel / 255
+  double radar_scale = 1.0;                           // multiplies inverse depth (1 / metres)
+  template <class A>
+  void Serialize(A* a) {
+    std::vector<double> m(mean, mean + 3), s(stddev, stddev + 3);
+    a->Visit("mean_bgr", &m);
+    a->Visit("std_bgr", &s);
+    a->Visit("radar_scale", &radar_scale);
+    for (int i = 0; i < 3 && m.size() == 3 && s.size() == 3; ++i) mean[i] = m[i], stddev[i] = s[i];
+  }
+};
+
+class CascadeModel {
+ public:
+  // Throws radcam::Error naming the file that is missing or corrupt.
+  static CascadeModel Load(const std::string& folder, int threads = 0);
+  ~CascadeModel();
+  CascadeModel(CascadeModel&&) noexcept;
+  CascadeModel& operator=(CascadeModel&&) noexcept;
+
+  bool has_fine() const;
+  const SampleOptions& sample() const;
+
+  struct Estimate {
+    Eigen::Quaterniond q_coarse = Eigen::Quaterniond::Identity();
+    Eigen::Quaterniond q_fine = Eigen::Quaterniond::Identity();
+    Eigen::Isometry3d H_coarse = Eigen::Isometry3d::Identity();  // after the coarse correction
+    Eigen::Isometry3d H_fine = Eigen::Isometry3d::Identity();  // after both (= H_coarse if no fine)
+  };
+  // image: the frame as stored, described by `camera`; H_init the extrinsic to correct;
+  // points: the frame's radar detections (radar frame). Re-projects between the stages.
+  Estimate Run(const cv::Mat& image, const CameraModel& camera, const Eigen::Isometry3d& H_init,
+               const std::vector<Eigen::Vector3d>& points) const;
+
+ private:
+  struct Impl;
+  explicit CascadeModel(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace radcam::train
