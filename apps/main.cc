@@ -31,6 +31,7 @@ int main(int argc, char** argv) {
   radcam::apps::AddInspectCommand(app);
   radcam::apps::AddImportCommand(app);
   radcam::apps::AddTrainCommand(app);
+  radcam::apps::AddEvalCommand(app, &exit_code);
 
   try {
     app.parse(argc, argv);

@@ -1,0 +1,72 @@
+// radcam eval --data DIR[,DIR...] --model MODEL --protocol random|static|temporal --out REPORT
+//             [--decalibrations 100] [--window N]... [--seed S] [--check thresholds.yaml]
+
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+#include "commands.h"
+#include "radcam/core/error.h"
+#include "radcam/eval/evaluate.h"
+
+namespace radcam::apps {
+
+void AddEvalCommand(CLI::App& app, int* exit_code) {
+  struct Args {
+    std::vector<std::string> data;
+    std::string model, out, check;
+    eval::EvalOptions options;
+    std::vector<int> windows;
+    long long seed = -1;
+  };
+  auto args = std::make_shared<Args>();
+  CLI::App* cmd =
+      app.add_subcommand("eval", "Evaluate a model with the paper's protocols and write a report");
+  cmd->add_option("--data", args->data, "test dataset folder(s), comma-separated or repeated")
+      ->required();
+  cmd->add_option("--model", args->model, "model folder from radcam train")->required();
+  cmd->add_option("--protocol", args->options.protocol, "random, static or temporal")
+      ->check(CLI::IsMember({"random", "static", "temporal"}));
+  cmd->add_option("--out", args->out, "report folder (report.json, report.md, pictures)")
+      ->required();
+  cmd->add_option("--decalibrations", args->options.decalibrations,
+                  "static/temporal: decalibrations")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--window", args->windows, "temporal: window lengths in frames (repeatable)");
+  cmd->add_option("--seed", args->seed, "seed of the decalibrations")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--threads", args->options.threads, "torch threads (0: all cores)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--check", args->check,
+                  "thresholds YAML: exit 1 listing every metric that is worse");
+  cmd->callback([args, exit_code] {
+    std::vector<std::string> data;
+    for (const auto& v : args->data) {
+      std::stringstream in(v);
+      std::string part;
+      while (std::getline(in, part, ',')) {
+        if (!part.empty()) data.push_back(part);
+      }
+    }
+    eval::EvalOptions o = args->options;
+    if (!args->windows.empty()) o.windows = args->windows;
+    if (args->seed >= 0) o.seed = static_cast<std::uint64_t>(args->seed);
+    const eval::Report report =
+        eval::Evaluate(data, args->model, o, [](const std::string& l) { std::cerr << l << "\n"; });
+    eval::WriteReport(report, args->out);
+    for (const auto& [stage, s] : report.stages) {
+      std::printf("%-8s tilt %.2f  pan %.2f  roll %.2f  total %.2f deg (mean of %ld)\n",
+                  stage.c_str(), s.mean.tilt_deg, s.mean.pan_deg, s.mean.roll_deg, s.mean.total_deg,
+                  s.count);
+    }
+    std::printf("report written to %s\n", args->out.c_str());
+    if (!args->check.empty()) {
+      const auto worse = eval::CheckThresholds(report, args->check);
+      for (const auto& w : worse)
+        std::printf("worse than %s: %s\n", args->check.c_str(), w.c_str());
+      if (!worse.empty()) *exit_code = 1;
+    }
+  });
+}
+
+}  // namespace radcam::apps

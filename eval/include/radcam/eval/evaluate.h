@@ -1,0 +1,51 @@
+#pragma once
+
+// The paper's evaluation protocols (method.md, "Evaluation protocols") on radcam datasets,
+// synthetic or recorded alike, and the report folder they write.
+
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "radcam/core/rotation.h"
+
+namespace radcam::eval {
+
+struct EvalOptions {
+  std::string protocol = "random";  // random | static | temporal
+  int decalibrations = 100;         // static and temporal: decalibrations applied to all frames
+  std::vector<int> windows = {1, 2, 5, 10, 20, 50};  // temporal: consecutive frames averaged
+  std::uint64_t seed = 1;
+  int threads = 0;
+};
+
+// Mean, median and 95th percentile of absolute errors, per axis and total, degrees.
+struct Summary {
+  RotationError mean, median, p95;
+  long count = 0;
+};
+Summary Summarise(const std::vector<RotationError>& errors);
+
+struct Report {
+  std::string protocol, dataset, model;
+  long frames = 0, samples = 0;
+  // initial, coarse, fine: per sample (random) or per decalibration, the mean over its samples
+  // (static, temporal).
+  std::map<std::string, std::vector<RotationError>> errors;
+  std::map<std::string, std::vector<TiltPanRoll>> signed_errors;  // for the histograms
+  std::map<std::string, Summary> stages;
+  std::vector<std::pair<int, Summary>> temporal;  // window length -> fine error after averaging
+};
+
+Report Evaluate(const std::vector<std::string>& data, const std::string& model,
+                const EvalOptions& options, const std::function<void(const std::string&)>& log);
+
+// report.json, report.md and pictures (histograms.png; temporal.png for the temporal protocol).
+void WriteReport(const Report& report, const std::string& folder);
+
+// Every metric worse than its threshold, as "fine.roll 1.62 > 1.50 deg". The YAML names
+// stages and axes: {fine: {tilt: 0.5, pan: 0.5, roll: 1.5, total: 2.0}, coarse: {...}}.
+std::vector<std::string> CheckThresholds(const Report& report, const std::string& thresholds_path);
+
+}  // namespace radcam::eval

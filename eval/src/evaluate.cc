@@ -1,0 +1,342 @@
+#include "radcam/eval/evaluate.h"
+
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <sstream>
+
+#include "radcam/core/config.h"
+#include "radcam/core/csv.h"
+#include "radcam/core/dataset.h"
+#include "radcam/core/decalibration.h"
+#include "radcam/core/error.h"
+#include "radcam/core/format.h"
+#include "radcam/core/rigid.h"
+#include "radcam/train/model.h"
+
+namespace radcam::eval {
+namespace {
+
+namespace fs = std::filesystem;
+const char* kStages[] = {"initial", "coarse", "fine"};
+
+struct Frame {
+  cv::Mat image;
+  CameraModel camera;
+  Eigen::Isometry3d H;
+  std::vector<Eigen::Vector3d> points;
+  int rig = 0;
+};
+
+double Quantile(std::vector<double> v, double q) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  const double pos = q * (v.size() - 1);
+  const std::size_t lo = static_cast<std::size_t>(std::floor(pos));
+  const std::size_t hi = std::min(v.size() - 1, lo + 1);
+  return v[lo] + (pos - lo) * (v[hi] - v[lo]);
+}
+
+RotationError Mean(const std::vector<RotationError>& e) {
+  RotationError m;
+  for (const auto& x : e)
+    m.tilt_deg += x.tilt_deg, m.pan_deg += x.pan_deg, m.roll_deg += x.roll_deg,
+        m.total_deg += x.total_deg;
+  const double n = std::max<std::size_t>(1, e.size());
+  m.tilt_deg /= n, m.pan_deg /= n, m.roll_deg /= n, m.total_deg /= n;
+  return m;
+}
+
+TiltPanRoll Signed(const Eigen::Matrix3d& estimate, const Eigen::Matrix3d& truth) {
+  return TiltPanRollFromRotation(estimate * truth.transpose());
+}
+
+}  // namespace
+
+Summary Summarise(const std::vector<RotationError>& errors) {
+  Summary s;
+  s.count = static_cast<long>(errors.size());
+  s.mean = Mean(errors);
+  for (const auto& [q, out] : {std::pair{0.5, &s.median}, std::pair{0.95, &s.p95}}) {
+    std::vector<double> t, p, r, a;
+    for (const auto& e : errors)
+      t.push_back(e.tilt_deg), p.push_back(e.pan_deg), r.push_back(e.roll_deg),
+          a.push_back(e.total_deg);
+    out->tilt_deg = Quantile(t, q);
+    out->pan_deg = Quantile(p, q);
+    out->roll_deg = Quantile(r, q);
+    out->total_deg = Quantile(a, q);
+  }
+  return s;
+}
+
+Report Evaluate(const std::vector<std::string>& data, const std::string& model_dir,
+                const EvalOptions& o, const std::function<void(const std::string&)>& log) {
+  if (o.protocol != "random" && o.protocol != "static" && o.protocol != "temporal") {
+    throw Error("--protocol must be random, static or temporal, got '" + o.protocol + "'");
+  }
+  if (o.decalibrations < 1)
+    throw Error("--decalibrations must be >= 1, got " + std::to_string(o.decalibrations));
+  const train::CascadeModel model = train::CascadeModel::Load(model_dir, o.threads);
+  const Dataset d = Dataset::Open(data);
+  if (d.frames().empty()) throw Error(data.front() + ": no frames to evaluate");
+  std::vector<Frame> frames;
+  for (const FrameEntry& e : d.frames()) {
+    Frame f;
+    const RigRecord& rig = d.rig(e.rig_id);
+    f.camera = rig.camera.Model();
+    f.H = ToRigidTransform(rig.T_camera_radar, "T_camera_radar");
+    f.image = d.ReadImage(e);
+    for (const RadarRecord& r : d.ReadRadar(e)) f.points.push_back(r.position_m);
+    f.rig = e.rig_id;
+    frames.push_back(std::move(f));
+  }
+  Report rep;
+  rep.protocol = o.protocol;
+  rep.dataset = data.front();
+  rep.model = model_dir;
+  rep.frames = static_cast<long>(frames.size());
+  const train::SampleOptions& so = model.sample();
+  const train::SampleBuilder builder(so);
+
+  auto record = [&](const std::string& stage, const Eigen::Matrix3d& est,
+                    const Eigen::Matrix3d& truth, std::vector<RotationError>* into) {
+    into->push_back(RotationErrorDeg(est, truth));
+    rep.signed_errors[stage].push_back(Signed(est, truth));
+  };
+  if (o.protocol == "random") {
+    for (std::size_t i = 0; i < frames.size(); ++i) {
+      const Frame& f = frames[i];
+      Rng rng(Rng::DeriveSeed(o.seed, i));
+      const auto s = builder.Build(cv::Mat(), f.camera, f.H, f.points, rng);
+      if (!s) continue;
+      const Eigen::Isometry3d H_init = Decalibrate(s->decalibration, f.H);
+      const auto e = model.Run(f.image, f.camera, H_init, f.points);
+      record("initial", H_init.linear(), f.H.linear(), &rep.errors["initial"]);
+      record("coarse", e.H_coarse.linear(), f.H.linear(), &rep.errors["coarse"]);
+      record("fine", e.H_fine.linear(), f.H.linear(), &rep.errors["fine"]);
+      ++rep.samples;
+    }
+  } else {
+    DecalibrationSampler sampler(so.decalibration, Rng::DeriveSeed(o.seed, 77));
+    std::map<int, std::vector<RotationError>> window_errors;
+    for (int k = 0; k < o.decalibrations; ++k) {
+      const Decalibration dec = sampler.Sample();
+      std::map<std::string, std::vector<RotationError>> per;
+      std::vector<std::pair<int, Eigen::Quaterniond>> corrections;  // (rig, total correction)
+      for (const Frame& f : frames) {
+        const Eigen::Isometry3d H_init = Decalibrate(dec, f.H);
+        int projected = 0;
+        train::RadarImage(f.camera.Rescaled(so.width_px, so.height_px), H_init, f.points,
+                          &projected);
+        if (projected < so.min_projected) continue;
+        const auto e = model.Run(f.image, f.camera, H_init, f.points);
+        per["initial"].push_back(RotationErrorDeg(H_init.linear(), f.H.linear()));
+        per["coarse"].push_back(RotationErrorDeg(e.H_coarse.linear(), f.H.linear()));
+        per["fine"].push_back(RotationErrorDeg(e.H_fine.linear(), f.H.linear()));
+        corrections.emplace_back(
+            f.rig, Eigen::Quaterniond(e.H_fine.linear() * H_init.linear().transpose()));
+        ++rep.samples;
+      }
+      if (per["initial"].empty()) continue;
+      // The error of a decalibration is the mean over its samples (the paper), per axis.
+      for (const char* stage : kStages) {
+        rep.errors[stage].push_back(Mean(per[stage]));
+        rep.signed_errors[stage].push_back({});
+      }
+      if (o.protocol == "temporal") {
+        // Average the corrections of consecutive frames of one rig; apply the average to H_init.
+        for (int w : o.windows) {
+          for (std::size_t start = 0; start + w <= corrections.size(); start += w) {
+            if (corrections[start].first != corrections[start + w - 1].first) continue;
+            std::vector<Eigen::Quaterniond> window;
+            for (int j = 0; j < w; ++j) window.push_back(corrections[start + j].second);
+            const Eigen::Quaterniond avg = AverageRotations(window);
+            // avg should undo R_dec: the residual error is avg * R_dec.
+            const Eigen::Matrix3d residual =
+                avg.toRotationMatrix() * RotationFromTiltPanRoll(dec.angles);
+            window_errors[w].push_back(RotationErrorDeg(residual, Eigen::Matrix3d::Identity()));
+          }
+        }
+      }
+      log("decalibration " + std::to_string(k + 1) + "/" + std::to_string(o.decalibrations) +
+          ": fine total " + FormatNumber(rep.errors["fine"].back().total_deg) + " deg over " +
+          std::to_string(per["fine"].size()) + " samples");
+    }
+    for (const auto& [w, errs] : window_errors) rep.temporal.emplace_back(w, Summarise(errs));
+  }
+  if (rep.samples == 0) {
+    throw Error(data.front() + ": no sample keeps " + std::to_string(so.min_projected) +
+                " detections in the image under any decalibration tried");
+  }
+  for (const char* stage : kStages) rep.stages[stage] = Summarise(rep.errors[stage]);
+  return rep;
+}
+
+namespace {
+
+nlohmann::json Json(const RotationError& e) {
+  return {{"tilt", e.tilt_deg}, {"pan", e.pan_deg}, {"roll", e.roll_deg}, {"total", e.total_deg}};
+}
+
+void Histograms(const Report& rep, const fs::path& path) {
+  // Signed error per axis, initial (grey) against fine (blue), like the paper's Fig. 3.
+  const int panel_w = 300, panel_h = 200, pad = 30;
+  cv::Mat img(panel_h + 2 * pad, 3 * panel_w, CV_8UC3, cv::Scalar(255, 255, 255));
+  const char* axes[] = {"tilt", "pan", "roll"};
+  for (int a = 0; a < 3; ++a) {
+    const double range = a == 2 ? 6.0 : 12.0;  // degrees either side
+    const int bins = 48;
+    std::vector<int> counts[2] = {std::vector<int>(bins), std::vector<int>(bins)};
+    int peak = 1;
+    for (int s = 0; s < 2; ++s) {
+      const auto it = rep.signed_errors.find(s == 0 ? "initial" : "fine");
+      if (it == rep.signed_errors.end()) continue;
+      for (const TiltPanRoll& e : it->second) {
+        const double v = a == 0 ? e.tilt_deg : a == 1 ? e.pan_deg : e.roll_deg;
+        const int b = static_cast<int>((v + range) / (2 * range) * bins);
+        if (b >= 0 && b < bins) peak = std::max(peak, ++counts[s][b]);
+      }
+    }
+    const int x0 = a * panel_w + 10, y0 = pad + panel_h;
+    for (int s = 0; s < 2; ++s) {
+      for (int b = 0; b < bins; ++b) {
+        const int h = counts[s][b] * (panel_h - 10) / peak;
+        const int x = x0 + b * (panel_w - 20) / bins;
+        cv::rectangle(img, {x + s * 2, y0 - h}, {x + (panel_w - 20) / bins - 1, y0},
+                      s == 0 ? cv::Scalar(170, 170, 170) : cv::Scalar(200, 90, 20), cv::FILLED);
+      }
+    }
+    cv::line(img, {x0, y0}, {x0 + panel_w - 20, y0}, cv::Scalar(0, 0, 0));
+    cv::putText(img,
+                std::string(axes[a]) + " error, -" + FormatNumber(range) + ".." +
+                    FormatNumber(range) + " deg",
+                {x0, pad - 10}, cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0), 1,
+                cv::LINE_AA);
+  }
+  cv::putText(img, "grey: initial   blue: after the cascade", {10, panel_h + 2 * pad - 8},
+              cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+  std::vector<uchar> png;
+  cv::imencode(".png", img, png);
+  WriteFileAtomically(path.string(), std::string(png.begin(), png.end()));
+}
+
+}  // namespace
+
+void WriteReport(const Report& rep, const std::string& folder) {
+  const fs::path dir(folder);
+  fs::create_directories(dir);
+  nlohmann::json j;
+  j["protocol"] = rep.protocol;
+  j["dataset"] = rep.dataset;
+  j["model"] = rep.model;
+  j["frames"] = rep.frames;
+  j["samples"] = rep.samples;
+  for (const auto& [stage, s] : rep.stages) {
+    j["stages"][stage] = Json(s.mean);
+    j["medians"][stage] = Json(s.median);
+    j["p95"][stage] = Json(s.p95);
+    j["counts"][stage] = s.count;
+  }
+  for (const auto& [w, s] : rep.temporal)
+    j["temporal"].push_back({{"window", w}, {"fine", Json(s.mean)}});
+  WriteFileAtomically((dir / "report.json").string(), j.dump(2) + "\n");
+
+  std::ostringstream md;
+  char line[256];
+  md << "# radcam evaluation: " << rep.protocol << " protocol\n\n";
+  md << "Dataset `" << rep.dataset << "`, model `" << rep.model << "`: " << rep.frames
+     << " frames, " << rep.samples << " samples"
+     << (rep.protocol == "random" ? "" : ", errors per decalibration = mean over its samples")
+     << ".\n\nMean absolute error, degrees:\n\n| stage | tilt | pan | roll | total "
+        "|\n|---|---|---|---|---|\n";
+  for (const char* stage : kStages) {
+    const auto it = rep.stages.find(stage);
+    if (it == rep.stages.end()) continue;
+    const RotationError& m = it->second.mean;
+    std::snprintf(line, sizeof(line), "| %s | %.2f | %.2f | %.2f | %.2f |\n", stage, m.tilt_deg,
+                  m.pan_deg, m.roll_deg, m.total_deg);
+    md << line;
+  }
+  md << "\nThe paper (test set T1, random protocol): initial 4.45 / 4.95 / 2.52 / 7.90, coarse "
+        "0.46 / 0.81 / "
+        "2.43 / 2.78, fine 0.21 / 0.32 / 1.32 / 1.45; static protocol, fine: 0.21 / 0.35 / "
+        "1.33.\n\n";
+  md << "Median and 95th percentile:\n\n| stage | median tilt / pan / roll / total | p95 tilt / "
+        "pan / roll / total |\n|---|---|---|\n";
+  for (const char* stage : kStages) {
+    const auto it = rep.stages.find(stage);
+    if (it == rep.stages.end()) continue;
+    const auto& s = it->second;
+    std::snprintf(line, sizeof(line),
+                  "| %s | %.2f / %.2f / %.2f / %.2f | %.2f / %.2f / %.2f / %.2f |\n", stage,
+                  s.median.tilt_deg, s.median.pan_deg, s.median.roll_deg, s.median.total_deg,
+                  s.p95.tilt_deg, s.p95.pan_deg, s.p95.roll_deg, s.p95.total_deg);
+    md << line;
+  }
+  if (!rep.temporal.empty()) {
+    md << "\nTemporal averaging (fine corrections of consecutive frames averaged), mean error:\n\n"
+          "| window | tilt | pan | roll | total |\n|---|---|---|---|---|\n";
+    for (const auto& [w, s] : rep.temporal) {
+      std::snprintf(line, sizeof(line), "| %d | %.2f | %.2f | %.2f | %.2f |\n", w, s.mean.tilt_deg,
+                    s.mean.pan_deg, s.mean.roll_deg, s.mean.total_deg);
+      md << line;
+    }
+  }
+  if (rep.protocol == "random") md << "\n![Error histograms](histograms.png)\n";
+  WriteFileAtomically((dir / "report.md").string(), md.str());
+  if (rep.protocol == "random") Histograms(rep, dir / "histograms.png");
+}
+
+namespace {
+
+struct Axes {
+  double tilt = -1, pan = -1, roll = -1, total = -1;  // -1: not checked
+  template <class A>
+  void Serialize(A* a) {
+    a->Visit("tilt", &tilt);
+    a->Visit("pan", &pan);
+    a->Visit("roll", &roll);
+    a->Visit("total", &total);
+  }
+};
+struct Thresholds {
+  Axes initial, coarse, fine;
+  template <class A>
+  void Serialize(A* a) {
+    a->Visit("initial", &initial);
+    a->Visit("coarse", &coarse);
+    a->Visit("fine", &fine);
+  }
+};
+
+}  // namespace
+
+std::vector<std::string> CheckThresholds(const Report& rep, const std::string& path) {
+  Thresholds t;
+  ConfigDocument::FromFile(path).Read(&t);
+  std::vector<std::string> worse;
+  for (const auto& [stage, axes] : {std::pair{"initial", t.initial}, std::pair{"coarse", t.coarse},
+                                    std::pair{"fine", t.fine}}) {
+    const auto it = rep.stages.find(stage);
+    if (it == rep.stages.end()) continue;
+    const RotationError& m = it->second.mean;
+    for (const auto& [axis, limit, value] :
+         {std::tuple{"tilt", axes.tilt, m.tilt_deg}, std::tuple{"pan", axes.pan, m.pan_deg},
+          std::tuple{"roll", axes.roll, m.roll_deg},
+          std::tuple{"total", axes.total, m.total_deg}}) {
+      if (limit >= 0 && value > limit) {
+        char line[128];
+        std::snprintf(line, sizeof(line), "%s.%s %.3f > %.3f deg", stage, axis, value, limit);
+        worse.push_back(line);
+      }
+    }
+  }
+  return worse;
+}
+
+}  // namespace radcam::eval

@@ -1,0 +1,176 @@
+#include "radcam/eval/evaluate.h"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "radcam/core/dataset.h"
+#include "radcam/core/error.h"
+#include "radcam/train/trainer.h"
+
+namespace radcam::eval {
+namespace {
+
+namespace fs = std::filesystem;
+
+RotationError E(double t, double p, double r, double total) { return {t, p, r, total}; }
+
+GTEST_TEST(Metrics, SummaryOfConstructedErrors) {
+  const Summary s =
+      Summarise({E(1, 2, 3, 4), E(3, 2, 1, 4), E(2, 8, 2, 10), E(2, 0, 2, 2), E(7, 3, 2, 5)});
+  EXPECT_EQ(s.count, 5);
+  EXPECT_DOUBLE_EQ(s.mean.tilt_deg, 3.0);
+  EXPECT_DOUBLE_EQ(s.mean.pan_deg, 3.0);
+  EXPECT_DOUBLE_EQ(s.mean.total_deg, 5.0);
+  EXPECT_DOUBLE_EQ(s.median.tilt_deg, 2.0);
+  EXPECT_DOUBLE_EQ(s.median.total_deg, 4.0);
+  // p95 of pan {0, 2, 2, 3, 8}: position 0.95 * 4 = 3.8, so 3 + 0.8 * (8 - 3).
+  EXPECT_NEAR(s.p95.pan_deg, 7.0, 1e-12);
+  // Known tilt / pan / roll errors give exactly those numbers.
+  const Eigen::Matrix3d truth = RotationFromTiltPanRoll({-80, 1, 0});
+  const RotationError e =
+      RotationErrorDeg(RotationFromTiltPanRoll({0.5, -0.25, 1.5}) * truth, truth);
+  EXPECT_NEAR(e.tilt_deg, 0.5, 1e-12);
+  EXPECT_NEAR(e.pan_deg, 0.25, 1e-12);
+  EXPECT_NEAR(e.roll_deg, 1.5, 1e-12);
+}
+
+// Noisy per-frame corrections around a true one converge to it as the window grows.
+GTEST_TEST(Temporal, AveragingConvergesWithTheWindow) {
+  const Eigen::Quaterniond truth(RotationFromTiltPanRoll({4, -3, 2}));
+  Rng rng(5);
+  std::vector<Eigen::Quaterniond> frames;
+  for (int i = 0; i < 2000; ++i) {
+    frames.push_back(truth * Eigen::Quaterniond(RotationFromTiltPanRoll(
+                                 {rng.Normal(0, 1), rng.Normal(0, 1), rng.Normal(0, 2)})));
+  }
+  double previous = 1e9;
+  for (int w : {1, 4, 16, 64}) {
+    double sum = 0;
+    int n = 0;
+    for (std::size_t s = 0; s + w <= frames.size(); s += w, ++n) {
+      const std::vector<Eigen::Quaterniond> window(frames.begin() + s, frames.begin() + s + w);
+      sum += TotalAngleDeg(AverageRotations(window) * truth.conjugate());
+    }
+    const double mean = sum / n;
+    EXPECT_LT(mean, previous * 0.6) << "window " << w;  // ~1/sqrt(4) per step
+    previous = mean;
+  }
+  EXPECT_LT(previous, 0.5);
+}
+
+class EvalTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("radcam_eval_test_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string MakeDataset(const std::string& name, int frames, std::uint64_t seed) {
+    const fs::path out = dir_ / name;
+    DatasetInfo info;
+    info.fingerprint = name;
+    DatasetWriter w(out.string(), info);
+    RigRecord rig;
+    rig.camera =
+        CameraRecord::From(CameraModel::FromFocalLength(25, 5.86, 1920, 1200).Rescaled(96, 60));
+    rig.T_camera_radar.topLeftCorner<3, 3>() << 0, -1, 0, 0, 0, -1, 1, 0, 0;
+    w.PutRig(rig);
+    Rng rng(seed);
+    for (int f = 0; f < frames; ++f) {
+      cv::Mat image(60, 96, CV_8UC3);
+      cv::randu(image, 0, 255);
+      std::vector<RadarRecord> radar(40);
+      for (auto& r : radar)
+        r.position_m = {rng.Uniform(60, 200), rng.Uniform(-6, 6), rng.Uniform(-2, 1)};
+      w.WriteFrame({"f" + std::to_string(f), 1.0 * f, 0, "", "", "", ""}, image, radar, nullptr);
+    }
+    return out.string();
+  }
+  std::string TinyModel() {
+    train::TrainRequest r;
+    r.train_data = {MakeDataset("train", 8, 1)};
+    r.val_data = {MakeDataset("val", 4, 2)};
+    r.out = (dir_ / "model").string();
+    r.options.epochs = 1;
+    r.options.batch_size = 4;
+    r.options.threads = 1;
+    r.options.sample.width_px = 64;
+    r.options.sample.height_px = 40;
+    train::Train(r, [](const std::string&) {});
+    return r.out;
+  }
+  fs::path dir_;
+};
+
+TEST_F(EvalTest, RandomProtocolWritesTheWholeReport) {
+  const std::string model = TinyModel();
+  const std::string test = MakeDataset("test", 6, 3);
+  EvalOptions o;
+  o.threads = 1;
+  const Report r = Evaluate({test}, model, o, [](const std::string&) {});
+  EXPECT_EQ(r.frames, 6);
+  EXPECT_EQ(r.samples, 6);
+  EXPECT_EQ(r.errors.at("fine").size(), 6u);
+  const fs::path out = dir_ / "report";
+  WriteReport(r, out.string());
+  for (const char* f : {"report.json", "report.md", "histograms.png"})
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  std::ifstream in(out / "report.json");
+  const nlohmann::json j = nlohmann::json::parse(in);
+  EXPECT_EQ(j["protocol"], "random");
+  EXPECT_EQ(j["samples"], 6);
+  for (const char* stage : {"initial", "coarse", "fine"}) {
+    for (const char* axis : {"tilt", "pan", "roll", "total"}) {
+      EXPECT_TRUE(j["stages"][stage][axis].is_number()) << stage << "." << axis;
+      EXPECT_TRUE(j["medians"][stage][axis].is_number());
+      EXPECT_TRUE(j["p95"][stage][axis].is_number());
+    }
+  }
+  // The initial error is the sampled decalibration's: a few degrees, as drawn.
+  EXPECT_GT(j["stages"]["initial"]["total"].get<double>(), 1.0);
+  EXPECT_LT(j["stages"]["initial"]["total"].get<double>(), 15.0);
+}
+
+TEST_F(EvalTest, StaticAndTemporalProtocolsAverageOverSamples) {
+  const std::string model = TinyModel();
+  const std::string test = MakeDataset("test", 8, 3);
+  EvalOptions o;
+  o.threads = 1;
+  o.protocol = "temporal";
+  o.decalibrations = 3;
+  o.windows = {1, 4};
+  const Report r = Evaluate({test}, model, o, [](const std::string&) {});
+  // One error per decalibration, each the mean over its samples.
+  ASSERT_EQ(r.errors.at("initial").size(), 3u);
+  EXPECT_EQ(r.samples, 24);
+  ASSERT_EQ(r.temporal.size(), 2u);
+  EXPECT_EQ(r.temporal[0].first, 1);
+  EXPECT_EQ(r.temporal[0].second.count, 24);  // 3 decalibrations x 8 windows of one frame
+  EXPECT_EQ(r.temporal[1].second.count, 6);   // 3 x 2 windows of four frames
+  WriteReport(r, (dir_ / "report").string());
+  EXPECT_TRUE(fs::exists(dir_ / "report/report.md"));
+}
+
+TEST_F(EvalTest, ThresholdsListEveryWorseMetric) {
+  Report r;
+  r.stages["fine"] = Summarise({E(0.3, 0.4, 1.6, 1.8)});
+  r.stages["coarse"] = Summarise({E(0.5, 0.9, 2.4, 2.9)});
+  const fs::path t = dir_ / "thresholds.yaml";
+  std::ofstream(t) << "fine: {tilt: 0.5, pan: 0.5, roll: 1.5, total: 2.0}\ncoarse: {total: 3.0}\n";
+  EXPECT_EQ(CheckThresholds(r, t.string()),
+            (std::vector<std::string>{"fine.roll 1.600 > 1.500 deg"}));
+  std::ofstream(t, std::ios::trunc) << "fine: {roll: 2.0}\n";
+  EXPECT_TRUE(CheckThresholds(r, t.string()).empty());
+  std::ofstream(t, std::ios::trunc) << "fine: {rol: 2.0}\n";
+  EXPECT_THROW(CheckThresholds(r, t.string()), Error);
+}
+
+}  // namespace
+}  // namespace radcam::eval
