@@ -32,6 +32,7 @@ int main(int argc, char** argv) {
   radcam::apps::AddImportCommand(app);
   radcam::apps::AddTrainCommand(app);
   radcam::apps::AddEvalCommand(app, &exit_code);
+  radcam::apps::AddCalibrateCommand(app);
 
   try {
     app.parse(argc, argv);

@@ -15,6 +15,7 @@
 #include "radcam/core/decalibration.h"
 #include "radcam/core/error.h"
 #include "radcam/core/format.h"
+#include "radcam/core/projection.h"
 #include "radcam/core/rigid.h"
 #include "radcam/train/model.h"
 
@@ -53,6 +54,33 @@ RotationError Mean(const std::vector<RotationError>& e) {
 
 TiltPanRoll Signed(const Eigen::Matrix3d& estimate, const Eigen::Matrix3d& truth) {
   return TiltPanRollFromRotation(estimate * truth.transpose());
+}
+
+// One sample as the paper's Fig. 5 shows it: initial | coarse | fine, each with the detections
+// through the true extrinsic in blue and through that stage's in yellow.
+cv::Mat Overlay(const Frame& f, const Eigen::Isometry3d& H_init, const Eigen::Isometry3d& H_coarse,
+                const Eigen::Isometry3d& H_fine) {
+  std::vector<cv::Mat> panels;
+  const int r = std::max(2, f.image.cols / 160);
+  for (const auto& [name, H] :
+       {std::pair{"initial", H_init}, std::pair{"coarse", H_coarse}, std::pair{"fine", H_fine}}) {
+    cv::Mat p = f.image.clone();
+    for (const Eigen::Vector3d& x : f.points) {
+      const Projection truth = ProjectPoint(f.camera, f.H, x), est = ProjectPoint(f.camera, H, x);
+      if (truth.in_image)
+        cv::circle(p, {int(std::lround(truth.uv.x())), int(std::lround(truth.uv.y()))}, r,
+                   cv::Scalar(255, 90, 0), cv::FILLED);
+      if (est.in_image)
+        cv::circle(p, {int(std::lround(est.uv.x())), int(std::lround(est.uv.y()))}, r,
+                   cv::Scalar(0, 220, 255), cv::FILLED);
+    }
+    cv::putText(p, name, {6, 16}, cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(255, 255, 255), 1,
+                cv::LINE_AA);
+    panels.push_back(p);
+  }
+  cv::Mat row;
+  cv::hconcat(panels, row);
+  return row;
 }
 
 }  // namespace
@@ -116,6 +144,7 @@ Report Evaluate(const std::vector<std::string>& data, const std::string& model_d
       if (!s) continue;
       const Eigen::Isometry3d H_init = Decalibrate(s->decalibration, f.H);
       const auto e = model.Run(f.image, f.camera, H_init, f.points);
+      if (rep.overlays.size() < 3) rep.overlays.push_back(Overlay(f, H_init, e.H_coarse, e.H_fine));
       record("initial", H_init.linear(), f.H.linear(), &rep.errors["initial"]);
       record("coarse", e.H_coarse.linear(), f.H.linear(), &rep.errors["coarse"]);
       record("fine", e.H_fine.linear(), f.H.linear(), &rep.errors["fine"]);
@@ -290,6 +319,110 @@ void WriteReport(const Report& rep, const std::string& folder) {
   if (rep.protocol == "random") md << "\n![Error histograms](histograms.png)\n";
   WriteFileAtomically((dir / "report.md").string(), md.str());
   if (rep.protocol == "random") Histograms(rep, dir / "histograms.png");
+  for (std::size_t i = 0; i < rep.overlays.size(); ++i) {
+    std::vector<uchar> png;
+    cv::imencode(".png", rep.overlays[i], png);
+    WriteFileAtomically((dir / ("overlay-" + std::to_string(i) + ".png")).string(),
+                        std::string(png.begin(), png.end()));
+  }
+  if (rep.protocol != "random") {
+    // Per-decalibration errors (static) and error against window length (temporal) as a table
+    // file for plotting, one row each.
+    std::string csv =
+        "decalibration,initial_total_deg,coarse_total_deg,fine_total_deg,fine_tilt_deg,fine_pan_"
+        "deg,fine_roll_deg\n";
+    const auto& fine = rep.errors.at("fine");
+    for (std::size_t k = 0; k < fine.size(); ++k) {
+      char line[160];
+      std::snprintf(line, sizeof(line), "%zu,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f\n", k,
+                    rep.errors.at("initial")[k].total_deg, rep.errors.at("coarse")[k].total_deg,
+                    fine[k].total_deg, fine[k].tilt_deg, fine[k].pan_deg, fine[k].roll_deg);
+      csv += line;
+    }
+    WriteFileAtomically((dir / "per_decalibration.csv").string(), csv);
+  }
+}
+
+Calibration Calibrate(const std::vector<std::string>& data, const std::string& model_dir,
+                      const Eigen::Isometry3d* current, int threads,
+                      const std::function<void(const std::string&)>& log) {
+  const train::CascadeModel model = train::CascadeModel::Load(model_dir, threads);
+  const Dataset d = Dataset::Open(data);
+  if (d.frames().empty()) throw Error(data.front() + ": no frames to calibrate with");
+  if (d.info().rigs.size() != 1) {
+    throw Error(data.front() + ": calibrate needs the frames of one station (one rig), found " +
+                std::to_string(d.info().rigs.size()));
+  }
+  const RigRecord& rig = d.info().rigs.front();
+  Calibration c;
+  c.has_truth = d.info().source == DatasetSource::kSynthetic;
+  const Eigen::Isometry3d truth = ToRigidTransform(rig.T_camera_radar, "T_camera_radar");
+  c.initial = current ? *current : truth;
+  const CameraModel camera = rig.camera.Model();
+  std::vector<Eigen::Quaterniond> corrections;
+  for (const FrameEntry& e : d.frames()) {
+    std::vector<Eigen::Vector3d> points;
+    for (const RadarRecord& r : d.ReadRadar(e)) points.push_back(r.position_m);
+    int projected = 0;
+    train::RadarImage(camera.Rescaled(model.sample().width_px, model.sample().height_px), c.initial,
+                      points, &projected);
+    if (projected < model.sample().min_projected) continue;  // the network was trained on >= this
+    const auto est = model.Run(d.ReadImage(e), camera, c.initial, points);
+    corrections.emplace_back(est.H_fine.linear() * c.initial.linear().transpose());
+  }
+  if (corrections.empty()) {
+    throw Error(data.front() + ": no frame has " + std::to_string(model.sample().min_projected) +
+                " detections in the image with the given extrinsic");
+  }
+  const Eigen::Quaterniond avg = AverageRotations(corrections);
+  for (const auto& q : corrections) {
+    const double dev = TotalAngleDeg(q * avg.conjugate());
+    c.spread_mean_deg += dev / corrections.size();
+    c.spread_max_deg = std::max(c.spread_max_deg, dev);
+  }
+  c.frames_used = static_cast<long>(corrections.size());
+  c.correction = TiltPanRollFromRotation(avg.toRotationMatrix());
+  Eigen::Isometry3d correction = Eigen::Isometry3d::Identity();
+  correction.linear() = avg.toRotationMatrix();
+  c.T_camera_radar = correction * c.initial;
+  if (c.has_truth) {
+    c.initial_error = RotationErrorDeg(c.initial.linear(), truth.linear());
+    c.corrected_error = RotationErrorDeg(c.T_camera_radar.linear(), truth.linear());
+  }
+  log("calibrate: " + std::to_string(c.frames_used) + " of " + std::to_string(d.frames().size()) +
+      " frames used");
+  return c;
+}
+
+namespace {
+
+struct CalibrationFile {
+  Eigen::Matrix4d T_camera_radar, initial;
+  Eigen::Vector3d correction_tilt_pan_roll_deg;
+  double frames_used, spread_mean_deg, spread_max_deg;
+  template <class A>
+  void Serialize(A* a) {
+    a->Visit("T_camera_radar", &T_camera_radar);
+    a->Visit("initial_T_camera_radar", &initial);
+    a->Visit("correction_tilt_pan_roll_deg", &correction_tilt_pan_roll_deg);
+    a->Visit("frames_used", &frames_used);
+    a->Visit("spread_mean_deg", &spread_mean_deg);
+    a->Visit("spread_max_deg", &spread_max_deg);
+  }
+};
+
+}  // namespace
+
+void WriteCalibration(const Calibration& c, const std::string& path) {
+  CalibrationFile out{
+      c.T_camera_radar.matrix(),
+      c.initial.matrix(),
+      Eigen::Vector3d(c.correction.tilt_deg, c.correction.pan_deg, c.correction.roll_deg),
+      static_cast<double>(c.frames_used),
+      c.spread_mean_deg,
+      c.spread_max_deg};
+  WriteFileAtomically(
+      path, "# radcam calibrate: the corrected radar-to-camera extrinsic\n" + ToYaml(out));
 }
 
 namespace {

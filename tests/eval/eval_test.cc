@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "radcam/core/dataset.h"
+#include "radcam/core/decalibration.h"
 #include "radcam/core/error.h"
 #include "radcam/train/trainer.h"
 
@@ -156,6 +157,32 @@ TEST_F(EvalTest, StaticAndTemporalProtocolsAverageOverSamples) {
   EXPECT_EQ(r.temporal[1].second.count, 6);   // 3 x 2 windows of four frames
   WriteReport(r, (dir_ / "report").string());
   EXPECT_TRUE(fs::exists(dir_ / "report/report.md"));
+  EXPECT_TRUE(fs::exists(dir_ / "report/per_decalibration.csv"));
+}
+
+TEST_F(EvalTest, CalibrateAveragesTheCorrectionsOfAStation) {
+  const std::string model = TinyModel();
+  const std::string station = MakeDataset("station", 6, 5);
+  DatasetInfo info;
+  const Dataset d = Dataset::Open(station);
+  const Eigen::Isometry3d truth(d.rig(0).T_camera_radar);
+  Decalibration dec;
+  dec.angles = {2.0, -3.0, 1.0};
+  const Eigen::Isometry3d current = Decalibrate(dec, truth);
+  const Calibration c = Calibrate({station}, model, &current, 1, [](const std::string&) {});
+  EXPECT_EQ(c.frames_used, 6);
+  // The result is the averaged correction applied to the given extrinsic.
+  EXPECT_LT((c.T_camera_radar.linear() - RotationFromTiltPanRoll(c.correction) * current.linear())
+                .cwiseAbs()
+                .maxCoeff(),
+            1e-9);
+  EXPECT_GE(c.spread_max_deg, c.spread_mean_deg);
+  const fs::path out = dir_ / "corrected.yaml";
+  WriteCalibration(c, out.string());
+  std::ifstream in(out);
+  const std::string yaml((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(yaml.find("T_camera_radar:"), std::string::npos);
+  EXPECT_NE(yaml.find("frames_used: 6"), std::string::npos) << yaml;
 }
 
 TEST_F(EvalTest, ThresholdsListEveryWorseMetric) {

@@ -3,12 +3,15 @@
 // The paper's evaluation protocols (method.md, "Evaluation protocols") on radcam datasets,
 // synthetic or recorded alike, and the report folder they write.
 
+#include <Eigen/Geometry>
 #include <functional>
 #include <map>
 #include <string>
 #include <vector>
 
 #include "radcam/core/rotation.h"
+
+#include <opencv2/core.hpp>
 
 namespace radcam::eval {
 
@@ -36,6 +39,9 @@ struct Report {
   std::map<std::string, std::vector<TiltPanRoll>> signed_errors;  // for the histograms
   std::map<std::string, Summary> stages;
   std::vector<std::pair<int, Summary>> temporal;  // window length -> fine error after averaging
+  // A few samples drawn as in the paper's Fig. 5: detections through the true extrinsic (blue)
+  // and through the initial, coarse and fine ones (yellow), side by side.
+  std::vector<cv::Mat> overlays;
 };
 
 Report Evaluate(const std::vector<std::string>& data, const std::string& model,
@@ -43,6 +49,23 @@ Report Evaluate(const std::vector<std::string>& data, const std::string& model,
 
 // report.json, report.md and pictures (histograms.png; temporal.png for the temporal protocol).
 void WriteReport(const Report& report, const std::string& folder);
+
+// The online use: runs the cascade over every frame of a station's data starting from H_current
+// (the dataset's rig when not given), averages the per-frame corrections, and returns the
+// corrected extrinsic with the frames used and the spread of the per-frame estimates.
+struct Calibration {
+  Eigen::Isometry3d T_camera_radar = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d initial = Eigen::Isometry3d::Identity();
+  TiltPanRoll correction;  // applied on the camera side, degrees
+  long frames_used = 0;
+  double spread_mean_deg = 0, spread_max_deg = 0;  // per-frame corrections around their average
+  bool has_truth = false;  // the dataset's rig is the truth (synthetic data)
+  RotationError initial_error, corrected_error;
+};
+Calibration Calibrate(const std::vector<std::string>& data, const std::string& model,
+                      const Eigen::Isometry3d* current, int threads,
+                      const std::function<void(const std::string&)>& log);
+void WriteCalibration(const Calibration& c, const std::string& path);
 
 // Every metric worse than its threshold, as "fine.roll 1.62 > 1.50 deg". The YAML names
 // stages and axes: {fine: {tilt: 0.5, pan: 0.5, roll: 1.5, total: 2.0}, coarse: {...}}.
