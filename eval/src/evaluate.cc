@@ -212,22 +212,25 @@ nlohmann::json Json(const RotationError& e) {
   return {{"tilt", e.tilt_deg}, {"pan", e.pan_deg}, {"roll", e.roll_deg}, {"total", e.total_deg}};
 }
 
-void Histograms(const Report& rep, const fs::path& path) {
-  // Signed error per axis, initial (grey) against fine (blue), like the paper's Fig. 3.
-  const int panel_w = 300, panel_h = 200, pad = 30;
+void WritePng(const cv::Mat& img, const fs::path& path) {
+  std::vector<uchar> png;
+  cv::imencode(".png", img, png);
+  WriteFileAtomically(path.string(), std::string(png.begin(), png.end()));
+}
+
+// Three panels (tilt, pan, roll) of two overlaid histograms: before (grey) and after (blue).
+void HistogramPanels(const std::vector<double> before[3], const std::vector<double> after[3],
+                     const double lo[3], const double hi[3], const std::string& caption,
+                     const fs::path& path) {
+  const int panel_w = 300, panel_h = 200, pad = 30, bins = 48;
   cv::Mat img(panel_h + 2 * pad, 3 * panel_w, CV_8UC3, cv::Scalar(255, 255, 255));
   const char* axes[] = {"tilt", "pan", "roll"};
   for (int a = 0; a < 3; ++a) {
-    const double range = a == 2 ? 6.0 : 12.0;  // degrees either side
-    const int bins = 48;
     std::vector<int> counts[2] = {std::vector<int>(bins), std::vector<int>(bins)};
     int peak = 1;
     for (int s = 0; s < 2; ++s) {
-      const auto it = rep.signed_errors.find(s == 0 ? "initial" : "fine");
-      if (it == rep.signed_errors.end()) continue;
-      for (const TiltPanRoll& e : it->second) {
-        const double v = a == 0 ? e.tilt_deg : a == 1 ? e.pan_deg : e.roll_deg;
-        const int b = static_cast<int>((v + range) / (2 * range) * bins);
+      for (double v : (s == 0 ? before : after)[a]) {
+        const int b = static_cast<int>((v - lo[a]) / (hi[a] - lo[a]) * bins);
         if (b >= 0 && b < bins) peak = std::max(peak, ++counts[s][b]);
       }
     }
@@ -242,16 +245,82 @@ void Histograms(const Report& rep, const fs::path& path) {
     }
     cv::line(img, {x0, y0}, {x0 + panel_w - 20, y0}, cv::Scalar(0, 0, 0));
     cv::putText(img,
-                std::string(axes[a]) + " error, -" + FormatNumber(range) + ".." +
-                    FormatNumber(range) + " deg",
+                std::string(axes[a]) + " error, " + FormatNumber(lo[a]) + ".." +
+                    FormatNumber(hi[a]) + " deg",
                 {x0, pad - 10}, cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0), 1,
                 cv::LINE_AA);
   }
-  cv::putText(img, "grey: initial   blue: after the cascade", {10, panel_h + 2 * pad - 8},
-              cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
-  std::vector<uchar> png;
-  cv::imencode(".png", img, png);
-  WriteFileAtomically(path.string(), std::string(png.begin(), png.end()));
+  cv::putText(img, caption, {10, panel_h + 2 * pad - 8}, cv::FONT_HERSHEY_SIMPLEX, 0.45,
+              cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+  WritePng(img, path);
+}
+
+// Signed error per axis of every sample, initial against fine, like the paper's Fig. 3.
+void Histograms(const Report& rep, const fs::path& path) {
+  std::vector<double> before[3], after[3];
+  for (int s = 0; s < 2; ++s) {
+    const auto it = rep.signed_errors.find(s == 0 ? "initial" : "fine");
+    if (it == rep.signed_errors.end()) continue;
+    for (const TiltPanRoll& e : it->second) {
+      auto* out = s == 0 ? before : after;
+      out[0].push_back(e.tilt_deg), out[1].push_back(e.pan_deg), out[2].push_back(e.roll_deg);
+    }
+  }
+  const double lo[3] = {-12, -12, -6}, hi[3] = {12, 12, 6};
+  HistogramPanels(before, after, lo, hi,
+                  "signed error per sample; grey: initial, blue: after the cascade", path);
+}
+
+// Static protocol: the distribution of the per-decalibration mean errors.
+void StaticDistribution(const Report& rep, const fs::path& path) {
+  std::vector<double> before[3], after[3];
+  for (const auto& e : rep.errors.at("initial"))
+    before[0].push_back(e.tilt_deg), before[1].push_back(e.pan_deg),
+        before[2].push_back(e.roll_deg);
+  for (const auto& e : rep.errors.at("fine"))
+    after[0].push_back(e.tilt_deg), after[1].push_back(e.pan_deg), after[2].push_back(e.roll_deg);
+  const double lo[3] = {0, 0, 0}, hi[3] = {10, 10, 5};
+  HistogramPanels(before, after, lo, hi,
+                  "mean absolute error per decalibration; grey: initial, blue: after the cascade",
+                  path);
+}
+
+// Temporal protocol: mean error against window length.
+void TemporalCurve(const Report& rep, const fs::path& path) {
+  const int W = 640, H = 320, pad = 50;
+  cv::Mat img(H, W, CV_8UC3, cv::Scalar(255, 255, 255));
+  double top = 1e-6;
+  for (const auto& [w, s] : rep.temporal) top = std::max({top, s.mean.total_deg, s.mean.roll_deg});
+  const std::size_t n = rep.temporal.size();
+  auto pt = [&](std::size_t i, double v) {
+    return cv::Point(pad + static_cast<int>((W - 2 * pad) * (n > 1 ? i / double(n - 1) : 0.5)),
+                     H - pad - static_cast<int>((H - 2 * pad) * v / top));
+  };
+  cv::rectangle(img, {pad, pad}, {W - pad, H - pad}, cv::Scalar(0, 0, 0));
+  const struct {
+    const char* name;
+    double RotationError::*field;
+    cv::Scalar colour;
+  } series[] = {{"tilt", &RotationError::tilt_deg, {200, 90, 20}},
+                {"pan", &RotationError::pan_deg, {40, 160, 40}},
+                {"roll", &RotationError::roll_deg, {40, 40, 200}},
+                {"total", &RotationError::total_deg, {0, 0, 0}}};
+  for (int k = 0; k < 4; ++k) {
+    for (std::size_t i = 0; i + 1 < n; ++i) {
+      cv::line(img, pt(i, rep.temporal[i].second.mean.*series[k].field),
+               pt(i + 1, rep.temporal[i + 1].second.mean.*series[k].field), series[k].colour, 2,
+               cv::LINE_AA);
+    }
+    cv::putText(img, series[k].name, {W - pad - 60, pad + 18 + 16 * k}, cv::FONT_HERSHEY_SIMPLEX,
+                0.45, series[k].colour, 1, cv::LINE_AA);
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    cv::putText(img, std::to_string(rep.temporal[i].first), pt(i, 0) + cv::Point(-6, 18),
+                cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+  }
+  cv::putText(img, "mean error (0.." + FormatNumber(top) + " deg) against window length (frames)",
+              {pad, 30}, cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+  WritePng(img, path);
 }
 
 }  // namespace
@@ -317,14 +386,18 @@ void WriteReport(const Report& rep, const std::string& folder) {
     }
   }
   if (rep.protocol == "random") md << "\n![Error histograms](histograms.png)\n";
+  if (rep.protocol != "random") md << "\n![Errors per decalibration](static.png)\n";
+  if (!rep.temporal.empty()) md << "\n![Error against window length](temporal.png)\n";
+  for (std::size_t i = 0; i < rep.overlays.size(); ++i) {
+    md << "\n![Sample " << i << ": initial, coarse, fine](overlay-" << i << ".png)\n";
+  }
   WriteFileAtomically((dir / "report.md").string(), md.str());
   if (rep.protocol == "random") Histograms(rep, dir / "histograms.png");
   for (std::size_t i = 0; i < rep.overlays.size(); ++i) {
-    std::vector<uchar> png;
-    cv::imencode(".png", rep.overlays[i], png);
-    WriteFileAtomically((dir / ("overlay-" + std::to_string(i) + ".png")).string(),
-                        std::string(png.begin(), png.end()));
+    WritePng(rep.overlays[i], dir / ("overlay-" + std::to_string(i) + ".png"));
   }
+  if (rep.protocol != "random") StaticDistribution(rep, dir / "static.png");
+  if (!rep.temporal.empty()) TemporalCurve(rep, dir / "temporal.png");
   if (rep.protocol != "random") {
     // Per-decalibration errors (static) and error against window length (temporal) as a table
     // file for plotting, one row each.

@@ -158,6 +158,8 @@ TEST_F(EvalTest, StaticAndTemporalProtocolsAverageOverSamples) {
   WriteReport(r, (dir_ / "report").string());
   EXPECT_TRUE(fs::exists(dir_ / "report/report.md"));
   EXPECT_TRUE(fs::exists(dir_ / "report/per_decalibration.csv"));
+  EXPECT_TRUE(fs::exists(dir_ / "report/static.png"));
+  EXPECT_TRUE(fs::exists(dir_ / "report/temporal.png"));
 }
 
 TEST_F(EvalTest, CalibrateAveragesTheCorrectionsOfAStation) {
