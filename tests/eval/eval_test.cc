@@ -7,6 +7,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "../train/tiny_dataset.h"
 #include "radcam/core/dataset.h"
 #include "radcam/core/decalibration.h"
 #include "radcam/core/error.h"
@@ -74,25 +75,7 @@ class EvalTest : public ::testing::Test {
   }
   void TearDown() override { fs::remove_all(dir_); }
   std::string MakeDataset(const std::string& name, int frames, std::uint64_t seed) {
-    const fs::path out = dir_ / name;
-    DatasetInfo info;
-    info.fingerprint = name;
-    DatasetWriter w(out.string(), info);
-    RigRecord rig;
-    rig.camera =
-        CameraRecord::From(CameraModel::FromFocalLength(25, 5.86, 1920, 1200).Rescaled(96, 60));
-    rig.T_camera_radar.topLeftCorner<3, 3>() << 0, -1, 0, 0, 0, -1, 1, 0, 0;
-    w.PutRig(rig);
-    Rng rng(seed);
-    for (int f = 0; f < frames; ++f) {
-      cv::Mat image(60, 96, CV_8UC3);
-      cv::randu(image, 0, 255);
-      std::vector<RadarRecord> radar(40);
-      for (auto& r : radar)
-        r.position_m = {rng.Uniform(60, 200), rng.Uniform(-6, 6), rng.Uniform(-2, 1)};
-      w.WriteFrame({"f" + std::to_string(f), 1.0 * f, 0, "", "", "", ""}, image, radar, nullptr);
-    }
-    return out.string();
+    return testing::MakeTinyDataset(dir_ / name, frames, 40, seed);
   }
   std::string TinyModel() {
     train::TrainRequest r;

@@ -11,6 +11,7 @@
 #include "radcam/core/error.h"
 #include "radcam/train/cascade.h"
 #include "radcam/train/model.h"
+#include "tiny_dataset.h"
 
 namespace radcam::train {
 namespace {
@@ -30,26 +31,7 @@ class TrainerTest : public ::testing::Test {
 
   // A hand-made dataset: noise images and `points` radar detections ahead of the camera.
   std::string MakeDataset(const std::string& name, int frames, int points, std::uint64_t seed) {
-    const fs::path out = dir_ / name;
-    fs::remove_all(out);
-    DatasetInfo info;
-    info.fingerprint = name;
-    DatasetWriter w(out.string(), info);
-    RigRecord rig;
-    rig.camera =
-        CameraRecord::From(CameraModel::FromFocalLength(25, 5.86, 1920, 1200).Rescaled(96, 60));
-    rig.T_camera_radar.topLeftCorner<3, 3>() << 0, -1, 0, 0, 0, -1, 1, 0, 0;
-    w.PutRig(rig);
-    Rng rng(seed);
-    for (int f = 0; f < frames; ++f) {
-      cv::Mat image(60, 96, CV_8UC3);
-      cv::randu(image, 0, 255);
-      std::vector<RadarRecord> radar(points);
-      for (auto& r : radar)
-        r.position_m = {rng.Uniform(60, 200), rng.Uniform(-6, 6), rng.Uniform(-2, 1)};
-      w.WriteFrame({"f" + std::to_string(f), 1.0 * f, 0, "", "", "", ""}, image, radar, nullptr);
-    }
-    return out.string();
+    return testing::MakeTinyDataset(dir_ / name, frames, points, seed);
   }
   TrainRequest Request(int epochs) {
     TrainRequest r;

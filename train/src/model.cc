@@ -43,12 +43,7 @@ CascadeModel CascadeModel::Load(const std::string& folder, int threads) {
   no.dropout = impl->options.dropout;
   auto load = [&](const fs::path& p) {
     CalibNet net(no);
-    try {
-      torch::load(net, p.string());
-    } catch (const c10::Error& e) {
-      throw Error(p.string() + ": corrupt or not a radcam checkpoint (" +
-                  std::string(e.what_without_backtrace()).substr(0, 160) + ")");
-    }
+    LoadCheckpoint(net, p.string());
     net->eval();
     return net;
   };

@@ -197,6 +197,11 @@ void SaveBackbone(CalibNet& net, const std::string& path) {
   }
 }
 
+void ThrowCheckpointError(const std::string& path, const c10::Error& e) {
+  throw Error(path + ": corrupt or not a radcam checkpoint (" +
+              std::string(e.what_without_backtrace()).substr(0, 160) + ")");
+}
+
 void LoadBackbone(CalibNet& net, const std::string& path) {
   try {
     torch::serialize::InputArchive archive;

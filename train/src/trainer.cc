@@ -289,16 +289,6 @@ void SaveAtomically(T& object, const fs::path& path) {
   fs::rename(tmp, path);
 }
 
-template <class T>
-void LoadChecked(T& object, const fs::path& path) {
-  try {
-    torch::load(object, path.string());
-  } catch (const c10::Error& e) {
-    throw Error(path.string() + ": corrupt or not a radcam checkpoint (" +
-                std::string(e.what_without_backtrace()).substr(0, 160) + ")");
-  }
-}
-
 // The learning curves of the stages as a PNG: train and validation loss against epoch.
 void PlotCurves(const fs::path& model) {
   const int W = 720, H = 300, pad = 45;
@@ -369,7 +359,7 @@ StageSummary TrainStage(const std::string& name, const fs::path& model, const Tr
   no.dropout = o.dropout;
   CalibNet net(no);
   net->Initialise(Rng::DeriveSeed(o.seed, name == "coarse" ? 11 : 12));
-  if (!init_weights.empty()) LoadChecked(net, init_weights);
+  if (!init_weights.empty()) LoadCheckpoint(net, init_weights);
   net->to(device);
   torch::optim::Adam adam(net->parameters(), torch::optim::AdamOptions(o.learning_rate));
   EpochState state;
@@ -378,8 +368,8 @@ StageSummary TrainStage(const std::string& name, const fs::path& model, const Tr
   std::vector<std::string> log_rows;
   if (resume && fs::exists(state_file)) {
     ConfigDocument::FromFile(state_file.string()).Read(&state);
-    LoadChecked(net, dir / "last.pt");
-    LoadChecked(adam, dir / "optimizer.pt");
+    LoadCheckpoint(net, (dir / "last.pt").string());
+    LoadCheckpoint(adam, (dir / "optimizer.pt").string());
     net->to(device);
     // Keep the log rows of completed epochs only (a crash may have logged one more).
     const CsvTable t = CsvTable::Read(log_file.string());
@@ -615,7 +605,7 @@ std::vector<StageSummary> Train(const TrainRequest& req,
     CalibNet coarse(no);
     if (!fs::exists(model / "coarse.pt"))
       throw Error(req.out + ": the fine stage needs a trained coarse.pt there");
-    LoadChecked(coarse, model / "coarse.pt");
+    LoadCheckpoint(coarse, (model / "coarse.pt").string());
     coarse->to(device);
     const auto train_fine = Residuals(coarse, train_frames, train_items, norm, o.sample, device);
     const auto val_fine = Residuals(coarse, val_frames, val_items, norm, o.sample, device);

@@ -72,6 +72,17 @@ torch::Tensor GeodesicLoss(const torch::Tensor& q_hat, const torch::Tensor& q,
 // Backbone weights from a file written by SaveBackbone (e.g. after synthetic pretraining, or
 // converted from ImageNet weights elsewhere). Throws radcam::Error naming the file.
 void SaveBackbone(CalibNet& net, const std::string& path);
+
+// torch::load with a radcam::Error naming the file when it is corrupt or not a checkpoint.
+[[noreturn]] void ThrowCheckpointError(const std::string& path, const c10::Error& e);
+template <class T>
+void LoadCheckpoint(T& object, const std::string& path) {
+  try {
+    torch::load(object, path);
+  } catch (const c10::Error& e) {
+    ThrowCheckpointError(path, e);
+  }
+}
 void LoadBackbone(CalibNet& net, const std::string& path);
 
 }  // namespace radcam::train

@@ -1,0 +1,38 @@
+#pragma once
+
+// A hand-made dataset for training and evaluation tests: noise images of a 25 mm camera scaled to
+// 96x60 and `points` radar detections 60-200 m ahead of it.
+
+#include <filesystem>
+#include <opencv2/core.hpp>
+#include <string>
+
+#include "radcam/core/dataset.h"
+#include "radcam/core/random.h"
+
+namespace radcam::testing {
+
+inline std::string MakeTinyDataset(const std::filesystem::path& out, int frames, int points,
+                                   std::uint64_t seed) {
+  std::filesystem::remove_all(out);
+  DatasetInfo info;
+  info.fingerprint = out.filename().string();
+  DatasetWriter w(out.string(), info);
+  RigRecord rig;
+  rig.camera =
+      CameraRecord::From(CameraModel::FromFocalLength(25, 5.86, 1920, 1200).Rescaled(96, 60));
+  rig.T_camera_radar.topLeftCorner<3, 3>() << 0, -1, 0, 0, 0, -1, 1, 0, 0;
+  w.PutRig(rig);
+  Rng rng(seed);
+  for (int f = 0; f < frames; ++f) {
+    cv::Mat image(60, 96, CV_8UC3);
+    cv::randu(image, 0, 255);
+    std::vector<RadarRecord> radar(points);
+    for (auto& r : radar)
+      r.position_m = {rng.Uniform(60, 200), rng.Uniform(-6, 6), rng.Uniform(-2, 1)};
+    w.WriteFrame({"f" + std::to_string(f), 1.0 * f, 0, "", "", "", ""}, image, radar, nullptr);
+  }
+  return out.string();
+}
+
+}  // namespace radcam::testing
