@@ -32,6 +32,7 @@ void AddTrainCommand(CLI::App& app) {
     std::string out, config, stage = "cascade", init_from, device;
     int epochs = 0, threads = -1, batch_size = 0;
     long long seed = -1;
+    double budget_minutes = -1;
     bool resume = false;
   };
   auto args = std::make_shared<Args>();
@@ -45,6 +46,9 @@ void AddTrainCommand(CLI::App& app) {
   cmd->add_option("--stage", args->stage, "coarse, fine (needs MODEL/coarse.pt) or cascade")
       ->check(CLI::IsMember({"coarse", "fine", "cascade"}));
   cmd->add_option("--epochs", args->epochs, "maximum epochs per stage")->check(CLI::PositiveNumber);
+  cmd->add_option("--budget-minutes", args->budget_minutes,
+                  "wall-clock budget per stage in minutes (0: none)")
+      ->check(CLI::NonNegativeNumber);
   cmd->add_option("--batch-size", args->batch_size, "batch size")->check(CLI::PositiveNumber);
   cmd->add_option("--init-from", args->init_from, "start from this model's weights (fine-tuning)");
   cmd->add_flag("--resume", args->resume, "continue an interrupted run from MODEL's checkpoints");
@@ -64,6 +68,7 @@ void AddTrainCommand(CLI::App& app) {
                                         : train::Stage::kCascade;
     if (!args->config.empty()) req.options = train::LoadTrainOptions(args->config);
     if (args->epochs > 0) req.options.epochs = args->epochs;
+    if (args->budget_minutes >= 0) req.options.stage_budget_minutes = args->budget_minutes;
     if (args->batch_size > 0) req.options.batch_size = args->batch_size;
     if (!args->device.empty()) req.options.device = args->device;
     if (args->threads >= 0) req.options.threads = args->threads;
@@ -72,12 +77,11 @@ void AddTrainCommand(CLI::App& app) {
         train::Train(req, [](const std::string& line) { std::cerr << line << "\n"; });
     for (const auto& s : summaries) {
       std::printf(
-          "%s: %d epochs, best epoch %d, val loss %.4f, val total error %.2f deg, %lld/%lld "
-          "samples, "
-          "%.0f samples/s, %.0f s\n",
-          s.stage.c_str(), s.epochs_run, s.best_epoch, s.best_val_loss, s.best_val_total_deg,
-          static_cast<long long>(s.train_samples), static_cast<long long>(s.val_samples),
-          s.samples_per_second, s.seconds);
+          "%s: %d epochs (ended by %s), best epoch %d, val loss %.4f, val total error %.2f deg, "
+          "%lld/%lld samples, %.0f samples/s, %.0f s\n",
+          s.stage.c_str(), s.epochs_run, s.stop_reason.c_str(), s.best_epoch, s.best_val_loss,
+          s.best_val_total_deg, static_cast<long long>(s.train_samples),
+          static_cast<long long>(s.val_samples), s.samples_per_second, s.seconds);
     }
     std::printf("model written to %s\n", args->out.c_str());
   });

@@ -8,7 +8,9 @@
 
 #include "radcam/core/csv.h"
 #include "radcam/core/dataset.h"
+#include "radcam/core/decalibration.h"
 #include "radcam/core/error.h"
+#include "radcam/core/random.h"
 #include "radcam/train/cascade.h"
 #include "radcam/train/model.h"
 #include "tiny_dataset.h"
@@ -202,6 +204,55 @@ TEST_F(TrainerTest, TrainedModelRunsTheCascadeOnAFrame) {
   const auto again = model.Run(d.ReadImage(f), camera, H, points);
   EXPECT_EQ(again.q_fine.coeffs(), e.q_fine.coeffs());
   EXPECT_THROW(CascadeModel::Load((dir_ / "nothing").string()), Error);
+}
+
+TEST_F(TrainerTest, BatchedInferenceMatchesOneFrameAtATime) {
+  TrainRequest r = Request(1);
+  Train(r, [](const std::string&) {});
+  const CascadeModel model = CascadeModel::Load(r.out, 1);
+  const Dataset d = Dataset::Open(r.val_data.front());
+  const CameraModel camera = d.rig(0).camera.Model();
+  std::vector<cv::Mat> images;
+  std::vector<std::vector<Eigen::Vector3d>> points;
+  for (const FrameEntry& f : d.frames()) {
+    images.push_back(d.ReadImage(f));
+    points.emplace_back();
+    for (const auto& p : d.ReadRadar(f)) points.back().push_back(p.position_m);
+  }
+  std::vector<CascadeModel::Input> inputs;
+  Rng rng(5);
+  for (std::size_t i = 0; i < images.size(); ++i) {
+    Decalibration dec;
+    dec.angles = {rng.Uniform(-5, 5), rng.Uniform(-5, 5), rng.Uniform(-3, 3)};
+    inputs.push_back({&images[i], &camera,
+                      Decalibrate(dec, Eigen::Isometry3d(d.rig(0).T_camera_radar)), &points[i]});
+  }
+  // Batches of 4 over 6 frames: one full batch and a partial one.
+  const auto batched = model.RunBatch(inputs, 4);
+  ASSERT_EQ(batched.size(), inputs.size());
+  for (std::size_t i = 0; i < inputs.size(); ++i) {
+    const auto one = model.Run(images[i], camera, inputs[i].H_init, points[i]);
+    EXPECT_LT((one.q_coarse.coeffs() - batched[i].q_coarse.coeffs()).norm(), 1e-5) << i;
+    EXPECT_LT((one.H_fine.matrix() - batched[i].H_fine.matrix()).cwiseAbs().maxCoeff(), 1e-5) << i;
+  }
+  // Different inputs give different estimates (the batch is not one sample repeated).
+  EXPECT_GT((batched[0].q_coarse.coeffs() - batched[1].q_coarse.coeffs()).norm(), 1e-7);
+}
+
+TEST_F(TrainerTest, BudgetEndsAStageBeforeAnEpochWouldOverrun) {
+  TrainRequest r = Request(50);
+  r.options.stage_budget_minutes = 1e-4;  // 6 ms: only the first epoch fits
+  const auto summaries = Train(r, [](const std::string&) {});
+  ASSERT_EQ(summaries.size(), 2u);
+  for (const auto& s : summaries) {
+    EXPECT_EQ(s.epochs_run, 1) << s.stage;
+    EXPECT_EQ(s.stop_reason, "budget") << s.stage;
+  }
+  r = Request(2);
+  r.out = (dir_ / "model-2").string();
+  for (const auto& s : Train(r, [](const std::string&) {})) EXPECT_EQ(s.stop_reason, "epochs");
+  r.options.stage_budget_minutes = -1;
+  EXPECT_NE(ErrorOf(r).find("train.stage_budget_minutes must be >= 0"), std::string::npos);
 }
 
 TEST_F(TrainerTest, CorruptCheckpointIsRefused) {

@@ -2,6 +2,7 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include <cstring>
 #include <filesystem>
 #include <thread>
 
@@ -32,6 +33,7 @@ CascadeModel CascadeModel::Load(const std::string& folder, int threads) {
   for (const char* f : {"train.yaml", "normalisation.yaml", "coarse.pt"}) {
     if (!fs::exists(dir / f)) throw Error(folder + ": not a radcam model folder (no " + f + ")");
   }
+  KeepFreedMemoryForReuse();
   auto impl = std::make_unique<Impl>();
   impl->options = LoadTrainOptions((dir / "train.yaml").string());
   ConfigDocument::FromFile((dir / "normalisation.yaml").string()).Read(&impl->norm);
@@ -58,30 +60,62 @@ const SampleOptions& CascadeModel::sample() const { return impl_->options.sample
 CascadeModel::Estimate CascadeModel::Run(const cv::Mat& image, const CameraModel& camera,
                                          const Eigen::Isometry3d& H_init,
                                          const std::vector<Eigen::Vector3d>& points) const {
+  return RunBatch({Input{&image, &camera, H_init, &points}}).front();
+}
+
+std::vector<CascadeModel::Estimate> CascadeModel::RunBatch(const std::vector<Input>& inputs,
+                                                           int batch_size) const {
   const SampleOptions& so = impl_->options.sample;
-  const CameraModel net_camera = camera.Rescaled(so.width_px, so.height_px);
-  cv::Mat small;
-  cv::resize(image, small, cv::Size(so.width_px, so.height_px), 0, 0,
-             image.cols >= so.width_px ? cv::INTER_AREA : cv::INTER_LINEAR);
   torch::NoGradGuard no_grad;
-  auto predict = [&](CalibNet& net, const Eigen::Isometry3d& H) {
-    torch::Tensor rgb = torch::empty({1, 3, so.height_px, so.width_px});
-    torch::Tensor radar = torch::empty({1, 1, so.height_px, so.width_px});
-    FillInputs(small, RadarImage(net_camera, H, points), impl_->norm, rgb[0], radar[0]);
-    const torch::Tensor q = net->forward(rgb, radar).to(torch::kDouble);
-    const Eigen::Quaterniond out(q[0][0].item<double>(), q[0][1].item<double>(),
-                                 q[0][2].item<double>(), q[0][3].item<double>());
-    return out.coeffs().norm() > 1e-12 ? out.normalized() : Eigen::Quaterniond::Identity();
-  };
-  Estimate e;
-  e.q_coarse = predict(impl_->coarse, H_init);
-  e.H_coarse = ApplyCorrection(e.q_coarse, H_init);
-  e.H_fine = e.H_coarse;
-  if (has_fine()) {
-    e.q_fine = predict(impl_->fine, e.H_coarse);
-    e.H_fine = ApplyCorrection(e.q_fine, e.H_coarse);
+  std::vector<Estimate> out(inputs.size());
+  const int W = so.width_px, H = so.height_px;
+  for (std::size_t begin = 0; begin < inputs.size(); begin += batch_size) {
+    const std::size_t end = std::min(inputs.size(), begin + batch_size);
+    const long B = static_cast<long>(end - begin);
+    torch::Tensor rgb = torch::empty({B, 3, H, W});
+    torch::Tensor radar = torch::empty({B, 1, H, W});
+    std::vector<CameraModel> cameras;
+    for (std::size_t i = begin; i < end; ++i) {
+      const Input& in = inputs[i];
+      cameras.push_back(in.camera->Rescaled(W, H));
+      cv::Mat small;
+      cv::resize(*in.image, small, cv::Size(W, H), 0, 0,
+                 in.image->cols >= W ? cv::INTER_AREA : cv::INTER_LINEAR);
+      FillInputs(small, RadarImage(cameras.back(), in.H_init, *in.points), impl_->norm,
+                 rgb[i - begin], radar[i - begin]);
+    }
+    // The image tensor serves both stages; only the radar input is re-projected in between.
+    auto predict = [&](CalibNet& net) {
+      const torch::Tensor q = net->forward(rgb, radar).to(torch::kDouble).contiguous();
+      auto a = q.accessor<double, 2>();
+      std::vector<Eigen::Quaterniond> qs;
+      for (long k = 0; k < B; ++k) {
+        const Eigen::Quaterniond e(a[k][0], a[k][1], a[k][2], a[k][3]);
+        qs.push_back(e.coeffs().norm() > 1e-12 ? e.normalized() : Eigen::Quaterniond::Identity());
+      }
+      return qs;
+    };
+    const auto coarse = predict(impl_->coarse);
+    for (long k = 0; k < B; ++k) {
+      Estimate& e = out[begin + k];
+      e.q_coarse = coarse[k];
+      e.H_coarse = ApplyCorrection(e.q_coarse, inputs[begin + k].H_init);
+      e.H_fine = e.H_coarse;
+    }
+    if (!has_fine()) continue;
+    for (long k = 0; k < B; ++k) {
+      const cv::Mat r = RadarImage(cameras[k], out[begin + k].H_coarse, *inputs[begin + k].points) *
+                        impl_->norm.radar_scale;
+      std::memcpy(radar[k].data_ptr<float>(), r.ptr<float>(), sizeof(float) * H * W);
+    }
+    const auto fine = predict(impl_->fine);
+    for (long k = 0; k < B; ++k) {
+      Estimate& e = out[begin + k];
+      e.q_fine = fine[k];
+      e.H_fine = ApplyCorrection(e.q_fine, e.H_coarse);
+    }
   }
-  return e;
+  return out;
 }
 
 }  // namespace radcam::train

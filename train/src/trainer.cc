@@ -345,11 +345,15 @@ void PlotCurves(const fs::path& model) {
                       std::string(png.begin(), png.end()));
 }
 
+// Training samples of one epoch (the epoch counts from 1).
+using ItemSource = std::function<std::vector<Item>(int epoch)>;
+
 StageSummary TrainStage(const std::string& name, const fs::path& model, const TrainOptions& o,
                         const std::vector<Frame>& train_frames,
-                        const std::vector<Item>& train_items, const std::vector<Frame>& val_frames,
-                        const std::vector<Item>& val_items, const Normalisation& norm,
-                        const std::string& init_weights, bool resume, const torch::Device& device,
+                        const std::vector<Item>& train_items, const ItemSource& redraw,
+                        const std::vector<Frame>& val_frames, const std::vector<Item>& val_items,
+                        const Normalisation& norm, const std::string& init_weights, bool resume,
+                        const torch::Device& device,
                         const std::function<void(const std::string&)>& log) {
   const fs::path dir = model / name;
   fs::create_directories(dir);
@@ -397,10 +401,26 @@ StageSummary TrainStage(const std::string& name, const fs::path& model, const Tr
   summary.val_samples = static_cast<std::int64_t>(val_items.size());
   const auto stage_start = Clock::now();
   double trained_samples = 0, training_seconds = 0;
+  summary.stop_reason = "epochs";
+  double last_epoch_s = 0;
   for (int epoch = state.epoch + 1; epoch <= o.epochs; ++epoch) {
-    if (state.bad_for_stop >= o.early_stop_epochs) break;
+    if (state.bad_for_stop >= o.early_stop_epochs) {
+      summary.stop_reason = "early stop";
+      break;
+    }
+    const double elapsed_s = std::chrono::duration<double>(Clock::now() - stage_start).count();
+    if (o.stage_budget_minutes > 0 && last_epoch_s > 0 &&
+        elapsed_s + last_epoch_s > 60 * o.stage_budget_minutes) {
+      summary.stop_reason = "budget";
+      log(name + ": stopping before epoch " + std::to_string(epoch) +
+          ", which would end past the " + FormatNumber(o.stage_budget_minutes) + " min budget");
+      break;
+    }
     const auto t0 = Clock::now();
-    std::vector<int> order(train_items.size());
+    std::vector<Item> redrawn;
+    if (redraw && epoch > 1) redrawn = redraw(epoch);
+    const std::vector<Item>& epoch_items = redrawn.empty() ? train_items : redrawn;
+    std::vector<int> order(epoch_items.size());
     std::iota(order.begin(), order.end(), 0);
     Rng shuffle(Rng::DeriveSeed(o.seed, 1000 + epoch));
     for (std::size_t i = order.size(); i > 1; --i)
@@ -409,7 +429,7 @@ StageSummary TrainStage(const std::string& name, const fs::path& model, const Tr
     double loss_sum = 0;
     long batches = 0;
     {
-      Loader loader(train_frames, train_items, order, o.batch_size, norm);
+      Loader loader(train_frames, epoch_items, order, o.batch_size, norm);
       Batch b;
       while (loader.Next(&b)) {
         adam.zero_grad();
@@ -422,10 +442,11 @@ StageSummary TrainStage(const std::string& name, const fs::path& model, const Tr
       }
     }
     const double train_s = std::chrono::duration<double>(Clock::now() - t0).count();
-    trained_samples += static_cast<double>(train_items.size());
+    trained_samples += static_cast<double>(epoch_items.size());
     training_seconds += train_s;
     const Metrics v = Evaluate(net, val_frames, val_items, norm, o, device);
     const double seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+    last_epoch_s = seconds;
     if (v.loss < state.best_val_loss - 1e-9) {
       state.best_val_loss = v.loss;
       state.best_epoch = epoch;
@@ -451,7 +472,11 @@ StageSummary TrainStage(const std::string& name, const fs::path& model, const Tr
     SaveAtomically(net, dir / "last.pt");
     SaveAtomically(adam, dir / "optimizer.pt");
     WriteFileAtomically(state_file.string(), ToYaml(state));
-    const double eta = seconds * (o.epochs - epoch);
+    double eta = seconds * (o.epochs - epoch);
+    if (o.stage_budget_minutes > 0) {
+      const double used = std::chrono::duration<double>(Clock::now() - stage_start).count();
+      eta = std::min(eta, std::max(0.0, 60 * o.stage_budget_minutes - used));
+    }
     char line[256];
     std::snprintf(line, sizeof(line),
                   "%s epoch %d/%d: train loss %.4f, val loss %.4f, val error tilt %.2f pan %.2f "
@@ -459,7 +484,7 @@ StageSummary TrainStage(const std::string& name, const fs::path& model, const Tr
                   "lr %.2g, %.1f s (%.0f samples/s), ETA <= %.0f s",
                   name.c_str(), epoch, o.epochs, loss_sum / std::max(1L, batches), v.loss, v.tilt,
                   v.pan, v.roll, v.total, state.lr, seconds,
-                  train_items.size() / std::max(1e-9, train_s), eta);
+                  epoch_items.size() / std::max(1e-9, train_s), eta);
     log(line);
   }
   if (!fs::exists(dir / "best.pt"))
@@ -515,6 +540,9 @@ bool TrainOptions::IsValid(std::string* why) const {
     return fail("train.geodesic_alpha must be >= 0, got " + FormatNumber(geodesic_alpha));
   if (!(dropout >= 0 && dropout < 1))
     return fail("train.dropout must be in [0, 1), got " + FormatNumber(dropout));
+  if (!(stage_budget_minutes >= 0) || !std::isfinite(stage_budget_minutes))
+    return fail("train.stage_budget_minutes must be >= 0 (0: no budget), got " +
+                FormatNumber(stage_budget_minutes));
   if (samples_per_frame < 1)
     return fail("train.samples_per_frame must be >= 1, got " + std::to_string(samples_per_frame));
   if (threads < 0) return fail("train.threads must be >= 0, got " + std::to_string(threads));
@@ -592,9 +620,18 @@ std::vector<StageSummary> Train(const TrainRequest& req,
       throw Error("--init-from " + req.init_from + ": no " + stage + ".pt in that model folder");
     return p.string();
   };
+  // Redrawn samples: epoch e of each stage draws from its own seed, so a resumed run sees the
+  // same samples as an uninterrupted one.
+  auto draw = [&](std::uint64_t stream, int epoch) {
+    return BuildItems(train_frames, o, Rng::DeriveSeed(Rng::DeriveSeed(o.seed, stream), epoch),
+                      req.train_data.front());
+  };
   if (req.stage != Stage::kFine) {
-    summaries.push_back(TrainStage("coarse", model, o, train_frames, train_items, val_frames,
-                                   val_items, norm, init("coarse"), req.resume, device, log));
+    ItemSource redraw;
+    if (o.redraw_each_epoch) redraw = [&](int epoch) { return draw(3, epoch); };
+    summaries.push_back(TrainStage("coarse", model, o, train_frames, train_items, redraw,
+                                   val_frames, val_items, norm, init("coarse"), req.resume, device,
+                                   log));
     PlotCurves(model);
   }
   if (req.stage != Stage::kCoarse) {
@@ -609,8 +646,16 @@ std::vector<StageSummary> Train(const TrainRequest& req,
     coarse->to(device);
     const auto train_fine = Residuals(coarse, train_frames, train_items, norm, o.sample, device);
     const auto val_fine = Residuals(coarse, val_frames, val_items, norm, o.sample, device);
-    summaries.push_back(TrainStage("fine", model, o, train_frames, train_fine, val_frames, val_fine,
-                                   norm, init("fine"), req.resume, device, log));
+    ItemSource redraw;
+    if (o.redraw_each_epoch) {
+      redraw = [&](int epoch) {
+        return Residuals(coarse, train_frames, draw(4, epoch), norm, o.sample, device);
+      };
+    }
+    std::string fine_init = init("fine");
+    if (fine_init.empty() && o.fine_starts_from_coarse) fine_init = (model / "coarse.pt").string();
+    summaries.push_back(TrainStage("fine", model, o, train_frames, train_fine, redraw, val_frames,
+                                   val_fine, norm, fine_init, req.resume, device, log));
     PlotCurves(model);
   }
   return summaries;

@@ -50,6 +50,16 @@ class CascadeModel {
   Estimate Run(const cv::Mat& image, const CameraModel& camera, const Eigen::Isometry3d& H_init,
                const std::vector<Eigen::Vector3d>& points) const;
 
+  // Many samples at once, in batches through each network (several times faster per sample on
+  // a CPU than one by one). The pointers must outlive the call.
+  struct Input {
+    const cv::Mat* image = nullptr;
+    const CameraModel* camera = nullptr;
+    Eigen::Isometry3d H_init = Eigen::Isometry3d::Identity();
+    const std::vector<Eigen::Vector3d>* points = nullptr;
+  };
+  std::vector<Estimate> RunBatch(const std::vector<Input>& inputs, int batch_size = 32) const;
+
  private:
   struct Impl;
   explicit CascadeModel(std::unique_ptr<Impl> impl);

@@ -22,7 +22,19 @@ struct TrainOptions {
   std::string loss = "euclidean";  // or "geodesic"
   double geodesic_alpha = 0.005;
   double dropout = 0.5;
-  int samples_per_frame = 1;   // decalibrated samples drawn from each frame
+  int samples_per_frame = 1;  // decalibrated samples drawn from each frame
+  // Draw fresh decalibrations for the training samples every epoch (the fine stage's residuals
+  // are recomputed with the coarse net each epoch too). The paper fixes one dataset D; with the
+  // few thousand frames a CPU budget allows, a fixed D is memorised within a few epochs, and
+  // redrawing is what keeps the validation error falling. Validation samples stay fixed.
+  bool redraw_each_epoch = true;
+  // Wall-clock budget per stage in minutes (0: none): no epoch starts that would end past it,
+  // judged by the last epoch's duration.
+  double stage_budget_minutes = 0;
+  // Start the fine net from the trained coarse net's weights instead of a fresh initialisation
+  // (the paper trains both from their own initialisation). The fine net's task is the coarse
+  // one at a smaller scale, so on a CPU budget it starts where the coarse net ended.
+  bool fine_starts_from_coarse = true;
   std::uint64_t seed = 1;      // samples, initialisation, shuffling
   int threads = 0;             // torch intra-op threads; 0: all cores
   int loader_threads = 1;      // threads building samples and batches beside the network
@@ -41,6 +53,9 @@ struct TrainOptions {
     a->Visit("geodesic_alpha", &geodesic_alpha);
     a->Visit("dropout", &dropout);
     a->Visit("samples_per_frame", &samples_per_frame);
+    a->Visit("redraw_each_epoch", &redraw_each_epoch);
+    a->Visit("stage_budget_minutes", &stage_budget_minutes);
+    a->Visit("fine_starts_from_coarse", &fine_starts_from_coarse);
     a->Visit("seed", &seed);
     a->Visit("threads", &threads);
     a->Visit("loader_threads", &loader_threads);
@@ -75,6 +90,7 @@ struct StageSummary {
   std::int64_t train_samples = 0, val_samples = 0;
   double seconds = 0;
   double samples_per_second = 0;
+  std::string stop_reason;  // "epochs", "early stop" or "budget"
 };
 
 // Trains and writes the model folder; progress goes to `log` (one line per epoch). Throws
