@@ -13,6 +13,8 @@ void AddImportCommand(CLI::App& app);
 void AddTrainCommand(CLI::App& app);
 void AddEvalCommand(CLI::App& app, int* exit_code);
 void AddCalibrateCommand(CLI::App& app);
+void AddCompareCommand(CLI::App& app);
+void AddDemoCommand(CLI::App& app);
 // Sets *exit_code (e.g. 130 when interrupted) after running.
 void AddGenerateCommand(CLI::App& app, int* exit_code);
 

@@ -33,6 +33,8 @@ int main(int argc, char** argv) {
   radcam::apps::AddTrainCommand(app);
   radcam::apps::AddEvalCommand(app, &exit_code);
   radcam::apps::AddCalibrateCommand(app);
+  radcam::apps::AddCompareCommand(app);
+  radcam::apps::AddDemoCommand(app);
 
   try {
     app.parse(argc, argv);

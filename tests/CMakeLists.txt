@@ -59,4 +59,7 @@ if(TARGET radcam_render)
     opencv_imgcodecs nlohmann_json::nlohmann_json GTest::gtest_main radcam_warnings)
   add_dependencies(radcam_apps_tests radcam)
   gtest_discover_tests(radcam_apps_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  add_test(NAME Demo.QuickPlanWritesTheIndexAndResumes
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/demo_test.sh $<TARGET_FILE:radcam>)
+  set_tests_properties(Demo.QuickPlanWritesTheIndexAndResumes PROPERTIES TIMEOUT 300)
 endif()

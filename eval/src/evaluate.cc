@@ -136,14 +136,25 @@ Report Evaluate(const std::vector<std::string>& data, const std::string& model_d
     into->push_back(RotationErrorDeg(est, truth));
     rep.signed_errors[stage].push_back(Signed(est, truth));
   };
+  auto input = [](const Frame& f, const Eigen::Isometry3d& H_init) {
+    return train::CascadeModel::Input{&f.image, &f.camera, H_init, &f.points};
+  };
   if (o.protocol == "random") {
+    std::vector<const Frame*> used;
+    std::vector<train::CascadeModel::Input> inputs;
     for (std::size_t i = 0; i < frames.size(); ++i) {
       const Frame& f = frames[i];
       Rng rng(Rng::DeriveSeed(o.seed, i));
       const auto s = builder.Build(cv::Mat(), f.camera, f.H, f.points, rng);
       if (!s) continue;
-      const Eigen::Isometry3d H_init = Decalibrate(s->decalibration, f.H);
-      const auto e = model.Run(f.image, f.camera, H_init, f.points);
+      used.push_back(&f);
+      inputs.push_back(input(f, Decalibrate(s->decalibration, f.H)));
+    }
+    const auto estimates = model.RunBatch(inputs);
+    for (std::size_t i = 0; i < used.size(); ++i) {
+      const Frame& f = *used[i];
+      const Eigen::Isometry3d& H_init = inputs[i].H_init;
+      const auto& e = estimates[i];
       if (rep.overlays.size() < 3) rep.overlays.push_back(Overlay(f, H_init, e.H_coarse, e.H_fine));
       record("initial", H_init.linear(), f.H.linear(), &rep.errors["initial"]);
       record("coarse", e.H_coarse.linear(), f.H.linear(), &rep.errors["coarse"]);
@@ -157,13 +168,22 @@ Report Evaluate(const std::vector<std::string>& data, const std::string& model_d
       const Decalibration dec = sampler.Sample();
       std::map<std::string, std::vector<RotationError>> per;
       std::vector<std::pair<int, Eigen::Quaterniond>> corrections;  // (rig, total correction)
+      std::vector<const Frame*> used;
+      std::vector<train::CascadeModel::Input> inputs;
       for (const Frame& f : frames) {
         const Eigen::Isometry3d H_init = Decalibrate(dec, f.H);
         int projected = 0;
         train::RadarImage(f.camera.Rescaled(so.width_px, so.height_px), H_init, f.points,
                           &projected);
         if (projected < so.min_projected) continue;
-        const auto e = model.Run(f.image, f.camera, H_init, f.points);
+        used.push_back(&f);
+        inputs.push_back(input(f, H_init));
+      }
+      const auto estimates = model.RunBatch(inputs);
+      for (std::size_t i = 0; i < used.size(); ++i) {
+        const Frame& f = *used[i];
+        const Eigen::Isometry3d& H_init = inputs[i].H_init;
+        const auto& e = estimates[i];
         per["initial"].push_back(RotationErrorDeg(H_init.linear(), f.H.linear()));
         per["coarse"].push_back(RotationErrorDeg(e.H_coarse.linear(), f.H.linear()));
         per["fine"].push_back(RotationErrorDeg(e.H_fine.linear(), f.H.linear()));
@@ -433,16 +453,31 @@ Calibration Calibrate(const std::vector<std::string>& data, const std::string& m
   c.initial = current ? *current : truth;
   const CameraModel camera = rig.camera.Model();
   std::vector<Eigen::Quaterniond> corrections;
+  // A stream of frames, read and run in chunks so a long recording is never all in memory.
+  constexpr std::size_t kChunk = 64;
+  std::vector<cv::Mat> images;
+  std::vector<std::vector<Eigen::Vector3d>> points;
+  auto flush = [&] {
+    std::vector<train::CascadeModel::Input> inputs;
+    for (std::size_t i = 0; i < images.size(); ++i)
+      inputs.push_back({&images[i], &camera, c.initial, &points[i]});
+    for (const auto& est : model.RunBatch(inputs))
+      corrections.emplace_back(est.H_fine.linear() * c.initial.linear().transpose());
+    images.clear();
+    points.clear();
+  };
   for (const FrameEntry& e : d.frames()) {
-    std::vector<Eigen::Vector3d> points;
-    for (const RadarRecord& r : d.ReadRadar(e)) points.push_back(r.position_m);
+    std::vector<Eigen::Vector3d> p;
+    for (const RadarRecord& r : d.ReadRadar(e)) p.push_back(r.position_m);
     int projected = 0;
     train::RadarImage(camera.Rescaled(model.sample().width_px, model.sample().height_px), c.initial,
-                      points, &projected);
+                      p, &projected);
     if (projected < model.sample().min_projected) continue;  // the network was trained on >= this
-    const auto est = model.Run(d.ReadImage(e), camera, c.initial, points);
-    corrections.emplace_back(est.H_fine.linear() * c.initial.linear().transpose());
+    images.push_back(d.ReadImage(e));
+    points.push_back(std::move(p));
+    if (images.size() == kChunk) flush();
   }
+  flush();
   if (corrections.empty()) {
     throw Error(data.front() + ": no frame has " + std::to_string(model.sample().min_projected) +
                 " detections in the image with the given extrinsic");
@@ -494,8 +529,18 @@ void WriteCalibration(const Calibration& c, const std::string& path) {
       static_cast<double>(c.frames_used),
       c.spread_mean_deg,
       c.spread_max_deg};
-  WriteFileAtomically(
-      path, "# radcam calibrate: the corrected radar-to-camera extrinsic\n" + ToYaml(out));
+  std::string text = "# radcam calibrate: the corrected radar-to-camera extrinsic\n" + ToYaml(out);
+  if (c.has_truth) {
+    // Synthetic data knows the truth: say how far both extrinsics are from it.
+    auto axes = [](const RotationError& e) {
+      return "{tilt: " + FormatNumber(e.tilt_deg) + ", pan: " + FormatNumber(e.pan_deg) +
+             ", roll: " + FormatNumber(e.roll_deg) + ", total: " + FormatNumber(e.total_deg) + "}";
+    };
+    text += "# absolute rotation errors against the dataset's true extrinsic, degrees\n";
+    text += "error_initial_deg: " + axes(c.initial_error) + "\n";
+    text += "error_corrected_deg: " + axes(c.corrected_error) + "\n";
+  }
+  WriteFileAtomically(path, text);
 }
 
 namespace {

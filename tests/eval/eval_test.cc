@@ -1,3 +1,4 @@
+#include "radcam/eval/compare.h"
 #include "radcam/eval/evaluate.h"
 
 #include <gtest/gtest.h>
@@ -168,6 +169,9 @@ TEST_F(EvalTest, CalibrateAveragesTheCorrectionsOfAStation) {
   const std::string yaml((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   EXPECT_NE(yaml.find("T_camera_radar:"), std::string::npos);
   EXPECT_NE(yaml.find("frames_used: 6"), std::string::npos) << yaml;
+  // Recorded data has no truth to measure the result against.
+  EXPECT_FALSE(c.has_truth);
+  EXPECT_EQ(yaml.find("error_corrected_deg"), std::string::npos) << yaml;
 }
 
 TEST_F(EvalTest, ThresholdsListEveryWorseMetric) {
@@ -182,6 +186,67 @@ TEST_F(EvalTest, ThresholdsListEveryWorseMetric) {
   EXPECT_TRUE(CheckThresholds(r, t.string()).empty());
   std::ofstream(t, std::ios::trunc) << "fine: {rol: 2.0}\n";
   EXPECT_THROW(CheckThresholds(r, t.string()), Error);
+}
+
+void WriteJson(const fs::path& folder, const nlohmann::json& j) {
+  fs::create_directories(folder);
+  std::ofstream(folder / "report.json") << j.dump(2);
+}
+
+nlohmann::json ConstructedReport(double initial_total, double fine_total) {
+  auto axes = [](double t, double p, double r, double total) {
+    return nlohmann::json{{"tilt", t}, {"pan", p}, {"roll", r}, {"total", total}};
+  };
+  return {{"protocol", "random"},
+          {"dataset", "T1"},
+          {"model", "m"},
+          {"samples", 400},
+          {"stages",
+           {{"initial", axes(3.1, 4.12, 2.49, initial_total)},
+            {"coarse", axes(2.0, 2.5, 2.4, 4.5)},
+            {"fine", axes(1.25, 1.5, 2.25, fine_total)}}}};
+}
+
+TEST_F(EvalTest, CompareTablesEveryReportWithItsShareOfTheInitialError) {
+  WriteJson(dir_ / "reports/a", ConstructedReport(6.4, 3.2));
+  nlohmann::json b = ConstructedReport(8.0, 6.0);
+  b["protocol"] = "temporal";
+  b["temporal"] = {{{"window", 1}, {"fine", {{"total", 6.0}}}},
+                   {{"window", 10}, {"fine", {{"total", 2.5}}}}};
+  WriteJson(dir_ / "reports/b", b);
+  std::ofstream(dir_ / "reports/a/histograms.png") << "png";
+  CompareOptions o;
+  o.relative_to = dir_.string();
+  const std::string md = CompareReports({{"T1 random", (dir_ / "reports/a").string()},
+                                         {"T2 temporal", (dir_ / "reports/b").string()}},
+                                        o);
+  EXPECT_NE(md.find("| [T1 random](reports/a/report.md) | random | 400 | 3.10 / 4.12 / 2.49 / "
+                    "**6.40** | 2.00 / 2.50 / 2.40 / **4.50** | 1.25 / 1.50 / 2.25 / **3.20** | "
+                    "50 % |"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("| 75 % |"), std::string::npos) << md;  // 6.0 of 8.0
+  EXPECT_NE(md.find("1: 6.00 deg, 10: 2.50 deg"), std::string::npos) << md;
+  EXPECT_NE(md.find("(reports/a/histograms.png)"), std::string::npos) << md;
+  EXPECT_EQ(md.find("reports/b/histograms.png"), std::string::npos) << md;  // not there
+}
+
+TEST_F(EvalTest, CompareNamesTheReportAndFieldThatIsMissing) {
+  nlohmann::json j = ConstructedReport(6.4, 3.2);
+  j["stages"].erase("fine");
+  WriteJson(dir_ / "bad", j);
+  try {
+    CompareReports({{"bad", (dir_ / "bad").string()}}, CompareOptions{});
+    FAIL() << "a report without stages.fine was accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("bad/report.json: stages: no field 'fine'"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_THROW(CompareReports({{"none", (dir_ / "none").string()}}, CompareOptions{}), Error);
+  fs::create_directories(dir_ / "garbled");
+  std::ofstream(dir_ / "garbled/report.json") << "{\"protocol\": ";
+  EXPECT_THROW(CompareReports({{"garbled", (dir_ / "garbled").string()}}, CompareOptions{}), Error);
 }
 
 }  // namespace

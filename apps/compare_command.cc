@@ -1,0 +1,44 @@
+// radcam compare --report LABEL=DIR ... --out index.md [--title TEXT]: one table over several
+// eval reports (the demo's index, a generalisation study, two models side by side).
+
+#include <filesystem>
+#include <iostream>
+#include <memory>
+
+#include "commands.h"
+#include "radcam/core/csv.h"
+#include "radcam/core/error.h"
+#include "radcam/eval/compare.h"
+
+namespace radcam::apps {
+
+void AddCompareCommand(CLI::App& app) {
+  struct Args {
+    std::vector<std::string> reports;
+    std::string out, title = "radcam evaluation reports";
+  };
+  auto args = std::make_shared<Args>();
+  CLI::App* cmd =
+      app.add_subcommand("compare", "One markdown table over several eval report folders");
+  cmd->add_option("--report", args->reports, "LABEL=DIR (repeatable): a row and its report folder")
+      ->required();
+  cmd->add_option("--out", args->out, "the markdown file to write")->required();
+  cmd->add_option("--title", args->title, "the page's title");
+  cmd->callback([args] {
+    std::vector<eval::ReportRow> rows;
+    for (const std::string& r : args->reports) {
+      const auto eq = r.find('=');
+      if (eq == std::string::npos || eq == 0 || eq + 1 == r.size())
+        throw Error("--report '" + r + "': expected LABEL=DIR");
+      rows.push_back({r.substr(0, eq), r.substr(eq + 1)});
+    }
+    eval::CompareOptions o;
+    o.title = args->title;
+    const std::filesystem::path out(args->out);
+    o.relative_to = out.has_parent_path() ? out.parent_path().string() : ".";
+    WriteFileAtomically(args->out, eval::CompareReports(rows, o));
+    std::printf("%zu reports compared in %s\n", rows.size(), args->out.c_str());
+  });
+}
+
+}  // namespace radcam::apps

@@ -1,0 +1,69 @@
+#!/usr/bin/env bash
+# bench/accuracy: the paper's experiment scaled to a CPU. A training set of >= 10,000 samples from
+# the default station, test sets T1 (same station, another seed and time window) and T2 (the
+# unseen a9-gantry-b) of >= 1,000 samples each, the cascade trained to early stopping or the
+# stated wall-clock budget, then the random, static and temporal protocols on T1 and T2.
+#
+#   bench/accuracy/run.sh [RADCAM] [OUT]       (./run bench accuracy)
+#
+# Hours on a 2-core machine: run it in the background and read OUT/index.md when it is done.
+# Scale with the environment: FRAMES (training frames, 26000: about 40 % survive the paper's
+# >= 10 detections filter), TEST_FRAMES (2600), BUDGET_MIN (per stage, 25), DECALS (100).
+# Every step resumes, so an interrupted run continues when started again.
+set -euo pipefail
+radcam="$(realpath "${1:-build/radcam}")"
+out="$(realpath -m "${2:-out/bench/accuracy}")"
+FRAMES="${FRAMES:-26000}" TEST_FRAMES="${TEST_FRAMES:-2600}" BUDGET_MIN="${BUDGET_MIN:-25}"
+DECALS="${DECALS:-100}"
+small=(--set sampling.image_width_px=240 --set sampling.image_height_px=150)
+mkdir -p "$out"
+: >"$out/timings.txt"  # this run's timings (a resumed step takes less)
+step() { printf '\n[accuracy %s] %s\n' "$(date -u +%H:%M:%S)" "$*" >&2; }
+timed() {  # timed NAME CMD...: runs CMD, appends "NAME seconds" to OUT/timings.txt
+  local name="$1" t0=$SECONDS
+  shift
+  "$@"
+  echo "$name $((SECONDS - t0))" >>"$out/timings.txt"
+}
+
+step "generate train ($FRAMES frames), val, T1, T2 ($TEST_FRAMES each)"
+timed gen-train "$radcam" generate --scenario a9-gantry --out "$out/data/train" --frames "$FRAMES" \
+  --seed 201 "${small[@]}"
+timed gen-val "$radcam" generate --scenario a9-gantry --out "$out/data/val" --frames 1000 --seed 202 \
+  "${small[@]}"
+timed gen-T1 "$radcam" generate --scenario a9-gantry --out "$out/data/T1" --frames "$TEST_FRAMES" \
+  --seed 203 --set traffic.warmup_s=900 "${small[@]}"
+timed gen-T2 "$radcam" generate --scenario a9-gantry-b --out "$out/data/T2" --frames "$TEST_FRAMES" \
+  --seed 204 "${small[@]}"
+
+if [ ! -f "$out/model/fine.pt" ]; then
+  step "train the cascade: early stopping or $BUDGET_MIN min per stage"
+  resume=()
+  [ -f "$out/model/coarse/state.yaml" ] && resume=(--resume)
+  timed train "$radcam" train --data "$out/data/train" --val "$out/data/val" --out "$out/model" \
+    --epochs 100 --budget-minutes "$BUDGET_MIN" "${resume[@]}" | tee "$out/train-summary.txt"
+fi
+
+rows=()
+for set in T1 T2; do
+  for protocol in random static temporal; do
+    step "evaluate $protocol on $set"
+    extra=()
+    [ "$protocol" != random ] && extra=(--decalibrations "$DECALS")
+    timed "eval-$set-$protocol" "$radcam" eval --data "$out/data/$set" --model "$out/model" \
+      --protocol "$protocol" --out "$out/reports/$set-$protocol" "${extra[@]}"
+    rows+=(--report "$set $protocol=$out/reports/$set-$protocol")
+  done
+done
+"$radcam" compare "${rows[@]}" --out "$out/index.md" --title "bench/accuracy ($(date -u +%F))"
+{
+  printf '\n## Set-up\n\nTraining frames %s, test frames %s each, budget %s min per stage, %s ' \
+    "$FRAMES" "$TEST_FRAMES" "$BUDGET_MIN" "$DECALS"
+  printf 'decalibrations (static, temporal); %s cores (%s).\n\n' "$(nproc)" \
+    "$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //')"
+  printf '| step | wall time, s |\n|---|---|\n'
+  awk '{printf "| %s | %s |\n", $1, $2}' "$out/timings.txt"
+  [ -f "$out/train-summary.txt" ] && { printf '\n```\n'; cat "$out/train-summary.txt"; printf '```\n'; }
+} >>"$out/index.md"
+cat "$out/index.md" | sed -n '1,/^## /p' | head -n -1
+echo "bench/accuracy: $out/index.md"
