@@ -8,13 +8,16 @@
 #
 # Hours on a 2-core machine: run it in the background and read OUT/index.md when it is done.
 # Scale with the environment: FRAMES (training frames, 26000: about 40 % survive the paper's
-# >= 10 detections filter), TEST_FRAMES (2600), BUDGET_MIN (per stage, 25), DECALS (100).
+# >= 10 detections filter), TEST_FRAMES (2600), BUDGET_MIN (per stage, 25), DECALS (100),
+# THREADS (torch threads, 0: all cores; 1 is faster when other jobs share the machine).
+# The temporal protocol applies each decalibration to every test sample, so its stage numbers are
+# the static protocol's; its windows add the temporal refinement (one run gives both).
 # Every step resumes, so an interrupted run continues when started again.
 set -euo pipefail
 radcam="$(realpath "${1:-build/radcam}")"
 out="$(realpath -m "${2:-out/bench/accuracy}")"
 FRAMES="${FRAMES:-26000}" TEST_FRAMES="${TEST_FRAMES:-2600}" BUDGET_MIN="${BUDGET_MIN:-25}"
-DECALS="${DECALS:-100}"
+DECALS="${DECALS:-100}" THREADS="${THREADS:-0}"
 small=(--set sampling.image_width_px=240 --set sampling.image_height_px=150)
 mkdir -p "$out"
 : >"$out/timings.txt"  # this run's timings (a resumed step takes less)
@@ -41,25 +44,30 @@ if [ ! -f "$out/model/fine.pt" ]; then
   resume=()
   [ -f "$out/model/coarse/state.yaml" ] && resume=(--resume)
   timed train "$radcam" train --data "$out/data/train" --val "$out/data/val" --out "$out/model" \
-    --epochs 100 --budget-minutes "$BUDGET_MIN" "${resume[@]}" | tee "$out/train-summary.txt"
+    --epochs 100 --budget-minutes "$BUDGET_MIN" --threads "$THREADS" "${resume[@]}" |
+    tee "$out/train-summary.txt"
 fi
 
 rows=()
 for set in T1 T2; do
-  for protocol in random static temporal; do
+  for protocol in random temporal; do
     step "evaluate $protocol on $set"
     extra=()
     [ "$protocol" != random ] && extra=(--decalibrations "$DECALS")
     timed "eval-$set-$protocol" "$radcam" eval --data "$out/data/$set" --model "$out/model" \
-      --protocol "$protocol" --out "$out/reports/$set-$protocol" "${extra[@]}"
-    rows+=(--report "$set $protocol=$out/reports/$set-$protocol")
+      --protocol "$protocol" --out "$out/reports/$set-$protocol" --threads "$THREADS" "${extra[@]}"
+    label="$set $protocol"
+    [ "$protocol" = temporal ] && label="$set static + temporal"
+    rows+=(--report "$label=$out/reports/$set-$protocol")
   done
 done
 "$radcam" compare "${rows[@]}" --out "$out/index.md" --title "bench/accuracy ($(date -u +%F))"
 {
   printf '\n## Set-up\n\nTraining frames %s, test frames %s each, budget %s min per stage, %s ' \
     "$FRAMES" "$TEST_FRAMES" "$BUDGET_MIN" "$DECALS"
-  printf 'decalibrations (static, temporal); %s cores (%s).\n\n' "$(nproc)" \
+  printf 'decalibrations (static + temporal: the stage numbers of that row are the static '
+  printf 'protocol, the windows its temporal refinement); %s torch threads (0: all); %s cores (%s).\n\n' \
+    "$THREADS" "$(nproc)" \
     "$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //')"
   printf '| step | wall time, s |\n|---|---|\n'
   awk '{printf "| %s | %s |\n", $1, $2}' "$out/timings.txt"

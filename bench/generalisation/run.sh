@@ -7,12 +7,12 @@
 #   bench/generalisation/run.sh [RADCAM] [OUT]     (./run bench generalisation)
 #
 # Scale: FRAMES (training frames per model, 10000), TEST_FRAMES (2600), BUDGET_MIN (per stage,
-# 10), DECALS (static protocol, 50). Every step resumes.
+# 10), DECALS (static protocol, 50), THREADS (torch threads, 0: all cores). Every step resumes.
 set -euo pipefail
 radcam="$(realpath "${1:-build/radcam}")"
 out="$(realpath -m "${2:-out/bench/generalisation}")"
 FRAMES="${FRAMES:-10000}" TEST_FRAMES="${TEST_FRAMES:-2600}" BUDGET_MIN="${BUDGET_MIN:-10}"
-DECALS="${DECALS:-50}"
+DECALS="${DECALS:-50}" THREADS="${THREADS:-0}"
 small=(--set sampling.image_width_px=240 --set sampling.image_height_px=150)
 episodes=20 # perspectives.yaml draws 20 stations
 mkdir -p "$out"
@@ -42,7 +42,8 @@ for m in default persp; do
     resume=()
     [ -f "$out/model-$m/coarse/state.yaml" ] && resume=(--resume)
     timed "train-$m" "$radcam" train --data "$out/data/$m-train" --val "$out/data/$m-val" \
-      --out "$out/model-$m" --epochs 100 --budget-minutes "$BUDGET_MIN" "${resume[@]}" |
+      --out "$out/model-$m" --epochs 100 --budget-minutes "$BUDGET_MIN" --threads "$THREADS" \
+      "${resume[@]}" |
       tee "$out/train-$m.txt"
   fi
   for set in T2 T3; do
@@ -52,7 +53,7 @@ for m in default persp; do
       [ "$protocol" = static ] && extra=(--decalibrations "$DECALS")
       timed "eval-$m-$set-$protocol" "$radcam" eval --data "$out/data/$set" \
         --model "$out/model-$m" --protocol "$protocol" --out "$out/reports/$m-$set-$protocol" \
-        "${extra[@]}"
+        --threads "$THREADS" "${extra[@]}"
       rows+=(--report "trained on $m, $set $protocol=$out/reports/$m-$set-$protocol")
     done
   done
