@@ -16,6 +16,7 @@
 #include <set>
 #include <thread>
 
+#include "radcam/core/csv.h"
 #include "radcam/core/dataset.h"
 #include "radcam/core/error.h"
 #include "radcam/core/projection.h"
@@ -192,6 +193,98 @@ TEST_F(GenerateTest, InterruptedBySigintStopsCleanlyAndResumes) {
   }
   ASSERT_EQ(Run(Args(out.string(), 40)), 0);
   EXPECT_EQ(Dataset::Open(out.string()).frames().size(), 40u);
+}
+
+// A full disk: a 1 MiB tmpfs holds the first dozen frames at 240x150. The run must stop with the
+// file and the reason, leave a dataset whose every listed frame is whole, and resume elsewhere
+// to exactly the files of an uninterrupted run.
+TEST_F(GenerateTest, FullDiskIsNamedAndTheDatasetStaysConsistent) {
+  const fs::path whole = dir_ / "whole", small = dir_ / "small", resumed = dir_ / "resumed";
+  fs::create_directories(small);
+  if (std::system(
+          ("mount -t tmpfs -o size=1m tmpfs '" + small.string() + "' 2>/dev/null").c_str()) != 0) {
+    GTEST_SKIP() << "cannot mount a tmpfs here (needs root or CAP_SYS_ADMIN)";
+  }
+  struct Unmount {
+    fs::path p;
+    ~Unmount() { std::system(("umount '" + p.string() + "' 2>/dev/null").c_str()); }
+  } unmount{small};
+  const fs::path out = small / "data", log = dir_ / "log.txt";
+  std::string command = RADCAM_BINARY;
+  for (const auto& a : Args(out.string(), 40)) command += " '" + a + "'";
+  const int status = std::system((command + " > '" + log.string() + "' 2>&1").c_str());
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 1);
+  const std::string message = Bytes(log);
+  EXPECT_NE(message.find("No space left on device"), std::string::npos) << message;
+  EXPECT_NE(message.find(out.string() + "/"), std::string::npos) << message;  // names the file
+
+  const Dataset d = Dataset::Open(out.string());
+  EXPECT_GT(d.frames().size(), 0u);
+  EXPECT_LT(d.frames().size(), 40u);
+  for (const FrameEntry& e : d.frames()) {
+    EXPECT_FALSE(d.ReadImage(e).empty()) << e.id;
+    EXPECT_NO_THROW(d.ReadRadar(e)) << e.id;
+    EXPECT_NO_THROW(d.ReadTruth(e)) << e.id;
+  }
+  for (const auto& e : fs::recursive_directory_iterator(out))
+    EXPECT_EQ(e.path().string().find(".tmp-"), std::string::npos) << e.path();
+
+  fs::copy(out, resumed, fs::copy_options::recursive);
+  ASSERT_EQ(Run(Args(resumed.string(), 40)), 0);
+  ASSERT_EQ(Run(Args(whole.string(), 40)), 0);
+  ExpectSameFiles(whole, resumed);
+}
+
+// radcam train through the binary, killed hard mid-stage: the checkpoints of every completed
+// epoch survive, and --resume continues from them, losing at most the epoch in progress.
+using TrainCliTest = GenerateTest;
+
+TEST_F(TrainCliTest, KilledTrainingResumesLosingAtMostTheEpochInProgress) {
+  const fs::path data = dir_ / "data", model = dir_ / "model";
+  ASSERT_EQ(Run(Args(data.string(), 30)), 0);
+  const std::vector<std::string> train = {
+      "train",   "--data", data.string(), "--val", data.string(), "--out", model.string(),
+      "--stage", "coarse", "--epochs",    "8",     "--threads",   "1"};
+  const fs::path log = model / "coarse" / "log.csv";
+  // SignalAfterFrames counts lines of a file: the log's header + 3 epochs.
+  std::vector<std::string> args = train;
+  args.insert(args.begin(), RADCAM_BINARY);
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&actions, 2, "/dev/null", O_WRONLY, 0);
+  pid_t pid = 0;
+  ASSERT_EQ(posix_spawn(&pid, RADCAM_BINARY, &actions, nullptr, argv.data(), environ), 0);
+  posix_spawn_file_actions_destroy(&actions);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  std::size_t rows = 0;
+  while (std::chrono::steady_clock::now() < deadline && rows < 3) {
+    const std::string text = Bytes(log);
+    rows = text.empty() ? 0 : std::count(text.begin(), text.end(), '\n') - 1;
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  ::kill(pid, SIGKILL);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFSIGNALED(status)) << "training finished before it was killed";
+  const std::string state = Bytes(model / "coarse" / "state.yaml");
+  const auto at = state.find("epoch: ");
+  ASSERT_NE(at, std::string::npos) << state;
+  const int saved = std::stoi(state.substr(at + 7));
+  EXPECT_GE(saved, static_cast<int>(rows) - 1) << "more than the epoch in progress was lost";
+
+  std::vector<std::string> resume = train;
+  resume.push_back("--resume");
+  ASSERT_EQ(Run(resume), 0);
+  const CsvTable t = CsvTable::Read(log.string());
+  ASSERT_EQ(t.rows(), 8u);  // early stopping cannot end it sooner (10 epochs)
+  for (std::size_t r = 0; r < t.rows(); ++r)
+    EXPECT_EQ(t.Text(r, t.Column("epoch")), std::to_string(r + 1)) << "row " << r;
+  EXPECT_TRUE(fs::exists(model / "coarse.pt"));
 }
 
 TEST_F(GenerateTest, AnotherSeedIntoTheSameFolderIsRefused) {
