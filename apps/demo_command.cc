@@ -1,8 +1,9 @@
 // radcam demo [--out out/demo] [--quick]: the whole study on the built-in scenarios, as a newcomer
 // should first see it. Training, validation and test set T1 from the default gantry (T1 from
 // another time window and seed), test set T2 from the unseen gantry; the cascade trained on a
-// small wall-clock budget; random and static protocols on T1 and T2; a calibration of T1's
-// station from a known decalibration; and an index.md linking every table and picture.
+// small budget (fixed epochs, capped in minutes); random and static protocols on T1 and T2; a
+// calibration of T1's station from a known decalibration; and an index.md linking every table and
+// picture.
 //
 // Each step runs this same binary's subcommand in a child process, so its progress and errors are
 // exactly what a user running the step alone sees. Every step resumes: an interrupted demo run
@@ -43,15 +44,15 @@ using Clock = std::chrono::steady_clock;
 
 struct Plan {
   int train_frames, val_frames, test_frames;
-  double budget_minutes;  // per stage
-  int max_epochs;
-  int decalibrations;  // static protocol
+  int epochs;             // per stage: a fixed count, so the demo's model is the same everywhere
+  double budget_minutes;  // per stage, a cap for slow or busy machines
+  int decalibrations;     // static protocol
 };
 
-// About 15 minutes of work on a 2-core machine after the build; --quick is the integration test's
-// plan (a minute or so).
-constexpr Plan kFull{6000, 500, 1000, 4, 40, 12};
-constexpr Plan kQuick{60, 24, 120, 0.05, 1, 4};
+// About 15 minutes of work on a quiet 2-core machine after the build (an epoch takes ~50 s
+// there); --quick is the integration test's plan (a minute or so).
+constexpr Plan kFull{6000, 500, 1000, 5, 8, 12};
+constexpr Plan kQuick{60, 24, 120, 1, 1, 4};
 
 // The known decalibration the calibrate step starts from, degrees (within the trained ranges).
 constexpr double kCalibrateTilt = 4, kCalibratePan = -5, kCalibrateRoll = 2;
@@ -195,7 +196,7 @@ void AddDemoCommand(CLI::App& app) {
                                     "--out",
                                     model,
                                     "--epochs",
-                                    std::to_string(p.max_epochs),
+                                    std::to_string(p.epochs),
                                     "--budget-minutes",
                                     FormatNumber(p.budget_minutes),
                                     "--threads",
@@ -203,9 +204,10 @@ void AddDemoCommand(CLI::App& app) {
       // A finished model is kept; an interrupted one resumes from its checkpoints.
       if (!fs::exists(fs::path(model) / "fine.pt")) {
         if (fs::exists(fs::path(model) / "coarse" / "state.yaml")) a.push_back("--resume");
-        steps.push_back(
-            {"train the cascade (" + FormatNumber(p.budget_minutes) + " min budget per stage)", a,
-             nullptr});
+        steps.push_back({"train the cascade (" + std::to_string(p.epochs) +
+                             " epochs per stage, at most " + FormatNumber(p.budget_minutes) +
+                             " min each)",
+                         a, nullptr});
       }
     }
     std::vector<eval::ReportRow> rows;
