@@ -24,13 +24,35 @@ if(RADCAM_WERROR)
   target_compile_options(radcam_warnings INTERFACE -Werror)
 endif()
 
-find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-# Imported targets are directory-scoped: find torch here so that train/, eval/ and their tests
-# all see it.
-find_package(Torch REQUIRED)
+# RADCAM_SANITIZE: sanitizers for every target of this tree, e.g. "address,undefined"
+# (./run test --sanitize builds build-asan/ with it; docs/hardening.md).
+set(RADCAM_SANITIZE "" CACHE STRING "Sanitizers to build with (-fsanitize=...), e.g. address,undefined")
+if(RADCAM_SANITIZE)
+  add_compile_options(-fsanitize=${RADCAM_SANITIZE} -fno-omit-frame-pointer
+    -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=${RADCAM_SANITIZE} -fno-sanitize-recover=undefined)
+endif()
+# RADCAM_FUZZ: the libFuzzer targets of fuzz/ (clang only; ./run fuzz). The libraries they link
+# get coverage instrumentation and ASan + UBSan; the fuzz executables add the libFuzzer main.
+option(RADCAM_FUZZ "Build the libFuzzer targets in fuzz/ (clang only)" OFF)
+if(RADCAM_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "RADCAM_FUZZ needs clang (CXX=clang++), not ${CMAKE_CXX_COMPILER_ID}")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+    -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 # RADCAM_SKIP_ROOMS: rooms to leave out of this build tree (a list, e.g. "render;train").
 set(RADCAM_SKIP_ROOMS "" CACHE STRING "Rooms to leave out of the build")
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+# Imported targets are directory-scoped: find torch here so that train/, eval/ and their tests
+# all see it (only they need it).
+if(NOT (train IN_LIST RADCAM_SKIP_ROOMS AND eval IN_LIST RADCAM_SKIP_ROOMS))
+  find_package(Torch REQUIRED)
+endif()
 # The rooms, in dependency order (../shared/design/architecture.md). A room joins the build when
 # its CMakeLists.txt exists.
 foreach(room core radar_model render scenarios sim train eval)
@@ -38,11 +60,20 @@ foreach(room core radar_model render scenarios sim train eval)
     add_subdirectory(${room})
   endif()
 endforeach()
-add_subdirectory(apps)
+# The CLI links every room: a tree that skips one (the sanitizer and fuzz builds) has no radcam.
+if(TARGET radcam_eval AND TARGET radcam_train AND TARGET radcam_sim AND TARGET radcam_render)
+  add_subdirectory(apps)
+else()
+  message(STATUS "apps/ (the radcam CLI) left out: it needs every room (RADCAM_SKIP_ROOMS)")
+endif()
 
 include(CTest)
 if(BUILD_TESTING)
   add_subdirectory(tests)
+endif()
+# The fuzz targets (RADCAM_FUZZ) or, in every other build, their corpus replayed as tests.
+if(RADCAM_FUZZ OR BUILD_TESTING)
+  add_subdirectory(fuzz)
 endif()
 option(RADCAM_BENCH "Build the benchmarks (./run bench)" ON)
 if(RADCAM_BENCH)

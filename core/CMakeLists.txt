@@ -1,5 +1,7 @@
 find_package(yaml-cpp REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgcodecs)
+# The importers (src/import.cc) read the PJLab calibration files; header-only.
+find_package(nlohmann_json REQUIRED)
 
 add_library(radcam_core
   src/camera.cc
@@ -7,6 +9,7 @@ add_library(radcam_core
   src/csv.cc
   src/dataset.cc
   src/decalibration.cc
+  src/import.cc
   src/projection.cc
   src/random.cc
   src/rigid.cc
@@ -19,5 +22,5 @@ target_include_directories(radcam_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/includ
 # Eigen types are part of core's interface, so Eigen is PUBLIC (header-only, no link cost).
 # cv::Mat appears in the dataset API, so opencv_core is PUBLIC; image codecs stay PRIVATE.
 target_link_libraries(radcam_core PUBLIC Eigen3::Eigen opencv_core PRIVATE yaml-cpp opencv_imgcodecs
-  radcam_warnings)
+  nlohmann_json::nlohmann_json radcam_warnings)
 target_include_directories(radcam_core SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})

@@ -8,6 +8,7 @@ add_executable(radcam_core_tests
   core/config_test.cc
   core/dataset_test.cc
   core/decalibration_test.cc
+  core/import_test.cc
   core/projection_test.cc
   core/random_test.cc
   core/rigid_test.cc
@@ -26,11 +27,14 @@ foreach(room radar_model render scenarios sim train eval)
   endif()
 endforeach()
 
-add_test(NAME Cli.HelpVersionAndUsageErrors
-  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/cli_test.sh $<TARGET_FILE:radcam>)
-add_test(NAME Deps.RuntimeLibrariesComeFromDeclaredPackages
-  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_runtime_deps.sh ${PROJECT_SOURCE_DIR}/run
-    $<TARGET_FILE:radcam> $<TARGET_FILE:radcam_core_tests>)
+# A tree that skips rooms has no radcam CLI (see the root CMakeLists.txt).
+if(TARGET radcam)
+  add_test(NAME Cli.HelpVersionAndUsageErrors
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/cli_test.sh $<TARGET_FILE:radcam>)
+  add_test(NAME Deps.RuntimeLibrariesComeFromDeclaredPackages
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_runtime_deps.sh ${PROJECT_SOURCE_DIR}/run
+      $<TARGET_FILE:radcam> $<TARGET_FILE:radcam_core_tests>)
+endif()
 # libtorch (train/, eval/) calls whatever libblas.so.3 the alternatives system points at; the
 # reference BLAS is an order of magnitude slower than OpenBLAS.
 add_test(NAME Deps.BlasAlternativeIsOpenBlas
@@ -44,14 +48,15 @@ file(GLOB_RECURSE RADCAM_SOURCES CONFIGURE_DEPENDS
   ${PROJECT_SOURCE_DIR}/sim/*.cc ${PROJECT_SOURCE_DIR}/sim/*.h
   ${PROJECT_SOURCE_DIR}/scenarios/*.cc ${PROJECT_SOURCE_DIR}/scenarios/*.h
   ${PROJECT_SOURCE_DIR}/apps/*.cc ${PROJECT_SOURCE_DIR}/apps/*.h
-  ${PROJECT_SOURCE_DIR}/bench/*.cc ${PROJECT_SOURCE_DIR}/tests/*.cc)
+  ${PROJECT_SOURCE_DIR}/bench/*.cc ${PROJECT_SOURCE_DIR}/tests/*.cc
+  ${PROJECT_SOURCE_DIR}/fuzz/*.cc ${PROJECT_SOURCE_DIR}/fuzz/*.h)
 find_program(CLANG_FORMAT clang-format)
 if(CLANG_FORMAT)
   add_test(NAME Style.ClangFormat COMMAND ${CLANG_FORMAT} --dry-run --Werror ${RADCAM_SOURCES})
 endif()
 
 # The radcam binary end to end: generate (SUMO + OSMesa + radar), import, inspect.
-if(TARGET radcam_render)
+if(TARGET radcam)
   find_package(nlohmann_json REQUIRED)
   add_executable(radcam_apps_tests apps/generate_test.cc apps/import_test.cc)
   target_compile_definitions(radcam_apps_tests PRIVATE RADCAM_BINARY="$<TARGET_FILE:radcam>")

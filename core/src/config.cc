@@ -34,6 +34,22 @@ std::string Index(const std::string& prefix, std::size_t i) {
   return prefix + "[" + std::to_string(i) + "]";
 }
 
+// YAML aliases repeat a node without copying it: ten levels of ten aliases are 10^10 values to
+// every reader. Counts the values as the readers see them, up to `limit`.
+bool WithinSize(const YAML::Node& node, std::size_t limit, std::size_t* count) {
+  if (++*count > limit) return false;
+  if (node.IsMap()) {
+    for (const auto& kv : node) {
+      if (!WithinSize(kv.second, limit, count)) return false;
+    }
+  } else if (node.IsSequence()) {
+    for (const auto& item : node) {
+      if (!WithinSize(item, limit, count)) return false;
+    }
+  }
+  return true;
+}
+
 void RecordOrigins(const YAML::Node& node, const std::string& path, const std::string& file,
                    std::map<std::string, std::string>* origins) {
   if (node.IsMap()) {
@@ -176,6 +192,12 @@ class Resolver {
       }
       if (node["min"] || node["max"] || node["weights"])
         Fail(path, "uniform_int takes no min, max or weights");
+      // Beyond 2^53 doubles skip integers, and the draw would not fit a long long.
+      constexpr double kMaxExact = 9007199254740992.0;
+      if (std::abs(ab[0]) > kMaxExact || std::abs(ab[1]) > kMaxExact) {
+        Fail(path, "uniform_int bounds must be within +-2^53, got [" + Shortest(ab[0]) + ", " +
+                       Shortest(ab[1]) + "]");
+      }
       const double span = ab[1] - ab[0] + 1;
       value = std::to_string(
           static_cast<long long>(ab[0] + std::min(span - 1, std::floor(rng_.Uniform01() * span))));
@@ -548,6 +570,11 @@ ConfigDocument ConfigDocument::FromString(const std::string& text, const std::st
   } catch (const YAML::ParserException& e) {
     throw Error(name + ":" + std::to_string(e.mark.line + 1) + ":" +
                 std::to_string(e.mark.column + 1) + ": YAML syntax error: " + e.msg);
+  }
+  std::size_t count = 0;
+  if (!WithinSize(impl->root, kMaxConfigValues, &count)) {
+    throw Error(name + ": more than " + std::to_string(kMaxConfigValues) +
+                " values once its aliases (*name) are expanded");
   }
   RecordOrigins(impl->root, "", name, &impl->origins);
   return ConfigDocument(impl);

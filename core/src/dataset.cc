@@ -7,6 +7,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <opencv2/imgcodecs.hpp>
 #include <sstream>
@@ -49,6 +50,16 @@ std::string Fixed(double v, int decimals) {
   char buffer[64];
   std::snprintf(buffer, sizeof(buffer), "%.*f", decimals, v);
   return buffer;
+}
+
+// An int column; Integer() alone would let static_cast<int> wrap 4294967299 to 3.
+int IntColumn(const CsvTable& t, std::size_t row, int column) {
+  const long long v = t.Integer(row, column);
+  if (v < std::numeric_limits<int>::min() || v > std::numeric_limits<int>::max()) {
+    throw Error(t.name() + ":" + std::to_string(t.line(row)) + ": column '" + t.header()[column] +
+                "': expected an integer within +-2^31, got '" + t.Text(row, column) + "'");
+  }
+  return static_cast<int>(v);
 }
 
 // A frame id names files: keep it to characters that are safe everywhere.
@@ -183,7 +194,7 @@ Dataset Dataset::Open(const std::vector<std::string>& folders) {
         throw Error(where + ": frame id '" + e.id + "' must be 1-128 of A-Z a-z 0-9 _ - .");
       if (!ids.insert(e.id).second) throw Error(where + ": frame '" + e.id + "' appears twice");
       e.time_s = table.Number(r, table.Column("time_s"));
-      e.rig_id = static_cast<int>(table.Integer(r, table.Column("rig")));
+      e.rig_id = IntColumn(table, r, table.Column("rig"));
       if (!rigs_here.count(e.rig_id)) {
         throw Error(where + ": rig " + std::to_string(e.rig_id) + " is not in " + folder +
                     "/dataset.yaml");
@@ -278,10 +289,10 @@ FrameTruth Dataset::ReadTruth(const FrameEntry& frame) const {
     v.width_m = t.Number(r, t.Column("width_m"));
     v.height_m = t.Number(r, t.Column("height_m"));
     v.speed_mps = t.Number(r, t.Column("speed_mps"));
-    v.box_u0 = static_cast<int>(t.Integer(r, t.Column("box_u0")));
-    v.box_v0 = static_cast<int>(t.Integer(r, t.Column("box_v0")));
-    v.box_u1 = static_cast<int>(t.Integer(r, t.Column("box_u1")));
-    v.box_v1 = static_cast<int>(t.Integer(r, t.Column("box_v1")));
+    v.box_u0 = IntColumn(t, r, t.Column("box_u0"));
+    v.box_v0 = IntColumn(t, r, t.Column("box_v0"));
+    v.box_u1 = IntColumn(t, r, t.Column("box_u1"));
+    v.box_v1 = IntColumn(t, r, t.Column("box_v1"));
     v.visible_fraction = t.Number(r, t.Column("visible_fraction"));
     truth.vehicles.push_back(v);
   }

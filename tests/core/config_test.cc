@@ -169,6 +169,51 @@ GTEST_TEST(Config, DistributionsAreDrawnPerSeedAndRecorded) {
   for (std::size_t i = 0; i < da.size(); ++i) EXPECT_EQ(da[i].value, db[i].value);
 }
 
+// Found by review, confirmed with fuzz/scenario_fuzzer.cc under UBSan: uniform_int over
+// [1e300, 1e300] converted 1e300 to long long (undefined behaviour).
+GTEST_TEST(Config, UniformIntBoundsBeyondTwoTo53AreRefused) {
+  Rng rng(1);
+  std::vector<DrawnValue> drawn;
+  try {
+    ConfigDocument::FromString("inner:\n  count: {uniform_int: [1e300, 1e300]}\n", "t.yaml")
+        .Resolve(rng, &drawn);
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_STREQ(e.what(),
+                 "t.yaml:2: inner.count: uniform_int bounds must be within +-2^53, got [1e+300, "
+                 "1e+300]");
+  }
+  const ConfigDocument ok = ConfigDocument::FromString(
+      "n: {uniform_int: [-9007199254740992, -9007199254740992]}\n", "t.yaml");
+  EXPECT_EQ(ok.Resolve(rng, &drawn).ScalarAt("n"), "-9007199254740992");
+}
+
+// Found by review, confirmed with fuzz/scenario_fuzzer.cc (a libFuzzer timeout): YAML aliases
+// nest without copying, so ten levels of ten aliases were 10^10 values to walk ("billion laughs").
+GTEST_TEST(Config, AliasExpansionIsBounded) {
+  std::string yaml = "a: &a [x, x, x, x, x, x, x, x, x, x]\n";
+  std::string previous = "a";
+  for (int level = 0; level < 8; ++level) {
+    const std::string name = "b" + std::to_string(level);
+    yaml += name + ": &" + name + " [";
+    for (int i = 0; i < 10; ++i) yaml += (i ? ", *" : "*") + previous;
+    yaml += "]\n";
+    previous = name;
+  }
+  try {
+    ConfigDocument::FromString(yaml, "laughs.yaml");
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_STREQ(e.what(),
+                 "laughs.yaml: more than 1000000 values once its aliases (*name) are expanded");
+  }
+  // Aliases as people use them still work.
+  Outer o;
+  ConfigDocument::FromString("name: &n x\ninner: &i {count: 3}\nlabel: *n\n", "t.yaml");
+  ConfigDocument::FromString("name: &n x\ninner: {count: 3}\n", "t.yaml").Read(&o);
+  EXPECT_EQ(o.inner.count, 3);
+}
+
 GTEST_TEST(Config, TruncatedNormalStaysInBounds) {
   const ConfigDocument doc = ConfigDocument::FromString(
       "name: x\ninner:\n  height_m: {normal: [6, 2], min: 5, max: 7}\n", "t.yaml");

@@ -185,6 +185,35 @@ TEST_F(DatasetTest, WrongVersionAndBadExtrinsicAreNamed) {
       << why;
 }
 
+// Found by review: the rig column and the truth boxes went through static_cast<int>, so rig
+// 4294967299 silently named rig 3.
+TEST_F(DatasetTest, IntegerColumnsBeyondIntAreRefused) {
+  WriteTwoFrames();
+  std::ifstream in(dir_ / "frames.csv");
+  std::string frames((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string original = frames;
+  frames.replace(frames.find(",3,"), 3, ",4294967299,");
+  Overwrite("frames.csv", frames);
+  EXPECT_EQ(ErrorOpening(), (dir_ / "frames.csv").string() +
+                                ":2: column 'rig': expected an integer within +-2^31, got "
+                                "'4294967299'");
+  Overwrite("frames.csv", original);
+  const Dataset d = Dataset::Open(dir_.string());
+  std::ifstream tin(dir_ / "truth/000000.csv");
+  std::string truth((std::istreambuf_iterator<char>(tin)), std::istreambuf_iterator<char>());
+  truth.replace(truth.rfind(",3,"), 3, ",-2147483649,");
+  Overwrite("truth/000000.csv", truth);
+  try {
+    d.ReadTruth(d.frames()[0]);
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("truth/000000.csv:2: column 'box_u0': expected an "
+                                         "integer within +-2^31, got '-2147483649'"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 GTEST_TEST(Csv, StrictParsing) {
   const CsvTable t = CsvTable::Parse("a,b\r\n1, 2\n\n3,4\n", "t.csv");
   EXPECT_EQ(t.rows(), 2u);

@@ -9,6 +9,7 @@
 //   alignment: {choice: [straight, arc]}
 //   time_of_day_h: {choice: [9, 13, 17], weights: [1, 2, 1]}
 
+#include <cstddef>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -30,6 +31,10 @@ struct DrawnValue {
     a->Visit("value", &value);
   }
 };
+
+// A document may hold at most this many values (map entries, list items and scalars), counted
+// with YAML aliases expanded.
+inline constexpr std::size_t kMaxConfigValues = 1'000'000;
 
 class ConfigDocument {
  public:

@@ -1,0 +1,61 @@
+#pragma once
+
+// Recorded radar-camera data into the dataset format (`radcam import`, docs/dataset-format.md):
+//   kitti-radar   View-of-Delft style: image_2/ID.jpg|png, velodyne/ID.bin (float32 rows x y z
+//                 rcs v_r v_r_compensated time), calib/ID.txt (P2, Tr_velo_to_cam)
+//   pjlab-ars408  PJLab SensorsCalibration radar2camera sample: front_radar.csv (object list),
+//                 center_camera-intrinsic.json, radar-to-center_camera-extrinsic.json, one image
+// Every parser takes the file's bytes and the name to report; every error is a radcam::Error
+// naming the file (and line or field) and the value that is wrong.
+
+#include <Eigen/Core>
+#include <cstddef>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "radcam/core/dataset.h"
+
+namespace radcam {
+
+// Calibration files print rotations with few digits, and hand-tuned ones drift further; up to
+// this deviation a matrix is accepted (with a note) and made exactly orthonormal.
+inline constexpr double kImportRotationTolerance = 1e-2;
+
+struct ImportSummary {
+  std::size_t frames = 0;
+  std::size_t detections = 0;
+  std::size_t rigs = 0;
+  std::vector<std::string> notes;  // accepted with a correction (a nearly orthonormal rotation)
+};
+
+// One frame's radar detections, not yet written.
+using ImportedFrame = std::pair<FrameEntry, std::vector<RadarRecord>>;
+
+// PJLab files. The camera of center_camera-intrinsic.json (checked to be a valid camera), the
+// sensor_calib of radar-to-center_camera-extrinsic.json (made orthonormal, *notes says so), and
+// the scans of front_radar.csv: detections within 20 ms form one scan, all showing `image_rel`.
+CameraRecord ParsePjlabIntrinsic(const std::string& json, const std::string& name);
+Eigen::Matrix4d ParsePjlabExtrinsic(const std::string& json, const std::string& name,
+                                    std::vector<std::string>* notes);
+std::vector<ImportedFrame> ParsePjlabRadar(const std::string& csv, const std::string& name,
+                                           const std::string& image_rel);
+
+// KITTI files: calib/ID.txt gives the camera matrix (P2 = K [I | t]) and the radar-to-camera
+// extrinsic (Tr_velo_to_cam, moved by t); velodyne/ID.bin holds float32 rows.
+struct KittiCalibration {
+  Eigen::Matrix3d K = Eigen::Matrix3d::Identity();
+  Eigen::Matrix4d T_camera_radar = Eigen::Matrix4d::Identity();
+};
+KittiCalibration ParseKittiCalibration(const std::string& text, const std::string& name,
+                                       std::vector<std::string>* notes);
+std::vector<RadarRecord> ParseKittiRadar(const std::string& bytes, const std::string& name);
+
+// Whole imports from the source folder into a new dataset folder `out` (refused when it already
+// holds a dataset). `command` is recorded as the dataset's generator and fingerprint.
+ImportSummary ImportPjlab(const std::string& src, const std::string& out,
+                          const std::string& command);
+ImportSummary ImportKitti(const std::string& src, const std::string& out,
+                          const std::string& command);
+
+}  // namespace radcam

@@ -1,0 +1,41 @@
+# One libFuzzer target per input parser (docs/hardening.md). With RADCAM_FUZZ=ON (clang, through
+# ./run fuzz) each NAME_fuzzer.cc becomes radcam_fuzz_NAME; in every other build the same entry
+# points are linked to replay_main.cc and replay fuzz/corpus/NAME/ (seeds and the inputs of past
+# findings) as the CTest tests Fuzz.Replay.NAME.
+find_package(OpenCV REQUIRED COMPONENTS core imgcodecs)
+
+set(RADCAM_FUZZERS dataset_yaml frames_csv radar_csv truth_csv import_pjlab import_kitti
+  train_config)
+if(TARGET radcam_scenarios)
+  list(APPEND RADCAM_FUZZERS scenario)
+endif()
+
+add_library(radcam_fuzz_util STATIC fuzz_util.cc)
+target_link_libraries(radcam_fuzz_util PUBLIC radcam::core opencv_core opencv_imgcodecs
+  PRIVATE radcam_warnings)
+
+if(NOT RADCAM_FUZZ)
+  add_library(radcam_fuzz_replay_main STATIC replay_main.cc)
+  target_link_libraries(radcam_fuzz_replay_main PRIVATE radcam_fuzz_util radcam_warnings)
+endif()
+
+foreach(name ${RADCAM_FUZZERS})
+  if(RADCAM_FUZZ)
+    set(exe radcam_fuzz_${name})
+    add_executable(${exe} ${name}_fuzzer.cc)
+    target_compile_options(${exe} PRIVATE -fsanitize=fuzzer)
+    target_link_options(${exe} PRIVATE -fsanitize=fuzzer)
+  else()
+    set(exe radcam_fuzz_replay_${name})
+    add_executable(${exe} ${name}_fuzzer.cc)
+    target_link_libraries(${exe} PRIVATE radcam_fuzz_replay_main)
+    add_test(NAME Fuzz.Replay.${name} COMMAND ${exe} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name})
+  endif()
+  target_link_libraries(${exe} PRIVATE radcam_fuzz_util radcam_warnings)
+  if(name STREQUAL "scenario")
+    target_link_libraries(${exe} PRIVATE radcam::scenarios)
+  elseif(name STREQUAL "train_config")
+    # The torch-free header only (trainer.cc needs torch; see train_config_fuzzer.cc).
+    target_include_directories(${exe} PRIVATE ${PROJECT_SOURCE_DIR}/train/include)
+  endif()
+endforeach()

@@ -1,0 +1,52 @@
+# A family of stations for generalisation studies: every episode draws its own road course,
+# lane count, gantry height, sensor poses, lens, traffic density and light. The drawn values of
+# each episode are recorded with the data.
+name: perspectives
+description: Randomised gantry stations on 4- to 8-lane motorways, straight and curved.
+
+road:
+  alignment: {choice: [straight, arc], weights: [1, 2]}
+  length_m: 1400
+  curve_radius_m: {uniform: [700, 4000]}
+  curve_direction: {choice: [left, right]}
+  lanes_per_direction: {uniform_int: [2, 4]}
+  lane_width_m: {uniform: [3.5, 3.75]}
+  median_width_m: {uniform: [2.0, 4.0]}
+
+traffic:
+  flow_forward_veh_h: {uniform: [800, 3200]}
+  flow_backward_veh_h: {uniform: [800, 3200]}
+  warmup_s: 90
+
+station:
+  station_m: {uniform: [400, 500]}
+  view: forward
+  gantry_height_m: {uniform: [6.5, 9.5]}
+  camera:
+    focal_length_mm: {choice: [16, 25, 35]}
+    pose:
+      lateral_m: {uniform: [-6, -2]}
+      height_m: {uniform: [0.5, 1.5]}
+      yaw_deg: {normal: [0, 3], min: -8, max: 8}
+      pitch_deg: {uniform: [3, 10]}
+      roll_deg: {normal: [0, 0.8], min: -3, max: 3}
+  radar:
+    pose:
+      lateral_m: {uniform: [-6, -2]}
+      height_m: {uniform: [0.3, 1.2]}
+      yaw_deg: {normal: [0, 3], min: -8, max: 8}
+      pitch_deg: {uniform: [0, 4]}
+      roll_deg: {normal: [0, 0.5], min: -2, max: 2}
+
+environment:
+  time_of_day_h: {uniform: [7, 18]}
+  weather: {choice: [clear, overcast, haze], weights: [3, 2, 1]}
+  exposure_ev: {normal: [0, 0.4], min: -1.2, max: 1.2}
+  noise_sigma: {uniform: [0.5, 3]}
+  blur_px: {choice: [0, 0, 0.5, 1]}
+
+sampling:
+  seed: 3
+  episodes: 20
+  frames_per_episode: 50
+  frame_interval_s: 1.0

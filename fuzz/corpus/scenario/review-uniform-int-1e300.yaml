@@ -1,0 +1,2 @@
+road:
+  lanes_per_direction: {uniform_int: [1e300, 1e300]}

@@ -1,0 +1,21 @@
+epochs: 20
+batch_size: 16
+learning_rate: 0.002
+lr_factor: 0.2
+lr_patience_epochs: 5
+early_stop_epochs: 10
+loss: geodesic
+geodesic_alpha: 0.005
+dropout: 0.5
+samples_per_frame: 2
+redraw_each_epoch: false
+stage_budget_minutes: 30
+fine_starts_from_coarse: true
+seed: 3
+threads: 0
+loader_threads: 1
+device: cpu
+sample:
+  width_px: 240
+  height_px: 150
+  min_projected: 10

@@ -1,0 +1,17 @@
+// Dataset reader: frames.csv (the manifest: ids, times, rigs, relative file paths) of a valid
+// two-frame dataset replaced by the input, then the dataset opened and every frame read (image,
+// radar, truth).
+
+#include "fuzz_util.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  using namespace radcam;
+  static const std::string folder = [] {
+    const std::string f = fuzz::ScratchDir() + "/dataset";
+    fuzz::WriteDatasetFixture(f);
+    return f;
+  }();
+  fuzz::WriteFile(folder + "/frames.csv", fuzz::Bytes(data, size));
+  fuzz::ReadEveryFrame(folder);
+  return 0;
+}
