@@ -85,6 +85,11 @@ class GenerateTest : public ::testing::Test {
   // the wait status.
   static int SignalAfterFrames(std::vector<std::string> args, const fs::path& out, int frames,
                                int signal) {
+    return SignalAfterRows(std::move(args), out / "frames.csv", frames, signal);
+  }
+  // The same for any CSV file that grows by rows below a header line.
+  static int SignalAfterRows(std::vector<std::string> args, const fs::path& csv, int rows,
+                             int signal) {
     args.insert(args.begin(), RADCAM_BINARY);
     std::vector<char*> argv;
     for (auto& a : args) argv.push_back(a.data());
@@ -98,8 +103,8 @@ class GenerateTest : public ::testing::Test {
     posix_spawn_file_actions_destroy(&actions);
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
     while (std::chrono::steady_clock::now() < deadline) {
-      const std::string manifest = Bytes(out / "frames.csv");
-      if (std::count(manifest.begin(), manifest.end(), '\n') >= frames + 1) break;  // + header
+      const std::string text = Bytes(csv);
+      if (std::count(text.begin(), text.end(), '\n') >= rows + 1) break;  // + header
       std::this_thread::sleep_for(std::chrono::milliseconds(5));
     }
     ::kill(pid, signal);
@@ -247,35 +252,16 @@ TEST_F(TrainCliTest, KilledTrainingResumesLosingAtMostTheEpochInProgress) {
       "train",   "--data", data.string(), "--val", data.string(), "--out", model.string(),
       "--stage", "coarse", "--epochs",    "8",     "--threads",   "1"};
   const fs::path log = model / "coarse" / "log.csv";
-  // SignalAfterFrames counts lines of a file: the log's header + 3 epochs.
-  std::vector<std::string> args = train;
-  args.insert(args.begin(), RADCAM_BINARY);
-  std::vector<char*> argv;
-  for (auto& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, 2, "/dev/null", O_WRONLY, 0);
-  pid_t pid = 0;
-  ASSERT_EQ(posix_spawn(&pid, RADCAM_BINARY, &actions, nullptr, argv.data(), environ), 0);
-  posix_spawn_file_actions_destroy(&actions);
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
-  std::size_t rows = 0;
-  while (std::chrono::steady_clock::now() < deadline && rows < 3) {
-    const std::string text = Bytes(log);
-    rows = text.empty() ? 0 : std::count(text.begin(), text.end(), '\n') - 1;
-    std::this_thread::sleep_for(std::chrono::milliseconds(2));
-  }
-  ::kill(pid, SIGKILL);
-  int status = 0;
-  ::waitpid(pid, &status, 0);
+  const int status = SignalAfterRows(train, log, 3, SIGKILL);
+  const std::string text = Bytes(log);
+  const int rows = static_cast<int>(std::count(text.begin(), text.end(), '\n')) - 1;
   ASSERT_TRUE(WIFSIGNALED(status)) << "training finished before it was killed";
   const std::string state = Bytes(model / "coarse" / "state.yaml");
-  const auto at = state.find("epoch: ");
-  ASSERT_NE(at, std::string::npos) << state;
+  const auto at = state.find("\nepoch: ") == std::string::npos ? state.rfind("epoch: ", 0)
+                                                               : state.find("\nepoch: ") + 1;
+  ASSERT_NE(at, std::string::npos) << state;  // the last completed epoch, not best_epoch
   const int saved = std::stoi(state.substr(at + 7));
-  EXPECT_GE(saved, static_cast<int>(rows) - 1) << "more than the epoch in progress was lost";
+  EXPECT_GE(saved, rows - 1) << "more than the epoch in progress was lost";
 
   std::vector<std::string> resume = train;
   resume.push_back("--resume");
