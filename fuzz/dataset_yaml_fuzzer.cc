@@ -5,13 +5,6 @@
 #include "fuzz_util.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  using namespace radcam;
-  static const std::string folder = [] {
-    const std::string f = fuzz::ScratchDir() + "/dataset";
-    fuzz::WriteDatasetFixture(f);
-    return f;
-  }();
-  fuzz::WriteFile(folder + "/dataset.yaml", fuzz::Bytes(data, size));
-  fuzz::ReadEveryFrame(folder);
+  radcam::fuzz::FuzzDatasetFile("dataset.yaml", radcam::fuzz::Bytes(data, size));
   return 0;
 }

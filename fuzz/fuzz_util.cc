@@ -119,6 +119,16 @@ void WriteDatasetFixture(const std::string& folder) {
   writer.WriteFrame({"000001", 91.0, 3, "", "", "", ""}, image, {r, r}, &truth);
 }
 
+void FuzzDatasetFile(const std::string& relative, const std::string& bytes) {
+  static const std::string folder = [] {
+    const std::string f = ScratchDir() + "/dataset";
+    WriteDatasetFixture(f);
+    return f;
+  }();
+  WriteFile(folder + "/" + relative, bytes);
+  ReadEveryFrame(folder);
+}
+
 int ReadEveryFrame(const std::string& folder) {
   Dataset dataset;
   try {

@@ -37,6 +37,10 @@ void WriteDatasetFixture(const std::string& folder);
 // stop the others; returns how many frames read without error (-1 when opening failed).
 int ReadEveryFrame(const std::string& folder);
 
+// The dataset targets: `relative` (e.g. "frames.csv") of this process's dataset fixture,
+// written once, replaced by `bytes`, then every frame read.
+void FuzzDatasetFile(const std::string& relative, const std::string& bytes);
+
 // An invariant does not hold: prints the message and aborts (a libFuzzer crash).
 [[noreturn]] void Finding(const std::string& message);
 
