@@ -8,6 +8,10 @@
 #
 # Scale: FRAMES (training frames per model, 10000), TEST_FRAMES (2600), BUDGET_MIN (per stage,
 # 10), DECALS (static protocol, 50), THREADS (torch threads, 0: all cores). Every step resumes.
+# PERSP_FRAMES (unset: none) adds a third model, trained on that many perspectives frames: the
+# randomised stations keep fewer frames through the paper's >= 10 detections filter than the
+# default station does (1,760 against 3,074 samples from 8,000 frames), so matching the number
+# of training samples rather than frames takes more of them (14,000 for FRAMES=8000).
 set -euo pipefail
 radcam="$(realpath "${1:-build/radcam}")"
 out="$(realpath -m "${2:-out/bench/generalisation}")"
@@ -34,37 +38,48 @@ gen persp-val --scenario perspectives --frames $((800 / episodes)) --seed 304
 gen T2 --scenario a9-gantry-b --frames "$TEST_FRAMES" --seed 305
 # One perspectives episode from a seed no training set used: a station neither model saw.
 gen T3 --scenario perspectives --frames "$TEST_FRAMES" --seed 9305 --set sampling.episodes=1
+models=(default persp)
+if [ -n "${PERSP_FRAMES:-}" ]; then
+  gen "persp$PERSP_FRAMES-train" --scenario perspectives --frames $((PERSP_FRAMES / episodes)) \
+    --seed 306
+  models+=("persp$PERSP_FRAMES")
+fi
 
 rows=()
-for m in default persp; do
+for m in "${models[@]}"; do
+  val="$m-val"
+  [ "$m" != default ] && val=persp-val
   if [ ! -f "$out/model-$m/fine.pt" ]; then
     step "train on $m ($BUDGET_MIN min per stage)"
     resume=()
     [ -f "$out/model-$m/coarse/state.yaml" ] && resume=(--resume)
-    timed "train-$m" "$radcam" train --data "$out/data/$m-train" --val "$out/data/$m-val" \
+    timed "train-$m" "$radcam" train --data "$out/data/$m-train" --val "$out/data/$val" \
       --out "$out/model-$m" --epochs 100 --budget-minutes "$BUDGET_MIN" --threads "$THREADS" \
       "${resume[@]}" |
       tee "$out/train-$m.txt"
   fi
   for set in T2 T3; do
     for protocol in random static; do
+      report="$out/reports/$m-$set-$protocol"
+      rows+=(--report "trained on $m, $set $protocol=$report")
+      # A report newer than its model is this model's: skip it when resuming.
+      [ "$report/report.json" -nt "$out/model-$m/fine.pt" ] && continue
       step "evaluate the $m model, $protocol, on $set"
       extra=()
       [ "$protocol" = static ] && extra=(--decalibrations "$DECALS")
       timed "eval-$m-$set-$protocol" "$radcam" eval --data "$out/data/$set" \
-        --model "$out/model-$m" --protocol "$protocol" --out "$out/reports/$m-$set-$protocol" \
+        --model "$out/model-$m" --protocol "$protocol" --out "$report" \
         --threads "$THREADS" "${extra[@]}"
-      rows+=(--report "trained on $m, $set $protocol=$out/reports/$m-$set-$protocol")
     done
   done
 done
 "$radcam" compare "${rows[@]}" --out "$out/index.md" --title "bench/generalisation ($(date -u +%F))"
 {
   printf '\n## Set-up\n\n%s training frames per model, %s test frames each, %s min per stage; ' \
-    "$FRAMES" "$TEST_FRAMES" "$BUDGET_MIN"
+    "$FRAMES${PERSP_FRAMES:+ (persp$PERSP_FRAMES: $PERSP_FRAMES)}" "$TEST_FRAMES" "$BUDGET_MIN"
   printf '%s cores.\n\n| step | wall time, s |\n|---|---|\n' "$(nproc)"
   awk '{printf "| %s | %s |\n", $1, $2}' "$out/timings.txt"
-  for m in default persp; do
+  for m in "${models[@]}"; do
     [ -f "$out/train-$m.txt" ] && { printf '\nTrained on %s:\n\n```\n' "$m"; cat "$out/train-$m.txt"; printf '```\n'; }
   done
 } >>"$out/index.md"
