@@ -20,7 +20,8 @@ FRAMES="${FRAMES:-26000}" TEST_FRAMES="${TEST_FRAMES:-2600}" BUDGET_MIN="${BUDGE
 DECALS="${DECALS:-100}" THREADS="${THREADS:-0}"
 small=(--set sampling.image_width_px=240 --set sampling.image_height_px=150)
 mkdir -p "$out"
-: >"$out/timings.txt"  # this run's timings (a resumed step takes less)
+# Every run appends its timings, so a resumed run keeps the earlier runs' (a resumed step takes less).
+echo "run-started $(date -u +%F_%H:%M_UTC)" >>"$out/timings.txt"
 step() { printf '\n[accuracy %s] %s\n' "$(date -u +%H:%M:%S)" "$*" >&2; }
 timed() {  # timed NAME CMD...: runs CMD, appends "NAME seconds" to OUT/timings.txt
   local name="$1" t0=$SECONDS
@@ -51,14 +52,17 @@ fi
 rows=()
 for set in T1 T2; do
   for protocol in random temporal; do
+    report="$out/reports/$set-$protocol"
+    label="$set $protocol"
+    [ "$protocol" = temporal ] && label="$set static + temporal"
+    rows+=(--report "$label=$report")
+    # A report newer than the model is this model's: skip it when resuming.
+    [ "$report/report.json" -nt "$out/model/fine.pt" ] && continue
     step "evaluate $protocol on $set"
     extra=()
     [ "$protocol" != random ] && extra=(--decalibrations "$DECALS")
     timed "eval-$set-$protocol" "$radcam" eval --data "$out/data/$set" --model "$out/model" \
-      --protocol "$protocol" --out "$out/reports/$set-$protocol" --threads "$THREADS" "${extra[@]}"
-    label="$set $protocol"
-    [ "$protocol" = temporal ] && label="$set static + temporal"
-    rows+=(--report "$label=$out/reports/$set-$protocol")
+      --protocol "$protocol" --out "$report" --threads "$THREADS" "${extra[@]}"
   done
 done
 "$radcam" compare "${rows[@]}" --out "$out/index.md" --title "bench/accuracy ($(date -u +%F))"
@@ -70,7 +74,8 @@ done
     "$THREADS" "$(nproc)" \
     "$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //')"
   printf '| step | wall time, s |\n|---|---|\n'
-  awk '{printf "| %s | %s |\n", $1, $2}' "$out/timings.txt"
+  awk '$1 == "run-started" {printf "| *run started %s* | |\n", $2; next}
+    {printf "| %s | %s |\n", $1, $2}' "$out/timings.txt"
   [ -f "$out/train-summary.txt" ] && { printf '\n```\n'; cat "$out/train-summary.txt"; printf '```\n'; }
 } >>"$out/index.md"
 cat "$out/index.md" | sed -n '1,/^## /p' | head -n -1

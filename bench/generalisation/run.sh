@@ -20,7 +20,8 @@ DECALS="${DECALS:-50}" THREADS="${THREADS:-0}"
 small=(--set sampling.image_width_px=240 --set sampling.image_height_px=150)
 episodes=20 # perspectives.yaml draws 20 stations
 mkdir -p "$out"
-: >"$out/timings.txt"
+# Every run appends its timings, so a resumed run keeps the earlier runs' (a resumed step takes less).
+echo "run-started $(date -u +%F_%H:%M_UTC)" >>"$out/timings.txt"
 step() { printf '\n[generalisation %s] %s\n' "$(date -u +%H:%M:%S)" "$*" >&2; }
 timed() {
   local name="$1" t0=$SECONDS
@@ -78,7 +79,8 @@ done
   printf '\n## Set-up\n\n%s training frames per model, %s test frames each, %s min per stage; ' \
     "$FRAMES${PERSP_FRAMES:+ (persp$PERSP_FRAMES: $PERSP_FRAMES)}" "$TEST_FRAMES" "$BUDGET_MIN"
   printf '%s cores.\n\n| step | wall time, s |\n|---|---|\n' "$(nproc)"
-  awk '{printf "| %s | %s |\n", $1, $2}' "$out/timings.txt"
+  awk '$1 == "run-started" {printf "| *run started %s* | |\n", $2; next}
+    {printf "| %s | %s |\n", $1, $2}' "$out/timings.txt"
   for m in "${models[@]}"; do
     [ -f "$out/train-$m.txt" ] && { printf '\nTrained on %s:\n\n```\n' "$m"; cat "$out/train-$m.txt"; printf '```\n'; }
   done
