@@ -199,7 +199,10 @@ Report Evaluate(const std::vector<std::string>& data, const std::string& model_d
       }
       if (o.protocol == "temporal") {
         // Average the corrections of consecutive frames of one rig; apply the average to H_init.
+        // Like the static stages, a window length's error is the mean over decalibrations of the
+        // mean over that decalibration's windows, so window 1 reproduces the static fine error.
         for (int w : o.windows) {
+          std::vector<RotationError> windows;
           for (std::size_t start = 0; start + w <= corrections.size(); start += w) {
             if (corrections[start].first != corrections[start + w - 1].first) continue;
             std::vector<Eigen::Quaterniond> window;
@@ -208,8 +211,9 @@ Report Evaluate(const std::vector<std::string>& data, const std::string& model_d
             // avg should undo R_dec: the residual error is avg * R_dec.
             const Eigen::Matrix3d residual =
                 avg.toRotationMatrix() * RotationFromTiltPanRoll(dec.angles);
-            window_errors[w].push_back(RotationErrorDeg(residual, Eigen::Matrix3d::Identity()));
+            windows.push_back(RotationErrorDeg(residual, Eigen::Matrix3d::Identity()));
           }
+          if (!windows.empty()) window_errors[w].push_back(Mean(windows));
         }
       }
       log("decalibration " + std::to_string(k + 1) + "/" + std::to_string(o.decalibrations) +

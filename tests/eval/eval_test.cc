@@ -137,8 +137,17 @@ TEST_F(EvalTest, StaticAndTemporalProtocolsAverageOverSamples) {
   EXPECT_EQ(r.samples, 24);
   ASSERT_EQ(r.temporal.size(), 2u);
   EXPECT_EQ(r.temporal[0].first, 1);
-  EXPECT_EQ(r.temporal[0].second.count, 24);  // 3 decalibrations x 8 windows of one frame
-  EXPECT_EQ(r.temporal[1].second.count, 6);   // 3 x 2 windows of four frames
+  // One error per decalibration for every window length, as for the static stages (8 windows of
+  // one frame or 2 of four frames per decalibration, averaged).
+  EXPECT_EQ(r.temporal[0].second.count, 3);
+  EXPECT_EQ(r.temporal[1].second.count, 3);
+  // A window of one frame applies each frame's own correction: the static fine error exactly.
+  const RotationError& one = r.temporal[0].second.mean;
+  const RotationError& fine = r.stages.at("fine").mean;
+  EXPECT_NEAR(one.tilt_deg, fine.tilt_deg, 1e-6);
+  EXPECT_NEAR(one.pan_deg, fine.pan_deg, 1e-6);
+  EXPECT_NEAR(one.roll_deg, fine.roll_deg, 1e-6);
+  EXPECT_NEAR(one.total_deg, fine.total_deg, 1e-6);
   WriteReport(r, (dir_ / "report").string());
   EXPECT_TRUE(fs::exists(dir_ / "report/report.md"));
   EXPECT_TRUE(fs::exists(dir_ / "report/per_decalibration.csv"));

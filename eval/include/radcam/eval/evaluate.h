@@ -38,7 +38,9 @@ struct Report {
   std::map<std::string, std::vector<RotationError>> errors;
   std::map<std::string, std::vector<TiltPanRoll>> signed_errors;  // for the histograms
   std::map<std::string, Summary> stages;
-  std::vector<std::pair<int, Summary>> temporal;  // window length -> fine error after averaging
+  // Window length -> fine error after averaging, one value per decalibration (the mean over its
+  // windows), so window 1 equals the static fine error.
+  std::vector<std::pair<int, Summary>> temporal;
   // A few samples drawn as in the paper's Fig. 5: detections through the true extrinsic (blue)
   // and through the initial, coarse and fine ones (yellow), side by side.
   std::vector<cv::Mat> overlays;
