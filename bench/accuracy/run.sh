@@ -56,7 +56,7 @@ for set in T1 T2; do
     label="$set $protocol"
     [ "$protocol" = temporal ] && label="$set static + temporal"
     rows+=(--report "$label=$report")
-    # A report newer than the model is this model's: skip it when resuming.
+    # A report newer than the model is this model's: skip it when resuming (delete it to evaluate again).
     [ "$report/report.json" -nt "$out/model/fine.pt" ] && continue
     step "evaluate $protocol on $set"
     extra=()

@@ -63,7 +63,7 @@ for m in "${models[@]}"; do
     for protocol in random static; do
       report="$out/reports/$m-$set-$protocol"
       rows+=(--report "trained on $m, $set $protocol=$report")
-      # A report newer than its model is this model's: skip it when resuming.
+      # A report newer than its model is this model's: skip it when resuming (delete it to evaluate again).
       [ "$report/report.json" -nt "$out/model-$m/fine.pt" ] && continue
       step "evaluate the $m model, $protocol, on $set"
       extra=()
