@@ -1,11 +1,17 @@
 # Training: samples (no torch), the libtorch network, trainer and cascade.
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
-add_library(radcam_train src/cascade.cc src/model.cc src/network.cc src/sample.cc src/trainer.cc)
+add_library(radcam_train src/batch_norm_relu6.cc src/cascade.cc src/compute.cc src/model.cc src/network.cc src/sample.cc src/trainer.cc)
 add_library(radcam::train ALIAS radcam_train)
 target_include_directories(radcam_train PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 # Torch is in the public headers of train/ (network.h), so it is PUBLIC here, and only here and
 # in eval/.
 target_link_libraries(radcam_train PUBLIC radcam::core ${TORCH_LIBRARIES} PRIVATE opencv_imgproc opencv_imgcodecs
   radcam_warnings)
+# at::parallel_for is inline and runs serially in a translation unit built without OpenMP (the
+# fused batch norm's kernels); libtorch itself is built with it.
+find_package(OpenMP REQUIRED)
+set_source_files_properties(src/batch_norm_relu6.cc PROPERTIES COMPILE_OPTIONS "${OpenMP_CXX_FLAGS}"
+  SKIP_PRECOMPILE_HEADERS ON)
+target_link_libraries(radcam_train PRIVATE ${OpenMP_CXX_LIBRARIES})
 # torch/torch.h costs ~20 s per translation unit on two cores: compile it once.
 target_precompile_headers(radcam_train PRIVATE <torch/torch.h>)

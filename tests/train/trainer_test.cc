@@ -203,6 +203,32 @@ TEST_F(TrainerTest, TrainedModelRunsTheCascadeOnAFrame) {
   EXPECT_THROW(CascadeModel::Load((dir_ / "nothing").string()), Error);
 }
 
+// A model folder runs the same cascade on the reference paths, the fast fp32 paths (the
+// default) and bf16: fp32 within float rounding, bf16 within a few thousandths of a degree.
+TEST_F(TrainerTest, SavedModelPredictsTheSameOnEveryComputePath) {
+  TrainRequest r = Request(1);
+  Train(r, [](const std::string&) {});
+  const Dataset d = Dataset::Open(r.val_data.front());
+  const FrameEntry& f = d.frames()[0];
+  std::vector<Eigen::Vector3d> points;
+  for (const auto& p : d.ReadRadar(f)) points.push_back(p.position_m);
+  const CameraModel camera = d.rig(0).camera.Model();
+  Decalibration dec;
+  dec.angles = {4, -3, 2};
+  const Eigen::Isometry3d H = Decalibrate(dec, Eigen::Isometry3d(d.rig(0).T_camera_radar));
+  const cv::Mat image = d.ReadImage(f);
+  const auto reference = CascadeModel::Load(r.out, 1, ComputeOptions{false, Precision::kFloat32})
+                             .Run(image, camera, H, points);
+  const auto fast = CascadeModel::Load(r.out, 1).Run(image, camera, H, points);
+  const auto bf16 = CascadeModel::Load(r.out, 1, ComputeOptions{true, Precision::kBFloat16})
+                        .Run(image, camera, H, points);
+  EXPECT_LT(reference.q_coarse.angularDistance(fast.q_coarse), 1e-5);
+  EXPECT_LT(reference.q_fine.angularDistance(fast.q_fine), 1e-5);
+  EXPECT_LT(reference.q_fine.angularDistance(bf16.q_fine), 0.05 * M_PI / 180);
+  // Not all the same rotation: the nets predict something, which the paths then agree on.
+  EXPECT_GT(reference.q_coarse.angularDistance(Eigen::Quaterniond::Identity()), 1e-4);
+}
+
 TEST_F(TrainerTest, BatchedInferenceMatchesOneFrameAtATime) {
   TrainRequest r = Request(1);
   Train(r, [](const std::string&) {});

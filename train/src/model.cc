@@ -28,7 +28,8 @@ CascadeModel::~CascadeModel() = default;
 CascadeModel::CascadeModel(CascadeModel&&) noexcept = default;
 CascadeModel& CascadeModel::operator=(CascadeModel&&) noexcept = default;
 
-CascadeModel CascadeModel::Load(const std::string& folder, int threads) {
+CascadeModel CascadeModel::Load(const std::string& folder, int threads,
+                                const ComputeOptions& compute) {
   const fs::path dir(folder);
   for (const char* f : {"train.yaml", "normalisation.yaml", "coarse.pt"}) {
     if (!fs::exists(dir / f)) throw Error(folder + ": not a radcam model folder (no " + f + ")");
@@ -47,6 +48,8 @@ CascadeModel CascadeModel::Load(const std::string& folder, int threads) {
     CalibNet net(no);
     LoadCheckpoint(net, p.string());
     net->eval();
+    net->SetCompute(compute);
+    net->FoldBatchNorm();
     return net;
   };
   impl->coarse = load(dir / "coarse.pt");
@@ -66,13 +69,13 @@ CascadeModel::Estimate CascadeModel::Run(const cv::Mat& image, const CameraModel
 std::vector<CascadeModel::Estimate> CascadeModel::RunBatch(const std::vector<Input>& inputs,
                                                            int batch_size) const {
   const SampleOptions& so = impl_->options.sample;
-  torch::NoGradGuard no_grad;
+  const c10::InferenceMode inference;
   std::vector<Estimate> out(inputs.size());
   const int W = so.width_px, H = so.height_px;
   for (std::size_t begin = 0; begin < inputs.size(); begin += batch_size) {
     const std::size_t end = std::min(inputs.size(), begin + batch_size);
     const long B = static_cast<long>(end - begin);
-    torch::Tensor rgb = torch::empty({B, 3, H, W});
+    torch::Tensor rgb = EmptyImageBatch(B, H, W, impl_->coarse->compute().fast_paths);
     torch::Tensor radar = torch::empty({B, 1, H, W});
     std::vector<CameraModel> cameras;
     for (std::size_t i = begin; i < end; ++i) {

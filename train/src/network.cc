@@ -1,5 +1,6 @@
 #include "radcam/train/network.h"
 
+#include <ATen/autocast_mode.h>
 #include <malloc.h>
 
 #include <cmath>
@@ -82,6 +83,32 @@ struct DepthwiseFunction : public torch::autograd::Function<DepthwiseFunction> {
   }
 };
 
+// CPU autocast to bf16 for a scope, restoring what was set before; the outermost scope clears
+// the cast weights it cached (they go stale at the next optimiser step).
+class AutocastBf16 {
+ public:
+  explicit AutocastBf16(bool on) : on_(on) {
+    if (!on_) return;
+    was_enabled_ = at::autocast::is_cpu_enabled();
+    was_dtype_ = at::autocast::get_autocast_cpu_dtype();
+    at::autocast::set_cpu_enabled(true);
+    at::autocast::set_autocast_cpu_dtype(at::kBFloat16);
+    at::autocast::increment_nesting();
+  }
+  ~AutocastBf16() {
+    if (!on_) return;
+    if (at::autocast::decrement_nesting() == 0) at::autocast::clear_cache();
+    at::autocast::set_cpu_enabled(was_enabled_);
+    at::autocast::set_autocast_cpu_dtype(was_dtype_);
+  }
+  AutocastBf16(const AutocastBf16&) = delete;
+  AutocastBf16& operator=(const AutocastBf16&) = delete;
+
+ private:
+  bool on_, was_enabled_ = false;
+  at::ScalarType was_dtype_ = at::kBFloat16;
+};
+
 }  // namespace
 
 DepthwiseConv3x3Impl::DepthwiseConv3x3Impl(int channels, int stride, int padding)
@@ -92,6 +119,7 @@ DepthwiseConv3x3Impl::DepthwiseConv3x3Impl(int channels, int stride, int padding
 
 torch::Tensor DepthwiseConv3x3Impl::forward(const torch::Tensor& input) {
   namespace F = torch::nn::functional;
+  if (onednn_) return torch::conv2d(input, weight, {}, stride_, padding_, 1, weight.size(0));
   const torch::Tensor x =
       padding_ > 0 ? F::pad(input, F::PadFuncOptions({padding_, padding_, padding_, padding_}))
                    : input;
@@ -142,9 +170,88 @@ CalibNetImpl::CalibNetImpl(const NetworkOptions& o) : options_(o) {
 }
 
 torch::Tensor CalibNetImpl::forward(const torch::Tensor& rgb, const torch::Tensor& radar) {
-  const torch::Tensor a = rgb_embedding->forward(mlpconv->forward(backbone->forward(rgb)));
+  if (!compute_.fast_paths) {
+    const torch::Tensor a = rgb_embedding->forward(mlpconv->forward(backbone->forward(rgb)));
+    const torch::Tensor b = radar_embedding->forward(radar);
+    return head->forward(torch::cat({a, b}, 1));
+  }
+  const AutocastBf16 autocast(compute_.precision == Precision::kBFloat16);
+  const torch::Tensor x = Backbone(rgb.contiguous(at::MemoryFormat::ChannelsLast));
+  // Flatten is logical (C, H, W order) whatever the layout: the FC weights mean the same.
+  const torch::Tensor a = rgb_embedding->forward(mlpconv->forward(x));
   const torch::Tensor b = radar_embedding->forward(radar);
-  return head->forward(torch::cat({a, b}, 1));
+  return head->forward(torch::cat({a, b.to(a.scalar_type())}, 1)).to(torch::kFloat);
+}
+
+torch::Tensor CalibNetImpl::Backbone(const torch::Tensor& input) {
+  namespace F = torch::nn::functional;
+  torch::Tensor x = input;
+  if (!is_training() && !folded_.empty() && x.is_cpu()) {
+    for (const FoldedConv& f : folded_) {
+      if (f.pad_bottom_right) x = F::pad(x, F::PadFuncOptions({0, 1, 0, 1}));
+      x = torch::conv2d(x, f.weight, f.bias, f.stride, f.padding, 1, f.groups).clamp_(0, 6);
+    }
+    return x;
+  }
+  for (auto layer = backbone->begin(); layer != backbone->end(); ++layer) {
+    auto* bn = layer->ptr()->as<nn::BatchNorm2d>();
+    if (bn && x.is_cpu()) {
+      x = BatchNormRelu6(x, *bn);
+      ++layer;  // the Hardtanh (ReLU6) that follows every batch norm here
+    } else {
+      x = layer->forward(x);
+    }
+  }
+  return x;
+}
+
+void CalibNetImpl::SetCompute(const ComputeOptions& compute) {
+  std::string why;
+  if (!compute.IsValid(&why)) throw Error(why);
+  compute_ = compute;
+  folded_.clear();
+  torch::NoGradGuard no_grad;
+  const auto format =
+      compute.fast_paths ? at::MemoryFormat::ChannelsLast : at::MemoryFormat::Contiguous;
+  for (auto& p : parameters()) {
+    if (p.dim() == 4) p.set_data(p.contiguous(format));
+  }
+  for (auto& m : modules(/*include_self=*/false)) {
+    if (auto* depthwise = m->as<DepthwiseConv3x3>()) depthwise->set_onednn(compute.fast_paths);
+  }
+}
+
+void CalibNetImpl::train(bool on) {
+  if (on) folded_.clear();
+  torch::nn::Module::train(on);
+}
+
+void CalibNetImpl::FoldBatchNorm() {
+  folded_.clear();
+  if (!compute_.fast_paths) return;
+  torch::NoGradGuard no_grad;
+  FoldedConv f;
+  for (const auto& layer : backbone->children()) {
+    if (layer->as<nn::ZeroPad2d>()) {
+      f.pad_bottom_right = true;
+    } else if (auto* conv = layer->as<nn::Conv2d>()) {
+      f.weight = conv->weight;
+      f.stride = static_cast<int>(conv->options.stride()->at(0));
+      f.padding = f.stride == 2 ? 0 : static_cast<int>(conv->options.kernel_size()->at(0)) / 2;
+      f.groups = static_cast<int>(conv->options.groups());
+    } else if (auto* depthwise = layer->as<DepthwiseConv3x3>()) {
+      f.weight = depthwise->weight;
+      f.stride = depthwise->stride();
+      f.padding = depthwise->padding();
+      f.groups = static_cast<int>(depthwise->weight.size(0));
+    } else if (auto* bn = layer->as<nn::BatchNorm2d>()) {
+      const torch::Tensor scale = bn->weight / (bn->running_var + bn->options.eps()).sqrt();
+      f.bias = bn->bias - bn->running_mean * scale;
+      f.weight = (f.weight * scale.view({-1, 1, 1, 1})).contiguous(at::MemoryFormat::ChannelsLast);
+      folded_.push_back(f);
+      f = FoldedConv();
+    }
+  }
 }
 
 void CalibNetImpl::Initialise(std::uint64_t seed) {

@@ -156,11 +156,11 @@ struct Batch {
 
 Batch MakeBatch(const std::vector<Frame>& frames, const std::vector<Item>& items,
                 const std::vector<int>& index, std::size_t begin, std::size_t end,
-                const Normalisation& n) {
+                const Normalisation& n, bool channels_last) {
   const int B = static_cast<int>(end - begin);
   const int H = items[index[begin]].radar.rows, W = items[index[begin]].radar.cols;
   Batch b;
-  b.rgb = torch::empty({B, 3, H, W});
+  b.rgb = EmptyImageBatch(B, H, W, channels_last);
   b.radar = torch::empty({B, 1, H, W});
   b.label = torch::empty({B, 4});
   for (int k = 0; k < B; ++k) {
@@ -177,10 +177,11 @@ Batch MakeBatch(const std::vector<Frame>& frames, const std::vector<Item>& items
 class Loader {
  public:
   Loader(const std::vector<Frame>& frames, const std::vector<Item>& items, std::vector<int> order,
-         int batch, const Normalisation& n)
-      : thread_([this, &frames, &items, order = std::move(order), batch, n] {
+         int batch, const Normalisation& n, bool channels_last)
+      : thread_([this, &frames, &items, order = std::move(order), batch, n, channels_last] {
           for (std::size_t b = 0; b < order.size(); b += batch) {
-            Batch next = MakeBatch(frames, items, order, b, std::min(order.size(), b + batch), n);
+            Batch next = MakeBatch(frames, items, order, b, std::min(order.size(), b + batch), n,
+                                   channels_last);
             std::unique_lock<std::mutex> lock(mutex_);
             space_.wait(lock, [this] { return queue_.size() < 3 || stop_; });
             if (stop_) return;
@@ -252,7 +253,8 @@ std::vector<Eigen::Quaterniond> Predict(CalibNet& net, const std::vector<Frame>&
   std::iota(order.begin(), order.end(), 0);
   std::vector<Eigen::Quaterniond> out;
   for (std::size_t b = 0; b < order.size(); b += batch) {
-    const Batch x = MakeBatch(frames, items, order, b, std::min(order.size(), b + batch), n);
+    const Batch x = MakeBatch(frames, items, order, b, std::min(order.size(), b + batch), n,
+                              net->compute().fast_paths);
     const torch::Tensor q =
         net->forward(x.rgb.to(device), x.radar.to(device)).to(torch::kCPU).to(torch::kDouble);
     auto a = q.accessor<double, 2>();
@@ -365,6 +367,7 @@ StageSummary TrainStage(const std::string& name, const fs::path& model, const Tr
   net->Initialise(DeriveSeed(o.seed, Stream::kInitialisation, name == "coarse" ? 0 : 1));
   if (!init_weights.empty()) LoadCheckpoint(net, init_weights);
   net->to(device);
+  net->SetCompute(o.compute);
   torch::optim::Adam adam(net->parameters(), torch::optim::AdamOptions(o.learning_rate));
   EpochState state;
   state.lr = o.learning_rate;
@@ -375,6 +378,7 @@ StageSummary TrainStage(const std::string& name, const fs::path& model, const Tr
     LoadCheckpoint(net, (dir / "last.pt").string());
     LoadCheckpoint(adam, (dir / "optimizer.pt").string());
     net->to(device);
+    net->SetCompute(o.compute);
     // Keep the log rows of completed epochs only (a crash may have logged one more).
     const CsvTable t = CsvTable::Read(log_file.string());
     for (std::size_t r = 0; r < t.rows() && static_cast<int>(r) < state.epoch; ++r) {
@@ -429,7 +433,7 @@ StageSummary TrainStage(const std::string& name, const fs::path& model, const Tr
     double loss_sum = 0;
     long batches = 0;
     {
-      Loader loader(train_frames, epoch_items, order, o.batch_size, norm);
+      Loader loader(train_frames, epoch_items, order, o.batch_size, norm, o.compute.fast_paths);
       Batch b;
       while (loader.Next(&b)) {
         adam.zero_grad();
@@ -560,6 +564,8 @@ bool TrainOptions::IsValid(std::string* why) const {
     return fail("train.loader_threads must be in [0, 64], got " + std::to_string(loader_threads));
   if (device != "cpu" && device != "cuda")
     return fail("train.device must be cpu or cuda, got '" + device + "'");
+  std::string c;
+  if (!compute.IsValid(&c)) return fail("train." + c);
   std::string s;
   if (!sample.IsValid(&s)) return fail("train." + s);
   return true;
@@ -655,6 +661,9 @@ std::vector<StageSummary> Train(const TrainRequest& req,
       throw Error(req.out + ": the fine stage needs a trained coarse.pt there");
     LoadCheckpoint(coarse, (model / "coarse.pt").string());
     coarse->to(device);
+    coarse->eval();
+    coarse->SetCompute(o.compute);
+    coarse->FoldBatchNorm();
     const auto train_fine = Residuals(coarse, train_frames, train_items, norm, o.sample, device);
     const auto val_fine = Residuals(coarse, val_frames, val_items, norm, o.sample, device);
     ItemSource redraw;

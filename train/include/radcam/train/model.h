@@ -11,6 +11,7 @@
 
 #include "radcam/core/camera.h"
 #include "radcam/core/rotation.h"
+#include "radcam/train/compute.h"
 #include "radcam/train/sample.h"
 
 namespace radcam::train {
@@ -31,8 +32,10 @@ struct Normalisation {
 
 class CascadeModel {
  public:
-  // Throws radcam::Error naming the file that is missing or corrupt.
-  static CascadeModel Load(const std::string& folder, int threads = 0);
+  // Throws radcam::Error naming the file that is missing or corrupt. `compute` picks the paths
+  // the networks run on (the fast fp32 paths by default, whatever the model was trained with).
+  static CascadeModel Load(const std::string& folder, int threads = 0,
+                           const ComputeOptions& compute = {});
   ~CascadeModel();
   CascadeModel(CascadeModel&&) noexcept;
   CascadeModel& operator=(CascadeModel&&) noexcept;

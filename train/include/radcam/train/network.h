@@ -9,20 +9,26 @@
 #include <string>
 #include <vector>
 
+#include "radcam/train/compute.h"
+
 namespace radcam::train {
 
 // A 3x3 depthwise convolution without bias: the function and weights (C x 1 x 3 x 3) of
-// Conv2d(C, C, 3, groups = C), computed as nine shifted, per-channel weighted slices with a
-// hand-written backward. libtorch's CPU backend runs grouped convolutions group by group, which
-// made these three layers most of the network's time.
+// Conv2d(C, C, 3, groups = C). On the reference path it is nine shifted, per-channel weighted
+// slices with a hand-written backward (libtorch's own CPU fallback runs grouped convolutions
+// group by group); on the fast paths oneDNN's grouped convolution, 3x faster on NHWC.
 class DepthwiseConv3x3Impl : public torch::nn::Module {
  public:
   DepthwiseConv3x3Impl(int channels, int stride, int padding);
   torch::Tensor forward(const torch::Tensor& x);
+  void set_onednn(bool on) { onednn_ = on; }
+  int stride() const { return stride_; }
+  int padding() const { return padding_; }
   torch::Tensor weight;
 
  private:
   int stride_, padding_;
+  bool onednn_ = false;
 };
 TORCH_MODULE(DepthwiseConv3x3);
 
@@ -47,15 +53,42 @@ class CalibNetImpl : public torch::nn::Module {
   // Orthogonal weights (the paper), zero biases, PReLU slopes 0.25, from an explicit seed.
   void Initialise(std::uint64_t seed);
 
+  // Chooses the compute paths (compute.h); call again after loading a checkpoint, which brings
+  // its own memory layout. Starts on the reference paths.
+  void SetCompute(const ComputeOptions& compute);
+  const ComputeOptions& compute() const { return compute_; }
+  // Folds each batch norm into the convolution before it for evaluation-mode forwards on the
+  // fast paths (weights W s, bias b - m s, s = gamma / sqrt(var + eps)); train() or SetCompute
+  // drops the folded copy, so a net that trains again never runs stale weights.
+  void FoldBatchNorm();
+  void train(bool on = true) override;
+
   const NetworkOptions& options() const { return options_; }
   torch::nn::Sequential backbone{nullptr};  // the MobileNet part (loadable on its own)
   torch::nn::Sequential mlpconv{nullptr};
   torch::nn::Sequential rgb_embedding{nullptr}, radar_embedding{nullptr}, head{nullptr};
 
  private:
+  struct FoldedConv {
+    torch::Tensor weight, bias;
+    int stride = 1, padding = 0, groups = 1;
+    bool pad_bottom_right = false;  // TF "same" padding of the stride-2 layers
+  };
+  torch::Tensor Backbone(const torch::Tensor& x);
   NetworkOptions options_;
+  ComputeOptions compute_{false, Precision::kFloat32};
+  std::vector<FoldedConv> folded_;
 };
 TORCH_MODULE(CalibNet);
+
+// clamp(batch_norm(x), 0, 6) for channels-last activations in one pass forward and two passes
+// backward: separately, BatchNorm2d and Hardtanh read and write every activation of the
+// MobileNet stream five times, through ATen kernels that are slow on NHWC, and once the
+// convolutions ran on oneDNN they were most of a training step. x: N x C x H x W, float or
+// bfloat16 (computed in float, returned in x's type, channels-last). Training mode: batch
+// statistics, and bn's running statistics updated as BatchNorm2d updates them (momentum,
+// unbiased running variance). Evaluation mode: the running statistics.
+torch::Tensor BatchNormRelu6(const torch::Tensor& x, torch::nn::BatchNorm2dImpl& bn);
 
 std::int64_t ParameterCount(const torch::nn::Module& module);
 

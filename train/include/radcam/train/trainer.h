@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "radcam/train/compute.h"
 #include "radcam/train/sample.h"
 
 namespace radcam::train {
@@ -43,6 +44,7 @@ struct TrainOptions {
   int threads = 0;             // torch intra-op threads; 0: all cores
   int loader_threads = 1;      // threads building samples and batches beside the network
   std::string device = "cpu";  // "cpu" or "cuda"
+  ComputeOptions compute;      // how the network computes (same function, same checkpoints)
   SampleOptions sample;
 
   template <class A>
@@ -65,6 +67,7 @@ struct TrainOptions {
     a->Visit("threads", &threads);
     a->Visit("loader_threads", &loader_threads);
     a->Visit("device", &device);
+    a->Visit("compute", &compute);
     a->Visit("sample", &sample);
   }
   // Messages name "train.KEY" and the value.

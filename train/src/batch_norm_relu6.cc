@@ -1,0 +1,241 @@
+#include "radcam/train/network.h"
+
+#include <ATen/Parallel.h>
+
+#include <algorithm>
+#include <cmath>
+#include <mutex>
+#include <vector>
+
+namespace radcam::train {
+namespace {
+
+using torch::Tensor;
+using torch::autograd::AutogradContext;
+using torch::autograd::tensor_list;
+
+constexpr int64_t kGrain = 1024;  // pixels per parallel chunk
+constexpr int64_t kBlock = 128;   // pixels summed in float before the double accumulators
+
+template <class T>
+inline float ToFloat(T v) {
+  return static_cast<float>(v);
+}
+
+// Runs body<T>() with T the element type of x: float or c10::BFloat16.
+template <class Body>
+void Dispatch(const Tensor& x, const Body& body) {
+  if (x.scalar_type() == torch::kFloat) {
+    body(float{});
+  } else if (x.scalar_type() == torch::kBFloat16) {
+    body(c10::BFloat16{});
+  } else {
+    TORCH_CHECK(false, "BatchNormRelu6: float or bfloat16 activations, got ", x.scalar_type());
+  }
+}
+inline float Relu6(float v) { return std::min(6.0f, std::max(0.0f, v)); }
+// The ReLU6 gradient passes where Hardtanh's does, strictly inside (0, 6): 1 or 0, computed
+// without a branch (a branch on this mask mispredicts half the time and cost 4x).
+inline float Inside(float pre) {
+  return static_cast<float>(static_cast<int>(pre > 0.0f) & static_cast<int>(pre < 6.0f));
+}
+
+// Per-channel sums over P pixels of C channels, each thread summing blocks in float and the
+// blocks in double, so 10^5 pixels per channel lose no precision that matters.
+template <class Body>
+void ChannelSums(int64_t P, int64_t C, double* sum_a, double* sum_b, const Body& body) {
+  std::mutex mutex;
+  at::parallel_for(0, P, kGrain, [&](int64_t begin, int64_t end) {
+    std::vector<double> a(C, 0.0), b(C, 0.0);
+    std::vector<float> fa(C), fb(C);
+    for (int64_t p0 = begin; p0 < end; p0 += kBlock) {
+      std::fill(fa.begin(), fa.end(), 0.0f);
+      std::fill(fb.begin(), fb.end(), 0.0f);
+      body(p0, std::min(end, p0 + kBlock), fa.data(), fb.data());
+      for (int64_t c = 0; c < C; ++c) a[c] += fa[c], b[c] += fb[c];
+    }
+    std::lock_guard<std::mutex> lock(mutex);
+    for (int64_t c = 0; c < C; ++c) sum_a[c] += a[c], sum_b[c] += b[c];
+  });
+}
+
+template <class T>
+void Forward(const T* x, T* y, int64_t P, int64_t C, const float* scale, const float* shift) {
+  at::parallel_for(0, P, kGrain, [&](int64_t begin, int64_t end) {
+    for (int64_t p = begin; p < end; ++p) {
+      const T* in = x + p * C;
+      T* out = y + p * C;
+      for (int64_t c = 0; c < C; ++c) out[c] = T(Relu6(ToFloat(in[c]) * scale[c] + shift[c]));
+    }
+  });
+}
+
+// Shifted sums (x - x_0) and (x - x_0)^2: the variance without the cancellation of E[x^2] - m^2
+// when the mean is large against the spread.
+template <class T>
+void Moments(const T* x, int64_t P, int64_t C, std::vector<double>* mean,
+             std::vector<double>* var) {
+  std::vector<float> x0(C);
+  for (int64_t c = 0; c < C; ++c) x0[c] = ToFloat(x[c]);
+  std::vector<double> s(C, 0.0), q(C, 0.0);
+  ChannelSums(P, C, s.data(), q.data(), [&](int64_t b, int64_t e, float* fs, float* fq) {
+    for (int64_t p = b; p < e; ++p) {
+      const T* in = x + p * C;
+      for (int64_t c = 0; c < C; ++c) {
+        const float d = ToFloat(in[c]) - x0[c];
+        fs[c] += d;
+        fq[c] += d * d;
+      }
+    }
+  });
+  mean->resize(C);
+  var->resize(C);
+  for (int64_t c = 0; c < C; ++c) {
+    const double m = s[c] / P;
+    (*mean)[c] = x0[c] + m;
+    (*var)[c] = std::max(0.0, q[c] / P - m * m);
+  }
+}
+
+// sum_g = sum of g' and sum_gx = sum of g' xhat, g' = g where ReLU6 passes (x scale + shift).
+template <class T>
+void BackwardSums(const T* x, const T* g, int64_t P, int64_t C, const float* scale,
+                  const float* shift, const float* mean, const float* invstd, double* sum_g,
+                  double* sum_gx) {
+  ChannelSums(P, C, sum_g, sum_gx, [&](int64_t b, int64_t e, float* fg, float* fgx) {
+    for (int64_t p = b; p < e; ++p) {
+      const T* in = x + p * C;
+      const T* gr = g + p * C;
+      for (int64_t c = 0; c < C; ++c) {
+        const float v = ToFloat(in[c]);
+        const float gm = Inside(v * scale[c] + shift[c]) * ToFloat(gr[c]);
+        fg[c] += gm;
+        fgx[c] += gm * (v - mean[c]) * invstd[c];
+      }
+    }
+  });
+}
+
+// dx = scale (g' - mean(g') - xhat mean(g' xhat)); k_g = k_gx = 0 with running statistics.
+template <class T>
+void BackwardInput(const T* x, const T* g, T* dx, int64_t P, int64_t C, const float* scale,
+                   const float* shift, const float* mean, const float* invstd, const float* k_g,
+                   const float* k_gx) {
+  at::parallel_for(0, P, kGrain, [&](int64_t begin, int64_t end) {
+    for (int64_t p = begin; p < end; ++p) {
+      const T* in = x + p * C;
+      const T* gr = g + p * C;
+      T* out = dx + p * C;
+      for (int64_t c = 0; c < C; ++c) {
+        const float v = ToFloat(in[c]);
+        const float gm = Inside(v * scale[c] + shift[c]) * ToFloat(gr[c]);
+        out[c] = T(scale[c] * (gm - k_g[c] - (v - mean[c]) * invstd[c] * k_gx[c]));
+      }
+    }
+  });
+}
+
+Tensor FloatVector(const std::vector<double>& v) {
+  return torch::tensor(std::vector<float>(v.begin(), v.end()));
+}
+
+struct Function : public torch::autograd::Function<Function> {
+  // Saved: x, weight, and per channel mean, invstd (the statistics used), and whether they are
+  // the batch's own (so the backward has the statistics' terms).
+  static Tensor forward(AutogradContext* ctx, const Tensor& input, const Tensor& weight,
+                        const Tensor& bias, Tensor running_mean, Tensor running_var,
+                        double momentum, double eps, bool batch_stats) {
+    const Tensor x = input.contiguous(at::MemoryFormat::ChannelsLast);
+    const int64_t C = x.size(1), P = x.numel() / C;
+    std::vector<double> mean, var;
+    if (batch_stats) {
+      Dispatch(x, [&](auto zero) {
+        using scalar_t = decltype(zero);
+        Moments(x.data_ptr<scalar_t>(), P, C, &mean, &var);
+      });
+      if (running_mean.defined()) {
+        torch::NoGradGuard no_grad;
+        const double unbiased = P > 1 ? static_cast<double>(P) / (P - 1) : 1.0;
+        std::vector<double> unbiased_var(var);
+        for (double& v : unbiased_var) v *= unbiased;
+        running_mean.mul_(1 - momentum).add_(FloatVector(mean), momentum);
+        running_var.mul_(1 - momentum).add_(FloatVector(unbiased_var), momentum);
+      }
+    } else {
+      const Tensor rm = running_mean.to(torch::kDouble).contiguous(),
+                   rv = running_var.to(torch::kDouble).contiguous();
+      mean.assign(rm.data_ptr<double>(), rm.data_ptr<double>() + C);
+      var.assign(rv.data_ptr<double>(), rv.data_ptr<double>() + C);
+    }
+    const Tensor w = weight.to(torch::kDouble).contiguous(),
+                 b = bias.to(torch::kDouble).contiguous();
+    std::vector<float> scale(C), shift(C), mean_f(C), invstd(C);
+    for (int64_t c = 0; c < C; ++c) {
+      const double s = 1.0 / std::sqrt(var[c] + eps);
+      invstd[c] = static_cast<float>(s);
+      mean_f[c] = static_cast<float>(mean[c]);
+      scale[c] = static_cast<float>(w.data_ptr<double>()[c] * s);
+      shift[c] =
+          static_cast<float>(b.data_ptr<double>()[c] - mean[c] * w.data_ptr<double>()[c] * s);
+    }
+    Tensor y = torch::empty_like(x, at::MemoryFormat::ChannelsLast);
+    Dispatch(x, [&](auto zero) {
+      using scalar_t = decltype(zero);
+      Forward(x.data_ptr<scalar_t>(), y.data_ptr<scalar_t>(), P, C, scale.data(), shift.data());
+    });
+    ctx->save_for_backward({x});
+    ctx->saved_data["scale"] = torch::tensor(scale);
+    ctx->saved_data["shift"] = torch::tensor(shift);
+    ctx->saved_data["mean"] = torch::tensor(mean_f);
+    ctx->saved_data["invstd"] = torch::tensor(invstd);
+    ctx->saved_data["batch_stats"] = batch_stats;
+    return y;
+  }
+
+  static tensor_list backward(AutogradContext* ctx, tensor_list grads) {
+    const Tensor x = ctx->get_saved_variables()[0];
+    const Tensor g = grads[0].to(x.scalar_type()).contiguous(at::MemoryFormat::ChannelsLast);
+    const Tensor scale = ctx->saved_data["scale"].toTensor(),
+                 shift = ctx->saved_data["shift"].toTensor(),
+                 mean = ctx->saved_data["mean"].toTensor(),
+                 invstd = ctx->saved_data["invstd"].toTensor();
+    const bool batch_stats = ctx->saved_data["batch_stats"].toBool();
+    const int64_t C = x.size(1), P = x.numel() / C;
+    std::vector<double> sum_g(C, 0.0), sum_gx(C, 0.0);
+    const float *sc = scale.data_ptr<float>(), *sh = shift.data_ptr<float>(),
+                *mu = mean.data_ptr<float>(), *is = invstd.data_ptr<float>();
+    Dispatch(x, [&](auto zero) {
+      using scalar_t = decltype(zero);
+      BackwardSums(x.data_ptr<scalar_t>(), g.data_ptr<scalar_t>(), P, C, sc, sh, mu, is,
+                   sum_g.data(), sum_gx.data());
+    });
+    std::vector<float> k_g(C, 0.0f), k_gx(C, 0.0f);
+    if (batch_stats) {
+      for (int64_t c = 0; c < C; ++c) {
+        k_g[c] = static_cast<float>(sum_g[c] / P);
+        k_gx[c] = static_cast<float>(sum_gx[c] / P);
+      }
+    }
+    Tensor dx = torch::empty_like(x, at::MemoryFormat::ChannelsLast);
+    Dispatch(x, [&](auto zero) {
+      using scalar_t = decltype(zero);
+      BackwardInput(x.data_ptr<scalar_t>(), g.data_ptr<scalar_t>(), dx.data_ptr<scalar_t>(), P, C,
+                    sc, sh, mu, is, k_g.data(), k_gx.data());
+    });
+    return {
+        dx,      FloatVector(sum_gx), FloatVector(sum_g), Tensor(), Tensor(), Tensor(), Tensor(),
+        Tensor()};
+  }
+};
+
+}  // namespace
+
+Tensor BatchNormRelu6(const Tensor& x, torch::nn::BatchNorm2dImpl& bn) {
+  const bool batch_stats = bn.is_training() || !bn.options.track_running_stats();
+  if (bn.is_training() && bn.options.track_running_stats()) bn.num_batches_tracked += 1;
+  const double momentum = bn.options.momentum().value_or(0.1);
+  return Function::apply(x, bn.weight, bn.bias, bn.running_mean, bn.running_var, momentum,
+                         bn.options.eps(), batch_stats);
+}
+
+}  // namespace radcam::train
