@@ -24,9 +24,12 @@ inline std::string MakeTinyDataset(const std::filesystem::path& out, int frames,
   rig.T_camera_radar.topLeftCorner<3, 3>() << 0, -1, 0, 0, 0, -1, 1, 0, 0;
   w.PutRig(rig);
   Rng rng(seed);
+  // Its own generator: cv::randu draws from OpenCV's process-wide one, which made the images,
+  // and every result trained on them, depend on the tests that ran before.
+  cv::RNG noise(seed);
   for (int f = 0; f < frames; ++f) {
     cv::Mat image(60, 96, CV_8UC3);
-    cv::randu(image, 0, 255);
+    noise.fill(image, cv::RNG::UNIFORM, 0, 255);
     std::vector<RadarRecord> radar(points);
     for (auto& r : radar)
       r.position_m = {rng.Uniform(60, 200), rng.Uniform(-6, 6), rng.Uniform(-2, 1)};

@@ -176,6 +176,8 @@ GTEST_TEST(CalibNet, FastPathsComputeTheReferenceFunction) {
     EXPECT_LT(RelativeError(fast->forward(rgb, radar), expected), bf16 ? 0.02 : 1e-4);
     fast->FoldBatchNorm();
     EXPECT_LT(RelativeError(fast->forward(rgb, radar), expected), bf16 ? 0.02 : 1e-4);
+    EXPECT_LT(RelativeError(fast->ForwardFromRgbFeatures(fast->RgbFeatures(rgb), radar), expected),
+              bf16 ? 0.02 : 1e-4);
     fast->train();  // drops the folded weights: training runs the live ones
     fast->eval();
     EXPECT_LT(RelativeError(fast->forward(rgb, radar), expected), bf16 ? 0.02 : 1e-4);

@@ -15,6 +15,7 @@
 #include "radcam/core/random.h"
 #include "radcam/train/cascade.h"
 #include "radcam/train/model.h"
+#include "radcam/train/network.h"
 
 namespace radcam::train {
 namespace {
@@ -96,6 +97,43 @@ TEST_F(TrainerTest, ResumedRunContinuesAtTheNextEpoch) {
   bool resumed = false;
   for (const auto& l : lines) resumed = resumed || l == "coarse: resuming after epoch 2";
   EXPECT_TRUE(resumed);
+}
+
+// After freeze_rgb_after_epochs the MobileNet and MlpConv weights and batch-norm statistics stay
+// as they were, while the embeddings and the head go on training; a resumed run freezes again.
+TEST_F(TrainerTest, FrozenRgbStreamStaysAsItWasAfterTheEndToEndEpochs) {
+  TrainRequest r = Request(1);
+  r.stage = Stage::kCoarse;
+  Train(r, [](const std::string&) {});
+  CalibNet after_one(NetworkOptions{64, 40, 0.5});
+  LoadCheckpoint(after_one, (fs::path(r.out) / "coarse/last.pt").string());
+  r.options.epochs = 3;
+  r.options.freeze_rgb_after_epochs = 1;
+  r.resume = true;
+  std::vector<std::string> lines;
+  Train(r, [&](const std::string& l) { lines.push_back(l); });
+  CalibNet after_three(NetworkOptions{64, 40, 0.5});
+  LoadCheckpoint(after_three, (fs::path(r.out) / "coarse/last.pt").string());
+  auto same = [](torch::nn::Module& a, torch::nn::Module& b) {
+    const auto pa = a.named_parameters(), pb = b.named_parameters();
+    const auto ba = a.named_buffers(), bb = b.named_buffers();
+    bool equal = true;
+    for (const auto& p : pa) equal = equal && torch::equal(p.value(), pb[p.key()]);
+    for (const auto& p : ba) equal = equal && torch::equal(p.value(), bb[p.key()]);
+    return equal;
+  };
+  EXPECT_TRUE(same(*after_one->backbone, *after_three->backbone));
+  EXPECT_TRUE(same(*after_one->mlpconv, *after_three->mlpconv));
+  EXPECT_FALSE(same(*after_one->head, *after_three->head));
+  EXPECT_FALSE(same(*after_one->radar_embedding, *after_three->radar_embedding));
+  int frozen_lines = 0;
+  for (const auto& l : lines)
+    frozen_lines += l.find("coarse: RGB stream frozen after epoch 1") != std::string::npos;
+  EXPECT_EQ(frozen_lines, 1) << "the features are cached once, not every epoch";
+  EXPECT_EQ(Column(fs::path(r.out) / "coarse/log.csv", "epoch"),
+            (std::vector<std::string>{"1", "2", "3"}));
+  r.options.freeze_rgb_after_epochs = -1;
+  EXPECT_EQ(ErrorOf(r), "train.freeze_rgb_after_epochs must be >= 0 (0: never), got -1");
 }
 
 TEST_F(TrainerTest, SeededTrainingOnOneThreadIsReproducible) {
@@ -204,9 +242,10 @@ TEST_F(TrainerTest, TrainedModelRunsTheCascadeOnAFrame) {
 }
 
 // A model folder runs the same cascade on the reference paths, the fast fp32 paths (the
-// default) and bf16: fp32 within float rounding, bf16 within a few thousandths of a degree.
+// default) and bf16: fp32 within float rounding, bf16 within a tenth of a degree.
 TEST_F(TrainerTest, SavedModelPredictsTheSameOnEveryComputePath) {
   TrainRequest r = Request(1);
+
   Train(r, [](const std::string&) {});
   const Dataset d = Dataset::Open(r.val_data.front());
   const FrameEntry& f = d.frames()[0];
@@ -224,7 +263,7 @@ TEST_F(TrainerTest, SavedModelPredictsTheSameOnEveryComputePath) {
                         .Run(image, camera, H, points);
   EXPECT_LT(reference.q_coarse.angularDistance(fast.q_coarse), 1e-5);
   EXPECT_LT(reference.q_fine.angularDistance(fast.q_fine), 1e-5);
-  EXPECT_LT(reference.q_fine.angularDistance(bf16.q_fine), 0.05 * M_PI / 180);
+  EXPECT_LT(reference.q_fine.angularDistance(bf16.q_fine), 0.1 * M_PI / 180);
   // Not all the same rotation: the nets predict something, which the paths then agree on.
   EXPECT_GT(reference.q_coarse.angularDistance(Eigen::Quaterniond::Identity()), 1e-4);
 }

@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <mutex>
 #include <vector>
 
 namespace radcam::train {
@@ -16,6 +15,7 @@ using torch::autograd::tensor_list;
 
 constexpr int64_t kGrain = 1024;  // pixels per parallel chunk
 constexpr int64_t kBlock = 128;   // pixels summed in float before the double accumulators
+constexpr int64_t kChunk = 4096;  // pixels per partial sum (fixed: results independent of threads)
 
 template <class T>
 inline float ToFloat(T v) {
@@ -40,23 +40,31 @@ inline float Inside(float pre) {
   return static_cast<float>(static_cast<int>(pre > 0.0f) & static_cast<int>(pre < 6.0f));
 }
 
-// Per-channel sums over P pixels of C channels, each thread summing blocks in float and the
-// blocks in double, so 10^5 pixels per channel lose no precision that matters.
+// Per-channel sums over P pixels of C channels: blocks summed in float, blocks into fixed chunks
+// in double, the chunks in order, so the result does not depend on the thread count or timing
+// (seeded training reproduces) and 10^5 pixels per channel lose no precision that matters.
 template <class Body>
 void ChannelSums(int64_t P, int64_t C, double* sum_a, double* sum_b, const Body& body) {
-  std::mutex mutex;
-  at::parallel_for(0, P, kGrain, [&](int64_t begin, int64_t end) {
-    std::vector<double> a(C, 0.0), b(C, 0.0);
+  const int64_t chunks = (P + kChunk - 1) / kChunk;
+  std::vector<double> partial(static_cast<std::size_t>(chunks * 2 * C), 0.0);
+  at::parallel_for(0, chunks, 1, [&](int64_t first, int64_t last) {
     std::vector<float> fa(C), fb(C);
-    for (int64_t p0 = begin; p0 < end; p0 += kBlock) {
-      std::fill(fa.begin(), fa.end(), 0.0f);
-      std::fill(fb.begin(), fb.end(), 0.0f);
-      body(p0, std::min(end, p0 + kBlock), fa.data(), fb.data());
-      for (int64_t c = 0; c < C; ++c) a[c] += fa[c], b[c] += fb[c];
+    for (int64_t chunk = first; chunk < last; ++chunk) {
+      double* a = partial.data() + chunk * 2 * C;
+      double* b = a + C;
+      const int64_t end = std::min(P, (chunk + 1) * kChunk);
+      for (int64_t p0 = chunk * kChunk; p0 < end; p0 += kBlock) {
+        std::fill(fa.begin(), fa.end(), 0.0f);
+        std::fill(fb.begin(), fb.end(), 0.0f);
+        body(p0, std::min(end, p0 + kBlock), fa.data(), fb.data());
+        for (int64_t c = 0; c < C; ++c) a[c] += fa[c], b[c] += fb[c];
+      }
     }
-    std::lock_guard<std::mutex> lock(mutex);
-    for (int64_t c = 0; c < C; ++c) sum_a[c] += a[c], sum_b[c] += b[c];
   });
+  for (int64_t chunk = 0; chunk < chunks; ++chunk) {
+    const double* a = partial.data() + chunk * 2 * C;
+    for (int64_t c = 0; c < C; ++c) sum_a[c] += a[c], sum_b[c] += a[C + c];
+  }
 }
 
 template <class T>

@@ -152,9 +152,10 @@ CalibNetImpl::CalibNetImpl(const NetworkOptions& o) : options_(o) {
   // Keras pads the stride-2 depthwise conv with ((0, 1), (0, 1)) and uses 'valid': floor.
   const int h2 = (SameStride2(o.height_px) + 1 - 3) / 2 + 1,
             w2 = (SameStride2(o.width_px) + 1 - 3) / 2 + 1;
+  rgb_feature_size_ = 16 * h2 * w2;
   nn::Sequential re;
   re->push_back(nn::Flatten());
-  LinearPrelu(re, 16 * h2 * w2, 50);
+  LinearPrelu(re, static_cast<int>(rgb_feature_size_), 50);
   rgb_embedding = register_module("rgb_embedding", re);
   nn::Sequential ra;
   ra->push_back(nn::MaxPool2d(nn::MaxPool2dOptions(2)));
@@ -170,15 +171,26 @@ CalibNetImpl::CalibNetImpl(const NetworkOptions& o) : options_(o) {
 }
 
 torch::Tensor CalibNetImpl::forward(const torch::Tensor& rgb, const torch::Tensor& radar) {
+  const AutocastBf16 autocast(compute_.precision == Precision::kBFloat16);
+  return ForwardFromRgbFeatures(RgbFeatures(rgb), radar);
+}
+
+torch::Tensor CalibNetImpl::RgbFeatures(const torch::Tensor& rgb) {
+  if (!compute_.fast_paths) return mlpconv->forward(backbone->forward(rgb)).flatten(1);
+  const AutocastBf16 autocast(compute_.precision == Precision::kBFloat16);
+  // Flatten is logical (C, H, W order) whatever the layout: the FC weights mean the same.
+  return mlpconv->forward(Backbone(rgb.contiguous(at::MemoryFormat::ChannelsLast))).flatten(1);
+}
+
+torch::Tensor CalibNetImpl::ForwardFromRgbFeatures(const torch::Tensor& features,
+                                                   const torch::Tensor& radar) {
   if (!compute_.fast_paths) {
-    const torch::Tensor a = rgb_embedding->forward(mlpconv->forward(backbone->forward(rgb)));
+    const torch::Tensor a = rgb_embedding->forward(features);
     const torch::Tensor b = radar_embedding->forward(radar);
     return head->forward(torch::cat({a, b}, 1));
   }
   const AutocastBf16 autocast(compute_.precision == Precision::kBFloat16);
-  const torch::Tensor x = Backbone(rgb.contiguous(at::MemoryFormat::ChannelsLast));
-  // Flatten is logical (C, H, W order) whatever the layout: the FC weights mean the same.
-  const torch::Tensor a = rgb_embedding->forward(mlpconv->forward(x));
+  const torch::Tensor a = rgb_embedding->forward(features);
   const torch::Tensor b = radar_embedding->forward(radar);
   return head->forward(torch::cat({a, b.to(a.scalar_type())}, 1)).to(torch::kFloat);
 }

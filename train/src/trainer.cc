@@ -16,6 +16,8 @@
 #include <sstream>
 #include <thread>
 
+#include <unistd.h>
+
 #include "radcam/core/config.h"
 #include "radcam/core/csv.h"
 #include "radcam/core/dataset.h"
@@ -154,34 +156,48 @@ struct Batch {
   torch::Tensor rgb, radar, label;
 };
 
-Batch MakeBatch(const std::vector<Frame>& frames, const std::vector<Item>& items,
-                const std::vector<int>& index, std::size_t begin, std::size_t end,
-                const Normalisation& n, bool channels_last) {
+// The RGB input of a batch: the frames' images, or, with the RGB stream frozen, its cached
+// output per frame (features: frames x RgbFeatures size).
+struct RgbSource {
+  const std::vector<Frame>* frames = nullptr;
+  torch::Tensor features;
+  bool channels_last = false;
+};
+
+Batch MakeBatch(const RgbSource& rgb, const std::vector<Item>& items, const std::vector<int>& index,
+                std::size_t begin, std::size_t end, const Normalisation& n) {
   const int B = static_cast<int>(end - begin);
   const int H = items[index[begin]].radar.rows, W = items[index[begin]].radar.cols;
   Batch b;
-  b.rgb = EmptyImageBatch(B, H, W, channels_last);
+  const bool cached = rgb.features.defined();
+  if (!cached) b.rgb = EmptyImageBatch(B, H, W, rgb.channels_last);
   b.radar = torch::empty({B, 1, H, W});
   b.label = torch::empty({B, 4});
+  std::vector<int64_t> frame_ids;
   for (int k = 0; k < B; ++k) {
     const Item& it = items[index[begin + k]];
-    FillInputs(frames[it.frame].image, it.radar, n, b.rgb[k], b.radar[k]);
+    if (cached) {
+      frame_ids.push_back(it.frame);
+    } else {
+      FillImage((*rgb.frames)[it.frame].image, n, b.rgb[k]);
+    }
+    FillRadar(it.radar, n, b.radar[k]);
     const Eigen::Quaterniond q = CanonicalQuaternion(it.label);
     b.label[k] = torch::tensor({static_cast<float>(q.w()), static_cast<float>(q.x()),
                                 static_cast<float>(q.y()), static_cast<float>(q.z())});
   }
+  if (cached) b.rgb = rgb.features.index_select(0, torch::tensor(frame_ids));
   return b;
 }
 
 // Batches of one epoch, assembled on a loader thread while the network trains on the last one.
 class Loader {
  public:
-  Loader(const std::vector<Frame>& frames, const std::vector<Item>& items, std::vector<int> order,
-         int batch, const Normalisation& n, bool channels_last)
-      : thread_([this, &frames, &items, order = std::move(order), batch, n, channels_last] {
+  Loader(const RgbSource& rgb, const std::vector<Item>& items, std::vector<int> order, int batch,
+         const Normalisation& n)
+      : thread_([this, rgb, &items, order = std::move(order), batch, n] {
           for (std::size_t b = 0; b < order.size(); b += batch) {
-            Batch next = MakeBatch(frames, items, order, b, std::min(order.size(), b + batch), n,
-                                   channels_last);
+            Batch next = MakeBatch(rgb, items, order, b, std::min(order.size(), b + batch), n);
             std::unique_lock<std::mutex> lock(mutex_);
             space_.wait(lock, [this] { return queue_.size() < 3 || stop_; });
             if (stop_) return;
@@ -244,7 +260,7 @@ torch::Tensor Loss(const TrainOptions& o, const torch::Tensor& pred, const torch
                               : EuclideanLoss(pred, label, o.loss_axis_weights);
 }
 
-std::vector<Eigen::Quaterniond> Predict(CalibNet& net, const std::vector<Frame>& frames,
+std::vector<Eigen::Quaterniond> Predict(CalibNet& net, const RgbSource& rgb,
                                         const std::vector<Item>& items, const Normalisation& n,
                                         int batch, const torch::Device& device) {
   torch::NoGradGuard no_grad;
@@ -253,19 +269,21 @@ std::vector<Eigen::Quaterniond> Predict(CalibNet& net, const std::vector<Frame>&
   std::iota(order.begin(), order.end(), 0);
   std::vector<Eigen::Quaterniond> out;
   for (std::size_t b = 0; b < order.size(); b += batch) {
-    const Batch x = MakeBatch(frames, items, order, b, std::min(order.size(), b + batch), n,
-                              net->compute().fast_paths);
+    const Batch x = MakeBatch(rgb, items, order, b, std::min(order.size(), b + batch), n);
     const torch::Tensor q =
-        net->forward(x.rgb.to(device), x.radar.to(device)).to(torch::kCPU).to(torch::kDouble);
+        (rgb.features.defined() ? net->ForwardFromRgbFeatures(x.rgb.to(device), x.radar.to(device))
+                                : net->forward(x.rgb.to(device), x.radar.to(device)))
+            .to(torch::kCPU)
+            .to(torch::kDouble);
     auto a = q.accessor<double, 2>();
     for (int k = 0; k < q.size(0); ++k) out.emplace_back(a[k][0], a[k][1], a[k][2], a[k][3]);
   }
   return out;
 }
 
-Metrics Evaluate(CalibNet& net, const std::vector<Frame>& frames, const std::vector<Item>& items,
+Metrics Evaluate(CalibNet& net, const RgbSource& rgb, const std::vector<Item>& items,
                  const Normalisation& n, const TrainOptions& o, const torch::Device& device) {
-  const auto pred = Predict(net, frames, items, n, 64, device);
+  const auto pred = Predict(net, rgb, items, n, 64, device);
   Metrics m;
   torch::Tensor p = torch::empty({static_cast<long>(items.size()), 4}), l = torch::empty_like(p);
   for (std::size_t i = 0; i < items.size(); ++i) {
@@ -282,6 +300,42 @@ Metrics Evaluate(CalibNet& net, const std::vector<Frame>& frames, const std::vec
   m.loss = Loss(o, p, l).item<double>();
   m.tilt /= k, m.pan /= k, m.roll /= k, m.total /= k;
   return m;
+}
+
+// The RGB stream's output for every frame, computed once (the stream in evaluation mode). Not
+// under InferenceMode: the features feed layers that train and save their inputs for backward.
+torch::Tensor RgbFeaturesOf(CalibNet& net, const std::vector<Frame>& frames, const Normalisation& n,
+                            const torch::Device& device) {
+  torch::NoGradGuard no_grad;
+  const bool was_training = net->backbone->is_training();
+  net->backbone->eval();
+  net->mlpconv->eval();
+  const int H = frames.front().image.rows, W = frames.front().image.cols;
+  torch::Tensor out;
+  const std::size_t batch = 32;
+  for (std::size_t b = 0; b < frames.size(); b += batch) {
+    const std::size_t e = std::min(frames.size(), b + batch);
+    torch::Tensor rgb = EmptyImageBatch(static_cast<long>(e - b), H, W, net->compute().fast_paths);
+    for (std::size_t i = b; i < e; ++i) FillImage(frames[i].image, n, rgb[i - b]);
+    const torch::Tensor f = net->RgbFeatures(rgb.to(device)).to(torch::kCPU);
+    if (!out.defined())
+      out = torch::empty({static_cast<long>(frames.size()), f.size(1)}, f.options());
+    out.slice(0, b, e).copy_(f);
+  }
+  net->backbone->train(was_training);
+  net->mlpconv->train(was_training);
+  return out;
+}
+
+double PhysicalMemoryBytes() {
+  return static_cast<double>(sysconf(_SC_PHYS_PAGES)) * static_cast<double>(sysconf(_SC_PAGE_SIZE));
+}
+
+// Whether caching `frames` RGB features (floats per frame) stays within a quarter of the
+// machine's memory.
+bool FeaturesFit(std::size_t frames, std::int64_t floats_per_frame) {
+  return static_cast<double>(frames) * floats_per_frame * sizeof(float) <=
+         0.25 * PhysicalMemoryBytes();
 }
 
 template <class T>
@@ -405,6 +459,17 @@ StageSummary TrainStage(const std::string& name, const fs::path& model, const Tr
   summary.val_samples = static_cast<std::int64_t>(val_items.size());
   const auto stage_start = Clock::now();
   double trained_samples = 0, training_seconds = 0;
+  RgbSource train_rgb{&train_frames, {}, o.compute.fast_paths},
+      val_rgb{&val_frames, {}, o.compute.fast_paths};
+  if (o.freeze_rgb_after_epochs > 0 &&
+      !FeaturesFit(train_frames.size() + val_frames.size(), net->RgbFeatureSize())) {
+    throw Error(
+        "train.freeze_rgb_after_epochs: the RGB features of " +
+        std::to_string(train_frames.size() + val_frames.size()) + " frames need " +
+        FormatNumber((train_frames.size() + val_frames.size()) * net->RgbFeatureSize() * 4e-9) +
+        " GB, more than a quarter of this machine's " + FormatNumber(PhysicalMemoryBytes() / 1e9) +
+        " GB; train end to end (0)");
+  }
   summary.stop_reason = "epochs";
   double last_epoch_s = 0;
   for (int epoch = state.epoch + 1; epoch <= o.epochs; ++epoch) {
@@ -429,16 +494,45 @@ StageSummary TrainStage(const std::string& name, const fs::path& model, const Tr
     Rng shuffle(DeriveSeed(o.seed, Stream::kShuffle, epoch));
     for (std::size_t i = order.size(); i > 1; --i)
       std::swap(order[i - 1], order[shuffle.NextU64() % i]);
+    const bool frozen = o.freeze_rgb_after_epochs > 0 && epoch > o.freeze_rgb_after_epochs;
+    if (frozen && !train_rgb.features.defined()) {
+      // Frozen: no gradients (an undefined grad makes Adam skip the parameter; a zero one would
+      // still move it by its momentum), running statistics fixed, features computed once.
+      for (auto* stream : {&net->backbone, &net->mlpconv}) {
+        for (auto& p : (*stream)->parameters()) {
+          p.requires_grad_(false);
+          p.mutable_grad() = torch::Tensor();
+        }
+      }
+      const auto f0 = Clock::now();
+      train_rgb.features = RgbFeaturesOf(net, train_frames, norm, device);
+      val_rgb.features = RgbFeaturesOf(net, val_frames, norm, device);
+      char line[200];
+      std::snprintf(line, sizeof(line),
+                    "%s: RGB stream frozen after epoch %d; its features of %zu frames cached "
+                    "(%.0f MB, %.1f s)",
+                    name.c_str(), o.freeze_rgb_after_epochs,
+                    train_frames.size() + val_frames.size(),
+                    (train_rgb.features.nbytes() + val_rgb.features.nbytes()) / 1e6,
+                    std::chrono::duration<double>(Clock::now() - f0).count());
+      log(line);
+    }
     net->train();
+    if (frozen) {
+      net->backbone->eval();
+      net->mlpconv->eval();
+    }
     double loss_sum = 0;
     long batches = 0;
     {
-      Loader loader(train_frames, epoch_items, order, o.batch_size, norm, o.compute.fast_paths);
+      Loader loader(train_rgb, epoch_items, order, o.batch_size, norm);
       Batch b;
       while (loader.Next(&b)) {
         adam.zero_grad();
-        const torch::Tensor loss =
-            Loss(o, net->forward(b.rgb.to(device), b.radar.to(device)), b.label.to(device));
+        const torch::Tensor rgb = b.rgb.to(device), radar = b.radar.to(device);
+        const torch::Tensor pred =
+            frozen ? net->ForwardFromRgbFeatures(rgb, radar) : net->forward(rgb, radar);
+        const torch::Tensor loss = Loss(o, pred, b.label.to(device));
         loss.backward();
         adam.step();
         loss_sum += loss.item<double>();
@@ -448,7 +542,7 @@ StageSummary TrainStage(const std::string& name, const fs::path& model, const Tr
     const double train_s = std::chrono::duration<double>(Clock::now() - t0).count();
     trained_samples += static_cast<double>(epoch_items.size());
     training_seconds += train_s;
-    const Metrics v = Evaluate(net, val_frames, val_items, norm, o, device);
+    const Metrics v = Evaluate(net, val_rgb, val_items, norm, o, device);
     const double seconds = std::chrono::duration<double>(Clock::now() - t0).count();
     last_epoch_s = seconds;
     if (v.loss < state.best_val_loss - 1e-9) {
@@ -503,10 +597,11 @@ StageSummary TrainStage(const std::string& name, const fs::path& model, const Tr
 }
 
 // D': each sample corrected by the coarse network, re-projected and relabelled with the residual.
-std::vector<Item> Residuals(CalibNet& coarse, const std::vector<Frame>& frames,
-                            const std::vector<Item>& items, const Normalisation& n,
-                            const SampleOptions& so, const torch::Device& device) {
-  const auto pred = Predict(coarse, frames, items, n, 64, device);
+std::vector<Item> Residuals(CalibNet& coarse, const RgbSource& rgb, const std::vector<Item>& items,
+                            const Normalisation& n, const SampleOptions& so,
+                            const torch::Device& device) {
+  const std::vector<Frame>& frames = *rgb.frames;
+  const auto pred = Predict(coarse, rgb, items, n, 64, device);
   std::vector<Item> out(items.size());
   for (std::size_t i = 0; i < items.size(); ++i) {
     const Frame& f = frames[items[i].frame];
@@ -557,6 +652,9 @@ bool TrainOptions::IsValid(std::string* why) const {
   if (!(stage_budget_minutes >= 0) || !std::isfinite(stage_budget_minutes))
     return fail("train.stage_budget_minutes must be >= 0 (0: no budget), got " +
                 FormatNumber(stage_budget_minutes));
+  if (freeze_rgb_after_epochs < 0)
+    return fail("train.freeze_rgb_after_epochs must be >= 0 (0: never), got " +
+                std::to_string(freeze_rgb_after_epochs));
   if (samples_per_frame < 1)
     return fail("train.samples_per_frame must be >= 1, got " + std::to_string(samples_per_frame));
   if (threads < 0) return fail("train.threads must be >= 0, got " + std::to_string(threads));
@@ -664,12 +762,19 @@ std::vector<StageSummary> Train(const TrainRequest& req,
     coarse->eval();
     coarse->SetCompute(o.compute);
     coarse->FoldBatchNorm();
-    const auto train_fine = Residuals(coarse, train_frames, train_items, norm, o.sample, device);
-    const auto val_fine = Residuals(coarse, val_frames, val_items, norm, o.sample, device);
+    // The coarse net is fixed from here on: its RGB features per frame serve every epoch's
+    // residuals (the same predictions as from the images, a full forward pass cheaper).
+    RgbSource coarse_train{&train_frames, {}, coarse->compute().fast_paths},
+        coarse_val{&val_frames, {}, coarse->compute().fast_paths};
+    if (o.redraw_each_epoch && FeaturesFit(train_frames.size(), coarse->RgbFeatureSize())) {
+      coarse_train.features = RgbFeaturesOf(coarse, train_frames, norm, device);
+    }
+    const auto train_fine = Residuals(coarse, coarse_train, train_items, norm, o.sample, device);
+    const auto val_fine = Residuals(coarse, coarse_val, val_items, norm, o.sample, device);
     ItemSource redraw;
     if (o.redraw_each_epoch) {
       redraw = [&](int epoch) {
-        return Residuals(coarse, train_frames, draw(1, epoch), norm, o.sample, device);
+        return Residuals(coarse, coarse_train, draw(1, epoch), norm, o.sample, device);
       };
     }
     std::string fine_init = init("fine");

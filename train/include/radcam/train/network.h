@@ -50,6 +50,14 @@ class CalibNetImpl : public torch::nn::Module {
   // unnormalised quaternion (w, x, y, z) of the correction.
   torch::Tensor forward(const torch::Tensor& rgb, const torch::Tensor& radar);
 
+  // The RGB stream's output (N x 16 x 37 x 60 at 240x150, flattened in C, H, W order), and the
+  // rest of the network from it: forward(rgb, radar) = ForwardFromRgbFeatures(RgbFeatures(rgb),
+  // radar). The features depend on the image alone, never on the decalibration, so a frozen RGB
+  // stream's can be computed once per frame (TrainOptions::freeze_rgb_after_epochs).
+  torch::Tensor RgbFeatures(const torch::Tensor& rgb);
+  torch::Tensor ForwardFromRgbFeatures(const torch::Tensor& features, const torch::Tensor& radar);
+  std::int64_t RgbFeatureSize() const { return rgb_feature_size_; }  // floats per sample
+
   // Orthogonal weights (the paper), zero biases, PReLU slopes 0.25, from an explicit seed.
   void Initialise(std::uint64_t seed);
 
@@ -76,6 +84,7 @@ class CalibNetImpl : public torch::nn::Module {
   };
   torch::Tensor Backbone(const torch::Tensor& x);
   NetworkOptions options_;
+  std::int64_t rgb_feature_size_ = 0;
   ComputeOptions compute_{false, Precision::kFloat32};
   std::vector<FoldedConv> folded_;
 };

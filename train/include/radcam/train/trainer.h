@@ -40,6 +40,11 @@ struct TrainOptions {
   // (the paper trains both from their own initialisation). The fine net's task is the coarse
   // one at a smaller scale, so on a CPU budget it starts where the coarse net ended.
   bool fine_starts_from_coarse = true;
+  // Epochs trained end to end before the RGB stream (MobileNet + MlpConv) is frozen; after them
+  // its output is computed once per frame and only the embeddings and the head train, many
+  // times faster per epoch (docs/training.md). 0: never, the paper's end-to-end schedule. A
+  // departure from the paper.
+  int freeze_rgb_after_epochs = 0;
   std::uint64_t seed = 1;      // samples, initialisation, shuffling
   int threads = 0;             // torch intra-op threads; 0: all cores
   int loader_threads = 1;      // threads building samples and batches beside the network
@@ -63,6 +68,7 @@ struct TrainOptions {
     a->Visit("redraw_each_epoch", &redraw_each_epoch);
     a->Visit("stage_budget_minutes", &stage_budget_minutes);
     a->Visit("fine_starts_from_coarse", &fine_starts_from_coarse);
+    a->Visit("freeze_rgb_after_epochs", &freeze_rgb_after_epochs);
     a->Visit("seed", &seed);
     a->Visit("threads", &threads);
     a->Visit("loader_threads", &loader_threads);
