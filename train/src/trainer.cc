@@ -42,9 +42,35 @@ struct Frame {
   std::vector<Eigen::Vector3d> points;
 };
 
+// A radar image kept sparse: a few dozen detections, not the 36,000 pixels of a dense image
+// (dense, the 30,000 samples of one epoch were 4.3 GB, allocated anew every epoch).
+struct SparseRadar {
+  int width = 0, height = 0;
+  std::vector<std::pair<int, float>> cells;  // (v * width + u, inverse depth) of nonzero pixels
+
+  static SparseRadar From(const cv::Mat& dense) {
+    SparseRadar r;
+    r.width = dense.cols;
+    r.height = dense.rows;
+    for (int v = 0; v < dense.rows; ++v) {
+      const float* row = dense.ptr<float>(v);
+      for (int u = 0; u < dense.cols; ++u) {
+        if (row[u] != 0) r.cells.emplace_back(v * dense.cols + u, row[u]);
+      }
+    }
+    return r;
+  }
+  // The dense image times `scale` into a contiguous 1 x H x W float tensor.
+  void Fill(double scale, torch::Tensor out) const {
+    float* data = out.data_ptr<float>();
+    std::fill(data, data + static_cast<std::size_t>(width) * height, 0.0f);
+    for (const auto& [index, value] : cells) data[index] = static_cast<float>(value * scale);
+  }
+};
+
 struct Item {
   int frame = 0;
-  cv::Mat radar;        // network size, CV_32F inverse depth
+  SparseRadar radar;    // network size, inverse depth
   Eigen::Isometry3d H;  // the extrinsic the radar image was projected with
   Eigen::Quaterniond label;
 };
@@ -100,7 +126,7 @@ std::vector<Item> BuildItems(const std::vector<Frame>& frames, const TrainOption
         const Frame& f = frames[k / per];
         Rng rng(Rng::DeriveSeed(seed, k));
         if (auto s = builder.Build(cv::Mat(), f.camera, f.H_gt, f.points, rng)) {
-          slots[k] = Item{static_cast<int>(k / per), std::move(s->radar),
+          slots[k] = Item{static_cast<int>(k / per), SparseRadar::From(s->radar),
                           Decalibrate(s->decalibration, f.H_gt), s->label};
         }
       }
@@ -141,11 +167,8 @@ Normalisation ComputeNormalisation(const std::vector<Frame>& frames,
   }
   double inv_depth = 0, cells = 0;
   for (const Item& it : items) {
-    for (int v = 0; v < it.radar.rows; ++v) {
-      for (int u = 0; u < it.radar.cols; ++u) {
-        const float x = it.radar.at<float>(v, u);
-        if (x > 0) inv_depth += x, cells += 1;
-      }
+    for (const auto& cell : it.radar.cells) {
+      if (cell.second > 0) inv_depth += cell.second, cells += 1;
     }
   }
   n.radar_scale = cells > 0 && inv_depth > 0 ? cells / inv_depth : 1.0;  // nonzero cells ~ 1
@@ -167,7 +190,7 @@ struct RgbSource {
 Batch MakeBatch(const RgbSource& rgb, const std::vector<Item>& items, const std::vector<int>& index,
                 std::size_t begin, std::size_t end, const Normalisation& n) {
   const int B = static_cast<int>(end - begin);
-  const int H = items[index[begin]].radar.rows, W = items[index[begin]].radar.cols;
+  const int H = items[index[begin]].radar.height, W = items[index[begin]].radar.width;
   Batch b;
   const bool cached = rgb.features.defined();
   if (!cached) b.rgb = EmptyImageBatch(B, H, W, rgb.channels_last);
@@ -181,7 +204,7 @@ Batch MakeBatch(const RgbSource& rgb, const std::vector<Item>& items, const std:
     } else {
       FillImage((*rgb.frames)[it.frame].image, n, b.rgb[k]);
     }
-    FillRadar(it.radar, n, b.radar[k]);
+    it.radar.Fill(n.radar_scale, b.radar[k]);
     const Eigen::Quaterniond q = CanonicalQuaternion(it.label);
     b.label[k] = torch::tensor({static_cast<float>(q.w()), static_cast<float>(q.x()),
                                 static_cast<float>(q.y()), static_cast<float>(q.z())});
@@ -609,7 +632,8 @@ std::vector<Item> Residuals(CalibNet& coarse, const RgbSource& rgb, const std::v
         pred[i].coeffs().norm() > 1e-12 ? pred[i].normalized() : Eigen::Quaterniond::Identity();
     out[i].frame = items[i].frame;
     out[i].H = ApplyCorrection(q_hat, items[i].H);
-    out[i].radar = RadarImage(f.camera.Rescaled(so.width_px, so.height_px), out[i].H, f.points);
+    out[i].radar = SparseRadar::From(
+        RadarImage(f.camera.Rescaled(so.width_px, so.height_px), out[i].H, f.points));
     out[i].label = ResidualLabel(items[i].label, q_hat);
   }
   return out;
