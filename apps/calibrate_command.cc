@@ -43,7 +43,7 @@ void AddCalibrateCommand(CLI::App& app) {
   cmd->add_option("--extrinsic", args->extrinsic,
                   "YAML with the current T_camera_radar (default: the dataset's)");
   cmd->add_option("--out", args->out, "where to write the corrected extrinsic (YAML)")->required();
-  cmd->add_option("--threads", args->threads, "torch threads (0: all cores)")
+  cmd->add_option("--threads", args->threads, "torch threads (0: the cores other work leaves idle)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--trust-margin-deg", args->trust_margin_deg,
                   "degrees beyond the model's trained decalibration range a correction may imply "

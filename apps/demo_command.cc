@@ -147,7 +147,7 @@ void AddDemoCommand(CLI::App& app) {
       "calibrate), written to one folder with an index.md; rerun to resume");
   cmd->add_option("--out", args->out, "output folder (default: out/demo, or out/demo-quick)");
   cmd->add_flag("--quick", args->quick, "a tiny plan (about a minute): checks the set-up only");
-  cmd->add_option("--threads", args->threads, "torch threads (0: all cores)")
+  cmd->add_option("--threads", args->threads, "torch threads (0: the cores other work leaves idle)")
       ->check(CLI::NonNegativeNumber);
   cmd->callback([args] {
     const Plan p = args->quick ? kQuick : kFull;

@@ -36,7 +36,8 @@ void AddEvalCommand(CLI::App& app, int* exit_code) {
   cmd->add_option("--window", args->windows, "temporal: window lengths in frames (repeatable)");
   cmd->add_option("--seed", args->seed, "seed of the decalibrations")
       ->check(CLI::NonNegativeNumber);
-  cmd->add_option("--threads", args->options.threads, "torch threads (0: all cores)")
+  cmd->add_option("--threads", args->options.threads,
+                  "torch threads (0: the cores other work leaves idle)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--trust-margin-deg", args->options.trust_margin_deg,
                   "degrees beyond the trained decalibration range a correction may imply and "

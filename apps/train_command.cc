@@ -54,7 +54,7 @@ void AddTrainCommand(CLI::App& app) {
   cmd->add_option("--init-from", args->init_from, "start from this model's weights (fine-tuning)");
   cmd->add_flag("--resume", args->resume, "continue an interrupted run from MODEL's checkpoints");
   cmd->add_option("--device", args->device, "cpu or cuda")->check(CLI::IsMember({"cpu", "cuda"}));
-  cmd->add_option("--threads", args->threads, "torch threads (0: all cores)")
+  cmd->add_option("--threads", args->threads, "torch threads (0: the cores other work leaves idle)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--seed", args->seed, "seed")->check(CLI::NonNegativeNumber);
   cmd->callback([args] {

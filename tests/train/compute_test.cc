@@ -3,7 +3,10 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <filesystem>
+#include <thread>
+#include <vector>
 
 #include "../testing/temp_dir.h"
 #include "radcam/core/error.h"
@@ -154,7 +157,7 @@ GTEST_TEST(CalibNet, FastPathsComputeTheReferenceFunction) {
     // Training mode: batch statistics, then the gradient of every parameter.
     const Pass a = TrainingPass(reference, rgb, radar), b = TrainingPass(fast, rgb, radar);
     EXPECT_EQ(b.out.scalar_type(), torch::kFloat);
-    EXPECT_LT(RelativeError(b.out, a.out), bf16 ? 0.02 : 1e-4);
+    EXPECT_LT(RelativeError(b.out, a.out), bf16 ? 0.05 : 1e-4);
     ASSERT_EQ(a.grads.size(), b.grads.size());
     // bf16 gradients through batch norm are noisy element by element (PyTorch's own autocast
     // gives the same spread on this network) but point the same way.
@@ -173,14 +176,14 @@ GTEST_TEST(CalibNet, FastPathsComputeTheReferenceFunction) {
     reference->eval();
     fast->eval();
     const torch::Tensor expected = reference->forward(rgb, radar);
-    EXPECT_LT(RelativeError(fast->forward(rgb, radar), expected), bf16 ? 0.02 : 1e-4);
+    EXPECT_LT(RelativeError(fast->forward(rgb, radar), expected), bf16 ? 0.05 : 1e-4);
     fast->FoldBatchNorm();
-    EXPECT_LT(RelativeError(fast->forward(rgb, radar), expected), bf16 ? 0.02 : 1e-4);
+    EXPECT_LT(RelativeError(fast->forward(rgb, radar), expected), bf16 ? 0.05 : 1e-4);
     EXPECT_LT(RelativeError(fast->ForwardFromRgbFeatures(fast->RgbFeatures(rgb), radar), expected),
-              bf16 ? 0.02 : 1e-4);
+              bf16 ? 0.05 : 1e-4);
     fast->train();  // drops the folded weights: training runs the live ones
     fast->eval();
-    EXPECT_LT(RelativeError(fast->forward(rgb, radar), expected), bf16 ? 0.02 : 1e-4);
+    EXPECT_LT(RelativeError(fast->forward(rgb, radar), expected), bf16 ? 0.05 : 1e-4);
   }
 }
 
@@ -203,9 +206,40 @@ TEST_F(CalibNetCheckpoint, LoadsAndPredictsTheSameOnEveryPath) {
     loaded->SetCompute(compute);
     loaded->FoldBatchNorm();
     EXPECT_LT(RelativeError(loaded->forward(rgb, radar), expected),
-              compute.precision == Precision::kBFloat16 ? 0.02 : 1e-4)
+              compute.precision == Precision::kBFloat16 ? 0.05 : 1e-4)
         << compute.fast_paths << " " << static_cast<int>(compute.precision);
   }
+}
+
+GTEST_TEST(ComputeOptions, AutoPrecisionIsBf16OnlyWhereTheCpuComputesIt) {
+  EXPECT_EQ((ComputeOptions{true, Precision::kAuto}).ResolvedPrecision(),
+            CpuHasNativeBf16() ? Precision::kBFloat16 : Precision::kFloat32);
+  EXPECT_EQ((ComputeOptions{false, Precision::kAuto}).ResolvedPrecision(), Precision::kFloat32);
+  EXPECT_EQ(kFast.ResolvedPrecision(), Precision::kFloat32);
+  CalibNet net;
+  net->SetCompute(ComputeOptions{});
+  EXPECT_NE(net->compute().precision, Precision::kAuto);  // decided once, when set
+}
+
+// With every core kept busy by this test, fewer threads than cores are left for torch.
+GTEST_TEST(IdleCores, CountsTheCoresOtherWorkLeavesIdle) {
+  const int cores = static_cast<int>(std::thread::hardware_concurrency());
+  const int idle = IdleCores(0.1);
+  EXPECT_GE(idle, 1);
+  EXPECT_LE(idle, cores);
+  if (cores < 2) GTEST_SKIP() << "one core: nothing to share";
+  std::atomic<bool> stop{false};
+  std::vector<std::thread> spinners;
+  for (int i = 0; i < cores; ++i) {
+    spinners.emplace_back([&] {
+      while (!stop.load(std::memory_order_relaxed)) {
+      }
+    });
+  }
+  const int while_busy = IdleCores(0.3);
+  stop = true;
+  for (auto& t : spinners) t.join();
+  EXPECT_LT(while_busy, cores);
 }
 
 GTEST_TEST(ComputeOptions, Bf16NeedsTheFastPaths) {

@@ -38,8 +38,7 @@ CascadeModel CascadeModel::Load(const std::string& folder, int threads,
   auto impl = std::make_unique<Impl>();
   impl->options = LoadTrainOptions((dir / "train.yaml").string());
   ConfigDocument::FromFile((dir / "normalisation.yaml").string()).Read(&impl->norm);
-  torch::set_num_threads(threads > 0 ? threads
-                                     : static_cast<int>(std::thread::hardware_concurrency()));
+  torch::set_num_threads(threads > 0 ? threads : IdleCores());
   NetworkOptions no;
   no.width_px = impl->options.sample.width_px;
   no.height_px = impl->options.sample.height_px;

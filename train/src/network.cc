@@ -171,7 +171,6 @@ CalibNetImpl::CalibNetImpl(const NetworkOptions& o) : options_(o) {
 }
 
 torch::Tensor CalibNetImpl::forward(const torch::Tensor& rgb, const torch::Tensor& radar) {
-  const AutocastBf16 autocast(compute_.precision == Precision::kBFloat16);
   return ForwardFromRgbFeatures(RgbFeatures(rgb), radar);
 }
 
@@ -189,10 +188,17 @@ torch::Tensor CalibNetImpl::ForwardFromRgbFeatures(const torch::Tensor& features
     const torch::Tensor b = radar_embedding->forward(radar);
     return head->forward(torch::cat({a, b}, 1));
   }
-  const AutocastBf16 autocast(compute_.precision == Precision::kBFloat16);
-  const torch::Tensor a = rgb_embedding->forward(features);
-  const torch::Tensor b = radar_embedding->forward(radar);
-  return head->forward(torch::cat({a, b.to(a.scalar_type())}, 1)).to(torch::kFloat);
+  // The output layer in fp32 even under bf16: a correction's w is near 1, where bf16 resolves
+  // only 0.004, about the fine stage's whole loss.
+  torch::Tensor x;
+  {
+    const AutocastBf16 autocast(compute_.precision == Precision::kBFloat16);
+    const torch::Tensor a = rgb_embedding->forward(features);
+    const torch::Tensor b = radar_embedding->forward(radar);
+    x = torch::cat({a, b.to(a.scalar_type())}, 1);
+    for (auto layer = head->begin(); layer + 1 != head->end(); ++layer) x = layer->forward(x);
+  }
+  return (head->end() - 1)->forward(x.to(torch::kFloat));
 }
 
 torch::Tensor CalibNetImpl::Backbone(const torch::Tensor& input) {
@@ -221,6 +227,7 @@ void CalibNetImpl::SetCompute(const ComputeOptions& compute) {
   std::string why;
   if (!compute.IsValid(&why)) throw Error(why);
   compute_ = compute;
+  compute_.precision = compute.ResolvedPrecision();
   folded_.clear();
   torch::NoGradGuard no_grad;
   const auto format =

@@ -720,11 +720,18 @@ std::vector<StageSummary> Train(const TrainRequest& req,
   }
   const torch::Device device(o.device == "cuda" ? torch::kCUDA : torch::kCPU);
   KeepFreedMemoryForReuse();
-  torch::set_num_threads(o.threads > 0 ? o.threads
-                                       : static_cast<int>(std::thread::hardware_concurrency()));
+  torch::set_num_threads(o.threads > 0 ? o.threads : IdleCores());
   const fs::path model(req.out);
   fs::create_directories(model);
 
+  const bool bf16 = o.compute.ResolvedPrecision() == Precision::kBFloat16;
+  log(std::string("compute: ") + (o.compute.fast_paths ? "fast paths" : "reference paths") + ", " +
+      (bf16 ? "bf16" : "fp32") +
+      (o.compute.precision == Precision::kAuto
+           ? (CpuHasNativeBf16() ? " (auto: this CPU computes bf16 natively)"
+                                 : " (auto: this CPU has no native bf16)")
+           : "") +
+      ", " + std::to_string(torch::get_num_threads()) + " torch threads");
   const auto train_frames = LoadFrames(req.train_data, o.sample, o.loader_threads + 1, log);
   const auto val_frames = LoadFrames(req.val_data, o.sample, o.loader_threads + 1, log);
   const auto train_items = BuildItems(train_frames, o, DeriveSeed(o.seed, Stream::kTrainSamples, 0),

@@ -12,9 +12,11 @@
 namespace radcam::train {
 
 enum class Precision {
+  kAuto,      // bf16 where the CPU computes it natively (AVX512-BF16 or AMX), fp32 elsewhere
   kFloat32,   // everything in fp32
   kBFloat16,  // convolutions and linear layers in bf16 (CPU autocast, oneDNN's bf16 / AMX
-              // kernels), batch-norm statistics, weights, optimiser and loss in fp32
+              // kernels); batch-norm statistics, the output layer, weights, optimiser and loss
+              // in fp32
 };
 const std::vector<std::pair<Precision, std::string_view>>& EnumNames(Precision);
 
@@ -24,7 +26,10 @@ struct ComputeOptions {
   // false: NCHW, the nine-tap depthwise loop and separate BatchNorm2d and Hardtanh modules, the
   // paths radcam ran before; kept as the reference the fast paths are tested against.
   bool fast_paths = true;
-  Precision precision = Precision::kFloat32;
+  // auto by the evidence of bench/precision: on a CPU with AMX, bf16 trained 1.6x faster to the
+  // same validation error as fp32 (within fp32's run-to-run spread); without native bf16,
+  // oneDNN emulates it and it would be slower.
+  Precision precision = Precision::kAuto;
 
   template <class A>
   void Serialize(A* a) {
@@ -33,6 +38,17 @@ struct ComputeOptions {
   }
   // Messages name "compute.KEY" and the value.
   bool IsValid(std::string* why) const;
+  // kAuto decided for this machine (fp32 on the reference paths).
+  Precision ResolvedPrecision() const;
 };
+
+// Torch threads for "0: all cores": the cores left idle by other work, measured over `window_s`
+// seconds from /proc/stat, at least 1 (all cores where /proc/stat cannot be read). Beside one
+// busy process on 2 cores, 2 threads trained 6x slower than 1 (bench/train): every parallel
+// region waits at its barrier for the thread the other process has preempted.
+int IdleCores(double window_s = 0.3);
+
+// Whether this CPU has bf16 arithmetic (the avx512_bf16 or amx_bf16 flags of /proc/cpuinfo).
+bool CpuHasNativeBf16();
 
 }  // namespace radcam::train

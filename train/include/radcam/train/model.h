@@ -33,9 +33,10 @@ struct Normalisation {
 class CascadeModel {
  public:
   // Throws radcam::Error naming the file that is missing or corrupt. `compute` picks the paths
-  // the networks run on (the fast fp32 paths by default, whatever the model was trained with).
+  // the networks run on, whatever the model was trained with: the fast fp32 paths by default
+  // (bf16 is no faster at batch 1, bench/train, and moves estimates by ~0.02 deg).
   static CascadeModel Load(const std::string& folder, int threads = 0,
-                           const ComputeOptions& compute = {});
+                           const ComputeOptions& compute = {true, Precision::kFloat32});
   ~CascadeModel();
   CascadeModel(CascadeModel&&) noexcept;
   CascadeModel& operator=(CascadeModel&&) noexcept;

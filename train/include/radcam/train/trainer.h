@@ -45,8 +45,8 @@ struct TrainOptions {
   // times faster per epoch (docs/training.md). 0: never, the paper's end-to-end schedule. A
   // departure from the paper.
   int freeze_rgb_after_epochs = 0;
-  std::uint64_t seed = 1;      // samples, initialisation, shuffling
-  int threads = 0;             // torch intra-op threads; 0: all cores
+  std::uint64_t seed = 1;  // samples, initialisation, shuffling
+  int threads = 0;  // torch intra-op threads; 0: the cores other work leaves idle (IdleCores)
   int loader_threads = 1;      // threads building samples and batches beside the network
   std::string device = "cpu";  // "cpu" or "cuda"
   ComputeOptions compute;      // how the network computes (same function, same checkpoints)
