@@ -1,23 +1,26 @@
 #!/usr/bin/env bash
 # bench/accuracy: the paper's experiment scaled to a CPU. A training set of >= 10,000 samples from
 # the default station, test sets T1 (same station, another seed and time window) and T2 (the
-# unseen a9-gantry-b) of >= 1,000 samples each, the cascade trained to early stopping or the
-# stated wall-clock budget, then the random, static and temporal protocols on T1 and T2.
+# unseen a9-gantry-b) of >= 1,000 samples each, the cascade trained to early stopping (the
+# paper's patience of 10 epochs, at most EPOCHS per stage), then the random, static and temporal
+# protocols on T1 and T2.
 #
 #   bench/accuracy/run.sh [RADCAM] [OUT]       (./run bench accuracy)
 #
 # Hours on a 2-core machine: run it in the background and read OUT/index.md when it is done.
-# Scale with the environment: FRAMES (training frames, 26000: about 40 % survive the paper's
-# >= 10 detections filter), TEST_FRAMES (2600), BUDGET_MIN (per stage, 25), DECALS (100),
-# THREADS (torch threads, 0: all cores; 1 is faster when other jobs share the machine).
+# Scale with the environment: FRAMES (training frames, 30000: the paper's 34,137 samples came
+# from its filter; radcam's stations keep 99.9 % of their frames), TEST_FRAMES (2600), EPOCHS
+# (per stage, at most, 100), BUDGET_MIN (per stage, 0: none; bound runs by epochs and early
+# stopping, so other work on the machine costs time, not accuracy), DECALS (100), THREADS (torch
+# threads, 0: the cores other work leaves idle).
 # The temporal protocol applies each decalibration to every test sample, so its stage numbers are
 # the static protocol's; its windows add the temporal refinement (one run gives both).
 # Every step resumes, so an interrupted run continues when started again.
 set -euo pipefail
 radcam="$(realpath "${1:-build/radcam}")"
 out="$(realpath -m "${2:-out/bench/accuracy}")"
-FRAMES="${FRAMES:-26000}" TEST_FRAMES="${TEST_FRAMES:-2600}" BUDGET_MIN="${BUDGET_MIN:-25}"
-DECALS="${DECALS:-100}" THREADS="${THREADS:-0}"
+FRAMES="${FRAMES:-30000}" TEST_FRAMES="${TEST_FRAMES:-2600}" BUDGET_MIN="${BUDGET_MIN:-0}"
+EPOCHS="${EPOCHS:-100}" DECALS="${DECALS:-100}" THREADS="${THREADS:-0}"
 small=(--set sampling.image_width_px=240 --set sampling.image_height_px=150)
 mkdir -p "$out"
 # Every run appends its timings, so a resumed run keeps the earlier runs' (a resumed step takes less).
@@ -41,11 +44,11 @@ timed gen-T2 "$radcam" generate --scenario a9-gantry-b --out "$out/data/T2" --fr
   --seed 204 "${small[@]}"
 
 if [ ! -f "$out/model/fine.pt" ]; then
-  step "train the cascade: early stopping or $BUDGET_MIN min per stage"
+  step "train the cascade: early stopping, at most $EPOCHS epochs per stage"
   resume=()
   [ -f "$out/model/coarse/state.yaml" ] && resume=(--resume)
   timed train "$radcam" train --data "$out/data/train" --val "$out/data/val" --out "$out/model" \
-    --epochs 100 --budget-minutes "$BUDGET_MIN" --threads "$THREADS" "${resume[@]}" |
+    --epochs "$EPOCHS" --budget-minutes "$BUDGET_MIN" --threads "$THREADS" "${resume[@]}" |
     tee "$out/train-summary.txt"
 fi
 
@@ -67,8 +70,9 @@ for set in T1 T2; do
 done
 "$radcam" compare "${rows[@]}" --out "$out/index.md" --title "bench/accuracy ($(date -u +%F))"
 {
-  printf '\n## Set-up\n\nTraining frames %s, test frames %s each, budget %s min per stage, %s ' \
-    "$FRAMES" "$TEST_FRAMES" "$BUDGET_MIN" "$DECALS"
+  printf '\n## Set-up\n\nTraining frames %s, test frames %s each, at most %s epochs and %s min ' \
+    "$FRAMES" "$TEST_FRAMES" "$EPOCHS" "$BUDGET_MIN"
+  printf '(0: no budget) per stage, %s ' "$DECALS"
   printf 'decalibrations (static + temporal: the stage numbers of that row are the static '
   printf 'protocol, the windows its temporal refinement); %s torch threads (0: all); %s cores (%s).\n\n' \
     "$THREADS" "$(nproc)" \
