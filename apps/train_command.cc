@@ -45,7 +45,7 @@ void AddTrainCommand(CLI::App& app) {
       ->required();
   cmd->add_option("--config", args->config, "training config YAML (defaults: the paper's regime)");
   cmd->add_option("--stage", args->stage, "coarse, fine (needs MODEL/coarse.pt) or cascade")
-      ->check(CLI::IsMember({"coarse", "fine", "cascade"}));
+      ->check(CLI::IsMember(EnumNameList<train::Stage>()));
   cmd->add_option("--epochs", args->epochs, "maximum epochs per stage")->check(CLI::PositiveNumber);
   cmd->add_option("--budget-minutes", args->budget_minutes,
                   "wall-clock budget per stage in minutes (0: none)")
@@ -53,7 +53,8 @@ void AddTrainCommand(CLI::App& app) {
   cmd->add_option("--batch-size", args->batch_size, "batch size")->check(CLI::PositiveNumber);
   cmd->add_option("--init-from", args->init_from, "start from this model's weights (fine-tuning)");
   cmd->add_flag("--resume", args->resume, "continue an interrupted run from MODEL's checkpoints");
-  cmd->add_option("--device", args->device, "cpu or cuda")->check(CLI::IsMember({"cpu", "cuda"}));
+  cmd->add_option("--device", args->device, "cpu or cuda")
+      ->check(CLI::IsMember(EnumNameList<train::Device>()));
   cmd->add_option("--threads", args->threads, "torch threads (0: the cores other work leaves idle)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--seed", args->seed, "seed")->check(CLI::NonNegativeNumber);
@@ -65,14 +66,12 @@ void AddTrainCommand(CLI::App& app) {
     req.out = args->out;
     req.init_from = args->init_from;
     req.resume = args->resume;
-    req.stage = args->stage == "coarse" ? train::Stage::kCoarse
-                : args->stage == "fine" ? train::Stage::kFine
-                                        : train::Stage::kCascade;
+    req.stage = EnumFromName<train::Stage>(args->stage);
     if (!args->config.empty()) req.options = train::LoadTrainOptions(args->config);
     if (args->epochs > 0) req.options.epochs = args->epochs;
     if (args->budget_minutes >= 0) req.options.stage_budget_minutes = args->budget_minutes;
     if (args->batch_size > 0) req.options.batch_size = args->batch_size;
-    if (!args->device.empty()) req.options.device = args->device;
+    if (!args->device.empty()) req.options.device = EnumFromName<train::Device>(args->device);
     if (args->threads >= 0) req.options.threads = args->threads;
     if (args->seed >= 0) req.options.seed = static_cast<std::uint64_t>(args->seed);
     const auto summaries =
@@ -81,9 +80,10 @@ void AddTrainCommand(CLI::App& app) {
       std::printf(
           "%s: %d epochs (ended by %s), best epoch %d, val loss %.4f, val total error %.2f deg, "
           "%lld/%lld samples, %.0f samples/s, %.0f s\n",
-          s.stage.c_str(), s.epochs_run, s.stop_reason.c_str(), s.best_epoch, s.best_val_loss,
-          s.best_val_total_deg, static_cast<long long>(s.train_samples),
-          static_cast<long long>(s.val_samples), s.samples_per_second, s.seconds);
+          s.stage.c_str(), s.epochs_run, std::string(train::NameOf(s.stop_reason)).c_str(),
+          s.best_epoch, s.best_val_loss, s.best_val_total_deg,
+          static_cast<long long>(s.train_samples), static_cast<long long>(s.val_samples),
+          s.samples_per_second, s.seconds);
     }
     std::printf("model written to %s\n", args->out.c_str());
   });

@@ -38,6 +38,7 @@ foreach(name ${RADCAM_FUZZERS})
   elseif(name STREQUAL "train_config")
     # The torch-free header only (trainer.cc needs torch; see train_config_fuzzer.cc).
     target_include_directories(${exe} PRIVATE ${PROJECT_SOURCE_DIR}/train/include)
-    target_sources(${exe} PRIVATE ${PROJECT_SOURCE_DIR}/train/src/compute.cc)
+    target_sources(${exe} PRIVATE ${PROJECT_SOURCE_DIR}/train/src/compute.cc
+      ${PROJECT_SOURCE_DIR}/train/src/options.cc)
   endif()
 endforeach()

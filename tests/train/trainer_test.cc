@@ -169,7 +169,7 @@ TEST_F(TrainerTest, BadInputGivesClearErrors) {
   r.options.loss_axis_weights = {1, 4};
   EXPECT_EQ(ErrorOf(r), "train.loss_axis_weights must be [tilt, pan, roll], got 2 values");
   r = Request(1);
-  r.options.device = "cuda";
+  r.options.device = Device::kCuda;
   EXPECT_NE(ErrorOf(r).find("--device cuda: CUDA is not available"), std::string::npos)
       << ErrorOf(r);
 
@@ -181,6 +181,15 @@ TEST_F(TrainerTest, BadInputGivesClearErrors) {
   } catch (const Error& e) {
     EXPECT_EQ(std::string(e.what()).rfind(config.string() + ":3: sample.widht_px: unknown key", 0),
               0u)
+        << e.what();
+  }
+  std::ofstream(config, std::ios::trunc) << "epochs: 2\nloss: l1\n";
+  try {
+    LoadTrainOptions(config.string());
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find(":2: loss: expected one of euclidean, geodesic; got"),
+              std::string::npos)
         << e.what();
   }
   std::ofstream(config, std::ios::trunc) << "learning_rate: -1\n";
@@ -308,11 +317,12 @@ TEST_F(TrainerTest, BudgetEndsAStageBeforeAnEpochWouldOverrun) {
   ASSERT_EQ(summaries.size(), 2u);
   for (const auto& s : summaries) {
     EXPECT_EQ(s.epochs_run, 1) << s.stage;
-    EXPECT_EQ(s.stop_reason, "budget") << s.stage;
+    EXPECT_EQ(s.stop_reason, StopReason::kBudget) << s.stage;
   }
   r = Request(2);
   r.out = (dir_ / "model-2").string();
-  for (const auto& s : Train(r, [](const std::string&) {})) EXPECT_EQ(s.stop_reason, "epochs");
+  for (const auto& s : Train(r, [](const std::string&) {}))
+    EXPECT_EQ(s.stop_reason, StopReason::kEpochs);
   r.options.stage_budget_minutes = -1;
   EXPECT_NE(ErrorOf(r).find("train.stage_budget_minutes must be >= 0"), std::string::npos);
 }

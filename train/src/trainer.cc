@@ -279,8 +279,8 @@ struct Metrics {
 };
 
 torch::Tensor Loss(const TrainOptions& o, const torch::Tensor& pred, const torch::Tensor& label) {
-  return o.loss == "geodesic" ? GeodesicLoss(pred, label, o.geodesic_alpha)
-                              : EuclideanLoss(pred, label, o.loss_axis_weights);
+  return o.loss == LossFunction::kGeodesic ? GeodesicLoss(pred, label, o.geodesic_alpha)
+                                           : EuclideanLoss(pred, label, o.loss_axis_weights);
 }
 
 std::vector<Eigen::Quaterniond> Predict(CalibNet& net, const RgbSource& rgb,
@@ -493,17 +493,17 @@ StageSummary TrainStage(const std::string& name, const fs::path& model, const Tr
         " GB, more than a quarter of this machine's " + FormatNumber(PhysicalMemoryBytes() / 1e9) +
         " GB; train end to end (0)");
   }
-  summary.stop_reason = "epochs";
+  summary.stop_reason = StopReason::kEpochs;
   double last_epoch_s = 0;
   for (int epoch = state.epoch + 1; epoch <= o.epochs; ++epoch) {
     if (state.bad_for_stop >= o.early_stop_epochs) {
-      summary.stop_reason = "early stop";
+      summary.stop_reason = StopReason::kEarlyStop;
       break;
     }
     const double elapsed_s = std::chrono::duration<double>(Clock::now() - stage_start).count();
     if (o.stage_budget_minutes > 0 && last_epoch_s > 0 &&
         elapsed_s + last_epoch_s > 60 * o.stage_budget_minutes) {
-      summary.stop_reason = "budget";
+      summary.stop_reason = StopReason::kBudget;
       log(name + ": stopping before epoch " + std::to_string(epoch) +
           ", which would end past the " + FormatNumber(o.stage_budget_minutes) + " min budget");
       break;
@@ -657,8 +657,6 @@ bool TrainOptions::IsValid(std::string* why) const {
     return fail("train.lr_patience_epochs must be >= 1, got " + std::to_string(lr_patience_epochs));
   if (early_stop_epochs < 1)
     return fail("train.early_stop_epochs must be >= 1, got " + std::to_string(early_stop_epochs));
-  if (loss != "euclidean" && loss != "geodesic")
-    return fail("train.loss must be euclidean or geodesic, got '" + loss + "'");
   if (!(geodesic_alpha >= 0))
     return fail("train.geodesic_alpha must be >= 0, got " + FormatNumber(geodesic_alpha));
   if (loss_axis_weights.size() != 3)
@@ -668,7 +666,7 @@ bool TrainOptions::IsValid(std::string* why) const {
     if (!(w > 0) || !std::isfinite(w))
       return fail("train.loss_axis_weights must be > 0, got " + FormatNumber(w));
   }
-  if (loss == "geodesic" &&
+  if (loss == LossFunction::kGeodesic &&
       (loss_axis_weights[0] != 1 || loss_axis_weights[1] != 1 || loss_axis_weights[2] != 1))
     return fail("train.loss_axis_weights apply to the euclidean loss only");
   if (!(dropout >= 0 && dropout < 1))
@@ -684,8 +682,6 @@ bool TrainOptions::IsValid(std::string* why) const {
   if (threads < 0) return fail("train.threads must be >= 0, got " + std::to_string(threads));
   if (loader_threads < 0 || loader_threads > 64)
     return fail("train.loader_threads must be in [0, 64], got " + std::to_string(loader_threads));
-  if (device != "cpu" && device != "cuda")
-    return fail("train.device must be cpu or cuda, got '" + device + "'");
   std::string c;
   if (!compute.IsValid(&c)) return fail("train." + c);
   std::string s;
@@ -712,13 +708,13 @@ std::vector<StageSummary> Train(const TrainRequest& req,
   if (!o.IsValid(&why)) throw Error(why);
   if (req.train_data.empty()) throw Error("no training data given (--data)");
   if (req.val_data.empty()) throw Error("no validation data given (--val)");
-  if (o.device == "cuda" && !torch::cuda::is_available()) {
+  if (o.device == Device::kCuda && !torch::cuda::is_available()) {
     throw Error(
         "--device cuda: CUDA is not available to this build (Debian's libtorch is CPU-only; build "
         "radcam "
         "against a CUDA libtorch through CMAKE_PREFIX_PATH and run on a machine with a GPU)");
   }
-  const torch::Device device(o.device == "cuda" ? torch::kCUDA : torch::kCPU);
+  const torch::Device device(o.device == Device::kCuda ? torch::kCUDA : torch::kCPU);
   KeepFreedMemoryForReuse();
   torch::set_num_threads(o.threads > 0 ? o.threads : IdleCores());
   const fs::path model(req.out);

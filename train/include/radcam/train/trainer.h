@@ -6,6 +6,8 @@
 #include <cstdint>
 #include <functional>
 #include <string>
+#include <string_view>
+#include <utility>
 #include <vector>
 
 #include "radcam/train/compute.h"
@@ -13,14 +15,26 @@
 
 namespace radcam::train {
 
+// Enums are named by EnumNames (for the config archive and the CLI alike), defined in
+// src/options.cc, torch-free.
+enum class LossFunction { kEuclidean, kGeodesic };
+enum class Device { kCpu, kCuda };
+enum class Stage { kCoarse, kFine, kCascade };
+enum class StopReason { kEpochs, kEarlyStop, kBudget };
+const std::vector<std::pair<LossFunction, std::string_view>>& EnumNames(LossFunction);
+const std::vector<std::pair<Device, std::string_view>>& EnumNames(Device);
+const std::vector<std::pair<Stage, std::string_view>>& EnumNames(Stage);
+const std::vector<std::pair<StopReason, std::string_view>>& EnumNames(StopReason);
+std::string_view NameOf(StopReason reason);
+
 struct TrainOptions {
   int epochs = 100;  // at most; early stopping usually ends sooner
   int batch_size = 16;
-  double learning_rate = 0.002;    // Adam
-  double lr_factor = 0.2;          // reduce on plateau ...
-  int lr_patience_epochs = 5;      // ... after this many epochs without validation improvement
-  int early_stop_epochs = 10;      // stop after this many epochs without improvement
-  std::string loss = "euclidean";  // or "geodesic"
+  double learning_rate = 0.002;  // Adam
+  double lr_factor = 0.2;        // reduce on plateau ...
+  int lr_patience_epochs = 5;    // ... after this many epochs without validation improvement
+  int early_stop_epochs = 10;    // stop after this many epochs without improvement
+  LossFunction loss = LossFunction::kEuclidean;
   double geodesic_alpha = 0.005;
   // Weights of the tilt, pan and roll errors in the Euclidean loss (see EuclideanLoss); the
   // paper's is [1, 1, 1]. Its public successor weighted pan for nuScenes; roll moves the radar
@@ -47,9 +61,9 @@ struct TrainOptions {
   int freeze_rgb_after_epochs = 0;
   std::uint64_t seed = 1;  // samples, initialisation, shuffling
   int threads = 0;  // torch intra-op threads; 0: the cores other work leaves idle (IdleCores)
-  int loader_threads = 1;      // threads building samples and batches beside the network
-  std::string device = "cpu";  // "cpu" or "cuda"
-  ComputeOptions compute;      // how the network computes (same function, same checkpoints)
+  int loader_threads = 1;  // threads building samples and batches beside the network
+  Device device = Device::kCpu;
+  ComputeOptions compute;  // how the network computes (same function, same checkpoints)
   SampleOptions sample;
 
   template <class A>
@@ -83,8 +97,6 @@ struct TrainOptions {
 // Reads a training config file strictly (unknown keys and bad values name file:line).
 TrainOptions LoadTrainOptions(const std::string& path);
 
-enum class Stage { kCoarse, kFine, kCascade };
-
 struct TrainRequest {
   std::vector<std::string> train_data;  // dataset folders (shards or several datasets)
   std::vector<std::string> val_data;
@@ -104,7 +116,7 @@ struct StageSummary {
   std::int64_t train_samples = 0, val_samples = 0;
   double seconds = 0;
   double samples_per_second = 0;
-  std::string stop_reason;  // "epochs", "early stop" or "budget"
+  StopReason stop_reason = StopReason::kEpochs;
 };
 
 // Trains and writes the model folder; progress goes to `log` (one line per epoch). Throws
