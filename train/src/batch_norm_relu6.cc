@@ -67,14 +67,105 @@ void ChannelSums(int64_t P, int64_t C, double* sum_a, double* sum_b, const Body&
   }
 }
 
+// The loops over pixels and channels, for one range of pixels. The bodies are templates on the
+// activation type; the wrappers below are compiled for several instruction sets and picked at
+// load time (GCC's target_clones: Debian builds for baseline x86-64, whose 4-wide SSE left the
+// backward compute-bound at 2x ATen's time).
+template <class T>
+[[gnu::always_inline]] inline void ForwardBody(const T* __restrict x, T* __restrict y,
+                                               int64_t begin, int64_t end, int64_t C,
+                                               const float* __restrict scale,
+                                               const float* __restrict shift) {
+  for (int64_t p = begin; p < end; ++p) {
+    const T* __restrict in = x + p * C;
+    T* __restrict out = y + p * C;
+    for (int64_t c = 0; c < C; ++c) out[c] = T(Relu6(ToFloat(in[c]) * scale[c] + shift[c]));
+  }
+}
+
+template <class T>
+[[gnu::always_inline]] inline void MomentsBody(const T* __restrict x, int64_t begin, int64_t end,
+                                               int64_t C, const float* __restrict x0,
+                                               float* __restrict fs, float* __restrict fq) {
+  for (int64_t p = begin; p < end; ++p) {
+    const T* __restrict in = x + p * C;
+    for (int64_t c = 0; c < C; ++c) {
+      const float d = ToFloat(in[c]) - x0[c];
+      fs[c] += d;
+      fq[c] += d * d;
+    }
+  }
+}
+
+template <class T>
+[[gnu::always_inline]] inline void BackwardSumsBody(
+    const T* __restrict x, const T* __restrict g, int64_t begin, int64_t end, int64_t C,
+    const float* __restrict scale, const float* __restrict shift, const float* __restrict mean,
+    const float* __restrict invstd, float* __restrict fg, float* __restrict fgx) {
+  for (int64_t p = begin; p < end; ++p) {
+    const T* __restrict in = x + p * C;
+    const T* __restrict gr = g + p * C;
+    for (int64_t c = 0; c < C; ++c) {
+      const float v = ToFloat(in[c]);
+      const float gm = Inside(v * scale[c] + shift[c]) * ToFloat(gr[c]);
+      fg[c] += gm;
+      fgx[c] += gm * (v - mean[c]) * invstd[c];
+    }
+  }
+}
+
+template <class T>
+[[gnu::always_inline]] inline void BackwardInputBody(
+    const T* __restrict x, const T* __restrict g, T* __restrict dx, int64_t begin, int64_t end,
+    int64_t C, const float* __restrict scale, const float* __restrict shift,
+    const float* __restrict mean, const float* __restrict invstd, const float* __restrict k_g,
+    const float* __restrict k_gx) {
+  for (int64_t p = begin; p < end; ++p) {
+    const T* __restrict in = x + p * C;
+    const T* __restrict gr = g + p * C;
+    T* __restrict out = dx + p * C;
+    for (int64_t c = 0; c < C; ++c) {
+      const float v = ToFloat(in[c]);
+      const float gm = Inside(v * scale[c] + shift[c]) * ToFloat(gr[c]);
+      out[c] = T(scale[c] * (gm - k_g[c] - (v - mean[c]) * invstd[c] * k_gx[c]));
+    }
+  }
+}
+
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+#define RADCAM_CLONES __attribute__((target_clones("default", "arch=x86-64-v3", "arch=x86-64-v4")))
+#else
+#define RADCAM_CLONES
+#endif
+
+#define RADCAM_RANGE_KERNELS(T)                                                                   \
+  RADCAM_CLONES void ForwardRange(const T* x, T* y, int64_t b, int64_t e, int64_t C,              \
+                                  const float* scale, const float* shift) {                       \
+    ForwardBody<T>(x, y, b, e, C, scale, shift);                                                  \
+  }                                                                                               \
+  RADCAM_CLONES void MomentsRange(const T* x, int64_t b, int64_t e, int64_t C, const float* x0,   \
+                                  float* fs, float* fq) {                                         \
+    MomentsBody<T>(x, b, e, C, x0, fs, fq);                                                       \
+  }                                                                                               \
+  RADCAM_CLONES void BackwardSumsRange(const T* x, const T* g, int64_t b, int64_t e, int64_t C,   \
+                                       const float* scale, const float* shift, const float* mean, \
+                                       const float* invstd, float* fg, float* fgx) {              \
+    BackwardSumsBody<T>(x, g, b, e, C, scale, shift, mean, invstd, fg, fgx);                      \
+  }                                                                                               \
+  RADCAM_CLONES void BackwardInputRange(const T* x, const T* g, T* dx, int64_t b, int64_t e,      \
+                                        int64_t C, const float* scale, const float* shift,        \
+                                        const float* mean, const float* invstd, const float* k_g, \
+                                        const float* k_gx) {                                      \
+    BackwardInputBody<T>(x, g, dx, b, e, C, scale, shift, mean, invstd, k_g, k_gx);               \
+  }
+RADCAM_RANGE_KERNELS(float)
+RADCAM_RANGE_KERNELS(c10::BFloat16)
+#undef RADCAM_RANGE_KERNELS
+
 template <class T>
 void Forward(const T* x, T* y, int64_t P, int64_t C, const float* scale, const float* shift) {
   at::parallel_for(0, P, kGrain, [&](int64_t begin, int64_t end) {
-    for (int64_t p = begin; p < end; ++p) {
-      const T* in = x + p * C;
-      T* out = y + p * C;
-      for (int64_t c = 0; c < C; ++c) out[c] = T(Relu6(ToFloat(in[c]) * scale[c] + shift[c]));
-    }
+    ForwardRange(x, y, begin, end, C, scale, shift);
   });
 }
 
@@ -87,14 +178,7 @@ void Moments(const T* x, int64_t P, int64_t C, std::vector<double>* mean,
   for (int64_t c = 0; c < C; ++c) x0[c] = ToFloat(x[c]);
   std::vector<double> s(C, 0.0), q(C, 0.0);
   ChannelSums(P, C, s.data(), q.data(), [&](int64_t b, int64_t e, float* fs, float* fq) {
-    for (int64_t p = b; p < e; ++p) {
-      const T* in = x + p * C;
-      for (int64_t c = 0; c < C; ++c) {
-        const float d = ToFloat(in[c]) - x0[c];
-        fs[c] += d;
-        fq[c] += d * d;
-      }
-    }
+    MomentsRange(x, b, e, C, x0.data(), fs, fq);
   });
   mean->resize(C);
   var->resize(C);
@@ -111,16 +195,7 @@ void BackwardSums(const T* x, const T* g, int64_t P, int64_t C, const float* sca
                   const float* shift, const float* mean, const float* invstd, double* sum_g,
                   double* sum_gx) {
   ChannelSums(P, C, sum_g, sum_gx, [&](int64_t b, int64_t e, float* fg, float* fgx) {
-    for (int64_t p = b; p < e; ++p) {
-      const T* in = x + p * C;
-      const T* gr = g + p * C;
-      for (int64_t c = 0; c < C; ++c) {
-        const float v = ToFloat(in[c]);
-        const float gm = Inside(v * scale[c] + shift[c]) * ToFloat(gr[c]);
-        fg[c] += gm;
-        fgx[c] += gm * (v - mean[c]) * invstd[c];
-      }
-    }
+    BackwardSumsRange(x, g, b, e, C, scale, shift, mean, invstd, fg, fgx);
   });
 }
 
@@ -130,16 +205,7 @@ void BackwardInput(const T* x, const T* g, T* dx, int64_t P, int64_t C, const fl
                    const float* shift, const float* mean, const float* invstd, const float* k_g,
                    const float* k_gx) {
   at::parallel_for(0, P, kGrain, [&](int64_t begin, int64_t end) {
-    for (int64_t p = begin; p < end; ++p) {
-      const T* in = x + p * C;
-      const T* gr = g + p * C;
-      T* out = dx + p * C;
-      for (int64_t c = 0; c < C; ++c) {
-        const float v = ToFloat(in[c]);
-        const float gm = Inside(v * scale[c] + shift[c]) * ToFloat(gr[c]);
-        out[c] = T(scale[c] * (gm - k_g[c] - (v - mean[c]) * invstd[c] * k_gx[c]));
-      }
-    }
+    BackwardInputRange(x, g, dx, begin, end, C, scale, shift, mean, invstd, k_g, k_gx);
   });
 }
 
