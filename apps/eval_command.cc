@@ -19,6 +19,7 @@ void AddEvalCommand(CLI::App& app, int* exit_code) {
     eval::EvalOptions options;
     std::vector<int> windows;
     long long seed = -1;
+    std::string protocol = "random";
   };
   auto args = std::make_shared<Args>();
   CLI::App* cmd =
@@ -26,8 +27,8 @@ void AddEvalCommand(CLI::App& app, int* exit_code) {
   cmd->add_option("--data", args->data, "test dataset folder(s), comma-separated or repeated")
       ->required();
   cmd->add_option("--model", args->model, "model folder from radcam train")->required();
-  cmd->add_option("--protocol", args->options.protocol, "random, static or temporal")
-      ->check(CLI::IsMember({"random", "static", "temporal"}));
+  cmd->add_option("--protocol", args->protocol, "random, static or temporal")
+      ->check(CLI::IsMember(EnumNameList<eval::Protocol>()));
   cmd->add_option("--out", args->out, "report folder (report.json, report.md, pictures)")
       ->required();
   cmd->add_option("--decalibrations", args->options.decalibrations,
@@ -57,6 +58,7 @@ void AddEvalCommand(CLI::App& app, int* exit_code) {
     }
     const FolderLock lock(args->out, "radcam eval");
     eval::EvalOptions o = args->options;
+    o.protocol = EnumFromName<eval::Protocol>(args->protocol);
     if (!args->windows.empty()) o.windows = args->windows;
     if (args->seed >= 0) o.seed = static_cast<std::uint64_t>(args->seed);
     const eval::Report report =

@@ -20,6 +20,22 @@
 #include "radcam/train/model.h"
 
 namespace radcam::eval {
+
+const std::vector<std::pair<Protocol, std::string_view>>& EnumNames(Protocol) {
+  static const std::vector<std::pair<Protocol, std::string_view>> names = {
+      {Protocol::kRandom, "random"},
+      {Protocol::kStatic, "static"},
+      {Protocol::kTemporal, "temporal"}};
+  return names;
+}
+
+std::string_view NameOf(Protocol protocol) {
+  for (const auto& [value, name] : EnumNames(protocol)) {
+    if (value == protocol) return name;
+  }
+  return "?";
+}
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -104,9 +120,6 @@ Summary Summarise(const std::vector<RotationError>& errors) {
 
 Report Evaluate(const std::vector<std::string>& data, const std::string& model_dir,
                 const EvalOptions& o, const std::function<void(const std::string&)>& log) {
-  if (o.protocol != "random" && o.protocol != "static" && o.protocol != "temporal") {
-    throw Error("--protocol must be random, static or temporal, got '" + o.protocol + "'");
-  }
   if (o.decalibrations < 1)
     throw Error("--decalibrations must be >= 1, got " + std::to_string(o.decalibrations));
   train::CascadeModel model = train::CascadeModel::Load(model_dir, o.threads);
@@ -141,7 +154,7 @@ Report Evaluate(const std::vector<std::string>& data, const std::string& model_d
   auto input = [](const Frame& f, const Eigen::Isometry3d& H_init) {
     return train::CascadeModel::Input{&f.image, &f.camera, H_init, &f.points};
   };
-  if (o.protocol == "random") {
+  if (o.protocol == Protocol::kRandom) {
     std::vector<const Frame*> used;
     std::vector<train::CascadeModel::Input> inputs;
     for (std::size_t i = 0; i < frames.size(); ++i) {
@@ -202,7 +215,7 @@ Report Evaluate(const std::vector<std::string>& data, const std::string& model_d
         rep.errors[stage].push_back(Mean(per[stage]));
         rep.signed_errors[stage].push_back({});
       }
-      if (o.protocol == "temporal") {
+      if (o.protocol == Protocol::kTemporal) {
         // Average the corrections of consecutive frames of one rig; apply the average to H_init.
         // Like the static stages, a window length's error is the mean over decalibrations of the
         // mean over that decalibration's windows, so window 1 reproduces the static fine error.
@@ -358,7 +371,7 @@ void WriteReport(const Report& rep, const std::string& folder) {
   const fs::path dir(folder);
   fs::create_directories(dir);
   nlohmann::json j;
-  j["protocol"] = rep.protocol;
+  j["protocol"] = std::string(NameOf(rep.protocol));
   j["dataset"] = rep.dataset;
   j["model"] = rep.model;
   j["frames"] = rep.frames;
@@ -377,10 +390,11 @@ void WriteReport(const Report& rep, const std::string& folder) {
 
   std::ostringstream md;
   char line[256];
-  md << "# radcam evaluation: " << rep.protocol << " protocol\n\n";
+  md << "# radcam evaluation: " << NameOf(rep.protocol) << " protocol\n\n";
   md << "Dataset `" << rep.dataset << "`, model `" << rep.model << "`: " << rep.frames
      << " frames, " << rep.samples << " samples"
-     << (rep.protocol == "random" ? "" : ", errors per decalibration = mean over its samples")
+     << (rep.protocol == Protocol::kRandom ? ""
+                                           : ", errors per decalibration = mean over its samples")
      << ".\n\nMean absolute error, degrees:\n\n| stage | tilt | pan | roll | total "
         "|\n|---|---|---|---|---|\n";
   for (const char* stage : kStages) {
@@ -422,20 +436,20 @@ void WriteReport(const Report& rep, const std::string& folder) {
       md << line;
     }
   }
-  if (rep.protocol == "random") md << "\n![Error histograms](histograms.png)\n";
-  if (rep.protocol != "random") md << "\n![Errors per decalibration](static.png)\n";
+  if (rep.protocol == Protocol::kRandom) md << "\n![Error histograms](histograms.png)\n";
+  if (rep.protocol != Protocol::kRandom) md << "\n![Errors per decalibration](static.png)\n";
   if (!rep.temporal.empty()) md << "\n![Error against window length](temporal.png)\n";
   for (std::size_t i = 0; i < rep.overlays.size(); ++i) {
     md << "\n![Sample " << i << ": initial, coarse, fine](overlay-" << i << ".png)\n";
   }
   WriteFileAtomically((dir / "report.md").string(), md.str());
-  if (rep.protocol == "random") Histograms(rep, dir / "histograms.png");
+  if (rep.protocol == Protocol::kRandom) Histograms(rep, dir / "histograms.png");
   for (std::size_t i = 0; i < rep.overlays.size(); ++i) {
     WritePng(rep.overlays[i], dir / ("overlay-" + std::to_string(i) + ".png"));
   }
-  if (rep.protocol != "random") StaticDistribution(rep, dir / "static.png");
+  if (rep.protocol != Protocol::kRandom) StaticDistribution(rep, dir / "static.png");
   if (!rep.temporal.empty()) TemporalCurve(rep, dir / "temporal.png");
-  if (rep.protocol != "random") {
+  if (rep.protocol != Protocol::kRandom) {
     // Per-decalibration errors (static) and error against window length (temporal) as a table
     // file for plotting, one row each.
     std::string csv =

@@ -127,7 +127,7 @@ TEST_F(EvalTest, StaticAndTemporalProtocolsAverageOverSamples) {
   const std::string test = MakeDataset("test", 8, 3);
   EvalOptions o;
   o.threads = 1;
-  o.protocol = "temporal";
+  o.protocol = Protocol::kTemporal;
   o.decalibrations = 3;
   o.windows = {1, 4};
   const Report r = Evaluate({test}, model, o, [](const std::string&) {});

@@ -7,6 +7,8 @@
 #include <functional>
 #include <map>
 #include <string>
+#include <string_view>
+#include <utility>
 #include <vector>
 
 #include "radcam/core/camera.h"
@@ -17,9 +19,16 @@
 
 namespace radcam::eval {
 
+// The paper's protocols: a fresh decalibration per sample (random), a few decalibrations each
+// applied to every sample (static), and static with estimates averaged over windows of
+// consecutive frames (temporal).
+enum class Protocol { kRandom, kStatic, kTemporal };
+const std::vector<std::pair<Protocol, std::string_view>>& EnumNames(Protocol);
+std::string_view NameOf(Protocol protocol);
+
 struct EvalOptions {
-  std::string protocol = "random";  // random | static | temporal
-  int decalibrations = 100;         // static and temporal: decalibrations applied to all frames
+  Protocol protocol = Protocol::kRandom;
+  int decalibrations = 100;  // static and temporal: decalibrations applied to all frames
   std::vector<int> windows = {1, 2, 5, 10, 20, 50};  // temporal: consecutive frames averaged
   std::uint64_t seed = 1;
   int threads = 0;
@@ -34,7 +43,8 @@ struct Summary {
 Summary Summarise(const std::vector<RotationError>& errors);
 
 struct Report {
-  std::string protocol, dataset, model;
+  Protocol protocol = Protocol::kRandom;
+  std::string dataset, model;
   long frames = 0, samples = 0;
   // initial, coarse, fine: per sample (random) or per decalibration, the mean over its samples
   // (static, temporal).
