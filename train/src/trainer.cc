@@ -427,6 +427,119 @@ void PlotCurves(const fs::path& model) {
 // Training samples of one epoch (the epoch counts from 1).
 using ItemSource = std::function<std::vector<Item>(int epoch)>;
 
+// What every phase of a stage reads.
+struct StageContext {
+  const TrainOptions& o;
+  const Normalisation& norm;
+  torch::Device device;
+};
+
+void SetLearningRate(torch::optim::Adam& adam, double lr) {
+  for (auto& group : adam.param_groups())
+    static_cast<torch::optim::AdamOptions&>(group.options()).lr(lr);
+}
+
+// The log rows of the completed epochs (a crash may have logged one more).
+std::vector<std::string> CompletedLogRows(const fs::path& log_file, int epochs) {
+  std::vector<std::string> rows;
+  const CsvTable t = CsvTable::Read(log_file.string());
+  for (std::size_t r = 0; r < t.rows() && static_cast<int>(r) < epochs; ++r) {
+    std::string row;
+    for (std::size_t c = 0; c < t.header().size(); ++c)
+      row += (c ? "," : "") + t.Text(r, static_cast<int>(c));
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+// Epoch e's order of the training samples, from its own seed (a resumed run sees the same).
+std::vector<int> ShuffledOrder(std::size_t n, std::uint64_t seed, int epoch) {
+  std::vector<int> order(n);
+  std::iota(order.begin(), order.end(), 0);
+  Rng shuffle(DeriveSeed(seed, Stream::kShuffle, epoch));
+  for (std::size_t i = order.size(); i > 1; --i)
+    std::swap(order[i - 1], order[shuffle.NextU64() % i]);
+  return order;
+}
+
+void CheckFeaturesFit(std::size_t frames, const CalibNet& net) {
+  if (FeaturesFit(frames, net->RgbFeatureSize())) return;
+  throw Error("train.freeze_rgb_after_epochs: the RGB features of " + std::to_string(frames) +
+              " frames need " + FormatNumber(frames * net->RgbFeatureSize() * 4e-9) +
+              " GB, more than a quarter of this machine's " +
+              FormatNumber(PhysicalMemoryBytes() / 1e9) + " GB; train end to end (0)");
+}
+
+// Freezes the RGB stream: no gradients (an undefined grad makes Adam skip the parameter; a zero
+// one would still move it by its momentum), running statistics fixed, features computed once.
+// Returns the log line.
+std::string FreezeRgbStream(CalibNet& net, const StageContext& c, RgbSource* train,
+                            RgbSource* val) {
+  for (auto* stream : {&net->backbone, &net->mlpconv}) {
+    for (auto& p : (*stream)->parameters()) {
+      p.requires_grad_(false);
+      p.mutable_grad() = torch::Tensor();
+    }
+  }
+  const auto t0 = Clock::now();
+  train->features = RgbFeaturesOf(net, *train->frames, c.norm, c.device);
+  val->features = RgbFeaturesOf(net, *val->frames, c.norm, c.device);
+  char line[200];
+  std::snprintf(line, sizeof(line),
+                "RGB stream frozen after epoch %d; its features of %zu frames cached (%.0f MB, "
+                "%.1f s)",
+                c.o.freeze_rgb_after_epochs, train->frames->size() + val->frames->size(),
+                (train->features.nbytes() + val->features.nbytes()) / 1e6,
+                std::chrono::duration<double>(Clock::now() - t0).count());
+  return line;
+}
+
+// One pass over the samples in `order`; the mean training loss.
+double TrainEpoch(CalibNet& net, torch::optim::Adam& adam, const StageContext& c,
+                  const RgbSource& rgb, const std::vector<Item>& items, std::vector<int> order) {
+  const bool frozen = rgb.features.defined();
+  net->train();
+  if (frozen) {
+    net->backbone->eval();
+    net->mlpconv->eval();
+  }
+  double loss_sum = 0;
+  long batches = 0;
+  Loader loader(rgb, items, std::move(order), c.o.batch_size, c.norm);
+  Batch b;
+  while (loader.Next(&b)) {
+    adam.zero_grad();
+    const torch::Tensor x = b.rgb.to(c.device), radar = b.radar.to(c.device);
+    const torch::Tensor pred =
+        frozen ? net->ForwardFromRgbFeatures(x, radar) : net->forward(x, radar);
+    const torch::Tensor loss = Loss(c.o, pred, b.label.to(c.device));
+    loss.backward();
+    adam.step();
+    loss_sum += loss.item<double>();
+    ++batches;
+  }
+  return loss_sum / std::max(1L, batches);
+}
+
+// Reduce-on-plateau and early-stopping bookkeeping after an epoch's validation; true when the
+// epoch is the best so far.
+bool UpdateSchedule(const TrainOptions& o, double val_loss, int epoch, EpochState* state,
+                    torch::optim::Adam& adam) {
+  if (val_loss < state->best_val_loss - 1e-9) {
+    state->best_val_loss = val_loss;
+    state->best_epoch = epoch;
+    state->bad_for_lr = state->bad_for_stop = 0;
+    return true;
+  }
+  ++state->bad_for_stop;
+  if (++state->bad_for_lr >= o.lr_patience_epochs) {
+    state->lr *= o.lr_factor;
+    state->bad_for_lr = 0;
+    SetLearningRate(adam, state->lr);
+  }
+  return false;
+}
+
 StageSummary TrainStage(const std::string& name, const fs::path& model, const TrainOptions& o,
                         const std::vector<Frame>& train_frames,
                         const std::vector<Item>& train_items, const ItemSource& redraw,
@@ -436,6 +549,7 @@ StageSummary TrainStage(const std::string& name, const fs::path& model, const Tr
                         const std::function<void(const std::string&)>& log) {
   const fs::path dir = model / name;
   fs::create_directories(dir);
+  const StageContext context{o, norm, device};
   NetworkOptions no;
   no.width_px = o.sample.width_px;
   no.height_px = o.sample.height_px;
@@ -456,18 +570,10 @@ StageSummary TrainStage(const std::string& name, const fs::path& model, const Tr
     LoadCheckpoint(adam, (dir / "optimizer.pt").string());
     net->to(device);
     net->SetCompute(o.compute);
-    // Keep the log rows of completed epochs only (a crash may have logged one more).
-    const CsvTable t = CsvTable::Read(log_file.string());
-    for (std::size_t r = 0; r < t.rows() && static_cast<int>(r) < state.epoch; ++r) {
-      std::string row;
-      for (std::size_t c = 0; c < t.header().size(); ++c)
-        row += (c ? "," : "") + t.Text(r, static_cast<int>(c));
-      log_rows.push_back(row);
-    }
+    log_rows = CompletedLogRows(log_file, state.epoch);
     log(name + ": resuming after epoch " + std::to_string(state.epoch));
   }
-  for (auto& group : adam.param_groups())
-    static_cast<torch::optim::AdamOptions&>(group.options()).lr(state.lr);
+  SetLearningRate(adam, state.lr);
   const std::string header =
       "epoch,train_loss,val_loss,val_tilt_deg,val_pan_deg,val_roll_deg,val_total_deg,lr,seconds";
   auto write_log = [&] {
@@ -484,15 +590,7 @@ StageSummary TrainStage(const std::string& name, const fs::path& model, const Tr
   double trained_samples = 0, training_seconds = 0;
   RgbSource train_rgb{&train_frames, {}, o.compute.fast_paths},
       val_rgb{&val_frames, {}, o.compute.fast_paths};
-  if (o.freeze_rgb_after_epochs > 0 &&
-      !FeaturesFit(train_frames.size() + val_frames.size(), net->RgbFeatureSize())) {
-    throw Error(
-        "train.freeze_rgb_after_epochs: the RGB features of " +
-        std::to_string(train_frames.size() + val_frames.size()) + " frames need " +
-        FormatNumber((train_frames.size() + val_frames.size()) * net->RgbFeatureSize() * 4e-9) +
-        " GB, more than a quarter of this machine's " + FormatNumber(PhysicalMemoryBytes() / 1e9) +
-        " GB; train end to end (0)");
-  }
+  if (o.freeze_rgb_after_epochs > 0) CheckFeaturesFit(train_frames.size() + val_frames.size(), net);
   summary.stop_reason = StopReason::kEpochs;
   double last_epoch_s = 0;
   for (int epoch = state.epoch + 1; epoch <= o.epochs; ++epoch) {
@@ -512,82 +610,25 @@ StageSummary TrainStage(const std::string& name, const fs::path& model, const Tr
     std::vector<Item> redrawn;
     if (redraw && epoch > 1) redrawn = redraw(epoch);
     const std::vector<Item>& epoch_items = redrawn.empty() ? train_items : redrawn;
-    std::vector<int> order(epoch_items.size());
-    std::iota(order.begin(), order.end(), 0);
-    Rng shuffle(DeriveSeed(o.seed, Stream::kShuffle, epoch));
-    for (std::size_t i = order.size(); i > 1; --i)
-      std::swap(order[i - 1], order[shuffle.NextU64() % i]);
     const bool frozen = o.freeze_rgb_after_epochs > 0 && epoch > o.freeze_rgb_after_epochs;
-    if (frozen && !train_rgb.features.defined()) {
-      // Frozen: no gradients (an undefined grad makes Adam skip the parameter; a zero one would
-      // still move it by its momentum), running statistics fixed, features computed once.
-      for (auto* stream : {&net->backbone, &net->mlpconv}) {
-        for (auto& p : (*stream)->parameters()) {
-          p.requires_grad_(false);
-          p.mutable_grad() = torch::Tensor();
-        }
-      }
-      const auto f0 = Clock::now();
-      train_rgb.features = RgbFeaturesOf(net, train_frames, norm, device);
-      val_rgb.features = RgbFeaturesOf(net, val_frames, norm, device);
-      char line[200];
-      std::snprintf(line, sizeof(line),
-                    "%s: RGB stream frozen after epoch %d; its features of %zu frames cached "
-                    "(%.0f MB, %.1f s)",
-                    name.c_str(), o.freeze_rgb_after_epochs,
-                    train_frames.size() + val_frames.size(),
-                    (train_rgb.features.nbytes() + val_rgb.features.nbytes()) / 1e6,
-                    std::chrono::duration<double>(Clock::now() - f0).count());
-      log(line);
-    }
-    net->train();
-    if (frozen) {
-      net->backbone->eval();
-      net->mlpconv->eval();
-    }
-    double loss_sum = 0;
-    long batches = 0;
-    {
-      Loader loader(train_rgb, epoch_items, order, o.batch_size, norm);
-      Batch b;
-      while (loader.Next(&b)) {
-        adam.zero_grad();
-        const torch::Tensor rgb = b.rgb.to(device), radar = b.radar.to(device);
-        const torch::Tensor pred =
-            frozen ? net->ForwardFromRgbFeatures(rgb, radar) : net->forward(rgb, radar);
-        const torch::Tensor loss = Loss(o, pred, b.label.to(device));
-        loss.backward();
-        adam.step();
-        loss_sum += loss.item<double>();
-        ++batches;
-      }
-    }
+    if (frozen && !train_rgb.features.defined())
+      log(name + ": " + FreezeRgbStream(net, context, &train_rgb, &val_rgb));
+    const double train_loss = TrainEpoch(net, adam, context, train_rgb, epoch_items,
+                                         ShuffledOrder(epoch_items.size(), o.seed, epoch));
     const double train_s = std::chrono::duration<double>(Clock::now() - t0).count();
     trained_samples += static_cast<double>(epoch_items.size());
     training_seconds += train_s;
     const Metrics v = Evaluate(net, val_rgb, val_items, norm, o, device);
     const double seconds = std::chrono::duration<double>(Clock::now() - t0).count();
     last_epoch_s = seconds;
-    if (v.loss < state.best_val_loss - 1e-9) {
-      state.best_val_loss = v.loss;
-      state.best_epoch = epoch;
-      state.bad_for_lr = state.bad_for_stop = 0;
+    if (UpdateSchedule(o, v.loss, epoch, &state, adam)) {
       SaveAtomically(net, dir / "best.pt");
       summary.best_val_total_deg = v.total;
-    } else {
-      ++state.bad_for_stop;
-      if (++state.bad_for_lr >= o.lr_patience_epochs) {
-        state.lr *= o.lr_factor;
-        state.bad_for_lr = 0;
-        for (auto& group : adam.param_groups())
-          static_cast<torch::optim::AdamOptions&>(group.options()).lr(state.lr);
-      }
     }
     state.epoch = epoch;
     char row[256];
-    std::snprintf(row, sizeof(row), "%d,%.6f,%.6f,%.4f,%.4f,%.4f,%.4f,%.6g,%.2f", epoch,
-                  loss_sum / std::max(1L, batches), v.loss, v.tilt, v.pan, v.roll, v.total,
-                  state.lr, seconds);
+    std::snprintf(row, sizeof(row), "%d,%.6f,%.6f,%.4f,%.4f,%.4f,%.4f,%.6g,%.2f", epoch, train_loss,
+                  v.loss, v.tilt, v.pan, v.roll, v.total, state.lr, seconds);
     log_rows.push_back(row);
     write_log();
     SaveAtomically(net, dir / "last.pt");
@@ -603,9 +644,8 @@ StageSummary TrainStage(const std::string& name, const fs::path& model, const Tr
                   "%s epoch %d/%d: train loss %.4f, val loss %.4f, val error tilt %.2f pan %.2f "
                   "roll %.2f total %.2f deg, "
                   "lr %.2g, %.1f s (%.0f samples/s), ETA <= %.0f s",
-                  name.c_str(), epoch, o.epochs, loss_sum / std::max(1L, batches), v.loss, v.tilt,
-                  v.pan, v.roll, v.total, state.lr, seconds,
-                  epoch_items.size() / std::max(1e-9, train_s), eta);
+                  name.c_str(), epoch, o.epochs, train_loss, v.loss, v.tilt, v.pan, v.roll, v.total,
+                  state.lr, seconds, epoch_items.size() / std::max(1e-9, train_s), eta);
     log(line);
   }
   if (!fs::exists(dir / "best.pt"))
