@@ -118,14 +118,9 @@ Summary Summarise(const std::vector<RotationError>& errors) {
   return s;
 }
 
-Report Evaluate(const std::vector<std::string>& data, const std::string& model_dir,
-                const EvalOptions& o, const std::function<void(const std::string&)>& log) {
-  if (o.decalibrations < 1)
-    throw Error("--decalibrations must be >= 1, got " + std::to_string(o.decalibrations));
-  train::CascadeModel model = train::CascadeModel::Load(model_dir, o.threads);
-  model.set_trust_margin_deg(o.trust_margin_deg);
-  const Dataset d = Dataset::Open(data);
-  if (d.frames().empty()) throw Error(data.front() + ": no frames to evaluate");
+namespace {
+
+std::vector<Frame> LoadFrames(const Dataset& d) {
   std::vector<Frame> frames;
   for (const FrameEntry& e : d.frames()) {
     Frame f;
@@ -137,111 +132,141 @@ Report Evaluate(const std::vector<std::string>& data, const std::string& model_d
     f.rig = e.rig_id;
     frames.push_back(std::move(f));
   }
-  Report rep;
-  rep.protocol = o.protocol;
-  rep.dataset = data.front();
-  rep.model = model_dir;
-  rep.frames = static_cast<long>(frames.size());
-  rep.trust_margin_deg = model.trust_margin_deg();
-  const train::SampleOptions& so = model.sample();
-  const train::SampleBuilder builder(so);
+  return frames;
+}
 
+train::CascadeModel::Input InputOf(const Frame& f, const Eigen::Isometry3d& H_init) {
+  return train::CascadeModel::Input{&f.image, &f.camera, H_init, &f.points};
+}
+
+// Random protocol: one fresh decalibration per sample, drawn with the paper's filter.
+void RunRandom(const train::CascadeModel& model, const std::vector<Frame>& frames,
+               const EvalOptions& o, Report* rep) {
+  const train::SampleBuilder builder(model.sample());
+  std::vector<const Frame*> used;
+  std::vector<train::CascadeModel::Input> inputs;
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    const Frame& f = frames[i];
+    Rng rng(DeriveSeed(o.seed, Stream::kEvalSamples, i));
+    const auto s = builder.Build(cv::Mat(), f.camera, f.H, f.points, rng);
+    if (!s) continue;
+    used.push_back(&f);
+    inputs.push_back(InputOf(f, Decalibrate(s->decalibration, f.H)));
+  }
+  const auto estimates = model.RunBatch(inputs);
   auto record = [&](const std::string& stage, const Eigen::Matrix3d& est,
-                    const Eigen::Matrix3d& truth, std::vector<RotationError>* into) {
-    into->push_back(RotationErrorDeg(est, truth));
-    rep.signed_errors[stage].push_back(Signed(est, truth));
+                    const Eigen::Matrix3d& truth) {
+    rep->errors[stage].push_back(RotationErrorDeg(est, truth));
+    rep->signed_errors[stage].push_back(Signed(est, truth));
   };
-  auto input = [](const Frame& f, const Eigen::Isometry3d& H_init) {
-    return train::CascadeModel::Input{&f.image, &f.camera, H_init, &f.points};
-  };
-  if (o.protocol == Protocol::kRandom) {
+  for (std::size_t i = 0; i < used.size(); ++i) {
+    const Frame& f = *used[i];
+    const Eigen::Isometry3d& H_init = inputs[i].H_init;
+    const auto& e = estimates[i];
+    if (rep->overlays.size() < 3) rep->overlays.push_back(Overlay(f, H_init, e.H_coarse, e.H_fine));
+    record("initial", H_init.linear(), f.H.linear());
+    record("coarse", e.H_coarse.linear(), f.H.linear());
+    record("fine", e.H_fine.linear(), f.H.linear());
+    rep->untrusted_samples += !e.within_trained_range;
+    ++rep->samples;
+  }
+}
+
+// Temporal protocol, one decalibration: average the corrections of consecutive frames of one rig
+// and apply the average to H_init. Like the static stages, a window length's error is the mean
+// over that decalibration's windows, so window 1 reproduces the static fine error.
+void AddTemporalWindows(const std::vector<std::pair<int, Eigen::Quaterniond>>& corrections,
+                        const Decalibration& dec, const std::vector<int>& lengths,
+                        std::map<int, std::vector<RotationError>>* window_errors) {
+  for (int w : lengths) {
+    std::vector<RotationError> windows;
+    for (std::size_t start = 0; start + w <= corrections.size(); start += w) {
+      if (corrections[start].first != corrections[start + w - 1].first) continue;
+      std::vector<Eigen::Quaterniond> window;
+      for (int j = 0; j < w; ++j) window.push_back(corrections[start + j].second);
+      const Eigen::Quaterniond avg = AverageRotations(window);
+      // avg should undo R_dec: the residual error is avg * R_dec.
+      const Eigen::Matrix3d residual = avg.toRotationMatrix() * RotationFromTiltPanRoll(dec.angles);
+      windows.push_back(RotationErrorDeg(residual, Eigen::Matrix3d::Identity()));
+    }
+    if (!windows.empty()) (*window_errors)[w].push_back(Mean(windows));
+  }
+}
+
+// Static (and temporal) protocol: each decalibration applied to every sample that keeps the
+// paper's detections; its error is the mean over its samples (the paper), per axis.
+void RunStatic(const train::CascadeModel& model, const std::vector<Frame>& frames,
+               const EvalOptions& o, Report* rep,
+               const std::function<void(const std::string&)>& log) {
+  const train::SampleOptions& so = model.sample();
+  DecalibrationSampler sampler(so.decalibration,
+                               DeriveSeed(o.seed, Stream::kEvalDecalibrations, 0));
+  std::map<int, std::vector<RotationError>> window_errors;
+  for (int k = 0; k < o.decalibrations; ++k) {
+    const Decalibration dec = sampler.Sample();
+    std::map<std::string, std::vector<RotationError>> per;
+    std::vector<std::pair<int, Eigen::Quaterniond>> corrections;  // (rig, total correction)
     std::vector<const Frame*> used;
     std::vector<train::CascadeModel::Input> inputs;
-    for (std::size_t i = 0; i < frames.size(); ++i) {
-      const Frame& f = frames[i];
-      Rng rng(DeriveSeed(o.seed, Stream::kEvalSamples, i));
-      const auto s = builder.Build(cv::Mat(), f.camera, f.H, f.points, rng);
-      if (!s) continue;
+    for (const Frame& f : frames) {
+      const Eigen::Isometry3d H_init = Decalibrate(dec, f.H);
+      int projected = 0;
+      train::RadarImage(f.camera.Rescaled(so.width_px, so.height_px), H_init, f.points, &projected);
+      if (projected < so.min_projected) continue;
       used.push_back(&f);
-      inputs.push_back(input(f, Decalibrate(s->decalibration, f.H)));
+      inputs.push_back(InputOf(f, H_init));
     }
     const auto estimates = model.RunBatch(inputs);
     for (std::size_t i = 0; i < used.size(); ++i) {
       const Frame& f = *used[i];
       const Eigen::Isometry3d& H_init = inputs[i].H_init;
       const auto& e = estimates[i];
-      if (rep.overlays.size() < 3) rep.overlays.push_back(Overlay(f, H_init, e.H_coarse, e.H_fine));
-      record("initial", H_init.linear(), f.H.linear(), &rep.errors["initial"]);
-      record("coarse", e.H_coarse.linear(), f.H.linear(), &rep.errors["coarse"]);
-      record("fine", e.H_fine.linear(), f.H.linear(), &rep.errors["fine"]);
-      rep.untrusted_samples += !e.within_trained_range;
-      ++rep.samples;
+      per["initial"].push_back(RotationErrorDeg(H_init.linear(), f.H.linear()));
+      per["coarse"].push_back(RotationErrorDeg(e.H_coarse.linear(), f.H.linear()));
+      per["fine"].push_back(RotationErrorDeg(e.H_fine.linear(), f.H.linear()));
+      corrections.emplace_back(f.rig,
+                               Eigen::Quaterniond(e.H_fine.linear() * H_init.linear().transpose()));
+      rep->untrusted_samples += !e.within_trained_range;
+      ++rep->samples;
     }
+    if (per["initial"].empty()) continue;
+    for (const char* stage : kStages) {
+      rep->errors[stage].push_back(Mean(per[stage]));
+      rep->signed_errors[stage].push_back({});
+    }
+    if (o.protocol == Protocol::kTemporal)
+      AddTemporalWindows(corrections, dec, o.windows, &window_errors);
+    log("decalibration " + std::to_string(k + 1) + "/" + std::to_string(o.decalibrations) +
+        ": fine total " + FormatNumber(rep->errors["fine"].back().total_deg) + " deg over " +
+        std::to_string(per["fine"].size()) + " samples");
+  }
+  for (const auto& [w, errs] : window_errors) rep->temporal.emplace_back(w, Summarise(errs));
+}
+
+}  // namespace
+
+Report Evaluate(const std::vector<std::string>& data, const std::string& model_dir,
+                const EvalOptions& o, const std::function<void(const std::string&)>& log) {
+  if (o.decalibrations < 1)
+    throw Error("--decalibrations must be >= 1, got " + std::to_string(o.decalibrations));
+  train::CascadeModel model = train::CascadeModel::Load(model_dir, o.threads);
+  model.set_trust_margin_deg(o.trust_margin_deg);
+  const Dataset d = Dataset::Open(data);
+  if (d.frames().empty()) throw Error(data.front() + ": no frames to evaluate");
+  const std::vector<Frame> frames = LoadFrames(d);
+  Report rep;
+  rep.protocol = o.protocol;
+  rep.dataset = data.front();
+  rep.model = model_dir;
+  rep.frames = static_cast<long>(frames.size());
+  rep.trust_margin_deg = model.trust_margin_deg();
+  if (o.protocol == Protocol::kRandom) {
+    RunRandom(model, frames, o, &rep);
   } else {
-    DecalibrationSampler sampler(so.decalibration,
-                                 DeriveSeed(o.seed, Stream::kEvalDecalibrations, 0));
-    std::map<int, std::vector<RotationError>> window_errors;
-    for (int k = 0; k < o.decalibrations; ++k) {
-      const Decalibration dec = sampler.Sample();
-      std::map<std::string, std::vector<RotationError>> per;
-      std::vector<std::pair<int, Eigen::Quaterniond>> corrections;  // (rig, total correction)
-      std::vector<const Frame*> used;
-      std::vector<train::CascadeModel::Input> inputs;
-      for (const Frame& f : frames) {
-        const Eigen::Isometry3d H_init = Decalibrate(dec, f.H);
-        int projected = 0;
-        train::RadarImage(f.camera.Rescaled(so.width_px, so.height_px), H_init, f.points,
-                          &projected);
-        if (projected < so.min_projected) continue;
-        used.push_back(&f);
-        inputs.push_back(input(f, H_init));
-      }
-      const auto estimates = model.RunBatch(inputs);
-      for (std::size_t i = 0; i < used.size(); ++i) {
-        const Frame& f = *used[i];
-        const Eigen::Isometry3d& H_init = inputs[i].H_init;
-        const auto& e = estimates[i];
-        per["initial"].push_back(RotationErrorDeg(H_init.linear(), f.H.linear()));
-        per["coarse"].push_back(RotationErrorDeg(e.H_coarse.linear(), f.H.linear()));
-        per["fine"].push_back(RotationErrorDeg(e.H_fine.linear(), f.H.linear()));
-        corrections.emplace_back(
-            f.rig, Eigen::Quaterniond(e.H_fine.linear() * H_init.linear().transpose()));
-        rep.untrusted_samples += !e.within_trained_range;
-        ++rep.samples;
-      }
-      if (per["initial"].empty()) continue;
-      // The error of a decalibration is the mean over its samples (the paper), per axis.
-      for (const char* stage : kStages) {
-        rep.errors[stage].push_back(Mean(per[stage]));
-        rep.signed_errors[stage].push_back({});
-      }
-      if (o.protocol == Protocol::kTemporal) {
-        // Average the corrections of consecutive frames of one rig; apply the average to H_init.
-        // Like the static stages, a window length's error is the mean over decalibrations of the
-        // mean over that decalibration's windows, so window 1 reproduces the static fine error.
-        for (int w : o.windows) {
-          std::vector<RotationError> windows;
-          for (std::size_t start = 0; start + w <= corrections.size(); start += w) {
-            if (corrections[start].first != corrections[start + w - 1].first) continue;
-            std::vector<Eigen::Quaterniond> window;
-            for (int j = 0; j < w; ++j) window.push_back(corrections[start + j].second);
-            const Eigen::Quaterniond avg = AverageRotations(window);
-            // avg should undo R_dec: the residual error is avg * R_dec.
-            const Eigen::Matrix3d residual =
-                avg.toRotationMatrix() * RotationFromTiltPanRoll(dec.angles);
-            windows.push_back(RotationErrorDeg(residual, Eigen::Matrix3d::Identity()));
-          }
-          if (!windows.empty()) window_errors[w].push_back(Mean(windows));
-        }
-      }
-      log("decalibration " + std::to_string(k + 1) + "/" + std::to_string(o.decalibrations) +
-          ": fine total " + FormatNumber(rep.errors["fine"].back().total_deg) + " deg over " +
-          std::to_string(per["fine"].size()) + " samples");
-    }
-    for (const auto& [w, errs] : window_errors) rep.temporal.emplace_back(w, Summarise(errs));
+    RunStatic(model, frames, o, &rep, log);
   }
   if (rep.samples == 0) {
-    throw Error(data.front() + ": no sample keeps " + std::to_string(so.min_projected) +
+    throw Error(data.front() + ": no sample keeps " + std::to_string(model.sample().min_projected) +
                 " detections in the image under any decalibration tried");
   }
   for (const char* stage : kStages) rep.stages[stage] = Summarise(rep.errors[stage]);
