@@ -57,6 +57,13 @@ file(GLOB_RECURSE RADCAM_SOURCES CONFIGURE_DEPENDS
   ${PROJECT_SOURCE_DIR}/apps/*.cc ${PROJECT_SOURCE_DIR}/apps/*.h
   ${PROJECT_SOURCE_DIR}/bench/*.cc ${PROJECT_SOURCE_DIR}/tests/*.cc
   ${PROJECT_SOURCE_DIR}/fuzz/*.cc ${PROJECT_SOURCE_DIR}/fuzz/*.h)
+# The function-size ratchet (tests/function_size.py): at most 150 lines and 7 parameters, except
+# the functions of tests/function_size_allowlist.txt, which may shrink but not grow.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME Style.FunctionSize
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/function_size.py ${PROJECT_SOURCE_DIR})
+endif()
 find_program(CLANG_FORMAT clang-format)
 if(CLANG_FORMAT)
   add_test(NAME Style.ClangFormat COMMAND ${CLANG_FORMAT} --dry-run --Werror ${RADCAM_SOURCES})

@@ -97,11 +97,24 @@ template <class T>
   }
 }
 
+// Per channel: the affine of the forward (x scale + shift), the statistics it came from, and for
+// the input gradient the means of g' and g' xhat (0 with running statistics).
+struct ChannelParams {
+  int64_t C = 0;
+  const float *scale = nullptr, *shift = nullptr, *mean = nullptr, *invstd = nullptr;
+  const float *k_g = nullptr, *k_gx = nullptr;
+};
+
 template <class T>
-[[gnu::always_inline]] inline void BackwardSumsBody(
-    const T* __restrict x, const T* __restrict g, int64_t begin, int64_t end, int64_t C,
-    const float* __restrict scale, const float* __restrict shift, const float* __restrict mean,
-    const float* __restrict invstd, float* __restrict fg, float* __restrict fgx) {
+[[gnu::always_inline]] inline void BackwardSumsBody(const T* __restrict x, const T* __restrict g,
+                                                    int64_t begin, int64_t end,
+                                                    const ChannelParams& ch, float* __restrict fg,
+                                                    float* __restrict fgx) {
+  const int64_t C = ch.C;
+  const float* __restrict scale = ch.scale;
+  const float* __restrict shift = ch.shift;
+  const float* __restrict mean = ch.mean;
+  const float* __restrict invstd = ch.invstd;
   for (int64_t p = begin; p < end; ++p) {
     const T* __restrict in = x + p * C;
     const T* __restrict gr = g + p * C;
@@ -115,11 +128,16 @@ template <class T>
 }
 
 template <class T>
-[[gnu::always_inline]] inline void BackwardInputBody(
-    const T* __restrict x, const T* __restrict g, T* __restrict dx, int64_t begin, int64_t end,
-    int64_t C, const float* __restrict scale, const float* __restrict shift,
-    const float* __restrict mean, const float* __restrict invstd, const float* __restrict k_g,
-    const float* __restrict k_gx) {
+[[gnu::always_inline]] inline void BackwardInputBody(const T* __restrict x, const T* __restrict g,
+                                                     T* __restrict dx, int64_t begin, int64_t end,
+                                                     const ChannelParams& ch) {
+  const int64_t C = ch.C;
+  const float* __restrict scale = ch.scale;
+  const float* __restrict shift = ch.shift;
+  const float* __restrict mean = ch.mean;
+  const float* __restrict invstd = ch.invstd;
+  const float* __restrict k_g = ch.k_g;
+  const float* __restrict k_gx = ch.k_gx;
   for (int64_t p = begin; p < end; ++p) {
     const T* __restrict in = x + p * C;
     const T* __restrict gr = g + p * C;
@@ -138,25 +156,22 @@ template <class T>
 #define RADCAM_CLONES
 #endif
 
-#define RADCAM_RANGE_KERNELS(T)                                                                   \
-  RADCAM_CLONES void ForwardRange(const T* x, T* y, int64_t b, int64_t e, int64_t C,              \
-                                  const float* scale, const float* shift) {                       \
-    ForwardBody<T>(x, y, b, e, C, scale, shift);                                                  \
-  }                                                                                               \
-  RADCAM_CLONES void MomentsRange(const T* x, int64_t b, int64_t e, int64_t C, const float* x0,   \
-                                  float* fs, float* fq) {                                         \
-    MomentsBody<T>(x, b, e, C, x0, fs, fq);                                                       \
-  }                                                                                               \
-  RADCAM_CLONES void BackwardSumsRange(const T* x, const T* g, int64_t b, int64_t e, int64_t C,   \
-                                       const float* scale, const float* shift, const float* mean, \
-                                       const float* invstd, float* fg, float* fgx) {              \
-    BackwardSumsBody<T>(x, g, b, e, C, scale, shift, mean, invstd, fg, fgx);                      \
-  }                                                                                               \
-  RADCAM_CLONES void BackwardInputRange(const T* x, const T* g, T* dx, int64_t b, int64_t e,      \
-                                        int64_t C, const float* scale, const float* shift,        \
-                                        const float* mean, const float* invstd, const float* k_g, \
-                                        const float* k_gx) {                                      \
-    BackwardInputBody<T>(x, g, dx, b, e, C, scale, shift, mean, invstd, k_g, k_gx);               \
+#define RADCAM_RANGE_KERNELS(T)                                                                 \
+  RADCAM_CLONES void ForwardRange(const T* x, T* y, int64_t b, int64_t e, int64_t C,            \
+                                  const float* scale, const float* shift) {                     \
+    ForwardBody<T>(x, y, b, e, C, scale, shift);                                                \
+  }                                                                                             \
+  RADCAM_CLONES void MomentsRange(const T* x, int64_t b, int64_t e, int64_t C, const float* x0, \
+                                  float* fs, float* fq) {                                       \
+    MomentsBody<T>(x, b, e, C, x0, fs, fq);                                                     \
+  }                                                                                             \
+  RADCAM_CLONES void BackwardSumsRange(const T* x, const T* g, int64_t b, int64_t e,            \
+                                       const ChannelParams& ch, float* fg, float* fgx) {        \
+    BackwardSumsBody<T>(x, g, b, e, ch, fg, fgx);                                               \
+  }                                                                                             \
+  RADCAM_CLONES void BackwardInputRange(const T* x, const T* g, T* dx, int64_t b, int64_t e,    \
+                                        const ChannelParams& ch) {                              \
+    BackwardInputBody<T>(x, g, dx, b, e, ch);                                                   \
   }
 RADCAM_RANGE_KERNELS(float)
 RADCAM_RANGE_KERNELS(c10::BFloat16)
@@ -191,21 +206,18 @@ void Moments(const T* x, int64_t P, int64_t C, std::vector<double>* mean,
 
 // sum_g = sum of g' and sum_gx = sum of g' xhat, g' = g where ReLU6 passes (x scale + shift).
 template <class T>
-void BackwardSums(const T* x, const T* g, int64_t P, int64_t C, const float* scale,
-                  const float* shift, const float* mean, const float* invstd, double* sum_g,
+void BackwardSums(const T* x, const T* g, int64_t P, const ChannelParams& ch, double* sum_g,
                   double* sum_gx) {
-  ChannelSums(P, C, sum_g, sum_gx, [&](int64_t b, int64_t e, float* fg, float* fgx) {
-    BackwardSumsRange(x, g, b, e, C, scale, shift, mean, invstd, fg, fgx);
+  ChannelSums(P, ch.C, sum_g, sum_gx, [&](int64_t b, int64_t e, float* fg, float* fgx) {
+    BackwardSumsRange(x, g, b, e, ch, fg, fgx);
   });
 }
 
 // dx = scale (g' - mean(g') - xhat mean(g' xhat)); k_g = k_gx = 0 with running statistics.
 template <class T>
-void BackwardInput(const T* x, const T* g, T* dx, int64_t P, int64_t C, const float* scale,
-                   const float* shift, const float* mean, const float* invstd, const float* k_g,
-                   const float* k_gx) {
+void BackwardInput(const T* x, const T* g, T* dx, int64_t P, const ChannelParams& ch) {
   at::parallel_for(0, P, kGrain, [&](int64_t begin, int64_t end) {
-    BackwardInputRange(x, g, dx, begin, end, C, scale, shift, mean, invstd, k_g, k_gx);
+    BackwardInputRange(x, g, dx, begin, end, ch);
   });
 }
 
@@ -276,12 +288,16 @@ struct Function : public torch::autograd::Function<Function> {
     const bool batch_stats = ctx->saved_data["batch_stats"].toBool();
     const int64_t C = x.size(1), P = x.numel() / C;
     std::vector<double> sum_g(C, 0.0), sum_gx(C, 0.0);
-    const float *sc = scale.data_ptr<float>(), *sh = shift.data_ptr<float>(),
-                *mu = mean.data_ptr<float>(), *is = invstd.data_ptr<float>();
+    ChannelParams ch;
+    ch.C = C;
+    ch.scale = scale.data_ptr<float>();
+    ch.shift = shift.data_ptr<float>();
+    ch.mean = mean.data_ptr<float>();
+    ch.invstd = invstd.data_ptr<float>();
     Dispatch(x, [&](auto zero) {
       using scalar_t = decltype(zero);
-      BackwardSums(x.data_ptr<scalar_t>(), g.data_ptr<scalar_t>(), P, C, sc, sh, mu, is,
-                   sum_g.data(), sum_gx.data());
+      BackwardSums(x.data_ptr<scalar_t>(), g.data_ptr<scalar_t>(), P, ch, sum_g.data(),
+                   sum_gx.data());
     });
     std::vector<float> k_g(C, 0.0f), k_gx(C, 0.0f);
     if (batch_stats) {
@@ -290,11 +306,12 @@ struct Function : public torch::autograd::Function<Function> {
         k_gx[c] = static_cast<float>(sum_gx[c] / P);
       }
     }
+    ch.k_g = k_g.data();
+    ch.k_gx = k_gx.data();
     Tensor dx = torch::empty_like(x, at::MemoryFormat::ChannelsLast);
     Dispatch(x, [&](auto zero) {
       using scalar_t = decltype(zero);
-      BackwardInput(x.data_ptr<scalar_t>(), g.data_ptr<scalar_t>(), dx.data_ptr<scalar_t>(), P, C,
-                    sc, sh, mu, is, k_g.data(), k_gx.data());
+      BackwardInput(x.data_ptr<scalar_t>(), g.data_ptr<scalar_t>(), dx.data_ptr<scalar_t>(), P, ch);
     });
     return {
         dx,      FloatVector(sum_gx), FloatVector(sum_g), Tensor(), Tensor(), Tensor(), Tensor(),

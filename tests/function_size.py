@@ -1,0 +1,109 @@
+#!/usr/bin/env python3
+"""The function-size ratchet: no function of radcam's C++ longer than 150 lines or with more than
+7 parameters, except the ones listed in function_size_allowlist.txt, which may shrink but not
+grow. Fails naming each offender with its file, line, length and parameters.
+
+  function_size.py ROOT [--write]      (--write rewrites the allowlist to today's offenders)
+
+Reads clang-formatted code (Google style): a definition starts at column 0 and its body ends at
+the next line that is exactly "}". Lambdas and member functions defined in a class body count
+with their enclosing function or class, which is coarser but never hides a long function.
+"""
+import os
+import re
+import sys
+
+MAX_LINES = 150
+MAX_PARAMS = 7
+ROOMS = ["core", "sim", "render", "radar_model", "scenarios", "synth", "train", "eval", "apps",
+         "bench", "fuzz"]
+NOT_FUNCTIONS = re.compile(r"^(namespace|class|struct|enum|union|extern|using|typedef|#|//)")
+
+
+def parameters(signature):
+    """Top-level commas between the signature's outermost parentheses, plus one."""
+    start = signature.find("(")
+    if start < 0:
+        return 0
+    depth, commas, inside = 0, 0, ""
+    for ch in signature[start:]:
+        if ch in "(<[{":
+            depth += 1
+        elif ch in ")>]}":
+            depth -= 1
+            if depth == 0:
+                break
+        elif ch == "," and depth == 1:
+            commas += 1
+        if depth >= 1:
+            inside += ch
+    return 0 if inside.strip("( ") in ("", "void") else commas + 1
+
+
+def functions(path):
+    lines = open(path, encoding="utf-8").read().split("\n")
+    i = 0
+    while i < len(lines):
+        line = lines[i]
+        if line and not line[0].isspace() and "(" in line and not NOT_FUNCTIONS.match(line):
+            # The signature runs to the first line ending in "{" (a definition) or ";" (not one).
+            j = i
+            while j < len(lines) and not lines[j].rstrip().endswith(("{", ";")):
+                j += 1
+            if j < len(lines) and lines[j].rstrip().endswith("{"):
+                end = j + 1
+                while end < len(lines) and lines[end] != "}":
+                    end += 1
+                name = re.match(r"[^(]*?([\w:~]+(?:<[^(]*>)?)\s*\(", line)
+                yield (name.group(1) if name else line[:40], i + 1, end - i + 1,
+                       parameters(" ".join(lines[i:j + 1])))
+                i = end
+        i += 1
+
+
+def main():
+    root = sys.argv[1]
+    allow_path = os.path.join(root, "tests", "function_size_allowlist.txt")
+    allowed = {}
+    if os.path.exists(allow_path):
+        for entry in open(allow_path, encoding="utf-8"):
+            entry = entry.split("#")[0].split()
+            if len(entry) == 3:
+                allowed[entry[0]] = (int(entry[1]), int(entry[2]))
+    offenders, problems = [], []
+    for room in ROOMS:
+        for folder, _, files in os.walk(os.path.join(root, room)):
+            for f in sorted(files):
+                if not f.endswith(".cc"):
+                    continue
+                path = os.path.join(folder, f)
+                rel = os.path.relpath(path, root)
+                for name, line, length, params in functions(path):
+                    if length <= MAX_LINES and params <= MAX_PARAMS:
+                        continue
+                    key = rel + ":" + name
+                    offenders.append((key, length, params))
+                    limit = allowed.get(key)
+                    if limit is None:
+                        problems.append(f"{rel}:{line}: {name}: {length} lines, {params} parameters "
+                                        f"(at most {MAX_LINES} and {MAX_PARAMS}; split it)")
+                    elif length > limit[0] or params > limit[1]:
+                        problems.append(f"{rel}:{line}: {name}: grew to {length} lines, {params} "
+                                        f"parameters (allowlisted at {limit[0]}, {limit[1]})")
+    if "--write" in sys.argv:
+        with open(allow_path, "w", encoding="utf-8") as out:
+            out.write("# Functions over 150 lines or 7 parameters when the ratchet began "
+                      "(tests/function_size.py):\n# they may shrink, not grow. FILE:FUNCTION "
+                      "LINES PARAMETERS\n")
+            for key, length, params in sorted(offenders):
+                out.write(f"{key} {length} {params}\n")
+        return 0
+    for p in problems:
+        print(p)
+    print(f"{len(offenders)} functions over the limits, all allowlisted and none grown"
+          if not problems else f"{len(problems)} function(s) over the limits")
+    return 1 if problems else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
