@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "radcam/core/archive.h"
+
 namespace radcam::apps {
 
 // An option over a closed set takes the names of the enum's EnumNames table (the one the config

@@ -80,10 +80,9 @@ void AddTrainCommand(CLI::App& app) {
       std::printf(
           "%s: %d epochs (ended by %s), best epoch %d, val loss %.4f, val total error %.2f deg, "
           "%lld/%lld samples, %.0f samples/s, %.0f s\n",
-          s.stage.c_str(), s.epochs_run, std::string(train::NameOf(s.stop_reason)).c_str(),
-          s.best_epoch, s.best_val_loss, s.best_val_total_deg,
-          static_cast<long long>(s.train_samples), static_cast<long long>(s.val_samples),
-          s.samples_per_second, s.seconds);
+          s.stage.c_str(), s.epochs_run, std::string(EnumName(s.stop_reason)).c_str(), s.best_epoch,
+          s.best_val_loss, s.best_val_total_deg, static_cast<long long>(s.train_samples),
+          static_cast<long long>(s.val_samples), s.samples_per_second, s.seconds);
     }
     std::printf("model written to %s\n", args->out.c_str());
   });

@@ -14,13 +14,16 @@ out="$(realpath -m "${2:-out/bench/precision}")"
 FRAMES="${FRAMES:-2000}" VAL_FRAMES="${VAL_FRAMES:-300}" EPOCHS="${EPOCHS:-12}"
 THREADS="${THREADS:-2}" RUNS="${RUNS-fp32-1 bf16-1 fp32-2 bf16-2}"
 small=(--set sampling.image_width_px=240 --set sampling.image_height_px=150)
+# The data is bench/precision's and bench/schedule's alike (same scenario, frames and seeds):
+# generated once, beside both run folders.
+data="$(dirname "$out")/data/a9-gantry-$FRAMES-401-$VAL_FRAMES-402"
 mkdir -p "$out/configs"
 step() { printf '\n[precision %s] %s\n' "$(date -u +%H:%M:%S)" "$*" >&2; }
 
 step "generate train ($FRAMES frames) and val ($VAL_FRAMES)"
-"$radcam" generate --scenario a9-gantry --out "$out/data/train" --frames "$FRAMES" --seed 401 \
+"$radcam" generate --scenario a9-gantry --out "$data/train" --frames "$FRAMES" --seed 401 \
   "${small[@]}"
-"$radcam" generate --scenario a9-gantry --out "$out/data/val" --frames "$VAL_FRAMES" --seed 402 \
+"$radcam" generate --scenario a9-gantry --out "$data/val" --frames "$VAL_FRAMES" --seed 402 \
   "${small[@]}"
 
 for run in $RUNS; do
@@ -32,7 +35,7 @@ for run in $RUNS; do
   step "run $run: coarse only, $precision, seed $seed"
   resume=()
   [ -f "$model/coarse/state.yaml" ] && resume=(--resume)
-  "$radcam" train --data "$out/data/train" --val "$out/data/val" --out "$model" --stage coarse \
+  "$radcam" train --data "$data/train" --val "$data/val" --out "$model" --stage coarse \
     --config "$out/configs/$run.yaml" --epochs "$EPOCHS" --threads "$THREADS" --seed "$seed" \
     "${resume[@]}"
 done

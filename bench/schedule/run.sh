@@ -14,13 +14,16 @@ out="$(realpath -m "${2:-out/bench/schedule}")"
 FRAMES="${FRAMES:-2000}" VAL_FRAMES="${VAL_FRAMES:-300}" EPOCHS="${EPOCHS:-12}"
 FREEZE_AFTER="${FREEZE_AFTER:-4}" FROZEN_EPOCHS="${FROZEN_EPOCHS:-60}" THREADS="${THREADS:-2}"
 small=(--set sampling.image_width_px=240 --set sampling.image_height_px=150)
+# The data is bench/precision's and bench/schedule's alike (same scenario, frames and seeds):
+# generated once, beside both run folders.
+data="$(dirname "$out")/data/a9-gantry-$FRAMES-401-$VAL_FRAMES-402"
 mkdir -p "$out/configs"
 step() { printf '\n[schedule %s] %s\n' "$(date -u +%H:%M:%S)" "$*" >&2; }
 
 step "generate train ($FRAMES frames) and val ($VAL_FRAMES)"
-"$radcam" generate --scenario a9-gantry --out "$out/data/train" --frames "$FRAMES" --seed 401 \
+"$radcam" generate --scenario a9-gantry --out "$data/train" --frames "$FRAMES" --seed 401 \
   "${small[@]}"
-"$radcam" generate --scenario a9-gantry --out "$out/data/val" --frames "$VAL_FRAMES" --seed 402 \
+"$radcam" generate --scenario a9-gantry --out "$data/val" --frames "$VAL_FRAMES" --seed 402 \
   "${small[@]}"
 
 printf '# bench/schedule: the paper end to end\nfreeze_rgb_after_epochs: 0\n' \
@@ -34,7 +37,7 @@ for run in end-to-end frozen; do
   step "run $run: coarse only, at most $epochs epochs"
   resume=()
   [ -f "$model/coarse/state.yaml" ] && resume=(--resume)
-  "$radcam" train --data "$out/data/train" --val "$out/data/val" --out "$model" --stage coarse \
+  "$radcam" train --data "$data/train" --val "$data/val" --out "$model" --stage coarse \
     --config "$out/configs/$run.yaml" --epochs "$epochs" --threads "$THREADS" "${resume[@]}"
 done
 

@@ -29,13 +29,6 @@ const std::vector<std::pair<Protocol, std::string_view>>& EnumNames(Protocol) {
   return names;
 }
 
-std::string_view NameOf(Protocol protocol) {
-  for (const auto& [value, name] : EnumNames(protocol)) {
-    if (value == protocol) return name;
-  }
-  return "?";
-}
-
 namespace {
 
 namespace fs = std::filesystem;
@@ -396,7 +389,7 @@ void WriteReport(const Report& rep, const std::string& folder) {
   const fs::path dir(folder);
   fs::create_directories(dir);
   nlohmann::json j;
-  j["protocol"] = std::string(NameOf(rep.protocol));
+  j["protocol"] = std::string(EnumName(rep.protocol));
   j["dataset"] = rep.dataset;
   j["model"] = rep.model;
   j["frames"] = rep.frames;
@@ -415,7 +408,7 @@ void WriteReport(const Report& rep, const std::string& folder) {
 
   std::ostringstream md;
   char line[256];
-  md << "# radcam evaluation: " << NameOf(rep.protocol) << " protocol\n\n";
+  md << "# radcam evaluation: " << EnumName(rep.protocol) << " protocol\n\n";
   md << "Dataset `" << rep.dataset << "`, model `" << rep.model << "`: " << rep.frames
      << " frames, " << rep.samples << " samples"
      << (rep.protocol == Protocol::kRandom ? ""

@@ -183,11 +183,7 @@ torch::Tensor CalibNetImpl::RgbFeatures(const torch::Tensor& rgb) {
 
 torch::Tensor CalibNetImpl::ForwardFromRgbFeatures(const torch::Tensor& features,
                                                    const torch::Tensor& radar) {
-  if (!compute_.fast_paths) {
-    const torch::Tensor a = rgb_embedding->forward(features);
-    const torch::Tensor b = radar_embedding->forward(radar);
-    return head->forward(torch::cat({a, b}, 1));
-  }
+  // On the reference paths (always fp32) the guard and the casts do nothing: head->forward.
   // The output layer in fp32 even under bf16: a correction's w is near 1, where bf16 resolves
   // only 0.004, about the fine stage's whole loss.
   torch::Tensor x;
@@ -256,7 +252,8 @@ void CalibNetImpl::FoldBatchNorm() {
     } else if (auto* conv = layer->as<nn::Conv2d>()) {
       f.weight = conv->weight;
       f.stride = static_cast<int>(conv->options.stride()->at(0));
-      f.padding = f.stride == 2 ? 0 : static_cast<int>(conv->options.kernel_size()->at(0)) / 2;
+      f.padding =
+          static_cast<int>(c10::get<torch::ExpandingArray<2>>(conv->options.padding())->at(0));
       f.groups = static_cast<int>(conv->options.groups());
     } else if (auto* depthwise = layer->as<DepthwiseConv3x3>()) {
       f.weight = depthwise->weight;

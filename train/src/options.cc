@@ -30,11 +30,4 @@ const std::vector<std::pair<StopReason, std::string_view>>& EnumNames(StopReason
   return names;
 }
 
-std::string_view NameOf(StopReason reason) {
-  for (const auto& [value, name] : EnumNames(reason)) {
-    if (value == reason) return name;
-  }
-  return "?";
-}
-
 }  // namespace radcam::train

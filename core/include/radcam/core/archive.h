@@ -23,6 +23,15 @@ namespace radcam {
 
 // Enums are written by name. A struct's enum E needs, findable by ADL:
 //   const std::vector<std::pair<E, std::string_view>>& EnumNames(E);
+// EnumName(value) is that name (for logs and reports), "?" for a value the table lacks.
+template <class E>
+std::string_view EnumName(E value) {
+  for (const auto& [e, name] : EnumNames(value)) {
+    if (e == value) return name;
+  }
+  return "?";
+}
+
 class Archive {
  public:
   virtual ~Archive() = default;
@@ -45,10 +54,7 @@ class Archive {
   template <class E>
   std::enable_if_t<std::is_enum_v<E>> Visit(const char* key, E* value) {
     const auto& names = EnumNames(E{});
-    std::string name;
-    for (const auto& [e, n] : names) {
-      if (e == *value) name = std::string(n);
-    }
+    std::string name(EnumName(*value));
     std::vector<std::string> allowed;
     for (const auto& entry : names) allowed.emplace_back(entry.second);
     VisitEnumName(key, &name, allowed);

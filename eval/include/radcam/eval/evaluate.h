@@ -24,7 +24,6 @@ namespace radcam::eval {
 // consecutive frames (temporal).
 enum class Protocol { kRandom, kStatic, kTemporal };
 const std::vector<std::pair<Protocol, std::string_view>>& EnumNames(Protocol);
-std::string_view NameOf(Protocol protocol);
 
 struct EvalOptions {
   Protocol protocol = Protocol::kRandom;

@@ -25,7 +25,6 @@ const std::vector<std::pair<LossFunction, std::string_view>>& EnumNames(LossFunc
 const std::vector<std::pair<Device, std::string_view>>& EnumNames(Device);
 const std::vector<std::pair<Stage, std::string_view>>& EnumNames(Stage);
 const std::vector<std::pair<StopReason, std::string_view>>& EnumNames(StopReason);
-std::string_view NameOf(StopReason reason);
 
 struct TrainOptions {
   int epochs = 100;  // at most; early stopping usually ends sooner
