@@ -87,6 +87,9 @@ TEST_F(TrainerTest, CascadeWritesTheModelFolder) {
 // fluctuations alone.
 TEST_F(TrainerTest, ADivergedEpochGoesBackToTheBestWeights) {
   TrainRequest r = Request(8);
+  // Ten times the default rate, so that some epoch is worse than the best on any CPU (at the
+  // default rate the tiny set's validation loss can fall 8 epochs in a row).
+  r.options.learning_rate = 0.02;
   r.options.divergence_factor = 1.0000001;
   r.stage = Stage::kCoarse;
   std::vector<std::string> lines;
@@ -101,7 +104,7 @@ TEST_F(TrainerTest, ADivergedEpochGoesBackToTheBestWeights) {
     best = std::min(best, std::stod(loss[e]));
   }
   ASSERT_GE(diverged, 1) << "no epoch was worse than the best: the test needs one";
-  EXPECT_DOUBLE_EQ(std::stod(lr[diverged]), 0.002 * 0.2);  // reduced at once
+  EXPECT_DOUBLE_EQ(std::stod(lr[diverged]), 0.02 * 0.2);  // reduced at once
   bool said = false;
   for (const auto& l : lines)
     said |= l.rfind("coarse: epoch " + std::to_string(diverged + 1) + " diverged", 0) == 0;
@@ -120,11 +123,12 @@ TEST_F(TrainerTest, ADivergedEpochGoesBackToTheBestWeights) {
     EXPECT_TRUE(torch::equal(a->parameters()[i], b->parameters()[i])) << i;
   // Off, the same run keeps its full learning rate through that epoch.
   TrainRequest off = Request(8);
+  off.options.learning_rate = r.options.learning_rate;
   off.out = (dir_ / "off").string();
   off.stage = Stage::kCoarse;
   off.options.divergence_factor = 0;
   Train(off, [](const std::string&) {});
-  EXPECT_EQ(Column(fs::path(off.out) / "coarse" / "log.csv", "lr")[diverged], "0.002");
+  EXPECT_EQ(Column(fs::path(off.out) / "coarse" / "log.csv", "lr")[diverged], "0.02");
   // A run stopped after that epoch with the guard off goes back when resumed with it on.
   TrainRequest later = off;
   later.out = (dir_ / "later").string();
