@@ -5,6 +5,7 @@ find_package(nlohmann_json REQUIRED)
 
 add_library(radcam_core
   src/camera.cc
+  src/camera_effects.cc
   src/config.cc
   src/csv.cc
   src/dataset.cc

@@ -52,7 +52,7 @@ int main(int argc, char** argv) {
       // Without sensor noise (it would make the PNG files several times larger); the small one
       // 2x2 supersampled (as a 1920x1200 render resized would be smooth).
       RenderOptions o = WithPreset(st.options, shot.preset);
-      o.noise_sigma = 0.0;
+      o.effects.noise_sigma = 0.0;
       o.supersampling = shot.width < 480 ? 2 : 1;
       Renderer renderer(road, o);
       const RenderResult r = renderer.Render(st.world, st.camera.Rescaled(shot.width, shot.height),

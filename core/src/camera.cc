@@ -7,6 +7,19 @@
 
 namespace radcam {
 
+Distortion Distortion::FromList(const std::vector<double>& k) {
+  if (k.size() < 4) return {};
+  return {k[0], k[1], k[2], k[3], k.size() > 4 ? k[4] : 0.0};
+}
+
+void Distortion::ValidateList(const Validator& v, const std::string& key,
+                              const std::vector<double>& k) {
+  if (!k.empty() && k.size() != 4 && k.size() != 5) {
+    v.Fail(key,
+           " must list 4 or 5 coefficients (k1 k2 p1 p2 [k3]), got " + std::to_string(k.size()));
+  }
+}
+
 CameraModel CameraModel::FromFocalLength(double focal_length_mm, double pixel_size_um, int width,
                                          int height) {
   if (!(focal_length_mm > 0) || !std::isfinite(focal_length_mm)) {

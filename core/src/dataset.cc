@@ -135,14 +135,10 @@ CameraModel CameraRecord::Model() const {
   c.fy = fy_px;
   c.cx = cx_px;
   c.cy = cy_px;
-  if (!distortion.empty()) {
-    if (distortion.size() != 4 && distortion.size() != 5) {
-      throw Error("camera.distortion must list 4 or 5 coefficients (k1 k2 p1 p2 [k3]), got " +
-                  std::to_string(distortion.size()));
-    }
-    c.distortion = {distortion[0], distortion[1], distortion[2], distortion[3],
-                    distortion.size() == 5 ? distortion[4] : 0.0};
-  }
+  const Validator v;
+  Distortion::ValidateList(v, "camera.distortion", distortion);
+  if (!v.ok()) throw Error(v.message());
+  c.distortion = Distortion::FromList(distortion);
   std::string why;
   if (!c.IsValid(&why)) throw Error(why);
   return c;

@@ -61,19 +61,7 @@ void RenderOptions::Validate(const Validator& v) const {
   if (!std::isfinite(fog_visibility_m) || !(fog_visibility_m > 0)) {
     return v.Fail("fog_visibility_m", " must be > 0 metres, got " + FormatNumber(fog_visibility_m));
   }
-  if (!in_range(exposure_ev, -8, 8)) {
-    return v.Fail("exposure_ev", " must be in [-8, 8] EV, got " + FormatNumber(exposure_ev));
-  }
-  if (!std::isfinite(vignetting) || vignetting < 0 || vignetting >= 1) {
-    return v.Fail("vignetting", " must be in [0, 1), got " + FormatNumber(vignetting));
-  }
-  if (!in_range(blur_px, 0, 20)) {
-    return v.Fail("blur_px", " must be in [0, 20] pixels, got " + FormatNumber(blur_px));
-  }
-  if (!in_range(noise_sigma, 0, 50)) {
-    return v.Fail("noise_sigma",
-                  " must be in [0, 50] grey levels, got " + FormatNumber(noise_sigma));
-  }
+  effects.Validate(v);
   if (!std::isfinite(vehicle_lights) || vehicle_lights > 100) {
     return v.Fail("vehicle_lights", " must be finite and <= 100 (negative = automatic), got " +
                                         FormatNumber(vehicle_lights));
@@ -116,7 +104,7 @@ RenderOptions WithPreset(RenderOptions o, Preset preset) {
     o.time_of_day_h = p.time_of_day_h;
     o.overcast = p.overcast;
     o.fog_visibility_m = p.fog_visibility_m;
-    o.exposure_ev = p.exposure_ev;
+    o.effects.exposure_ev = p.exposure_ev;
   }
   return o;
 }
@@ -158,10 +146,10 @@ RenderOptions Randomized(const RenderOptions& base, std::uint64_t seed) {
   }
   o.time_of_day_h = std::clamp(o.time_of_day_h, 0.0, 23.99);
   o.fog_visibility_m *= std::exp(rng.Uniform(-0.4, 0.4));
-  o.exposure_ev += rng.Uniform(-0.7, 0.7);
-  o.noise_sigma = rng.Uniform(0.5, 4.0);
-  o.blur_px = rng.Uniform01() < 0.3 ? rng.Uniform(0.3, 1.2) : 0.0;
-  o.vignetting = rng.Uniform(0.05, 0.3);
+  o.effects.exposure_ev += rng.Uniform(-0.7, 0.7);
+  o.effects.noise_sigma = rng.Uniform(0.5, 4.0);
+  o.effects.blur_px = rng.Uniform01() < 0.3 ? rng.Uniform(0.3, 1.2) : 0.0;
+  o.effects.vignetting = rng.Uniform(0.05, 0.3);
   return o;
 }
 

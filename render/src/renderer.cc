@@ -367,7 +367,7 @@ struct Renderer::Impl {
     glUniform3fv(loc("u_ambient"), 1, l.ambient.data());
     glUniform1f(loc("u_sun_disc"), l.sun_disc);
     glUniform1f(loc("u_fog_extinction"), static_cast<float>(3.912 / options.fog_visibility_m));
-    glUniform1f(loc("u_exposure"), static_cast<float>(std::exp2(options.exposure_ev)));
+    glUniform1f(loc("u_exposure"), static_cast<float>(std::exp2(options.effects.exposure_ev)));
     glUniform1f(loc("u_vignette_k"), static_cast<float>(vignette_k));
     glUniform4f(loc("u_render_camera"), static_cast<float>(rc.fx), static_cast<float>(rc.fy),
                 static_cast<float>(rc.cx + 0.5), static_cast<float>(rc.cy + 0.5));
@@ -516,7 +516,7 @@ void Renderer::Impl::SetUpCameras(const CameraModel& camera, Frame* f) {
       corner_r2 = std::max(corner_r2, n.squaredNorm());
     }
   }
-  f->vignette_k = options.vignetting / std::max(corner_r2, 1e-12);
+  f->vignette_k = options.effects.vignetting / std::max(corner_r2, 1e-12);
 }
 
 // The frame's triangles: the vehicles in view (or casting a shadow into it) uploaded, and the
@@ -792,8 +792,8 @@ RenderResult Renderer::Impl::Output(const Frame& frame, std::uint64_t seed) {
     out.bgr = bgr_render;
     out.instance_ids = f->ids_render;
   }
-  ApplyBlur(options.blur_px, &out.bgr);
-  ApplyNoise(options.noise_sigma, Rng::DeriveSeed(seed, 0x6e6f697365ull), &out.bgr);
+  ApplyBlur(options.effects.blur_px, &out.bgr);
+  ApplyNoise(options.effects.noise_sigma, Rng::DeriveSeed(seed, 0x6e6f697365ull), &out.bgr);
 
   // Visibility from the instance buffer.
   std::unordered_map<std::uint32_t, std::size_t> index;

@@ -161,9 +161,7 @@ CameraModel CameraSpec::Model() const {
     m.cx = cx_px;
     m.cy = cy_px;
   }
-  if (distortion.size() == 5) {
-    m.distortion = {distortion[0], distortion[1], distortion[2], distortion[3], distortion[4]};
-  }
+  m.distortion = Distortion::FromList(distortion);
   return m;
 }
 
@@ -234,10 +232,7 @@ void Scenario::Validate(const Validator& c) const {
     c.Positive("station.camera.focal_length_mm", cam.focal_length_mm, "millimetres");
     c.Positive("station.camera.pixel_size_um", cam.pixel_size_um, "micrometres");
   }
-  if (!cam.distortion.empty() && cam.distortion.size() != 5) {
-    c.Fail("station.camera.distortion", " must list 5 coefficients (k1 k2 p1 p2 k3), got " +
-                                            std::to_string(cam.distortion.size()));
-  }
+  Distortion::ValidateList(c, "station.camera.distortion", cam.distortion);
   CheckPose(c, "station.camera.pose", cam.pose);
   CheckPose(c, "station.radar.pose", s.radar.pose);
   s.radar.model.Validate(c.Scope("station.radar.model"));
@@ -258,10 +253,7 @@ void Scenario::Validate(const Validator& c) const {
     c.InRange("environment.fog_visibility_m", env.fog_visibility_m, 10, 1e6,
               "metres (or -1: the weather's)");
   }
-  c.InRange("environment.exposure_ev", env.exposure_ev, -8, 8, "EV");
-  c.InRange("environment.noise_sigma", env.noise_sigma, 0, 50, "grey levels");
-  c.InRange("environment.blur_px", env.blur_px, 0, 20, "pixels");
-  c.InRange("environment.vignetting", env.vignetting, 0, 0.99, "");
+  env.effects.Validate(c.Scope("environment"));
 
   const SamplingSpec& p = sampling;
   c.InRange("sampling.episodes", p.episodes, 1, 1e6, "");

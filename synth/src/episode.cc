@@ -39,10 +39,7 @@ render::RenderOptions RenderOptionsFor(const Scenario& s) {
   const EnvironmentSpec& env = s.environment;
   o.time_of_day_h = env.time_of_day_h;
   if (env.fog_visibility_m > 0) o.fog_visibility_m = env.fog_visibility_m;
-  o.exposure_ev = env.exposure_ev;
-  o.noise_sigma = env.noise_sigma;
-  o.blur_px = env.blur_px;
-  o.vignetting = env.vignetting;
+  o.effects = env.effects;
   // Never finer than the camera's own pixels: a stored image at the sensor's resolution is a
   // camera frame already.
   o.supersampling = std::max(

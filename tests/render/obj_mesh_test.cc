@@ -61,7 +61,7 @@ GTEST_TEST(RenderObjMesh, LoadsIntoTheVehicleBox) {
 GTEST_TEST(RenderObjMesh, RendererDrawsTheFileInsteadOfTheProceduralCar) {
   const RoadGeometry road{RoadSpec{}};
   RenderOptions o;
-  o.noise_sigma = 0;
+  o.effects.noise_sigma = 0;
   o.trees = false;
   o.vehicle_meshes = {{VehicleClass::kCar, WriteWedge(), false}};
   Renderer renderer(road, o);

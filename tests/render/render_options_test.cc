@@ -39,10 +39,10 @@ GTEST_TEST(RenderOptions, MessagesNameFieldAndValue) {
   o.fog_visibility_m = 0.0;
   EXPECT_EQ(Why(o), "render.fog_visibility_m must be > 0 metres, got 0");
   o = RenderOptions{};
-  o.noise_sigma = -1;
+  o.effects.noise_sigma = -1;
   EXPECT_EQ(Why(o), "render.noise_sigma must be in [0, 50] grey levels, got -1");
   o = RenderOptions{};
-  o.blur_px = 25;
+  o.effects.blur_px = 25;
   EXPECT_EQ(Why(o), "render.blur_px must be in [0, 20] pixels, got 25");
   o = RenderOptions{};
   o.overcast = 1.5;
@@ -73,8 +73,8 @@ GTEST_TEST(RenderOptions, RandomizedIsValidAndSeeded) {
   EXPECT_GT(fog, 5);
   const RenderOptions a = Randomized(base, 9), b = Randomized(base, 9), c = Randomized(base, 10);
   EXPECT_EQ(a.time_of_day_h, b.time_of_day_h);
-  EXPECT_EQ(a.noise_sigma, b.noise_sigma);
-  EXPECT_NE(a.noise_sigma, c.noise_sigma);
+  EXPECT_EQ(a.effects.noise_sigma, b.effects.noise_sigma);
+  EXPECT_NE(a.effects.noise_sigma, c.effects.noise_sigma);
 }
 
 }  // namespace

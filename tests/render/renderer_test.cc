@@ -22,8 +22,8 @@ const RoadGeometry& Road() {
 
 RenderOptions QuietOptions() {
   RenderOptions o;
-  o.noise_sigma = 0.0;
-  o.vignetting = 0.0;
+  o.effects.noise_sigma = 0.0;
+  o.effects.vignetting = 0.0;
   o.gantry_stations_m = {300.0, 560.0};
   return o;
 }
@@ -345,8 +345,8 @@ GTEST_TEST(Renderer, BoxSilhouetteMatchesProjectedEdgesWithDistortion) {
 GTEST_TEST(Renderer, SameInputRendersByteIdenticalImages) {
   const CameraModel camera = kNative.Rescaled(240, 150);
   RenderOptions o = QuietOptions();
-  o.noise_sigma = 3.0;
-  o.blur_px = 0.7;
+  o.effects.noise_sigma = 3.0;
+  o.effects.blur_px = 0.7;
   const WorldState w = MixedTraffic();
   Renderer a(Road(), o);
   const RenderResult r1 = a.Render(w, camera, StationPose(), 42);

@@ -213,5 +213,32 @@ TEST_F(ScenarioFileTest, OutOfRangeValuesAndBadOverridesAreNamed) {
   EXPECT_THROW(ScenarioFile::Open("no-such-scenario"), Error);
 }
 
+// The environment's camera effects and the camera's distortion list are the renderer's and the
+// dataset's own: same ranges, same messages, same 4-or-5 coefficient lists.
+TEST_F(ScenarioFileTest, SharesTheRenderersAndTheDatasetsVocabulary) {
+  EXPECT_EQ(ErrorOf("name: x\nenvironment:\n  vignetting: 1\nsampling: {seed: 1}\n"),
+            "FILE:3: environment.vignetting must be in [0, 1), got 1");
+  EXPECT_EQ(ErrorOf("name: x\nenvironment: {noise_sigma: -1}\nsampling: {seed: 1}\n"),
+            "FILE:2: environment.noise_sigma must be in [0, 50] grey levels, got -1");
+  EXPECT_EQ(ErrorOf("name: x\nstation:\n  camera:\n    distortion: [0.1, 0.01, 0]\n"
+                    "sampling: {seed: 1}\n"),
+            "FILE:4: station.camera.distortion must list 4 or 5 coefficients (k1 k2 p1 p2 [k3]), "
+            "got 3");
+  const Scenario s = ScenarioFile::Open(Write("name: x\nstation:\n  camera:\n    distortion: "
+                                              "[-0.2, 0.05, 0.001, -0.002]\n"
+                                              "environment: {exposure_ev: 0.5, blur_px: 0.7}\n"
+                                              "sampling: {seed: 1}\n"))
+                         .Episode(0);
+  const Distortion d = s.station.camera.Model().distortion;
+  EXPECT_EQ(d.k1, -0.2);
+  EXPECT_EQ(d.k2, 0.05);
+  EXPECT_EQ(d.p1, 0.001);
+  EXPECT_EQ(d.p2, -0.002);
+  EXPECT_EQ(d.k3, 0.0);
+  EXPECT_EQ(s.environment.effects.exposure_ev, 0.5);
+  EXPECT_EQ(s.environment.effects.blur_px, 0.7);
+  EXPECT_EQ(s.environment.effects.noise_sigma, CameraEffects{}.noise_sigma);
+}
+
 }  // namespace
 }  // namespace radcam

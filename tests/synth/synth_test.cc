@@ -92,7 +92,7 @@ GTEST_TEST(Synth, RenderOptionsFollowTheScenario) {
   const Scenario s = file.Episode(0);
   const render::RenderOptions o = RenderOptionsFor(s);
   EXPECT_EQ(o.fog_visibility_m, 300);
-  EXPECT_EQ(o.exposure_ev, 0.5);
+  EXPECT_EQ(o.effects.exposure_ev, 0.5);
   EXPECT_EQ(o.time_of_day_h, 9);
   EXPECT_EQ(o.supersampling, 2);
   // Not beyond the camera's 1920 pixels: at 960 wide at most 2, at 1920 none.

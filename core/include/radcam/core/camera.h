@@ -1,6 +1,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -17,6 +18,14 @@ struct Distortion {
   double k3 = 0.0;
 
   bool IsZero() const { return k1 == 0 && k2 == 0 && p1 == 0 && p2 == 0 && k3 == 0; }
+
+  // From a list in OpenCV's order as files hold it: k1 k2 p1 p2 [k3] (k3 = 0 when 4 are given),
+  // empty for none. The scenario's camera and the dataset's camera both read it this way. Call
+  // ValidateList first.
+  static Distortion FromList(const std::vector<double>& k);
+  // "KEY must list 4 or 5 coefficients (k1 k2 p1 p2 [k3]), got N" unless k has 0, 4 or 5 values.
+  static void ValidateList(const Validator& v, const std::string& key,
+                           const std::vector<double>& k);
 };
 
 // A pinhole camera with optional distortion. Pixel convention (OpenCV's): the centre of pixel

@@ -8,6 +8,7 @@
 #include <string_view>
 #include <vector>
 
+#include "radcam/core/camera_effects.h"
 #include "radcam/core/validator.h"
 #include "radcam/core/world_state.h"
 
@@ -58,11 +59,8 @@ struct RenderOptions {
 
   // Camera effects, in this order: exposure and vignetting (in the shader; vignetting by field
   // angle, so it is the same with or without distortion), lens distortion (if the camera has
-  // it), blur, sensor noise.
-  double exposure_ev = 0.0;  // exposure compensation, EV (radiance times 2^ev), [-8, 8]
-  double vignetting = 0.15;  // relative darkening at the image corners, [0, 1)
-  double blur_px = 0.0;      // Gaussian blur standard deviation, pixels, [0, 20]; 0 = none
-  double noise_sigma = 1.0;  // sensor noise standard deviation, 8-bit grey levels, [0, 50]
+  // it), blur, sensor noise. The scenario's environment block holds the same struct.
+  CameraEffects effects;
 
   // Headlights and rear lights: emitted radiance relative to the daylight sun (0 = off; negative =
   // automatic: on when the sun is less than 6 degrees above the horizon).

@@ -10,6 +10,7 @@
 #include <Eigen/Geometry>
 
 #include "radcam/core/camera.h"
+#include "radcam/core/camera_effects.h"
 #include "radcam/core/config.h"
 #include "radcam/core/road.h"
 #include "radcam/core/validator.h"
@@ -150,7 +151,7 @@ struct CameraSpec {
   double fy_px = 0.0;
   double cx_px = 0.0;
   double cy_px = 0.0;
-  std::vector<double> distortion;  // OpenCV k1 k2 p1 p2 k3; empty: none
+  std::vector<double> distortion;  // OpenCV k1 k2 p1 p2 [k3], 4 or 5 values; empty: none
   SensorPose pose = {0.0, -4.0, 1.0, 0.0, 6.0, 0.0};
 
   CameraModel Model() const;
@@ -207,20 +208,15 @@ struct EnvironmentSpec {
   double time_of_day_h = 13.0;  // local solar time, hours
   Weather weather = Weather::kClear;
   double fog_visibility_m = -1.0;  // meteorological visibility, metres; -1: the weather's
-  double exposure_ev = 0.0;        // exposure compensation, EV
-  double noise_sigma = 1.0;        // sensor noise, 8-bit grey levels
-  double blur_px = 0.0;            // Gaussian blur, pixels
-  double vignetting = 0.15;        // darkening at the corners, 0..1
+  // exposure_ev, noise_sigma, blur_px, vignetting: the renderer's own fields and checks.
+  CameraEffects effects;
 
   template <class A>
   void Serialize(A* a) {
     a->Visit("time_of_day_h", &time_of_day_h);
     a->Visit("weather", &weather);
     a->Visit("fog_visibility_m", &fog_visibility_m);
-    a->Visit("exposure_ev", &exposure_ev);
-    a->Visit("noise_sigma", &noise_sigma);
-    a->Visit("blur_px", &blur_px);
-    a->Visit("vignetting", &vignetting);
+    effects.Serialize(a);
   }
 };
 
