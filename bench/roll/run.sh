@@ -4,19 +4,22 @@
 #   a  tilt = pan = 0, roll U(+-5 deg): can roll be learnt at all?
 #   b  tilt, pan U(+-1 deg), roll U(+-5 deg): the paper's post-coarse regime, what the fine net sees
 #   c  as b, with roll's error weighted 3x in the loss (loss_axis_weights [1, 1, 3])
+#   d  as b, with the geodesic loss instead of the Euclidean quaternion distance
+#   e  tilt, pan U(+-0.3 deg), roll U(+-5 deg): what a third stage for roll would see after a fine
+#      stage at the paper's accuracy (0.21 / 0.32 deg)
 #
 #   bench/roll/run.sh [RADCAM] [OUT]       (./run bench roll)
 #
 # An hour or more per experiment on 2 cores. Scale with the environment: FRAMES (training frames,
 # 3000), VAL_FRAMES (400), EPOCHS (at most, per experiment, 40; early stopping after 10 epochs
-# without improvement ends it sooner), THREADS (torch threads, 1), EXPERIMENTS ("a b c"; empty:
+# without improvement ends it sooner), THREADS (torch threads, 1), EXPERIMENTS ("a b c d e"; empty:
 # generate only).
 # Every step resumes: run it again after an interruption and it continues where it stopped.
 set -euo pipefail
 radcam="$(realpath "${1:-build/radcam}")"
 out="$(realpath -m "${2:-out/bench/roll}")"
 FRAMES="${FRAMES:-3000}" VAL_FRAMES="${VAL_FRAMES:-400}" EPOCHS="${EPOCHS:-40}"
-THREADS="${THREADS:-1}" EXPERIMENTS="${EXPERIMENTS-a b c}"
+THREADS="${THREADS:-1}" EXPERIMENTS="${EXPERIMENTS-a b c d e}"
 small=(--set sampling.image_width_px=240 --set sampling.image_height_px=150)
 mkdir -p "$out/configs"
 step() { printf '\n[roll %s] %s\n' "$(date -u +%H:%M:%S)" "$*" >&2; }
@@ -27,17 +30,22 @@ step "generate train ($FRAMES frames) and val ($VAL_FRAMES)"
 "$radcam" generate --scenario a9-gantry --out "$out/data/val" --frames "$VAL_FRAMES" --seed 302 \
   "${small[@]}"
 
-config() {  # config NAME W ROLL_WEIGHT: roll U(+-5), tilt and pan U(+-W), roll's loss weight
+config() {  # config NAME W ROLL_WEIGHT [LOSS]: roll U(+-5), tilt and pan U(+-W), roll's loss weight
+  local loss="${4:-euclidean}" what=""
+  [ "$loss" != euclidean ] && what=", $loss loss"
   cat >"$out/configs/$1.yaml" <<EOF
-# bench/roll experiment $1: coarse stage only, roll U(+-5 deg), tilt and pan U(+-$2 deg), roll weight $3
+# bench/roll experiment $1: coarse stage only, roll U(+-5 deg), tilt and pan U(+-$2 deg), roll weight $3$what
 sample: {tilt_min_deg: -$2, tilt_max_deg: $2, pan_min_deg: -$2, pan_max_deg: $2,
          roll_min_deg: -5, roll_max_deg: 5}
 loss_axis_weights: [1, 1, $3]
+loss: $loss
 EOF
 }
 config a 0 1
 config b 1 1
 config c 1 3
+config d 1 1 geodesic
+config e 0.3 1
 
 for e in $EXPERIMENTS; do
   model="$out/models/$e"
@@ -68,7 +76,7 @@ done
 # learning (the mean |roll| of U(+-5)). Plain SVG from the logs, no plotting library.
 {
   W=640 H=320 P=50 top=3.5
-  colours=("#1f77b4" "#d62728" "#2ca02c" "#9467bd")
+  colours=("#1f77b4" "#d62728" "#2ca02c" "#9467bd" "#ff7f0e")
   printf '<svg xmlns="http://www.w3.org/2000/svg" width="%d" height="%d" font-family="sans-serif" font-size="12">\n' $W $H
   printf '<rect width="100%%" height="100%%" fill="white"/>\n'
   printf '<rect x="%d" y="%d" width="%d" height="%d" fill="none" stroke="black"/>\n' $P 10 $((W - P - 10)) $((H - P - 10))
@@ -86,7 +94,7 @@ done
     points=$(tail -n +2 "$log" | awk -F, -v w=$W -v h=$H -v p=$P -v t=$top -v n="$EPOCHS" \
       '{r = $6 > t ? t : $6; printf "%.1f,%.1f ", p + (w - p - 10) * $1 / n, h - p - (h - p - 10) * r / t}')
     printf '<polyline fill="none" stroke="%s" stroke-width="2" points="%s"/>\n' "${colours[$k]}" "$points"
-    printf '<text x="%d" y="%d" fill="%s">%s</text>\n' $((W - 370)) $((H - P - 50 + 16 * k)) "${colours[$k]}" \
+    printf '<text x="%d" y="%d" fill="%s">%s</text>\n' $((W - 370)) $((H - P - 90 + 16 * k)) "${colours[$k]}" \
       "$e: $(sed -n 1p "$out/configs/$e.yaml" | sed 's/.*only, //')"
     k=$((k + 1))
   done
