@@ -21,6 +21,7 @@ add_executable(radcam_core_tests
   core/rotation_test.cc
   core/validator_test.cc
   core/world_state_test.cc
+  testing/eigen_test.cc
 )
 find_package(nlohmann_json REQUIRED)
 target_link_libraries(radcam_core_tests PRIVATE radcam::core GTest::gtest_main ${OpenCV_LIBS}

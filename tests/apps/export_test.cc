@@ -14,6 +14,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "../testing/eigen.h"
 #include "../testing/temp_dir.h"
 #include "radcam/core/csv.h"
 #include "radcam/core/dataset.h"
@@ -51,7 +52,7 @@ class ExportTest : public test::TempDirTest {
     for (std::size_t i = 0; i < std::min(a.frames().size(), b.frames().size()); ++i) {
       const FrameEntry& fa = a.frames()[i];
       const RigRecord& rb = b.rig(b.frames()[i].rig_id);
-      EXPECT_LT((rb.T_camera_radar - a.rig(0).T_camera_radar).cwiseAbs().maxCoeff(), 1e-12);
+      EXPECT_TRUE(test::MatricesNear(rb.T_camera_radar, a.rig(0).T_camera_radar, 1e-12));
       const CameraModel cb = rb.camera.Model();
       EXPECT_TRUE(cb.distortion.IsZero());
       EXPECT_EQ(cb.width, pinhole.width);
@@ -265,7 +266,7 @@ TEST_F(ExportTest, OpenlabelCarriesTheExtrinsicCuboidsAndBoxesAsTumtrafReadsThem
     ASSERT_EQ(m.size(), 16u);
     Eigen::Matrix4d T;
     for (int k = 0; k < 16; ++k) T(k / 4, k % 4) = m[k].get<double>();
-    EXPECT_LT((T - rig.T_camera_radar).cwiseAbs().maxCoeff(), 1e-12);
+    EXPECT_TRUE(test::MatricesNear(T, rig.T_camera_radar, 1e-12));
     const auto& P = ol["streams"]["station_camera"]["stream_properties"]["intrinsics_pinhole"]
                       ["camera_matrix_3x4"];
     const CameraModel camera = rig.camera.Model();

@@ -18,6 +18,7 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
 
+#include "../testing/eigen.h"
 #include "../testing/temp_dir.h"
 #include "radcam/core/csv.h"
 #include "radcam/core/dataset.h"
@@ -256,7 +257,7 @@ TEST_F(GenerateTest, DefaultScenarioGivesAConsistentDataset) {
   ScenarioFile file = ScenarioFile::Open("a9-gantry");
   const Scenario s = file.Episode(0);
   const RigRecord& rig = d.rig(0);
-  EXPECT_LT((rig.T_camera_radar - s.T_camera_radar().matrix()).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_TRUE(test::MatricesNear(rig.T_camera_radar, s.T_camera_radar().matrix(), 1e-12));
   EXPECT_EQ(rig.camera.width_px, 240);
   EXPECT_NEAR(rig.camera.fx_px, 4266.2 / 8, 0.1);
 

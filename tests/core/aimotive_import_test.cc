@@ -8,6 +8,7 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "../testing/eigen.h"
 #include "../testing/temp_dir.h"
 #include "radcam/core/dataset.h"
 #include "radcam/core/error.h"
@@ -102,7 +103,7 @@ TEST_F(AimotiveImportTest, ProjectionsMatchOpenCvThroughTheBodyFrame) {
     const auto& [az, el, r] = targets_[i];
     const Eigen::Vector3d p(r * std::cos(el) * std::cos(az), r * std::cos(el) * std::sin(az),
                             r * std::sin(el));
-    EXPECT_LT((radar[i].position_m - p).cwiseAbs().maxCoeff(), 0.5e-4 + 1e-12) << i;
+    EXPECT_TRUE(test::MatricesNear(radar[i].position_m, p, 0.5e-4 + 1e-12)) << i;
     in_radar.emplace_back(radar[i].position_m.x(), radar[i].position_m.y(),
                           radar[i].position_m.z());
   }

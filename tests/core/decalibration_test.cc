@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include "../testing/eigen.h"
 #include "radcam/core/error.h"
 
 namespace radcam {
@@ -91,13 +92,12 @@ GTEST_TEST(Decalibration, ActsOnTheCameraSideAndTheLabelUndoesIt) {
   const Eigen::Isometry3d H_init = Decalibrate(d, H_gt);
   // H_init = Phi H_gt: R_init = R_dec R_gt, t_init = R_dec t_gt + t_dec.
   const Eigen::Matrix3d R_dec = RotationFromTiltPanRoll(d.angles);
-  EXPECT_LT((H_init.linear() - R_dec * H_gt.linear()).cwiseAbs().maxCoeff(), 1e-14);
+  EXPECT_TRUE(test::MatricesNear(H_init.linear(), R_dec * H_gt.linear(), 1e-14));
   EXPECT_LT((H_init.translation() - (R_dec * H_gt.translation() + d.translation_m)).norm(), 1e-14);
   // Applying the label's rotation restores the true rotation.
   const Eigen::Quaterniond label = d.CorrectionQuaternion();
   EXPECT_GE(label.w(), 0);
-  EXPECT_LT((label.toRotationMatrix() * H_init.linear() - H_gt.linear()).cwiseAbs().maxCoeff(),
-            1e-14);
+  EXPECT_TRUE(test::MatricesNear(label.toRotationMatrix() * H_init.linear(), H_gt.linear(), 1e-14));
 }
 
 // A correction's implied decalibration is the one it undoes, and the trust range is the

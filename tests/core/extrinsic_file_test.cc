@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <opencv2/core.hpp>
 
+#include "../testing/eigen.h"
 #include "radcam/core/error.h"
 #include "radcam/core/import.h"
 #include "radcam/core/rotation.h"
@@ -44,8 +45,8 @@ GTEST_TEST(ExtrinsicFile, KittiCalibReadsBackWithItsCamera) {
   EXPECT_NE(text.find("\nR0_rect: 1 0 0 0 1 0 0 0 1\n"), std::string::npos) << text;
   std::vector<std::string> notes;
   const KittiCalibration c = ParseKittiCalibration(text, "calib.txt", &notes);
-  EXPECT_LT((c.K - camera.K()).cwiseAbs().maxCoeff(), 1e-12);
-  EXPECT_LT((c.T_camera_radar - T.matrix()).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_TRUE(test::MatricesNear(c.K, camera.K(), 1e-12));
+  EXPECT_TRUE(test::MatricesNear(c.T_camera_radar, T.matrix(), 1e-12));
   EXPECT_THROW(FormatExtrinsic(T, ExtrinsicFormat::kKitti), Error);  // no camera
 }
 

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include "../testing/eigen.h"
 #include "radcam/core/error.h"
 #include "radcam/core/rotation.h"
 
@@ -27,7 +28,7 @@ GTEST_TEST(RigidTransform, AcceptsARotationWithTranslation) {
   std::string why;
   EXPECT_TRUE(IsValidRigidTransform(ValidTransform(), &why)) << why;
   const Eigen::Isometry3d iso = ToRigidTransform(ValidTransform(), "T_camera_radar");
-  EXPECT_LT((iso.matrix() - ValidTransform()).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_TRUE(test::MatricesNear(iso.matrix(), ValidTransform(), 1e-12));
 }
 
 GTEST_TEST(RigidTransform, RoundedRotationIsAcceptedAndReorthonormalised) {
@@ -35,7 +36,7 @@ GTEST_TEST(RigidTransform, RoundedRotationIsAcceptedAndReorthonormalised) {
   T.topLeftCorner<3, 3>() = (T.topLeftCorner<3, 3>() * 1e7).array().round() / 1e7;
   const Eigen::Isometry3d iso = ToRigidTransform(T, "T");
   const Eigen::Matrix3d R = iso.linear();
-  EXPECT_LT((R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff(), 1e-14);
+  EXPECT_TRUE(test::MatricesNear(R.transpose() * R, Eigen::Matrix3d::Identity(), 1e-14));
 }
 
 GTEST_TEST(RigidTransform, RejectsNonOrthonormalRotation) {

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include "../testing/eigen.h"
 #include "radcam/core/decalibration.h"
 #include "radcam/core/error.h"
 #include "radcam/core/random.h"
@@ -27,7 +28,7 @@ GTEST_TEST(Rotation, CompositionMatchesAxisAngleProduct) {
   for (int i = 0; i < 1000; ++i) {
     const TiltPanRoll a{rng.Uniform(-80, 80), rng.Uniform(-180, 180), rng.Uniform(-180, 180)};
     const Eigen::Matrix3d expected = ReferenceRotation(a.tilt_deg, a.pan_deg, a.roll_deg);
-    EXPECT_LT((RotationFromTiltPanRoll(a) - expected).cwiseAbs().maxCoeff(), 1e-14);
+    EXPECT_TRUE(test::MatricesNear(RotationFromTiltPanRoll(a), expected, 1e-14));
   }
 }
 
@@ -37,7 +38,7 @@ GTEST_TEST(Rotation, HandComputedMatrix) {
   expected << 0.98165613834426857, 0.12157247580974431, 0.14687191418548134,  //
       -0.1095379516575692, 0.99012835910111885, -0.087448668659904402,        //
       -0.15605339854576158, 0.069756473744125302, 0.98528238143849034;
-  EXPECT_LT((RotationFromTiltPanRoll({4, 9, -7}) - expected).cwiseAbs().maxCoeff(), 1e-15);
+  EXPECT_TRUE(test::MatricesNear(RotationFromTiltPanRoll({4, 9, -7}), expected, 1e-15));
   const TiltPanRoll back = TiltPanRollFromRotation(expected);
   EXPECT_NEAR(back.tilt_deg, 4, 1e-12);
   EXPECT_NEAR(back.pan_deg, 9, 1e-12);

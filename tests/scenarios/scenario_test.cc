@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include "../testing/eigen.h"
 #include "../testing/temp_dir.h"
 #include "radcam/core/error.h"
 #include "radcam/core/projection.h"
@@ -137,8 +138,8 @@ GTEST_TEST(Scenario, ResolvedScenarioWritesBackAndReloadsIdentically) {
   EXPECT_EQ(back.station.camera.pose.yaw_deg, s.station.camera.pose.yaw_deg);
   EXPECT_EQ(back.traffic.classes.bus.colours, s.traffic.classes.bus.colours);
   EXPECT_TRUE(back.drawn.empty());
-  EXPECT_LT((back.T_camera_radar().matrix() - s.T_camera_radar().matrix()).cwiseAbs().maxCoeff(),
-            1e-15);
+  EXPECT_TRUE(
+      test::MatricesNear(back.T_camera_radar().matrix(), s.T_camera_radar().matrix(), 1e-15));
 }
 
 TEST_F(ScenarioFileTest, OverridesChangeValues) {

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include "../testing/eigen.h"
 #include "radcam/synth/episode.h"
 #include "radcam/synth/generate.h"
 
@@ -111,7 +112,7 @@ GTEST_TEST(Synth, RenderOptionsFollowTheScenario) {
   EXPECT_NE(RenderOptionsFor(other).scenery_seed, o.scenery_seed);
   const RigRecord rig = RigFor(s);
   EXPECT_EQ(rig.camera.width_px, s.sampling.image_width_px);
-  EXPECT_LT((rig.T_camera_radar - s.T_camera_radar().matrix()).cwiseAbs().maxCoeff(), 1e-15);
+  EXPECT_TRUE(test::MatricesNear(rig.T_camera_radar, s.T_camera_radar().matrix(), 1e-15));
 }
 
 }  // namespace

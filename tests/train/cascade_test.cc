@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include "../testing/eigen.h"
 #include "radcam/core/decalibration.h"
 #include "radcam/core/rotation.h"
 
@@ -32,7 +33,7 @@ GTEST_TEST(Cascade, ResidualLabelCompletesTheCorrection) {
     const Eigen::Quaterniond residual = ResidualLabel(q, q_hat);
     EXPECT_GE(residual.w(), 0);
     const Eigen::Isometry3d restored = ApplyCorrection(residual, H_hat);
-    EXPECT_LT((restored.linear() - TrueExtrinsic().linear()).cwiseAbs().maxCoeff(), 1e-12);
+    EXPECT_TRUE(test::MatricesNear(restored.linear(), TrueExtrinsic().linear(), 1e-12));
     // residual * q_hat = q as rotations: the label times the coarse correction.
     EXPECT_LT(TotalAngleDeg((residual * q_hat) * q.conjugate()), 1e-9);
   }
@@ -48,8 +49,8 @@ GTEST_TEST(Cascade, InferenceCompositionIsTheFormula) {
   phi_c_inv.linear() = qc.toRotationMatrix();
   phi_f_inv.linear() = qf.toRotationMatrix();
   const Eigen::Isometry3d expected = phi_f_inv * phi_c_inv * H_init;
-  EXPECT_LT((CascadeEstimate(qc, qf, H_init).matrix() - expected.matrix()).cwiseAbs().maxCoeff(),
-            1e-15);
+  EXPECT_TRUE(
+      test::MatricesNear(CascadeEstimate(qc, qf, H_init).matrix(), expected.matrix(), 1e-15));
   // The correction keeps the camera-side translation rotated with it (Phi has no translation).
   EXPECT_LT((ApplyCorrection(qc, H_init).translation() - qc * H_init.translation()).norm(), 1e-12);
   // A non-unit prediction is normalised first.

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include "../testing/eigen.h"
 #include "radcam/core/error.h"
 #include "radcam/core/projection.h"
 
@@ -57,7 +58,7 @@ GTEST_TEST(SampleBuilder, LabelUndoesTheDecalibration) {
     EXPECT_GE(s->label.w(), 0);
     const Eigen::Isometry3d H_init = Decalibrate(s->decalibration, Extrinsic());
     const Eigen::Matrix3d restored = s->label.toRotationMatrix() * H_init.linear();
-    EXPECT_LT((restored - Extrinsic().linear()).cwiseAbs().maxCoeff(), 1e-12);
+    EXPECT_TRUE(test::MatricesNear(restored, Extrinsic().linear(), 1e-12));
     // The radar image is the projection through H_init.
     int projected = 0;
     const cv::Mat expected =

@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include "../testing/eigen.h"
 #include "../testing/temp_dir.h"
 #include "../testing/tiny_dataset.h"
 #include "radcam/core/csv.h"
@@ -309,9 +310,8 @@ TEST_F(TrainerTest, TrainedModelRunsTheCascadeOnAFrame) {
   const Eigen::Isometry3d H(d.rig(0).T_camera_radar);
   const auto e = model.Run(d.ReadImage(f), camera, H, points);
   // The estimate is the cascade formula of method.md with the two predicted corrections.
-  EXPECT_LT(
-      (e.H_fine.matrix() - CascadeEstimate(e.q_coarse, e.q_fine, H).matrix()).cwiseAbs().maxCoeff(),
-      1e-12);
+  EXPECT_TRUE(test::MatricesNear(e.H_fine.matrix(),
+                                 CascadeEstimate(e.q_coarse, e.q_fine, H).matrix(), 1e-12));
   EXPECT_NEAR(e.q_coarse.norm(), 1.0, 1e-12);
   // Deterministic inference.
   const auto again = model.Run(d.ReadImage(f), camera, H, points);
@@ -339,9 +339,9 @@ TEST_F(TrainerTest, SavedModelPredictsTheSameOnEveryComputePath) {
   const auto fast = CascadeModel::Load(r.out, 1).Run(image, camera, H, points);
   const auto bf16 = CascadeModel::Load(r.out, 1, ComputeOptions{true, Precision::kBFloat16})
                         .Run(image, camera, H, points);
-  EXPECT_LT(reference.q_coarse.angularDistance(fast.q_coarse), 1e-5);
-  EXPECT_LT(reference.q_fine.angularDistance(fast.q_fine), 1e-5);
-  EXPECT_LT(reference.q_fine.angularDistance(bf16.q_fine), 0.1 * M_PI / 180);
+  EXPECT_TRUE(test::RotationsNear(reference.q_coarse, fast.q_coarse, 1e-5));
+  EXPECT_TRUE(test::RotationsNear(reference.q_fine, fast.q_fine, 1e-5));
+  EXPECT_TRUE(test::RotationsNear(reference.q_fine, bf16.q_fine, 0.1 * M_PI / 180));
   // Not all the same rotation: the nets predict something, which the paths then agree on.
   EXPECT_GT(reference.q_coarse.angularDistance(Eigen::Quaterniond::Identity()), 1e-4);
 }
@@ -373,7 +373,7 @@ TEST_F(TrainerTest, BatchedInferenceMatchesOneFrameAtATime) {
   for (std::size_t i = 0; i < inputs.size(); ++i) {
     const auto one = model.Run(images[i], camera, inputs[i].H_init, points[i]);
     EXPECT_LT((one.q_coarse.coeffs() - batched[i].q_coarse.coeffs()).norm(), 1e-5) << i;
-    EXPECT_LT((one.H_fine.matrix() - batched[i].H_fine.matrix()).cwiseAbs().maxCoeff(), 1e-5) << i;
+    EXPECT_TRUE(test::MatricesNear(one.H_fine.matrix(), batched[i].H_fine.matrix(), 1e-5)) << i;
   }
   // Different inputs give different estimates (the batch is not one sample repeated).
   EXPECT_GT((batched[0].q_coarse.coeffs() - batched[1].q_coarse.coeffs()).norm(), 1e-7);
