@@ -68,6 +68,15 @@ if(Python3_Interpreter_FOUND)
   add_test(NAME Style.FunctionSize
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/function_size.py ${PROJECT_SOURCE_DIR})
 endif()
+find_program(CLANG_TIDY clang-tidy)
+if(Python3_Interpreter_FOUND AND CLANG_TIDY AND CMAKE_EXPORT_COMPILE_COMMANDS)
+  # The same ratchet through clang-tidy (.clang-tidy), which also sees member functions defined in
+  # a class body; the rooms that parse libtorch are left to Style.FunctionSize (tests/clang_tidy.py).
+  add_test(NAME Style.ClangTidy
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/clang_tidy.py ${PROJECT_SOURCE_DIR}
+      ${PROJECT_BINARY_DIR} ${CLANG_TIDY})
+  set_tests_properties(Style.ClangTidy PROPERTIES TIMEOUT 900)
+endif()
 find_program(CLANG_FORMAT clang-format)
 if(CLANG_FORMAT)
   add_test(NAME Style.ClangFormat COMMAND ${CLANG_FORMAT} --dry-run --Werror ${RADCAM_SOURCES})

@@ -78,6 +78,7 @@ void CheckPose(const Validator& c, const std::string& key, const SensorPose& p) 
   c.InRange(key + ".along_m", p.along_m, -50, 50, "metres");
 }
 
+// NOLINTNEXTLINE(readability-function-size): allowlisted
 VehicleClassSpec Class(double share, double l, double l_sd, double w, double w_sd, double h,
                        double h_sd, double v, double v_sd, double v_max,
                        std::vector<std::string> colours, std::vector<double> weights) {

@@ -715,6 +715,7 @@ bool BudgetEnds(const StageContext& c, double elapsed_s, double last_epoch_s) {
   return stop != 0;
 }
 
+// NOLINTNEXTLINE(readability-function-size): allowlisted
 StageSummary TrainStage(const std::string& name, const fs::path& model, const StageContext& context,
                         const std::vector<Frame>& train_frames,
                         const std::vector<Item>& train_items, const ItemSource& redraw,
