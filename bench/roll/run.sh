@@ -94,7 +94,7 @@ done
     points=$(tail -n +2 "$log" | awk -F, -v w=$W -v h=$H -v p=$P -v t=$top -v n="$EPOCHS" \
       '{r = $6 > t ? t : $6; printf "%.1f,%.1f ", p + (w - p - 10) * $1 / n, h - p - (h - p - 10) * r / t}')
     printf '<polyline fill="none" stroke="%s" stroke-width="2" points="%s"/>\n' "${colours[$k]}" "$points"
-    printf '<text x="%d" y="%d" fill="%s">%s</text>\n' $((W - 370)) $((H - P - 90 + 16 * k)) "${colours[$k]}" \
+    printf '<text x="%d" y="%d" fill="%s">%s</text>\n' $((P + 10)) $((30 + 16 * k)) "${colours[$k]}" \
       "$e: $(sed -n 1p "$out/configs/$e.yaml" | sed 's/.*only, //')"
     k=$((k + 1))
   done
