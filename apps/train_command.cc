@@ -1,5 +1,6 @@
 // radcam train --data DIR[,DIR...] --val DIR --out MODEL [--config train.yaml]
-//              [--stage coarse|fine|cascade] [--epochs N] [--init-from MODEL] [--resume] ...
+//              [--set key=value ...] [--stage coarse|fine|cascade] [--epochs N]
+//              [--init-from MODEL] [--resume] ...
 
 #include <iostream>
 #include <memory>
@@ -30,7 +31,7 @@ std::vector<std::string> SplitCommas(const std::vector<std::string>& values) {
 
 void AddTrainCommand(CLI::App& app) {
   struct Args {
-    std::vector<std::string> data, val;
+    std::vector<std::string> data, val, set;
     std::string out, config, stage = "cascade", init_from, device;
     int epochs = 0, threads = -1, batch_size = 0;
     long long seed = -1;
@@ -45,6 +46,9 @@ void AddTrainCommand(CLI::App& app) {
   cmd->add_option("--out", args->out, "model folder (weights, config, normalisation, logs, curves)")
       ->required();
   cmd->add_option("--config", args->config, "training config YAML (defaults: the paper's regime)");
+  cmd->add_option("--set", args->set,
+                  "override a config key after --config, e.g. --set learning_rate=0.0004 "
+                  "(repeatable)");
   cmd->add_option("--stage", args->stage, "coarse, fine (needs MODEL/coarse.pt) or cascade")
       ->check(CLI::IsMember(EnumNameList<train::Stage>()));
   cmd->add_option("--epochs", args->epochs, "maximum epochs per stage")->check(CLI::PositiveNumber);
@@ -72,7 +76,8 @@ void AddTrainCommand(CLI::App& app) {
     req.init_from = args->init_from;
     req.resume = args->resume;
     req.stage = EnumFromName<train::Stage>(args->stage);
-    if (!args->config.empty()) req.options = train::LoadTrainOptions(args->config);
+    if (!args->config.empty() || !args->set.empty())
+      req.options = train::LoadTrainOptions(args->config, args->set);
     if (args->epochs > 0) req.options.epochs = args->epochs;
     if (args->budget_minutes >= 0) req.options.stage_budget_minutes = args->budget_minutes;
     if (args->batch_size > 0) req.options.batch_size = args->batch_size;

@@ -271,6 +271,35 @@ TEST_F(TrainerTest, BadInputGivesClearErrors) {
   }
 }
 
+// --set overrides the file (or the defaults) key by key, and its errors name the assignment.
+TEST_F(TrainerTest, SetOverridesTheConfigKeyByKey) {
+  const fs::path config = dir_ / "train.yaml";
+  std::ofstream(config) << "epochs: 3\nlearning_rate: 0.001\nsample: {width_px: 64}\n";
+  const TrainOptions o = LoadTrainOptions(
+      config.string(), {"learning_rate=0.0004", "sample.roll_min_deg=-2", "loss=geodesic"});
+  EXPECT_EQ(o.epochs, 3);
+  EXPECT_EQ(o.learning_rate, 0.0004);
+  EXPECT_EQ(o.sample.width_px, 64);
+  EXPECT_EQ(o.sample.decalibration.roll_min_deg, -2);
+  EXPECT_EQ(o.loss, LossFunction::kGeodesic);
+  EXPECT_EQ(LoadTrainOptions("", {"batch_size=8"}).batch_size, 8);
+  EXPECT_EQ(LoadTrainOptions("", {}).batch_size, TrainOptions{}.batch_size);
+  auto error_of = [&](const std::string& assignment) -> std::string {
+    try {
+      LoadTrainOptions(config.string(), {assignment});
+    } catch (const Error& e) {
+      return e.what();
+    }
+    return "no error";
+  };
+  EXPECT_EQ(error_of("epochs=0"), "--set epochs=0: epochs must be >= 1, got 0");
+  EXPECT_EQ(error_of("learning_rate"), "--set learning_rate: expected key.path=value");
+  EXPECT_EQ(error_of("sample.widht_px=3")
+                .rfind("--set sample.widht_px=3: sample.widht_px: unknown key", 0),
+            0u)
+      << error_of("sample.widht_px=3");
+}
+
 // --init-from starts from another model's weights: with a vanishing learning rate the new
 // model's first validation loss is the old model's best (up to batch norm's running statistics,
 // which the epoch still updates), unlike a fresh model's.

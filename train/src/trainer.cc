@@ -910,8 +910,10 @@ void TrainOptions::Validate(const Validator& v) const {
   sample.Validate(v.Scope("sample"));
 }
 
-TrainOptions LoadTrainOptions(const std::string& path) {
-  const ConfigDocument doc = ConfigDocument::FromFile(path);
+TrainOptions LoadTrainOptions(const std::string& path, const std::vector<std::string>& overrides) {
+  ConfigDocument doc = path.empty() ? ConfigDocument::FromString("{}", "the training defaults")
+                                    : ConfigDocument::FromFile(path);
+  for (const std::string& assignment : overrides) doc.Override(assignment);
   TrainOptions o;
   doc.Read(&o);
   const Validator v;  // file keys: "sample.width_px", not "train.sample.width_px"

@@ -106,8 +106,11 @@ struct TrainOptions {
   void Validate(const Validator& v) const;
 };
 
-// Reads a training config file strictly (unknown keys and bad values name file:line).
-TrainOptions LoadTrainOptions(const std::string& path);
+// Reads a training config file strictly (unknown keys and bad values name file:line), then applies
+// `overrides` ("key.path=value", as `radcam train --set`; an error names "--set key=value"). An
+// empty path starts from the defaults.
+TrainOptions LoadTrainOptions(const std::string& path,
+                              const std::vector<std::string>& overrides = {});
 
 struct TrainRequest {
   std::vector<std::string> train_data;  // dataset folders (shards or several datasets)
