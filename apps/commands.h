@@ -28,6 +28,21 @@ E EnumFromName(const std::string& name) {
   return E{};
 }
 
+// A seed option: decimal digits without leading zeros (CLI11 reads "010" as octal), at most
+// 2^64 - 1 (CLI11 alone wraps "-3" into 2^64 - 3).
+inline const CLI::Validator kSeed(
+    [](const std::string& text) -> std::string {
+      const std::string max = "18446744073709551615";
+      const bool digits =
+          !text.empty() && text.find_first_not_of("0123456789") == std::string::npos;
+      if (!digits || (text.size() > 1 && text[0] == '0') || text.size() > max.size() ||
+          (text.size() == max.size() && text > max)) {
+        return "expected a decimal integer in [0, 2^64 - 1], got '" + text + "'";
+      }
+      return "";
+    },
+    "UINT64");
+
 void AddScenarioCommand(CLI::App& app);
 void AddInspectCommand(CLI::App& app);
 void AddImportCommand(CLI::App& app);

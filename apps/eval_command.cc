@@ -1,8 +1,10 @@
 // radcam eval --data DIR[,DIR...] --model MODEL --protocol random|static|temporal --out REPORT
 //             [--decalibrations 100] [--window N]... [--seed S] [--check thresholds.yaml]
 
+#include <cstdint>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <sstream>
 
 #include "commands.h"
@@ -18,7 +20,7 @@ void AddEvalCommand(CLI::App& app, int* exit_code) {
     std::string model, out, check;
     eval::EvalOptions options;
     std::vector<int> windows;
-    long long seed = -1;
+    std::optional<std::uint64_t> seed;
     std::string protocol = "random";
   };
   auto args = std::make_shared<Args>();
@@ -35,8 +37,7 @@ void AddEvalCommand(CLI::App& app, int* exit_code) {
                   "static/temporal: decalibrations")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--window", args->windows, "temporal: window lengths in frames (repeatable)");
-  cmd->add_option("--seed", args->seed, "seed of the decalibrations")
-      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--seed", args->seed, "seed of the decalibrations")->check(kSeed);
   cmd->add_option("--threads", args->options.threads,
                   "torch threads (0: the cores other work leaves idle)")
       ->check(CLI::NonNegativeNumber);
@@ -60,7 +61,7 @@ void AddEvalCommand(CLI::App& app, int* exit_code) {
     eval::EvalOptions o = args->options;
     o.protocol = EnumFromName<eval::Protocol>(args->protocol);
     if (!args->windows.empty()) o.windows = args->windows;
-    if (args->seed >= 0) o.seed = static_cast<std::uint64_t>(args->seed);
+    if (args->seed) o.seed = *args->seed;
     const eval::Report report =
         eval::Evaluate(data, args->model, o, [](const std::string& l) { std::cerr << l << "\n"; });
     eval::WriteReport(report, args->out);

@@ -4,9 +4,11 @@
 
 #include <atomic>
 #include <csignal>
+#include <cstdint>
 #include <cstdlib>
 #include <iostream>
 #include <memory>
+#include <optional>
 
 #include "commands.h"
 #include "progress.h"
@@ -80,7 +82,7 @@ struct GenerateArgs {
   std::string scenario;
   std::string out;
   int frames = -1;
-  long long seed = -1;
+  std::optional<std::uint64_t> seed;  // unset: the scenario's sampling.seed
   std::vector<std::string> sets;
   std::string shard;
   int shard_count = 0;
@@ -90,14 +92,14 @@ struct GenerateArgs {
 int Generate(const GenerateArgs& args) {
   ScenarioFile file = ScenarioFile::Open(args.scenario);
   for (const auto& s : args.sets) file.Set(s);
-  if (args.seed >= 0) file.Set("sampling.seed=" + std::to_string(args.seed));
+  if (args.seed) file.Set("sampling.seed=" + std::to_string(*args.seed));
   if (args.frames > 0) file.Set("sampling.frames_per_episode=" + std::to_string(args.frames));
   synth::GenerateOptions options;
   options.shard = ParseShard(args.shard, args.shard_count);
   options.image_format = args.image_format;
   std::string command = "radcam " RADCAM_VERSION " generate --scenario " + args.scenario;
   for (const auto& s : args.sets) command += " --set " + s;
-  if (args.seed >= 0) command += " --seed " + std::to_string(args.seed);
+  if (args.seed) command += " --seed " + std::to_string(*args.seed);
   if (args.frames > 0) command += " --frames " + std::to_string(args.frames);
   command +=
       " --shard " + std::to_string(options.shard.index) + "/" + std::to_string(options.shard.count);
@@ -142,7 +144,7 @@ void AddGenerateCommand(CLI::App& app, int* exit_code) {
   cmd->add_option("--frames", args->frames, "frames per episode (default: the scenario's)")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--seed", args->seed, "seed (default: the scenario's sampling.seed)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(kSeed);
   cmd->add_option("--set", args->sets, "override key.path=value (repeatable)");
   cmd->add_option("--shard", args->shard,
                   "I/N: make part I of N (disjoint, deterministic); auto: from Slurm or a "

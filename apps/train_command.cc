@@ -2,6 +2,7 @@
 //              [--set key=value ...] [--stage coarse|fine|cascade] [--epochs N]
 //              [--init-from MODEL] [--resume] ...
 
+#include <cstdint>
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -34,7 +35,7 @@ void AddTrainCommand(CLI::App& app) {
     std::vector<std::string> data, val, set;
     std::string out, config, stage = "cascade", init_from, device;
     int epochs = 0, threads = -1, batch_size = 0;
-    long long seed = -1;
+    std::optional<std::uint64_t> seed;
     double budget_minutes = -1;
     bool resume = false;
   };
@@ -62,7 +63,7 @@ void AddTrainCommand(CLI::App& app) {
       ->check(CLI::IsMember(EnumNameList<train::Device>()));
   cmd->add_option("--threads", args->threads, "torch threads (0: the cores other work leaves idle)")
       ->check(CLI::NonNegativeNumber);
-  cmd->add_option("--seed", args->seed, "seed")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--seed", args->seed, "seed")->check(kSeed);
   cmd->callback([args] {
     train::TrainRequest req;
     // Distributed when a launcher set RANK / WORLD_SIZE / MASTER_* (or srun its SLURM_*): rank 0
@@ -83,7 +84,7 @@ void AddTrainCommand(CLI::App& app) {
     if (args->batch_size > 0) req.options.batch_size = args->batch_size;
     if (!args->device.empty()) req.options.device = EnumFromName<train::Device>(args->device);
     if (args->threads >= 0) req.options.threads = args->threads;
-    if (args->seed >= 0) req.options.seed = static_cast<std::uint64_t>(args->seed);
+    if (args->seed) req.options.seed = *args->seed;
     const auto summaries =
         train::Train(req, [](const std::string& line) { std::cerr << line << "\n"; });
     if (req.world.rank != 0) return;

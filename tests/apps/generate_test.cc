@@ -436,6 +436,24 @@ TEST_F(GenerateTest, AnotherSeedIntoTheSameFolderIsRefused) {
   EXPECT_EQ(Dataset::Open(out.string()).frames().size(), 2u);
 }
 
+// Seeds are unsigned 64-bit decimal integers at every command; CLI11 alone would wrap "-3" into
+// 2^64 - 3 and read "010" as octal.
+TEST_F(GenerateTest, MalformedSeedsAreRefusedByEveryCommand) {
+  for (const std::string command : {"generate", "train", "eval"}) {
+    for (const std::string seed : {"-3", "010", "1.5", "18446744073709551616"}) {
+      std::string output;
+      EXPECT_EQ(Run({command, "--seed", seed}, "", &output), 2) << command << " " << seed;
+      EXPECT_NE(
+          output.find("--seed: expected a decimal integer in [0, 2^64 - 1], got '" + seed + "'"),
+          std::string::npos)
+          << output;
+    }
+  }
+  std::string output;
+  Run({"generate", "--seed", "18446744073709551615"}, "", &output);
+  EXPECT_EQ(output.find("--seed:"), std::string::npos) << output;
+}
+
 TEST_F(GenerateTest, ShardsAreDisjointReproducibleAndTogetherTheWhole) {
   const fs::path whole = dir_ / "whole", s0 = dir_ / "s0", s1 = dir_ / "s1", s0b = dir_ / "s0b";
   ASSERT_EQ(Run(Args(whole.string(), 8)), 0);
