@@ -9,6 +9,7 @@
 #include <deque>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <mutex>
 #include <numeric>
 #include <sstream>
@@ -715,122 +716,173 @@ bool BudgetEnds(const StageContext& c, double elapsed_s, double last_epoch_s) {
   return stop != 0;
 }
 
-// NOLINTNEXTLINE(readability-function-size): allowlisted
-StageSummary TrainStage(const std::string& name, const fs::path& model, const StageContext& context,
-                        const std::vector<Frame>& train_frames,
-                        const std::vector<Item>& train_items, const ItemSource& redraw,
-                        const std::vector<Frame>& val_frames, const std::vector<Item>& val_items,
-                        const std::string& init_weights, bool resume,
-                        const std::function<void(const std::string&)>& log) {
-  const TrainOptions& o = context.o;
-  const torch::Device& device = context.device;
-  const fs::path dir = model / name;
-  if (context.writer()) fs::create_directories(dir);
-  CalibNet net(o.Network());
-  net->Initialise(DeriveSeed(o.seed, Stream::kInitialisation, name == "coarse" ? 0 : 1));
-  if (!init_weights.empty()) LoadCheckpoint(net, init_weights);
-  net->to(device);
-  net->SetCompute(o.compute);
-  torch::optim::Adam adam(net->parameters(), torch::optim::AdamOptions(o.learning_rate));
-  EpochState state;
-  state.lr = o.learning_rate;
-  const fs::path state_file = dir / "state.yaml", log_file = dir / "log.csv";
-  std::vector<std::string> log_rows;
-  if (resume && fs::exists(state_file))
-    log_rows = ResumeStage(net, adam, dir, context, &state,
-                           [&](const std::string& l) { log(name + ": " + l); });
-  CheckResumeAgrees(context, state_file, state.epoch);
-  SyncFromRankZero(net, context, true);
-  SetLearningRate(adam, state.lr);
-  const std::string header =
-      "epoch,train_loss,val_loss,val_tilt_deg,val_pan_deg,val_roll_deg,val_total_deg,lr,seconds";
-  auto write_log = [&] {
-    std::string text = header + "\n";
-    for (const auto& r : log_rows) text += r + "\n";
-    WriteFileAtomically(log_file.string(), text);
-  };
+// What one stage trains and validates on. The samples may be redrawn each epoch (`redraw`).
+struct StageData {
+  const std::vector<Frame>& train_frames;
+  const std::vector<Item>& train_items;
+  const ItemSource& redraw;
+  const std::vector<Frame>& val_frames;
+  const std::vector<Item>& val_items;
+};
 
-  StageSummary summary;
-  summary.stage = name;
-  summary.train_samples = static_cast<std::int64_t>(train_items.size());
-  summary.val_samples = static_cast<std::int64_t>(val_items.size());
-  const auto stage_start = Clock::now();
-  double trained_samples = 0, training_seconds = 0;
-  RgbSource train_rgb{&train_frames, {}, o.compute.fast_paths},
-      val_rgb{&val_frames, {}, o.compute.fast_paths};
-  if (o.freeze_rgb_after_epochs > 0) CheckFeaturesFit(train_frames.size() + val_frames.size(), net);
-  summary.stop_reason = StopReason::kEpochs;
-  double last_epoch_s = 0;
-  for (int epoch = state.epoch + 1; epoch <= o.epochs; ++epoch) {
-    if (state.bad_for_stop >= o.early_stop_epochs) {
-      summary.stop_reason = StopReason::kEarlyStop;
-      break;
+// One stage of the cascade, epoch by epoch: start (fresh, from other weights, or resumed), then
+// per epoch train, validate, apply the schedule and the divergence guard, and write the
+// checkpoints and the log; finally the stage's best weights become MODEL/NAME.pt.
+class StageTrainer {
+ public:
+  StageTrainer(std::string name, const fs::path& model, const StageContext& context,
+               const StageData& data, const std::function<void(const std::string&)>& log)
+      : name_(std::move(name)),
+        model_(model),
+        dir_(model / name_),
+        context_(context),
+        o_(context.o),
+        data_(data),
+        log_(log),
+        net_(o_.Network()),
+        train_rgb_{&data.train_frames, {}, o_.compute.fast_paths},
+        val_rgb_{&data.val_frames, {}, o_.compute.fast_paths} {}
+
+  StageSummary Run(const std::string& init_weights, bool resume) {
+    Start(init_weights, resume);
+    summary_.stop_reason = StopReason::kEpochs;
+    for (int epoch = state_.epoch + 1; epoch <= o_.epochs; ++epoch) {
+      if (StopsBefore(epoch)) break;
+      RunEpoch(epoch);
     }
-    const double elapsed_s = std::chrono::duration<double>(Clock::now() - stage_start).count();
-    if (BudgetEnds(context, elapsed_s, last_epoch_s)) {
-      summary.stop_reason = StopReason::kBudget;
-      log(name + ": stopping before epoch " + std::to_string(epoch) +
-          ", which would end past the " + FormatNumber(o.stage_budget_minutes) + " min budget");
-      break;
+    return Finish();
+  }
+
+ private:
+  void Start(const std::string& init_weights, bool resume) {
+    if (context_.writer()) fs::create_directories(dir_);
+    net_->Initialise(DeriveSeed(o_.seed, Stream::kInitialisation, name_ == "coarse" ? 0 : 1));
+    if (!init_weights.empty()) LoadCheckpoint(net_, init_weights);
+    net_->to(context_.device);
+    net_->SetCompute(o_.compute);
+    adam_ = std::make_unique<torch::optim::Adam>(net_->parameters(),
+                                                 torch::optim::AdamOptions(o_.learning_rate));
+    state_.lr = o_.learning_rate;
+    const fs::path state_file = dir_ / "state.yaml";
+    if (resume && fs::exists(state_file)) {
+      log_rows_ = ResumeStage(net_, *adam_, dir_, context_, &state_,
+                              [&](const std::string& l) { log_(name_ + ": " + l); });
     }
+    CheckResumeAgrees(context_, state_file, state_.epoch);
+    SyncFromRankZero(net_, context_, true);
+    SetLearningRate(*adam_, state_.lr);
+    summary_.stage = name_;
+    summary_.train_samples = static_cast<std::int64_t>(data_.train_items.size());
+    summary_.val_samples = static_cast<std::int64_t>(data_.val_items.size());
+    stage_start_ = Clock::now();
+    if (o_.freeze_rgb_after_epochs > 0)
+      CheckFeaturesFit(data_.train_frames.size() + data_.val_frames.size(), net_);
+  }
+
+  double Elapsed() const {
+    return std::chrono::duration<double>(Clock::now() - stage_start_).count();
+  }
+
+  // Early stopping, or the wall-clock budget, ends the stage before `epoch`.
+  bool StopsBefore(int epoch) {
+    if (state_.bad_for_stop >= o_.early_stop_epochs) {
+      summary_.stop_reason = StopReason::kEarlyStop;
+      return true;
+    }
+    if (BudgetEnds(context_, Elapsed(), last_epoch_s_)) {
+      summary_.stop_reason = StopReason::kBudget;
+      log_(name_ + ": stopping before epoch " + std::to_string(epoch) +
+           ", which would end past the " + FormatNumber(o_.stage_budget_minutes) + " min budget");
+      return true;
+    }
+    return false;
+  }
+
+  void RunEpoch(int epoch) {
     const auto t0 = Clock::now();
     std::vector<Item> redrawn;
-    if (redraw && epoch > 1) redrawn = redraw(epoch);
-    const std::vector<Item>& epoch_items = redrawn.empty() ? train_items : redrawn;
-    const bool frozen = o.freeze_rgb_after_epochs > 0 && epoch > o.freeze_rgb_after_epochs;
-    if (frozen && !train_rgb.features.defined())
-      log(name + ": " + FreezeRgbStream(net, context, &train_rgb, &val_rgb));
-    const double train_loss = TrainEpoch(net, adam, context, train_rgb, epoch_items,
-                                         ShuffledOrder(epoch_items.size(), o.seed, epoch));
+    if (data_.redraw && epoch > 1) redrawn = data_.redraw(epoch);
+    const std::vector<Item>& epoch_items = redrawn.empty() ? data_.train_items : redrawn;
+    const bool frozen = o_.freeze_rgb_after_epochs > 0 && epoch > o_.freeze_rgb_after_epochs;
+    if (frozen && !train_rgb_.features.defined())
+      log_(name_ + ": " + FreezeRgbStream(net_, context_, &train_rgb_, &val_rgb_));
+    const double train_loss = TrainEpoch(net_, *adam_, context_, train_rgb_, epoch_items,
+                                         ShuffledOrder(epoch_items.size(), o_.seed, epoch));
     const double train_s = std::chrono::duration<double>(Clock::now() - t0).count();
-    trained_samples += static_cast<double>(epoch_items.size());
-    training_seconds += train_s;
-    CheckReplicasAgree(net, context, epoch);
-    SyncFromRankZero(net, context, false);
-    const Metrics v = Evaluate(net, val_rgb, val_items, context);
+    trained_samples_ += static_cast<double>(epoch_items.size());
+    training_seconds_ += train_s;
+    CheckReplicasAgree(net_, context_, epoch);
+    SyncFromRankZero(net_, context_, false);
+    const Metrics v = Evaluate(net_, val_rgb_, data_.val_items, context_);
     const double seconds = std::chrono::duration<double>(Clock::now() - t0).count();
-    last_epoch_s = seconds;
-    state.epoch = epoch;
+    last_epoch_s_ = seconds;
+    state_.epoch = epoch;
     std::string rolled_back;
-    if (Diverged(o, state, v.loss)) {
-      ++state.bad_for_stop;
-      rolled_back = RollBack(net, adam, dir, context, v.loss, &state);
-    } else if (UpdateSchedule(o, v.loss, epoch, &state, adam)) {
-      if (context.writer()) {
-        SaveAtomically(net, dir / "best.pt");
-        SaveAtomically(adam, dir / "best_optimizer.pt");
+    if (Diverged(o_, state_, v.loss)) {
+      ++state_.bad_for_stop;
+      rolled_back = RollBack(net_, *adam_, dir_, context_, v.loss, &state_);
+    } else if (UpdateSchedule(o_, v.loss, epoch, &state_, *adam_)) {
+      if (context_.writer()) {
+        SaveAtomically(net_, dir_ / "best.pt");
+        SaveAtomically(*adam_, dir_ / "best_optimizer.pt");
       }
-      summary.best_val_total_deg = v.total;
+      summary_.best_val_total_deg = v.total;
     }
-    const EpochResult r{epoch, train_loss, v, state.lr, seconds, train_s, epoch_items.size()};
-    log_rows.push_back(r.LogRow());
-    if (context.writer()) {
-      write_log();
-      SaveAtomically(net, dir / "last.pt");
-      SaveAtomically(adam, dir / "optimizer.pt");
-      WriteFileAtomically(state_file.string(), ToYaml(state));
-    }
-    double eta = seconds * (o.epochs - epoch);
-    if (o.stage_budget_minutes > 0) {
-      const double used = std::chrono::duration<double>(Clock::now() - stage_start).count();
-      eta = std::min(eta, std::max(0.0, 60 * o.stage_budget_minutes - used));
-    }
-    log(r.LogLine(name, o.epochs, eta));
-    if (!rolled_back.empty()) log(name + ": " + rolled_back);
+    const EpochResult r{epoch, train_loss, v, state_.lr, seconds, train_s, epoch_items.size()};
+    log_rows_.push_back(r.LogRow());
+    if (context_.writer()) WriteEpoch();
+    double eta = seconds * (o_.epochs - epoch);
+    if (o_.stage_budget_minutes > 0)
+      eta = std::min(eta, std::max(0.0, 60 * o_.stage_budget_minutes - Elapsed()));
+    log_(r.LogLine(name_, o_.epochs, eta));
+    if (!rolled_back.empty()) log_(name_ + ": " + rolled_back);
   }
-  if (state.best_epoch == 0)
-    throw Error(name + ": no epoch was trained (epochs = " + std::to_string(o.epochs) + ")");
-  if (context.writer())
-    fs::copy_file(dir / "best.pt", model / (name + ".pt"), fs::copy_options::overwrite_existing);
-  // The next stage (on every rank) reads what rank 0 has just written.
-  if (context.group) context.group->Barrier("the end of the " + name + " stage");
-  summary.epochs_run = state.epoch;
-  summary.best_epoch = state.best_epoch;
-  summary.best_val_loss = state.best_val_loss;
-  summary.seconds = std::chrono::duration<double>(Clock::now() - stage_start).count();
-  summary.samples_per_second = training_seconds > 0 ? trained_samples / training_seconds : 0;
-  return summary;
-}
+
+  // The log, the last weights and optimiser state, and the schedule's state: what a resumed run
+  // starts from.
+  void WriteEpoch() {
+    std::string text =
+        "epoch,train_loss,val_loss,val_tilt_deg,val_pan_deg,val_roll_deg,val_total_deg,lr,"
+        "seconds\n";
+    for (const auto& row : log_rows_) text += row + "\n";
+    WriteFileAtomically((dir_ / "log.csv").string(), text);
+    SaveAtomically(net_, dir_ / "last.pt");
+    SaveAtomically(*adam_, dir_ / "optimizer.pt");
+    WriteFileAtomically((dir_ / "state.yaml").string(), ToYaml(state_));
+  }
+
+  StageSummary Finish() {
+    if (state_.best_epoch == 0)
+      throw Error(name_ + ": no epoch was trained (epochs = " + std::to_string(o_.epochs) + ")");
+    if (context_.writer()) {
+      fs::copy_file(dir_ / "best.pt", model_ / (name_ + ".pt"),
+                    fs::copy_options::overwrite_existing);
+    }
+    // The next stage (on every rank) reads what rank 0 has just written.
+    if (context_.group) context_.group->Barrier("the end of the " + name_ + " stage");
+    summary_.epochs_run = state_.epoch;
+    summary_.best_epoch = state_.best_epoch;
+    summary_.best_val_loss = state_.best_val_loss;
+    summary_.seconds = Elapsed();
+    summary_.samples_per_second = training_seconds_ > 0 ? trained_samples_ / training_seconds_ : 0;
+    return summary_;
+  }
+
+  const std::string name_;
+  const fs::path model_, dir_;
+  const StageContext& context_;
+  const TrainOptions& o_;
+  const StageData& data_;
+  const std::function<void(const std::string&)>& log_;
+  CalibNet net_;
+  std::unique_ptr<torch::optim::Adam> adam_;  // made after the weights are loaded
+  EpochState state_;
+  std::vector<std::string> log_rows_;
+  StageSummary summary_;
+  RgbSource train_rgb_, val_rgb_;
+  Clock::time_point stage_start_;
+  double trained_samples_ = 0, training_seconds_ = 0, last_epoch_s_ = 0;
+};
 
 // D': each sample corrected by the coarse network, re-projected and relabelled with the residual.
 std::vector<Item> Residuals(CalibNet& coarse, const RgbSource& rgb, const std::vector<Item>& items,
@@ -1014,8 +1066,9 @@ std::vector<StageSummary> Train(const TrainRequest& req,
   if (req.stage != Stage::kFine) {
     ItemSource redraw;
     if (o.redraw_each_epoch) redraw = [&](int epoch) { return draw(0, epoch); };
-    summaries.push_back(TrainStage("coarse", model, context, train_frames, train_items, redraw,
-                                   val_frames, val_items, init("coarse"), req.resume, log));
+    const StageData data{train_frames, train_items, redraw, val_frames, val_items};
+    summaries.push_back(
+        StageTrainer("coarse", model, context, data, log).Run(init("coarse"), req.resume));
     if (writer) PlotCurves(model);
   }
   if (req.stage != Stage::kCoarse) {
@@ -1044,8 +1097,8 @@ std::vector<StageSummary> Train(const TrainRequest& req,
     }
     std::string fine_init = init("fine");
     if (fine_init.empty() && o.fine_starts_from_coarse) fine_init = (model / "coarse.pt").string();
-    summaries.push_back(TrainStage("fine", model, context, train_frames, train_fine, redraw,
-                                   val_frames, val_fine, fine_init, req.resume, log));
+    const StageData data{train_frames, train_fine, redraw, val_frames, val_fine};
+    summaries.push_back(StageTrainer("fine", model, context, data, log).Run(fine_init, req.resume));
     if (writer) PlotCurves(model);
   }
   return summaries;
