@@ -13,6 +13,7 @@ add_library(radcam_core
   src/export_nuscenes.cc
   src/export_openlabel.cc
   src/extrinsic_file.cc
+  src/file.cc
   src/decalibration.cc
   src/folder_lock.cc
   src/import.cc

@@ -12,6 +12,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "radcam/core/error.h"
+#include "radcam/core/file.h"
 #include "radcam/core/format.h"
 
 namespace radcam {
@@ -581,11 +582,7 @@ ConfigDocument ConfigDocument::FromString(const std::string& text, const std::st
 }
 
 ConfigDocument ConfigDocument::FromFile(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw Error(path + ": cannot open: " + std::strerror(errno));
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  return FromString(buffer.str(), path);
+  return FromString(ReadWholeFile(path), path);
 }
 
 void ConfigDocument::Override(const std::string& assignment) {

@@ -15,6 +15,7 @@
 
 #include "radcam/core/csv.h"
 #include "radcam/core/error.h"
+#include "radcam/core/file.h"
 #include "radcam/core/format.h"
 #include "radcam/core/rigid.h"
 
@@ -32,14 +33,6 @@ const std::vector<std::string> kTruthColumns = {
     "heading_deg", "length_m", "width_m", "height_m", "speed_mps",
     "box_u0",      "box_v0",   "box_u1",  "box_v1",   "visible_fraction"};
 const std::vector<std::string> kAssociationColumns = {"detection", "vehicle_id"};
-
-std::string ReadText(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(path + ": cannot open: " + std::strerror(errno));
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  return buffer.str();
-}
 
 std::string AssociationPath(const std::string& truth_path) {
   const std::string stem =
@@ -177,7 +170,7 @@ Dataset Dataset::Open(const std::vector<std::string>& folders) {
     }
 
     const std::string manifest = (fs::path(folder) / "frames.csv").string();
-    std::string text = ReadText(manifest);
+    std::string text = ReadWholeFile(manifest);
     // An append that was interrupted leaves an unterminated last line: not a frame yet.
     if (!text.empty() && text.back() != '\n') text.erase(text.find_last_of('\n') + 1);
     const CsvTable table = CsvTable::Parse(text, manifest);
@@ -393,7 +386,7 @@ DatasetWriter::DatasetWriter(const std::string& folder, const DatasetInfo& info)
     }
     for (const fs::path& p : stale) fs::remove(p, ec);
     if (fs::exists(manifest)) {
-      std::string text = ReadText(manifest.string());
+      std::string text = ReadWholeFile(manifest.string());
       if (!text.empty() && text.back() != '\n') {
         // Drop the unterminated line of an interrupted append before appending again.
         text.erase(text.find_last_of('\n') + 1);

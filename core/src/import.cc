@@ -16,6 +16,7 @@
 
 #include "radcam/core/csv.h"
 #include "radcam/core/error.h"
+#include "radcam/core/file.h"
 #include "radcam/core/rigid.h"
 
 namespace radcam {
@@ -35,13 +36,7 @@ Eigen::Matrix4d CheckedExtrinsic(const Eigen::Matrix4d& H, const std::string& na
   return fixed;
 }
 
-std::string ReadText(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(path.string() + ": cannot open");
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  return buffer.str();
-}
+std::string ReadText(const fs::path& path) { return ReadWholeFile(path.string()); }
 
 nlohmann::json ParseJson(const std::string& text, const std::string& name) {
   try {

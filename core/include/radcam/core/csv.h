@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "radcam/core/file.h"  // WriteFileAtomically, which csv.h declared before
+
 namespace radcam {
 
 class CsvTable {
@@ -37,9 +39,5 @@ class CsvTable {
   std::vector<std::vector<std::string>> rows_;
   std::vector<int> lines_;
 };
-
-// Writes bytes to `path` through a temporary file in the same folder and a rename, so that a
-// reader never sees a half-written file. Throws radcam::Error naming the path (disk full, ...).
-void WriteFileAtomically(const std::string& path, const std::string& bytes);
 
 }  // namespace radcam
