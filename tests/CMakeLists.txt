@@ -10,6 +10,7 @@ add_executable(radcam_core_tests
   core/decalibration_test.cc
   core/export_nuscenes_test.cc
   core/extrinsic_file_test.cc
+  core/file_test.cc
   core/folder_lock_test.cc
   core/aimotive_import_test.cc
   core/import_test.cc

@@ -6,7 +6,6 @@
 #include <cerrno>
 #include <cstring>
 #include <fstream>
-#include <sstream>
 
 #include "radcam/core/error.h"
 
@@ -15,10 +14,12 @@ namespace radcam {
 std::string ReadWholeFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error(path + ": cannot open: " + std::strerror(errno));
-  std::stringstream buffer;
-  buffer << in.rdbuf();
+  std::string bytes;
+  char chunk[1 << 16];
+  while (in.read(chunk, sizeof(chunk)) || in.gcount() > 0) bytes.append(chunk, in.gcount());
+  // A failed read (EIO, a folder) sets badbit; the end of the file only eofbit and failbit.
   if (in.bad()) throw Error(path + ": cannot read: " + std::strerror(errno));
-  return buffer.str();
+  return bytes;
 }
 
 void WriteFileAtomically(const std::string& path, const std::string& bytes) {
