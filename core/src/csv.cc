@@ -1,12 +1,7 @@
 #include "radcam/core/csv.h"
 
-#include <fcntl.h>
-#include <unistd.h>
-
 #include <cerrno>
 #include <cmath>
-#include <cstring>
-#include <fstream>
 #include <sstream>
 
 #include "radcam/core/error.h"
