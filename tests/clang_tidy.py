@@ -18,7 +18,6 @@ import sys
 import tempfile
 
 ROOMS = ["core", "sim", "render", "radar_model", "scenarios", "synth", "apps", "bench", "fuzz"]
-TORCH_FILES = re.compile(r"^(apps/(main|\w+_command|progress)\.cc|bench/(sampler|train)/)")
 
 
 def main():
@@ -31,9 +30,8 @@ def main():
         entry["command"] = re.sub(r"-include \S*cmake_pch\.hxx|-Winvalid-pch", "", entry["command"])
         rel = os.path.relpath(entry["file"], root)
         room = rel.split(os.sep)[0]
-        if room in ROOMS and rel.endswith(".cc") and not TORCH_FILES.match(rel):
-            if torch_included(entry["file"]):
-                continue
+        # A file compiled with libtorch's include paths may parse its headers (through train/'s).
+        if room in ROOMS and rel.endswith(".cc") and "torch" not in entry["command"]:
             files.append(entry["file"])
     with tempfile.TemporaryDirectory() as tmp:
         with open(os.path.join(tmp, "compile_commands.json"), "w") as f:
@@ -52,11 +50,6 @@ def main():
                     print("\n".join(lines) or f"{path}: clang-tidy exited with {rc}")
     print(f"clang-tidy: {len(files)} files, {failures} with findings")
     return 1 if failures else 0
-
-
-def torch_included(path):
-    with open(path, errors="replace") as f:
-        return "#include <torch/" in f.read()
 
 
 if __name__ == "__main__":
