@@ -12,7 +12,8 @@
 #
 #   bench/pretrain/run.sh [RADCAM] [OUT]       (./run bench pretrain)
 #
-# Environment: MODEL (the synthetic model folder; default bench/fine's cascade,
+# Environment: MODEL (the synthetic model folder; default the accuracy benchmark's cascade,
+# out/bench/accuracy/model, where it exists, else bench/fine's,
 # out/bench/fine/models/lr0.002-from-coarse), RECORDED (../shared/recorded), EPOCHS (per stage,
 # 30), DECALS (static protocol, 50), THREADS (2). Minutes on 2 cores. Every step resumes.
 set -euo pipefail
@@ -21,7 +22,11 @@ step() { bench_step pretrain "$@"; }
 radcam="$(realpath "${1:-build/radcam}")"
 out="$(realpath -m "${2:-out/bench/pretrain}")"
 root="$(cd "$(dirname "$0")/../.." && pwd)"
-MODEL="$(realpath "${MODEL:-$root/out/bench/fine/models/lr0.002-from-coarse}")"
+if [ -z "${MODEL:-}" ]; then
+  MODEL="$root/out/bench/fine/models/lr0.002-from-coarse"
+  [ -f "$root/out/bench/accuracy/model/fine.pt" ] && MODEL="$root/out/bench/accuracy/model"
+fi
+MODEL="$(realpath "$MODEL")"
 RECORDED="$(realpath "${RECORDED:-$root/../shared/recorded}")"
 EPOCHS="${EPOCHS:-30}" DECALS="${DECALS:-50}" THREADS="${THREADS:-2}"
 [ -f "$MODEL/fine.pt" ] || { echo "bench/pretrain: no cascade at $MODEL (set MODEL)" >&2; exit 1; }
