@@ -1,16 +1,18 @@
 #!/usr/bin/env bash
-# bench/accuracy/curves.sh MODEL OUT.svg: the learning curves of a trained cascade as a picture.
+# bench/accuracy/curves.sh MODEL OUT.svg [FREEZE]: the learning curves of a trained cascade as a
+# picture.
 # One panel per stage (MODEL/coarse/log.csv, MODEL/fine/log.csv): validation mean absolute error
 # of tilt, pan, roll and the total angle against epoch, the paper's T1 figures of that stage as
-# dashed lines, and a tick under each epoch where the learning rate changed. Plain SVG from the
-# logs, no plotting library.
+# dashed lines, the learning rate under each epoch where it changed, and a grey line after epoch
+# FREEZE where the RGB stream was frozen (freeze_rgb_after_epochs; none when 0 or not given).
+# Plain SVG from the logs, no plotting library.
 set -euo pipefail
-model="$1" svg="$2"
+model="$1" svg="$2" freeze="${3:-0}"
 for stage in coarse fine; do
   [ -f "$model/$stage/log.csv" ] || { echo "curves.sh: no $model/$stage/log.csv" >&2; exit 1; }
 done
 tmp="$svg.tmp"
-awk -F, '
+awk -F, -v freeze="$freeze" '
   FNR == 1 { stage++; next }
   { n[stage]++; e = n[stage]; lr[stage, e] = $8
     for (k = 1; k <= 4; ++k) v[stage, e, k] = $(3 + k)
@@ -42,8 +44,14 @@ awk -F, '
         if (n[s] > 0)
           printf "<text x=\"%d\" y=\"%d\" fill=\"%s\">%s %.2f (last)</text>\n", x0 + P + w - 110, 38 + 15 * (k - 1), colour[k], name[k], v[s, n[s], k]
       }
-      for (e = 5; e <= max_e; e += 5)
+      step = max_e > 50 ? 10 : 5
+      for (e = step; e <= max_e; e += step)
         printf "<text x=\"%.1f\" y=\"%d\" text-anchor=\"middle\">%d</text>\n", x0 + P + w * e / max_e, 20 + h + 14, e
+      if (freeze > 0 && freeze < n[s]) {
+        x = x0 + P + w * (freeze + 0.5) / max_e
+        printf "<line x1=\"%.1f\" x2=\"%.1f\" y1=\"20\" y2=\"%d\" stroke=\"grey\"/>\n", x, x, 20 + h
+        printf "<text x=\"%.1f\" y=\"%d\" fill=\"grey\">RGB frozen</text>\n", x + 4, 20 + h / 4
+      }
       for (e = 2; e <= n[s]; ++e)
         if (lr[s, e] != lr[s, e - 1])
           printf "<text x=\"%.1f\" y=\"%d\" text-anchor=\"middle\" fill=\"grey\">lr %g</text>\n", x0 + P + w * e / max_e, H - 8 - 12 * (e % 2), lr[s, e]

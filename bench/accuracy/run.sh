@@ -12,7 +12,9 @@
 # from its filter; radcam's stations keep 99.9 % of their frames), TEST_FRAMES (2600), EPOCHS
 # (per stage, at most, 100), BUDGET_MIN (per stage, 0: none; bound runs by epochs and early
 # stopping, so other work on the machine costs time, not accuracy), DECALS (100), THREADS (torch
-# threads, 0: the cores other work leaves idle).
+# threads, 0: the cores other work leaves idle), FREEZE (freeze_rgb_after_epochs, 0: end to end
+# as the paper; N: the RGB stream trains N epochs per stage, then its features are cached and
+# the remaining epochs run ~10x faster, docs/training.md).
 # The temporal protocol applies each decalibration to every test sample, so its stage numbers are
 # the static protocol's; its windows add the temporal refinement (one run gives both).
 # Every step resumes, so an interrupted run continues when started again.
@@ -20,7 +22,7 @@ set -euo pipefail
 radcam="$(realpath "${1:-build/radcam}")"
 out="$(realpath -m "${2:-out/bench/accuracy}")"
 FRAMES="${FRAMES:-30000}" TEST_FRAMES="${TEST_FRAMES:-2600}" BUDGET_MIN="${BUDGET_MIN:-0}"
-EPOCHS="${EPOCHS:-100}" DECALS="${DECALS:-100}" THREADS="${THREADS:-0}"
+EPOCHS="${EPOCHS:-100}" DECALS="${DECALS:-100}" THREADS="${THREADS:-0}" FREEZE="${FREEZE:-0}"
 small=(--set sampling.image_width_px=240 --set sampling.image_height_px=150)
 mkdir -p "$out"
 # Every run appends its timings, so a resumed run keeps the earlier runs' (a resumed step takes less).
@@ -48,7 +50,8 @@ if [ ! -f "$out/model/fine.pt" ]; then
   resume=()
   [ -f "$out/model/coarse/state.yaml" ] && resume=(--resume)
   timed train "$radcam" train --data "$out/data/train" --val "$out/data/val" --out "$out/model" \
-    --epochs "$EPOCHS" --budget-minutes "$BUDGET_MIN" --threads "$THREADS" "${resume[@]}" |
+    --epochs "$EPOCHS" --budget-minutes "$BUDGET_MIN" --threads "$THREADS" "${resume[@]}" \
+    --set "freeze_rgb_after_epochs=$FREEZE" |
     tee "$out/train-summary.txt"
 fi
 
@@ -72,6 +75,7 @@ done
 {
   printf '\n## Set-up\n\nTraining frames %s, test frames %s each, at most %s epochs and %s min ' \
     "$FRAMES" "$TEST_FRAMES" "$EPOCHS" "$BUDGET_MIN"
+  printf '(RGB stream frozen after %s epochs per stage, 0: never) ' "$FREEZE"
   printf '(0: no budget) per stage, %s ' "$DECALS"
   printf 'decalibrations (static + temporal: the stage numbers of that row are the static '
   printf 'protocol, the windows its temporal refinement); %s torch threads (0: all); %s cores (%s).\n\n' \
