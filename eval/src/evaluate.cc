@@ -432,8 +432,8 @@ void WriteReport(const Report& rep, const std::string& folder) {
   std::snprintf(line, sizeof(line),
                 "\n%ld of %ld samples (%.1f %%) got a correction outside the model's trained "
                 "decalibration range (+ %.1f deg): `radcam calibrate` would not trust them.\n",
-                rep.untrusted_samples, rep.samples, rep.trust_margin_deg,
-                100.0 * rep.untrusted_samples / std::max(1L, rep.samples));
+                rep.untrusted_samples, rep.samples,
+                100.0 * rep.untrusted_samples / std::max(1L, rep.samples), rep.trust_margin_deg);
   md << line;
   md << "\nThe paper (test set T1, random protocol): initial 4.45 / 4.95 / 2.52 / 7.90, coarse "
         "0.46 / 0.81 / "

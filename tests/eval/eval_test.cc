@@ -259,6 +259,16 @@ TEST_F(EvalTest, CorrectionsOutsideTheTrainedRangeAreFlaggedAndNotWritten) {
   WriteReport(strict_report, (dir_ / "report").string());
   std::ifstream j(dir_ / "report/report.json");
   EXPECT_EQ(nlohmann::json::parse(j)["untrusted_samples"], strict_report.samples);
+  // The share and the margin in report.md's sentence (they were once printed in each other's
+  // place).
+  std::ifstream md_file(dir_ / "report/report.md");
+  const std::string md((std::istreambuf_iterator<char>(md_file)), std::istreambuf_iterator<char>());
+  const std::string n = std::to_string(strict_report.samples);
+  EXPECT_NE(md.find(n + " of " + n +
+                    " samples (100.0 %) got a correction outside the model's "
+                    "trained decalibration range (+ 0.0 deg)"),
+            std::string::npos)
+      << md;
 }
 
 TEST_F(EvalTest, ThresholdsListEveryWorseMetric) {
