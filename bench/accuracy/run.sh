@@ -75,8 +75,9 @@ done
 {
   printf '\n## Set-up\n\nTraining frames %s, test frames %s each, at most %s epochs and %s min ' \
     "$FRAMES" "$TEST_FRAMES" "$EPOCHS" "$BUDGET_MIN"
-  printf '(RGB stream frozen after %s epochs per stage, 0: never) ' "$FREEZE"
-  printf '(0: no budget) per stage, %s ' "$DECALS"
+  printf '(0: no budget) per stage, the RGB stream frozen after %s epochs of each (0: never), ' \
+    "$FREEZE"
+  printf '%s ' "$DECALS"
   printf 'decalibrations (static + temporal: the stage numbers of that row are the static '
   printf 'protocol, the windows its temporal refinement); %s torch threads (0: all); %s cores (%s).\n\n' \
     "$THREADS" "$(nproc)" \
