@@ -48,19 +48,21 @@ GTEST_TEST(ProcessGroup, AllreduceMeanAveragesEveryTensorIdenticallyOnEveryRank)
 }
 
 GTEST_TEST(ProcessGroup, BroadcastGivesRankZerosValuesEvenToChannelsLastTensors) {
-  auto [r0, r1] = OnTwoRanks([](ProcessGroup& g) {
-    torch::manual_seed(10 + g.rank());
-    std::vector<torch::Tensor> t{
-        torch::randn({2, 3, 4, 5}).contiguous(at::MemoryFormat::ChannelsLast),
-        torch::tensor({g.rank()}, torch::kLong)};
+  // Values from the rank, not from torch's global generator: the two ranks are threads of one
+  // process here, and seeding that generator from both raced (CI once saw rank 1's draw on rank 0).
+  auto values = [](int rank) {
+    return torch::arange(120, torch::kFloat).reshape({2, 3, 4, 5}) * (rank + 1) + 0.5;
+  };
+  auto [r0, r1] = OnTwoRanks([&](ProcessGroup& g) {
+    std::vector<torch::Tensor> t{values(g.rank()).contiguous(at::MemoryFormat::ChannelsLast),
+                                 torch::tensor({g.rank()}, torch::kLong)};
     g.Broadcast(t, "test");
     return t;
   });
   EXPECT_TRUE(torch::equal(r0[0], r1[0]));
   EXPECT_TRUE(r1[0].is_contiguous(at::MemoryFormat::ChannelsLast));
   EXPECT_EQ(r1[1].item<long>(), 0);
-  torch::manual_seed(10);
-  EXPECT_TRUE(torch::equal(r1[0], torch::randn({2, 3, 4, 5})));
+  EXPECT_TRUE(torch::equal(r1[0], values(0)));
 }
 
 GTEST_TEST(ProcessGroup, MinMaxAndSum) {
