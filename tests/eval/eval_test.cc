@@ -12,6 +12,7 @@
 #include "radcam/core/dataset.h"
 #include "radcam/core/decalibration.h"
 #include "radcam/core/error.h"
+#include "radcam/core/file.h"
 #include "radcam/eval/compare.h"
 #include "radcam/eval/evaluate.h"
 #include "radcam/train/trainer.h"
@@ -261,8 +262,7 @@ TEST_F(EvalTest, CorrectionsOutsideTheTrainedRangeAreFlaggedAndNotWritten) {
   EXPECT_EQ(nlohmann::json::parse(j)["untrusted_samples"], strict_report.samples);
   // The share and the margin in report.md's sentence (they were once printed in each other's
   // place).
-  std::ifstream md_file(dir_ / "report/report.md");
-  const std::string md((std::istreambuf_iterator<char>(md_file)), std::istreambuf_iterator<char>());
+  const std::string md = ReadWholeFile((dir_ / "report/report.md").string());
   const std::string n = std::to_string(strict_report.samples);
   EXPECT_NE(md.find(n + " of " + n +
                     " samples (100.0 %) got a correction outside the model's "
