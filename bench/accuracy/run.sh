@@ -14,14 +14,24 @@
 # stopping, so other work on the machine costs time, not accuracy), DECALS (100), THREADS (torch
 # threads, 0: the cores other work leaves idle), FREEZE (freeze_rgb_after_epochs, 0: end to end
 # as the paper; N: the RGB stream trains N epochs per stage, then its features are cached and
-# the remaining epochs run ~10x faster, docs/training.md).
+# the remaining epochs run ~10x faster, docs/training.md), TRAIN (the training scenario,
+# a9-gantry: the paper's one station; perspectives: EPISODES randomised stations, 48, the frames
+# split between them, 38,400 by default since they keep ~78 % of their frames).
+# T3 is a station of another kind than a9-gantry, which no training set contains: a 6-lane
+# motorway in an 800 m left-hand curve, a 16 mm lens on a lower gantry, a steeper view (9.5 deg).
 # The temporal protocol applies each decalibration to every test sample, so its stage numbers are
 # the static protocol's; its windows add the temporal refinement (one run gives both).
 # Every step resumes, so an interrupted run continues when started again.
 set -euo pipefail
 radcam="$(realpath "${1:-build/radcam}")"
-out="$(realpath -m "${2:-out/bench/accuracy}")"
-FRAMES="${FRAMES:-30000}" TEST_FRAMES="${TEST_FRAMES:-2600}" BUDGET_MIN="${BUDGET_MIN:-0}"
+TRAIN="${TRAIN:-a9-gantry}" EPISODES="${EPISODES:-48}"
+case "$TRAIN" in
+  a9-gantry) default_out=out/bench/accuracy default_frames=30000 ;;
+  perspectives) default_out=out/bench/accuracy-perspectives default_frames=38400 ;;
+  *) echo "bench/accuracy: TRAIN=$TRAIN: expected a9-gantry or perspectives" >&2; exit 2 ;;
+esac
+out="$(realpath -m "${2:-$default_out}")"
+FRAMES="${FRAMES:-$default_frames}" TEST_FRAMES="${TEST_FRAMES:-2600}" BUDGET_MIN="${BUDGET_MIN:-0}"
 EPOCHS="${EPOCHS:-100}" DECALS="${DECALS:-100}" THREADS="${THREADS:-0}" FREEZE="${FREEZE:-0}"
 small=(--set sampling.image_width_px=240 --set sampling.image_height_px=150)
 mkdir -p "$out"
@@ -35,15 +45,29 @@ timed() {  # timed NAME CMD...: runs CMD, appends "NAME seconds" to OUT/timings.
   echo "$name $((SECONDS - t0))" >>"$out/timings.txt"
 }
 
-step "generate train ($FRAMES frames), val, T1, T2 ($TEST_FRAMES each)"
-timed gen-train "$radcam" generate --scenario a9-gantry --out "$out/data/train" --frames "$FRAMES" \
-  --seed 201 "${small[@]}"
-timed gen-val "$radcam" generate --scenario a9-gantry --out "$out/data/val" --frames 1000 --seed 202 \
-  "${small[@]}"
+step "generate train ($FRAMES frames of $TRAIN), val, T1, T2, T3 ($TEST_FRAMES each)"
+if [ "$TRAIN" = a9-gantry ]; then
+  timed gen-train "$radcam" generate --scenario a9-gantry --out "$out/data/train" \
+    --frames "$FRAMES" --seed 201 "${small[@]}"
+  timed gen-val "$radcam" generate --scenario a9-gantry --out "$out/data/val" --frames 1000 \
+    --seed 202 "${small[@]}"
+else
+  timed gen-train "$radcam" generate --scenario perspectives --out "$out/data/train" \
+    --frames $((FRAMES / EPISODES)) --seed 211 --set "sampling.episodes=$EPISODES" "${small[@]}"
+  # 20 validation stations of 65 frames: ~1,000 samples, as the one-station run's validation.
+  timed gen-val "$radcam" generate --scenario perspectives --out "$out/data/val" --frames 65 \
+    --seed 212 --set sampling.episodes=20 "${small[@]}"
+fi
 timed gen-T1 "$radcam" generate --scenario a9-gantry --out "$out/data/T1" --frames "$TEST_FRAMES" \
   --seed 203 --set traffic.warmup_s=900 "${small[@]}"
 timed gen-T2 "$radcam" generate --scenario a9-gantry-b --out "$out/data/T2" --frames "$TEST_FRAMES" \
   --seed 204 "${small[@]}"
+another_kind=(--set road.alignment=arc --set road.curve_radius_m=800 --set road.curve_direction=left
+  --set road.lanes_per_direction=3 --set traffic.flow_forward_veh_h=3800
+  --set traffic.flow_backward_veh_h=3800 --set station.gantry_height_m=7
+  --set station.camera.focal_length_mm=16 --set station.camera.pose.pitch_deg=9.5)
+timed gen-T3 "$radcam" generate --scenario a9-gantry --out "$out/data/T3" --frames "$TEST_FRAMES" \
+  --seed 205 "${another_kind[@]}" "${small[@]}"
 
 if [ ! -f "$out/model/fine.pt" ]; then
   step "train the cascade: early stopping, at most $EPOCHS epochs per stage"
@@ -56,7 +80,7 @@ if [ ! -f "$out/model/fine.pt" ]; then
 fi
 
 rows=()
-for set in T1 T2; do
+for set in T1 T2 T3; do
   for protocol in random temporal; do
     report="$out/reports/$set-$protocol"
     label="$set $protocol"
@@ -71,9 +95,11 @@ for set in T1 T2; do
       --protocol "$protocol" --out "$report" --threads "$THREADS" "${extra[@]}"
   done
 done
-"$radcam" compare "${rows[@]}" --out "$out/index.md" --title "bench/accuracy ($(date -u +%F))"
+"$radcam" compare "${rows[@]}" --out "$out/index.md" --title "bench/accuracy, trained on $TRAIN ($(date -u +%F))"
 {
-  printf '\n## Set-up\n\nTraining frames %s, test frames %s each, at most %s epochs and %s min ' \
+  printf '\n## Set-up\n\nTrained on %s' "$TRAIN"
+  [ "$TRAIN" = perspectives ] && printf ' (%s stations)' "$EPISODES"
+  printf '. Training frames %s, test frames %s each, at most %s epochs and %s min ' \
     "$FRAMES" "$TEST_FRAMES" "$EPOCHS" "$BUDGET_MIN"
   printf '(0: no budget) per stage, the RGB stream frozen after %s epochs of each (0: never), ' \
     "$FREEZE"
