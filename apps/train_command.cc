@@ -50,7 +50,8 @@ void AddTrainCommand(CLI::App& app) {
   cmd->add_option("--set", args->set,
                   "override a config key after --config, e.g. --set learning_rate=0.0004 "
                   "(repeatable)");
-  cmd->add_option("--stage", args->stage, "coarse, fine (needs MODEL/coarse.pt) or cascade")
+  cmd->add_option("--stage", args->stage,
+                  "coarse, fine (the fine stages; needs MODEL/coarse.pt) or cascade")
       ->check(CLI::IsMember(EnumNameList<train::Stage>()));
   cmd->add_option("--epochs", args->epochs, "maximum epochs per stage")->check(CLI::PositiveNumber);
   cmd->add_option("--budget-minutes", args->budget_minutes,

@@ -256,6 +256,7 @@ Report Evaluate(const std::vector<std::string>& data, const std::string& model_d
   rep.protocol = o.protocol;
   rep.dataset = data.front();
   rep.model = model_dir;
+  rep.fine_stages = model.fine_stages();
   rep.frames = static_cast<long>(frames.size());
   rep.trust_margin_deg = model.trust_margin_deg();
   if (o.protocol == Protocol::kRandom) {
@@ -395,6 +396,7 @@ void WriteReport(const Report& rep, const std::string& folder) {
   j["protocol"] = std::string(EnumName(rep.protocol));
   j["dataset"] = rep.dataset;
   j["model"] = rep.model;
+  j["fine_stages"] = rep.fine_stages;
   j["frames"] = rep.frames;
   j["samples"] = rep.samples;
   j["untrusted_samples"] = rep.untrusted_samples;
@@ -419,6 +421,9 @@ void WriteReport(const Report& rep, const std::string& folder) {
      << " frames, " << rep.samples << " samples"
      << (rep.protocol == Protocol::kRandom ? ""
                                            : ", errors per decalibration = mean over its samples")
+     << (rep.fine_stages > 1 ? "; the fine row is after all " + std::to_string(rep.fine_stages) +
+                                   " fine stages of the cascade (fine, fine2, ...)"
+                             : std::string())
      << ".\n\nMean absolute error, degrees:\n\n| stage | tilt | pan | roll | total "
         "|\n|---|---|---|---|---|\n";
   for (EvalStage stage : kEvalStages) {

@@ -106,6 +106,7 @@ TEST_F(EvalTest, RandomProtocolWritesTheWholeReport) {
   const nlohmann::json j = nlohmann::json::parse(in);
   EXPECT_EQ(j["protocol"], "random");
   EXPECT_EQ(j["samples"], 6);
+  EXPECT_EQ(j["fine_stages"], 1);  // the model of TinyModel: the paper's two stages
   for (const char* stage : {"initial", "coarse", "fine"}) {
     for (const char* axis : {"tilt", "pan", "roll", "total"}) {
       EXPECT_TRUE(j["stages"][stage][axis].is_number()) << stage << "." << axis;

@@ -14,6 +14,7 @@
 #include "radcam/core/dataset.h"
 #include "radcam/core/decalibration.h"
 #include "radcam/core/error.h"
+#include "radcam/core/file.h"
 #include "radcam/core/random.h"
 #include "radcam/train/cascade.h"
 #include "radcam/train/model.h"
@@ -346,6 +347,68 @@ TEST_F(TrainerTest, TrainedModelRunsTheCascadeOnAFrame) {
   const auto again = model.Run(d.ReadImage(f), camera, H, points);
   EXPECT_EQ(again.q_fine.coeffs(), e.q_fine.coeffs());
   EXPECT_THROW(CascadeModel::Load((dir_ / "nothing").string()), Error);
+}
+
+// Raising fine_stages on a trained model and resuming trains the new stage alone, on the
+// residuals of the two before it; the loaded cascade then applies the third net to the radar
+// image re-projected with the two-stage estimate.
+TEST_F(TrainerTest, AFineStageAddedOnResumeTrainsAloneAndRunsLast) {
+  TrainRequest r = Request(2);
+  Train(r, [](const std::string&) {});
+  const fs::path model(r.out);
+  const std::string coarse_log = ReadWholeFile((model / "coarse/log.csv").string());
+  const std::string fine_log = ReadWholeFile((model / "fine/log.csv").string());
+  const Dataset d = Dataset::Open(r.val_data.front());
+  const FrameEntry& f = d.frames()[0];
+  std::vector<Eigen::Vector3d> points;
+  for (const auto& p : d.ReadRadar(f)) points.push_back(p.position_m);
+  const CameraModel camera = d.rig(0).camera.Model();
+  Decalibration dec;
+  dec.angles = {3, -4, 2};
+  const Eigen::Isometry3d H = Decalibrate(dec, Eigen::Isometry3d(d.rig(0).T_camera_radar));
+  const cv::Mat image = d.ReadImage(f);
+  const auto two = CascadeModel::Load(r.out, 1).Run(image, camera, H, points);
+
+  r.resume = true;
+  r.options.fine_stages = 2;
+  const auto summaries = Train(r, [](const std::string&) {});
+  ASSERT_EQ(summaries.size(), 3u);
+  EXPECT_EQ(summaries[2].stage, "fine2");
+  EXPECT_EQ(ReadWholeFile((model / "coarse/log.csv").string()), coarse_log);
+  EXPECT_EQ(ReadWholeFile((model / "fine/log.csv").string()), fine_log);
+  EXPECT_EQ(Column(model / "fine2/log.csv", "epoch"), (std::vector<std::string>{"1", "2"}));
+  const CascadeModel three_stages = CascadeModel::Load(r.out, 1);
+  EXPECT_EQ(three_stages.fine_stages(), 2);
+  const auto three = three_stages.Run(image, camera, H, points);
+  EXPECT_EQ(three.q_coarse.coeffs(), two.q_coarse.coeffs());
+  EXPECT_TRUE(test::MatricesNear(three.H_fine.matrix(),
+                                 CascadeEstimate(three.q_coarse, three.q_fine, H).matrix(), 1e-12));
+
+  // fine2 on its own, as the coarse net of a one-net folder, fed the two-stage estimate.
+  const fs::path alone = dir_ / "fine2-alone";
+  fs::create_directories(alone);
+  for (const char* file : {"train.yaml", "normalisation.yaml"})
+    fs::copy_file(model / file, alone / file);
+  fs::copy_file(model / "fine2.pt", alone / "coarse.pt");
+  const auto third = CascadeModel::Load(alone.string(), 1).Run(image, camera, two.H_fine, points);
+  // Far enough from the identity that a cascade skipping fine2 would fail the next check.
+  EXPECT_GT(third.q_coarse.angularDistance(Eigen::Quaterniond::Identity()), 0.01);
+  EXPECT_TRUE(test::MatricesNear(three.H_fine.matrix(),
+                                 ApplyCorrection(third.q_coarse, two.H_fine).matrix(), 1e-5));
+
+  // A folder whose train.yaml promises more stages than it holds is refused.
+  fs::remove(model / "fine2.pt");
+  try {
+    CascadeModel::Load(r.out, 1);
+    ADD_FAILURE() << "a model without its fine2.pt loaded";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("no fine2.pt"), std::string::npos) << e.what();
+  }
+  TrainRequest bad = r;
+  bad.out = (dir_ / "bad").string();
+  bad.options.fine_stages = 4;
+  EXPECT_NE(ErrorOf(bad).find("train.fine_stages must be in [1, 3], got 4"), std::string::npos)
+      << ErrorOf(bad);
 }
 
 // A model folder runs the same cascade on the reference paths, the fast fp32 paths (the

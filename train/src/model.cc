@@ -20,7 +20,8 @@ namespace fs = std::filesystem;
 struct CascadeModel::Impl {
   TrainOptions options;
   Normalisation norm;
-  CalibNet coarse{nullptr}, fine{nullptr};
+  CalibNet coarse{nullptr};
+  std::vector<CalibNet> fine;  // the fine stages in order; empty for a coarse-only model
 };
 
 CascadeModel::CascadeModel(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
@@ -49,11 +50,24 @@ CascadeModel CascadeModel::Load(const std::string& folder, int threads,
     return net;
   };
   impl->coarse = load(dir / "coarse.pt");
-  if (fs::exists(dir / "fine.pt")) impl->fine = load(dir / "fine.pt");
+  // A folder whose fine stage has not finished yet serves as a coarse-only model; one whose
+  // later fine stages are missing must not pass for the cascade its train.yaml describes.
+  if (fs::exists(dir / "fine.pt")) {
+    for (int k = 1; k <= impl->options.fine_stages; ++k) {
+      const fs::path p = dir / (StageName(k) + ".pt");
+      if (!fs::exists(p))
+        throw Error(folder +
+                    ": train.yaml has fine_stages: " + std::to_string(impl->options.fine_stages) +
+                    " but there is no " + p.filename().string() +
+                    " (its training has not finished: radcam train " + "--resume continues it)");
+      impl->fine.push_back(load(p));
+    }
+  }
   return CascadeModel(std::move(impl));
 }
 
-bool CascadeModel::has_fine() const { return !impl_->fine.is_empty(); }
+bool CascadeModel::has_fine() const { return !impl_->fine.empty(); }
+int CascadeModel::fine_stages() const { return static_cast<int>(impl_->fine.size()); }
 const SampleOptions& CascadeModel::sample() const { return impl_->options.sample; }
 
 CascadeModel::Estimate CascadeModel::Run(const cv::Mat& image, const CameraModel& camera,
@@ -83,7 +97,7 @@ std::vector<CascadeModel::Estimate> CascadeModel::RunBatch(const std::vector<Inp
       FillInputs(small, RadarImage(cameras.back(), in.H_init, *in.points), impl_->norm,
                  rgb[i - begin], radar[i - begin]);
     }
-    // The image tensor serves both stages; only the radar input is re-projected in between.
+    // The image tensor serves every stage; only the radar input is re-projected in between.
     auto predict = [&](CalibNet& net) {
       const torch::Tensor q = net->forward(rgb, radar).to(torch::kDouble).contiguous();
       auto a = q.accessor<double, 2>();
@@ -101,17 +115,18 @@ std::vector<CascadeModel::Estimate> CascadeModel::RunBatch(const std::vector<Inp
       e.H_coarse = ApplyCorrection(e.q_coarse, inputs[begin + k].H_init);
       e.H_fine = e.H_coarse;
     }
-    if (!has_fine()) continue;
-    for (long k = 0; k < B; ++k) {
-      const cv::Mat r = RadarImage(cameras[k], out[begin + k].H_coarse, *inputs[begin + k].points) *
-                        impl_->norm.radar_scale;
-      std::memcpy(radar[k].data_ptr<float>(), r.ptr<float>(), sizeof(float) * H * W);
-    }
-    const auto fine = predict(impl_->fine);
-    for (long k = 0; k < B; ++k) {
-      Estimate& e = out[begin + k];
-      e.q_fine = fine[k];
-      e.H_fine = ApplyCorrection(e.q_fine, e.H_coarse);
+    for (std::size_t stage_index = 0; stage_index < impl_->fine.size(); ++stage_index) {
+      for (long k = 0; k < B; ++k) {
+        const cv::Mat r = RadarImage(cameras[k], out[begin + k].H_fine, *inputs[begin + k].points) *
+                          impl_->norm.radar_scale;
+        std::memcpy(radar[k].data_ptr<float>(), r.ptr<float>(), sizeof(float) * H * W);
+      }
+      const auto q = predict(impl_->fine[stage_index]);
+      for (long k = 0; k < B; ++k) {
+        Estimate& e = out[begin + k];
+        e.q_fine = stage_index == 0 ? q[k] : (q[k] * e.q_fine).normalized();
+        e.H_fine = ApplyCorrection(q[k], e.H_fine);
+      }
     }
   }
   for (std::size_t i = 0; i < out.size(); ++i) {

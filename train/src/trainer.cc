@@ -398,7 +398,7 @@ void SaveAtomically(T& object, const fs::path& path) {
 }
 
 // The learning curves of the stages as a PNG: train and validation loss against epoch.
-void PlotCurves(const fs::path& model) {
+void PlotCurves(const fs::path& model, int fine_stages) {
   const int W = 720, H = 300, pad = 45;
   cv::Mat img(H, W * 1, CV_8UC3, cv::Scalar(255, 255, 255));
   struct Series {
@@ -406,7 +406,8 @@ void PlotCurves(const fs::path& model) {
     std::string name;
   };
   std::vector<Series> all;
-  for (const char* stage : {"coarse", "fine"}) {
+  for (int k = 0; k <= fine_stages; ++k) {
+    const std::string stage = StageName(k);
     const fs::path csv = model / stage / "log.csv";
     if (!fs::exists(csv)) continue;
     const CsvTable t = CsvTable::Read(csv.string());
@@ -430,9 +431,11 @@ void PlotCurves(const fs::path& model) {
     return cv::Point(pad + static_cast<int>((W - 10 - pad) * (i + 1.0) / max_x),
                      H - pad - static_cast<int>((H - pad - 10) * v / max_y));
   };
-  const cv::Scalar colours[2][2] = {{{200, 120, 30}, {30, 120, 200}},
-                                    {{40, 160, 40}, {40, 40, 200}}};
-  for (std::size_t k = 0; k < all.size(); ++k) {
+  const cv::Scalar colours[4][2] = {{{200, 120, 30}, {30, 120, 200}},
+                                    {{40, 160, 40}, {40, 40, 200}},
+                                    {{160, 40, 160}, {20, 150, 150}},
+                                    {{90, 90, 90}, {0, 0, 0}}};
+  for (std::size_t k = 0; k < all.size() && k < 4; ++k) {
     for (int which = 0; which < 2; ++which) {
       const auto& v = which == 0 ? all[k].train : all[k].val;
       for (std::size_t i = 1; i < v.size(); ++i) {
@@ -730,9 +733,11 @@ struct StageData {
 // checkpoints and the log; finally the stage's best weights become MODEL/NAME.pt.
 class StageTrainer {
  public:
-  StageTrainer(std::string name, const fs::path& model, const StageContext& context,
+  // `index`: the stage's place in the cascade (0: coarse), which seeds its initialisation.
+  StageTrainer(std::string name, int index, const fs::path& model, const StageContext& context,
                const StageData& data, const std::function<void(const std::string&)>& log)
       : name_(std::move(name)),
+        index_(index),
         model_(model),
         dir_(model / name_),
         context_(context),
@@ -756,7 +761,7 @@ class StageTrainer {
  private:
   void Start(const std::string& init_weights, bool resume) {
     if (context_.writer()) fs::create_directories(dir_);
-    net_->Initialise(DeriveSeed(o_.seed, Stream::kInitialisation, name_ == "coarse" ? 0 : 1));
+    net_->Initialise(DeriveSeed(o_.seed, Stream::kInitialisation, index_));
     if (!init_weights.empty()) LoadCheckpoint(net_, init_weights);
     net_->to(context_.device);
     net_->SetCompute(o_.compute);
@@ -869,6 +874,7 @@ class StageTrainer {
   }
 
   const std::string name_;
+  const int index_;
   const fs::path model_, dir_;
   const StageContext& context_;
   const TrainOptions& o_;
@@ -912,6 +918,10 @@ std::string ValidationShare(std::size_t n, int ranks) {
 
 }  // namespace
 
+std::string StageName(int index) {
+  return index == 0 ? "coarse" : index == 1 ? "fine" : "fine" + std::to_string(index);
+}
+
 bool TrainOptions::IsValid(std::string* why) const {
   const Validator v("train.");
   Validate(v);
@@ -947,6 +957,8 @@ void TrainOptions::Validate(const Validator& v) const {
     return v.Fail("loss_axis_weights", " apply to the euclidean loss only");
   if (!(dropout >= 0 && dropout < 1))
     return v.Fail("dropout", " must be in [0, 1), got " + FormatNumber(dropout));
+  if (fine_stages < 1 || fine_stages > 3)
+    return v.Fail("fine_stages", " must be in [1, 3], got " + std::to_string(fine_stages));
   if (!(stage_budget_minutes >= 0) || !std::isfinite(stage_budget_minutes))
     return v.Fail("stage_budget_minutes",
                   " must be >= 0 (0: no budget), got " + FormatNumber(stage_budget_minutes));
@@ -1068,38 +1080,62 @@ std::vector<StageSummary> Train(const TrainRequest& req,
     if (o.redraw_each_epoch) redraw = [&](int epoch) { return draw(0, epoch); };
     const StageData data{train_frames, train_items, redraw, val_frames, val_items};
     summaries.push_back(
-        StageTrainer("coarse", model, context, data, log).Run(init("coarse"), req.resume));
-    if (writer) PlotCurves(model);
+        StageTrainer("coarse", 0, model, context, data, log).Run(init("coarse"), req.resume));
+    if (writer) PlotCurves(model, o.fine_stages);
   }
   if (req.stage != Stage::kCoarse) {
-    CalibNet coarse(o.Network());
-    if (!fs::exists(model / "coarse.pt"))
-      throw Error(req.out + ": the fine stage needs a trained coarse.pt there");
-    LoadCheckpoint(coarse, (model / "coarse.pt").string());
-    coarse->to(device);
-    coarse->eval();
-    coarse->SetCompute(o.compute);
-    coarse->FoldBatchNorm();
-    // The coarse net is fixed from here on: its RGB features per frame serve every epoch's
-    // residuals (the same predictions as from the images, a full forward pass cheaper).
-    RgbSource coarse_train{&train_frames, {}, coarse->compute().fast_paths},
-        coarse_val{&val_frames, {}, coarse->compute().fast_paths};
-    if (o.redraw_each_epoch && FeaturesFit(train_frames.size(), coarse->RgbFeatureSize())) {
-      coarse_train.features = RgbFeaturesOf(coarse, train_frames, norm, device);
+    // The stages already trained, fixed from here on: each fine stage trains on the residuals
+    // they leave, recomputed through all of them when the samples are redrawn. Their RGB
+    // features per frame serve every epoch's residuals (the same predictions as from the
+    // images, a full forward pass cheaper).
+    struct FixedStage {
+      CalibNet net;
+      RgbSource train, val;
+    };
+    std::vector<FixedStage> fixed;
+    auto fix = [&](const std::string& name) {
+      CalibNet net(o.Network());
+      const fs::path weights = model / (name + ".pt");
+      if (!fs::exists(weights))
+        throw Error(req.out + ": stage " + StageName(static_cast<int>(fixed.size()) + 1) +
+                    " needs a trained " + name + ".pt there");
+      LoadCheckpoint(net, weights.string());
+      net->to(device);
+      net->eval();
+      net->SetCompute(o.compute);
+      net->FoldBatchNorm();
+      FixedStage f{net,
+                   {&train_frames, {}, net->compute().fast_paths},
+                   {&val_frames, {}, net->compute().fast_paths}};
+      if (o.redraw_each_epoch && FeaturesFit(train_frames.size(), net->RgbFeatureSize()))
+        f.train.features = RgbFeaturesOf(net, train_frames, norm, device);
+      fixed.push_back(std::move(f));
+    };
+    auto residuals = [&](std::vector<Item> items, bool val) {
+      for (FixedStage& f : fixed)
+        items = Residuals(f.net, val ? f.val : f.train, items, norm, o.sample, device);
+      return items;
+    };
+    fix("coarse");
+    for (int k = 1; k <= o.fine_stages; ++k) {
+      const std::string name = StageName(k);
+      const auto train_k = residuals(train_items, false);
+      const auto val_k = residuals(val_items, true);
+      ItemSource redraw;
+      if (o.redraw_each_epoch)
+        redraw = [&, k](int epoch) { return residuals(draw(k, epoch), false); };
+      // --init-from a model with fewer fine stages starts the new ones as below.
+      std::string start;
+      if (!req.init_from.empty() &&
+          (k == 1 || fs::exists(fs::path(req.init_from) / (name + ".pt"))))
+        start = init(name.c_str());
+      if (start.empty() && o.fine_starts_from_coarse)
+        start = (model / (StageName(k - 1) + ".pt")).string();
+      const StageData data{train_frames, train_k, redraw, val_frames, val_k};
+      summaries.push_back(StageTrainer(name, k, model, context, data, log).Run(start, req.resume));
+      if (writer) PlotCurves(model, o.fine_stages);
+      if (k < o.fine_stages) fix(name);
     }
-    const auto train_fine = Residuals(coarse, coarse_train, train_items, norm, o.sample, device);
-    const auto val_fine = Residuals(coarse, coarse_val, val_items, norm, o.sample, device);
-    ItemSource redraw;
-    if (o.redraw_each_epoch) {
-      redraw = [&](int epoch) {
-        return Residuals(coarse, coarse_train, draw(1, epoch), norm, o.sample, device);
-      };
-    }
-    std::string fine_init = init("fine");
-    if (fine_init.empty() && o.fine_starts_from_coarse) fine_init = (model / "coarse.pt").string();
-    const StageData data{train_frames, train_fine, redraw, val_frames, val_fine};
-    summaries.push_back(StageTrainer("fine", model, context, data, log).Run(fine_init, req.resume));
-    if (writer) PlotCurves(model);
   }
   return summaries;
 }

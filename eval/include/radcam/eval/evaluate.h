@@ -60,6 +60,7 @@ struct PerStage {
 struct Report {
   Protocol protocol = Protocol::kRandom;
   std::string dataset, model;
+  int fine_stages = 1;  // of the model: its "fine" stage is the product of them all
   long frames = 0, samples = 0;
   // initial, coarse, fine: per sample (random) or per decalibration, the mean over its samples
   // (static, temporal).

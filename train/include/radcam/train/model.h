@@ -43,13 +43,15 @@ class CascadeModel {
   CascadeModel& operator=(CascadeModel&&) noexcept;
 
   bool has_fine() const;
+  int fine_stages() const;  // 0 for a coarse-only model
   const SampleOptions& sample() const;
 
   struct Estimate {
     Eigen::Quaterniond q_coarse = Eigen::Quaterniond::Identity();
+    // The fine stages' correction: their product, last stage leftmost, when there are several.
     Eigen::Quaterniond q_fine = Eigen::Quaterniond::Identity();
     Eigen::Isometry3d H_coarse = Eigen::Isometry3d::Identity();  // after the coarse correction
-    Eigen::Isometry3d H_fine = Eigen::Isometry3d::Identity();  // after both (= H_coarse if no fine)
+    Eigen::Isometry3d H_fine = Eigen::Isometry3d::Identity();  // after all (= H_coarse if no fine)
     // The decalibration the whole correction (H_fine H_init^-1) undoes, degrees, and whether it
     // lies within the range the net was trained on, widened by trust_margin_deg(): outside it
     // the estimate is extrapolation (a net trained on +-10 deg once returned 150 deg of pan on

@@ -60,6 +60,12 @@ struct TrainOptions {
   // (the paper trains both from their own initialisation). The fine net's task is the coarse
   // one at a smaller scale, so on a CPU budget it starts where the coarse net ended.
   bool fine_starts_from_coarse = true;
+  // Fine stages after the coarse one, each trained on the residuals of all the stages before it
+  // and starting from the previous stage's weights (fine_starts_from_coarse); named fine,
+  // fine2, fine3. The paper has one. Roll is learnt once tilt and pan are below ~0.3 deg
+  // (bench/roll, experiment e), which the first fine stage leaves (docs/training.md). Raising it
+  // on a trained model and resuming trains the new stages only.
+  int fine_stages = 1;
   // Epochs trained end to end before the RGB stream (MobileNet + MlpConv) is frozen; after them
   // its output is computed once per frame and only the embeddings and the head train, many
   // times faster per epoch (docs/training.md). 0: never, the paper's end-to-end schedule. A
@@ -89,6 +95,7 @@ struct TrainOptions {
     a->Visit("redraw_each_epoch", &redraw_each_epoch);
     a->Visit("stage_budget_minutes", &stage_budget_minutes);
     a->Visit("fine_starts_from_coarse", &fine_starts_from_coarse);
+    a->Visit("fine_stages", &fine_stages);
     a->Visit("freeze_rgb_after_epochs", &freeze_rgb_after_epochs);
     a->Visit("seed", &seed);
     a->Visit("threads", &threads);
@@ -112,13 +119,17 @@ struct TrainOptions {
 TrainOptions LoadTrainOptions(const std::string& path,
                               const std::vector<std::string>& overrides = {});
 
+// The name of the cascade's stage `index` (0: "coarse", 1: "fine", 2: "fine2", ...): its folder
+// and its weights file NAME.pt in a model folder.
+std::string StageName(int index);
+
 struct TrainRequest {
   std::vector<std::string> train_data;  // dataset folders (shards or several datasets)
   std::vector<std::string> val_data;
-  std::string out;  // the model folder
-  Stage stage = Stage::kCascade;
-  std::string init_from;  // a model folder whose weights start this run
-  bool resume = false;    // continue from out's checkpoints
+  std::string out;                // the model folder
+  Stage stage = Stage::kCascade;  // kFine: every fine stage (they need MODEL/coarse.pt)
+  std::string init_from;          // a model folder whose weights start this run
+  bool resume = false;            // continue from out's checkpoints
   TrainOptions options;
   // Distributed data-parallel training when world.size > 1 (WorldFromEnvironment): every rank
   // runs Train with the same request; rank 0 alone writes `out` and logs.
