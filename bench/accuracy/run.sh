@@ -17,6 +17,9 @@
 # the remaining epochs run ~10x faster, docs/training.md), TRAIN (the training scenario,
 # a9-gantry: the paper's one station; perspectives: EPISODES randomised stations, 48, the frames
 # split between them, 38,400 by default since they keep ~78 % of their frames).
+# FINE_STAGES (fine_stages, 1: the paper's coarse + fine; 2 adds fine2, trained on the fine
+# stage's residuals; raised on a finished model folder, only the new stage trains: copy the
+# model folder to another OUT and link its data/ to keep the two-stage model beside it).
 # T3 is a station of another kind than a9-gantry, which no training set contains: a 6-lane
 # motorway in an 800 m left-hand curve, a 16 mm lens on a lower gantry, a steeper view (9.5 deg).
 # The temporal protocol applies each decalibration to every test sample, so its stage numbers are
@@ -33,6 +36,9 @@ esac
 out="$(realpath -m "${2:-$default_out}")"
 FRAMES="${FRAMES:-$default_frames}" TEST_FRAMES="${TEST_FRAMES:-2600}" BUDGET_MIN="${BUDGET_MIN:-0}"
 EPOCHS="${EPOCHS:-100}" DECALS="${DECALS:-100}" THREADS="${THREADS:-0}" FREEZE="${FREEZE:-0}"
+FINE_STAGES="${FINE_STAGES:-1}"
+last=fine  # the last stage's weights: the model is finished when they are there
+[ "$FINE_STAGES" -gt 1 ] && last="fine$FINE_STAGES"
 small=(--set sampling.image_width_px=240 --set sampling.image_height_px=150)
 mkdir -p "$out"
 # Every run appends its timings, so a resumed run keeps the earlier runs' (a resumed step takes less).
@@ -69,13 +75,13 @@ another_kind=(--set road.alignment=arc --set road.curve_radius_m=800 --set road.
 timed gen-T3 "$radcam" generate --scenario a9-gantry --out "$out/data/T3" --frames "$TEST_FRAMES" \
   --seed 205 "${another_kind[@]}" "${small[@]}"
 
-if [ ! -f "$out/model/fine.pt" ]; then
+if [ ! -f "$out/model/$last.pt" ]; then
   step "train the cascade: early stopping, at most $EPOCHS epochs per stage"
   resume=()
   [ -f "$out/model/coarse/state.yaml" ] && resume=(--resume)
   timed train "$radcam" train --data "$out/data/train" --val "$out/data/val" --out "$out/model" \
     --epochs "$EPOCHS" --budget-minutes "$BUDGET_MIN" --threads "$THREADS" "${resume[@]}" \
-    --set "freeze_rgb_after_epochs=$FREEZE" |
+    --set "freeze_rgb_after_epochs=$FREEZE" --set "fine_stages=$FINE_STAGES" |
     tee "$out/train-summary.txt"
 fi
 
@@ -87,7 +93,7 @@ for set in T1 T2 T3; do
     [ "$protocol" = temporal ] && label="$set static + temporal"
     rows+=(--report "$label=$report")
     # A report newer than the model is this model's: skip it when resuming (delete it to evaluate again).
-    [ "$report/report.json" -nt "$out/model/fine.pt" ] && continue
+    [ "$report/report.json" -nt "$out/model/$last.pt" ] && continue
     step "evaluate $protocol on $set"
     extra=()
     [ "$protocol" != random ] && extra=(--decalibrations "$DECALS")
@@ -101,8 +107,9 @@ done
   [ "$TRAIN" = perspectives ] && printf ' (%s stations)' "$EPISODES"
   printf '. Training frames %s, test frames %s each, at most %s epochs and %s min ' \
     "$FRAMES" "$TEST_FRAMES" "$EPOCHS" "$BUDGET_MIN"
-  printf '(0: no budget) per stage, the RGB stream frozen after %s epochs of each (0: never), ' \
-    "$FREEZE"
+  printf '(0: no budget) per stage, %s fine stage(s), the RGB stream frozen after %s epochs of ' \
+    "$FINE_STAGES" "$FREEZE"
+  printf 'each (0: never), '
   printf '%s ' "$DECALS"
   printf 'decalibrations (static + temporal: the stage numbers of that row are the static '
   printf 'protocol, the windows its temporal refinement); %s torch threads (0: all); %s cores (%s).\n\n' \
