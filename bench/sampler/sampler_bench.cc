@@ -19,8 +19,20 @@
 namespace fs = std::filesystem;
 
 int main(int argc, char** argv) {
+  const char* usage =
+      "usage: radcam_bench_sampler [FRAMES (300)] [SAMPLES_PER_FRAME (5)] "
+      "[EXISTING_DATASET (none: a fresh a9-gantry dataset of FRAMES frames)]\n";
+  if (argc > 4 || (argc > 1 && argv[1][0] == '-')) {
+    std::fputs(usage, argc > 4 ? stderr : stdout);
+    return argc > 4 ? 2 : 0;
+  }
   const int frames = argc > 1 ? std::atoi(argv[1]) : 300;
   const int per_frame = argc > 2 ? std::atoi(argv[2]) : 5;
+  if (frames < 1 || per_frame < 1) {
+    std::fprintf(stderr, "FRAMES and SAMPLES_PER_FRAME must be positive integers, got %s %s\n%s",
+                 argc > 1 ? argv[1] : "300", argc > 2 ? argv[2] : "5", usage);
+    return 2;
+  }
   fs::path data;
   const fs::path tmp =
       fs::temp_directory_path() / ("radcam_bench_sampler_" + std::to_string(::getpid()));
