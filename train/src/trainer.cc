@@ -910,6 +910,32 @@ std::vector<Item> Residuals(CalibNet& coarse, const RgbSource& rgb, const std::v
   return out;
 }
 
+// A trained stage, fixed while the stages after it train on its residuals. Its RGB features per
+// training frame serve every epoch's residuals (the same predictions as from the images, a full
+// forward pass cheaper).
+struct FixedStage {
+  CalibNet net;
+  RgbSource train, val;
+};
+
+FixedStage LoadFixedStage(const fs::path& weights, const TrainOptions& o,
+                          const std::vector<Frame>& train_frames,
+                          const std::vector<Frame>& val_frames, const Normalisation& norm,
+                          const torch::Device& device) {
+  CalibNet net(o.Network());
+  LoadCheckpoint(net, weights.string());
+  net->to(device);
+  net->eval();
+  net->SetCompute(o.compute);
+  net->FoldBatchNorm();
+  FixedStage f{net,
+               {&train_frames, {}, net->compute().fast_paths},
+               {&val_frames, {}, net->compute().fast_paths}};
+  if (o.redraw_each_epoch && FeaturesFit(train_frames.size(), net->RgbFeatureSize()))
+    f.train.features = RgbFeaturesOf(net, train_frames, norm, device);
+  return f;
+}
+
 // "200" or "33-34": how many validation samples each rank predicts.
 std::string ValidationShare(std::size_t n, int ranks) {
   const std::size_t lo = n / ranks, hi = (n + ranks - 1) / ranks;
@@ -1085,31 +1111,14 @@ std::vector<StageSummary> Train(const TrainRequest& req,
   }
   if (req.stage != Stage::kCoarse) {
     // The stages already trained, fixed from here on: each fine stage trains on the residuals
-    // they leave, recomputed through all of them when the samples are redrawn. Their RGB
-    // features per frame serve every epoch's residuals (the same predictions as from the
-    // images, a full forward pass cheaper).
-    struct FixedStage {
-      CalibNet net;
-      RgbSource train, val;
-    };
+    // they leave, recomputed through all of them when the samples are redrawn.
     std::vector<FixedStage> fixed;
     auto fix = [&](const std::string& name) {
-      CalibNet net(o.Network());
       const fs::path weights = model / (name + ".pt");
       if (!fs::exists(weights))
         throw Error(req.out + ": stage " + StageName(static_cast<int>(fixed.size()) + 1) +
                     " needs a trained " + name + ".pt there");
-      LoadCheckpoint(net, weights.string());
-      net->to(device);
-      net->eval();
-      net->SetCompute(o.compute);
-      net->FoldBatchNorm();
-      FixedStage f{net,
-                   {&train_frames, {}, net->compute().fast_paths},
-                   {&val_frames, {}, net->compute().fast_paths}};
-      if (o.redraw_each_epoch && FeaturesFit(train_frames.size(), net->RgbFeatureSize()))
-        f.train.features = RgbFeaturesOf(net, train_frames, norm, device);
-      fixed.push_back(std::move(f));
+      fixed.push_back(LoadFixedStage(weights, o, train_frames, val_frames, norm, device));
     };
     auto residuals = [&](std::vector<Item> items, bool val) {
       for (FixedStage& f : fixed)
