@@ -387,6 +387,16 @@ void TemporalCurve(const Report& rep, const fs::path& path) {
   WritePng(img, path);
 }
 
+// For a cascade of several fine stages, which of them the "fine" row is after.
+std::string FineStagesNote(int fine_stages) {
+  if (fine_stages < 2) return "";
+  std::string names = "fine";
+  for (int k = 2; k <= fine_stages; ++k)
+    names += (k == fine_stages ? " and fine" : ", fine") + std::to_string(k);
+  return "; the fine row is after the cascade's " + std::to_string(fine_stages) + " fine stages (" +
+         names + ")";
+}
+
 }  // namespace
 
 void WriteReport(const Report& rep, const std::string& folder) {
@@ -421,9 +431,7 @@ void WriteReport(const Report& rep, const std::string& folder) {
      << " frames, " << rep.samples << " samples"
      << (rep.protocol == Protocol::kRandom ? ""
                                            : ", errors per decalibration = mean over its samples")
-     << (rep.fine_stages > 1 ? "; the fine row is after all " + std::to_string(rep.fine_stages) +
-                                   " fine stages of the cascade (fine, fine2, ...)"
-                             : std::string())
+     << FineStagesNote(rep.fine_stages)
      << ".\n\nMean absolute error, degrees:\n\n| stage | tilt | pan | roll | total "
         "|\n|---|---|---|---|---|\n";
   for (EvalStage stage : kEvalStages) {

@@ -73,9 +73,10 @@ class EvalTest : public test::TempDirTest {
   std::string MakeDataset(const std::string& name, int frames, std::uint64_t seed) {
     return test::MakeTinyDataset(dir_ / name, frames, 40, seed);
   }
-  std::string TinyModel(const DecalibrationOptions& decalibration = {}) {
+  std::string TinyModel(const DecalibrationOptions& decalibration = {}, int fine_stages = 1) {
     train::TrainRequest r;
     r.options.sample.decalibration = decalibration;
+    r.options.fine_stages = fine_stages;
     r.train_data = {MakeDataset("train", 8, 1)};
     r.val_data = {MakeDataset("val", 4, 2)};
     r.out = (dir_ / "model").string();
@@ -88,6 +89,21 @@ class EvalTest : public test::TempDirTest {
     return r.out;
   }
 };
+
+// With two fine stages the fine row is the cascade after both, and the report says so.
+TEST_F(EvalTest, ReportNamesTheFineStagesOfTheModel) {
+  const std::string model = TinyModel({}, 2);
+  EvalOptions o;
+  o.threads = 1;
+  const Report r = Evaluate({MakeDataset("test", 4, 3)}, model, o, [](const std::string&) {});
+  EXPECT_EQ(r.fine_stages, 2);
+  WriteReport(r, (dir_ / "report").string());
+  std::ifstream in(dir_ / "report/report.json");
+  EXPECT_EQ(nlohmann::json::parse(in)["fine_stages"], 2);
+  EXPECT_NE(ReadWholeFile((dir_ / "report/report.md").string())
+                .find("the fine row is after the cascade's 2 fine stages (fine and fine2)"),
+            std::string::npos);
+}
 
 TEST_F(EvalTest, RandomProtocolWritesTheWholeReport) {
   const std::string model = TinyModel();

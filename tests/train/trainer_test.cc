@@ -354,7 +354,7 @@ TEST_F(TrainerTest, TrainedModelRunsTheCascadeOnAFrame) {
 // image re-projected with the two-stage estimate.
 TEST_F(TrainerTest, AFineStageAddedOnResumeTrainsAloneAndRunsLast) {
   TrainRequest r = Request(2);
-  Train(r, [](const std::string&) {});
+  const auto first = Train(r, [](const std::string&) {});
   const fs::path model(r.out);
   const std::string coarse_log = ReadWholeFile((model / "coarse/log.csv").string());
   const std::string fine_log = ReadWholeFile((model / "fine/log.csv").string());
@@ -374,6 +374,9 @@ TEST_F(TrainerTest, AFineStageAddedOnResumeTrainsAloneAndRunsLast) {
   const auto summaries = Train(r, [](const std::string&) {});
   ASSERT_EQ(summaries.size(), 3u);
   EXPECT_EQ(summaries[2].stage, "fine2");
+  // The stages trained before report their best error from their logs (4 decimals there).
+  EXPECT_NEAR(summaries[0].best_val_total_deg, first[0].best_val_total_deg, 1e-4);
+  EXPECT_NEAR(summaries[1].best_val_total_deg, first[1].best_val_total_deg, 1e-4);
   EXPECT_EQ(ReadWholeFile((model / "coarse/log.csv").string()), coarse_log);
   EXPECT_EQ(ReadWholeFile((model / "fine/log.csv").string()), fine_log);
   EXPECT_EQ(Column(model / "fine2/log.csv", "epoch"), (std::vector<std::string>{"1", "2"}));

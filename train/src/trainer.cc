@@ -867,6 +867,14 @@ class StageTrainer {
     if (context_.group) context_.group->Barrier("the end of the " + name_ + " stage");
     summary_.epochs_run = state_.epoch;
     summary_.best_epoch = state_.best_epoch;
+    // A resumed stage whose best epoch came before this run: its error is in the log.
+    const auto best_row = static_cast<std::size_t>(state_.best_epoch - 1);
+    if (summary_.best_val_total_deg == 0 && best_row < log_rows_.size()) {
+      std::vector<std::string> fields;
+      std::stringstream row(log_rows_[best_row]);
+      for (std::string f; std::getline(row, f, ',');) fields.push_back(f);
+      if (fields.size() > 6) summary_.best_val_total_deg = std::stod(fields[6]);  // val_total_deg
+    }
     summary_.best_val_loss = state_.best_val_loss;
     summary_.seconds = Elapsed();
     summary_.samples_per_second = training_seconds_ > 0 ? trained_samples_ / training_seconds_ : 0;
