@@ -1,34 +1,40 @@
 #!/usr/bin/env bash
 # bench/accuracy/curves.sh MODEL OUT.svg [FREEZE]: the learning curves of a trained cascade as a
 # picture.
-# One panel per stage (MODEL/coarse/log.csv, MODEL/fine/log.csv): validation mean absolute error
+# One panel per stage (MODEL/coarse/log.csv, MODEL/fine/log.csv, and MODEL/fine2/log.csv ... of a
+# model with fine_stages > 1; their dashed lines are the paper's fine stage): validation mean absolute error
 # of tilt, pan, roll and the total angle against epoch, the paper's T1 figures of that stage as
 # dashed lines, the learning rate under each epoch where it changed, and a grey line after epoch
 # FREEZE where the RGB stream was frozen (freeze_rgb_after_epochs; none when 0 or not given).
 # Plain SVG from the logs, no plotting library.
 set -euo pipefail
 model="$1" svg="$2" freeze="${3:-0}"
+stages=(coarse fine)
 for stage in coarse fine; do
   [ -f "$model/$stage/log.csv" ] || { echo "curves.sh: no $model/$stage/log.csv" >&2; exit 1; }
 done
+for k in 2 3; do [ -f "$model/fine$k/log.csv" ] && stages+=("fine$k"); done
+logs=()
+for stage in "${stages[@]}"; do logs+=("$model/$stage/log.csv"); done
 tmp="$svg.tmp"
-awk -F, -v freeze="$freeze" '
+awk -F, -v freeze="$freeze" -v names="${stages[*]}" '
   FNR == 1 { stage++; next }
   { n[stage]++; e = n[stage]; lr[stage, e] = $8
     for (k = 1; k <= 4; ++k) v[stage, e, k] = $(3 + k)
     if (e > max_e) max_e = e }
   END {
-    W = 900; H = 340; P = 45; top = 5; half = W / 2
+    panels = split(names, stage_name, " ")
+    half = 450; W = half * panels; H = 340; P = 45; top = 5
     split("tilt pan roll total", name, " ")
     split("#1f77b4 #ff7f0e #2ca02c #000000", colour, " ")
     # The paper T1 figures per stage (method.md): coarse 0.46 / 0.81 / 2.43 / 2.78, fine 0.21 / 0.32 / 1.32 / 1.45.
     split("0.46 0.81 2.43 2.78", paper1, " "); split("0.21 0.32 1.32 1.45", paper2, " ")
     printf "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%d\" height=\"%d\" font-family=\"sans-serif\" font-size=\"12\">\n", W, H
     printf "<rect width=\"100%%\" height=\"100%%\" fill=\"white\"/>\n"
-    for (s = 1; s <= 2; ++s) {
+    for (s = 1; s <= panels; ++s) {
       x0 = (s - 1) * half; w = half - P - 10; h = H - P - 20
       printf "<rect x=\"%d\" y=\"20\" width=\"%d\" height=\"%d\" fill=\"none\" stroke=\"black\"/>\n", x0 + P, w, h
-      printf "<text x=\"%d\" y=\"14\">%s stage: validation error, degrees, against epoch (1 .. %d)</text>\n", x0 + P, s == 1 ? "coarse" : "fine", max_e
+      printf "<text x=\"%d\" y=\"14\">%s stage: validation error, degrees, against epoch (1 .. %d)</text>\n", x0 + P, stage_name[s], max_e
       for (t = 0; t <= top; ++t)
         printf "<text x=\"%d\" y=\"%.1f\" text-anchor=\"end\">%d</text>\n", x0 + P - 6, 20 + h - h * t / top + 4, t
       for (k = 1; k <= 4; ++k) {
@@ -58,5 +64,5 @@ awk -F, -v freeze="$freeze" '
     }
     printf "<text x=\"%d\" y=\"%d\" fill=\"grey\">dashed: the paper, T1</text>\n", P + 6, H - P - 6
     printf "</svg>\n"
-  }' "$model/coarse/log.csv" "$model/fine/log.csv" >"$tmp"
+  }' "${logs[@]}" >"$tmp"
 mv "$tmp" "$svg"
