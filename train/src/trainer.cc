@@ -898,12 +898,13 @@ class StageTrainer {
   double trained_samples_ = 0, training_seconds_ = 0, last_epoch_s_ = 0;
 };
 
-// D': each sample corrected by the coarse network, re-projected and relabelled with the residual.
-std::vector<Item> Residuals(CalibNet& coarse, const RgbSource& rgb, const std::vector<Item>& items,
+// D' from D: each sample corrected by a trained stage (the coarse net, or a fine one for the next
+// fine stage), re-projected and relabelled with the residual.
+std::vector<Item> Residuals(CalibNet& stage, const RgbSource& rgb, const std::vector<Item>& items,
                             const Normalisation& n, const SampleOptions& so,
                             const torch::Device& device) {
   const std::vector<Frame>& frames = *rgb.frames;
-  const auto pred = Predict(coarse, rgb, items, n, 64, device);
+  const auto pred = Predict(stage, rgb, items, n, 64, device);
   std::vector<Item> out(items.size());
   for (std::size_t i = 0; i < items.size(); ++i) {
     const Frame& f = frames[items[i].frame];
