@@ -5,7 +5,8 @@
 # model with fine_stages > 1; their dashed lines are the paper's fine stage): validation mean absolute error
 # of tilt, pan, roll and the total angle against epoch, the paper's T1 figures of that stage as
 # dashed lines, the learning rate under each epoch where it changed, and a grey line after epoch
-# FREEZE where the RGB stream was frozen (freeze_rgb_after_epochs; none when 0 or not given).
+# FREEZE where the RGB stream was frozen (freeze_rgb_after_epochs; none when 0 or not given; a
+# list such as 6,6,2 gives each stage its own, the last one serving the stages after it).
 # Plain SVG from the logs, no plotting library.
 set -euo pipefail
 model="$1" svg="$2" freeze="${3:-0}"
@@ -24,6 +25,7 @@ awk -F, -v freeze="$freeze" -v names="${stages[*]}" '
     if (e > max_e) max_e = e }
   END {
     panels = split(names, stage_name, " ")
+    nfz = split(freeze, fz, ",")
     half = 450; W = half * panels; H = 340; P = 45; top = 5
     split("tilt pan roll total", name, " ")
     split("#1f77b4 #ff7f0e #2ca02c #000000", colour, " ")
@@ -53,8 +55,9 @@ awk -F, -v freeze="$freeze" -v names="${stages[*]}" '
       step = max_e > 50 ? 10 : 5
       for (e = step; e <= max_e; e += step)
         printf "<text x=\"%.1f\" y=\"%d\" text-anchor=\"middle\">%d</text>\n", x0 + P + w * e / max_e, 20 + h + 14, e
-      if (freeze > 0 && freeze < n[s]) {
-        x = x0 + P + w * (freeze + 0.5) / max_e
+      f = s <= nfz ? fz[s] : fz[nfz]
+      if (f > 0 && f < n[s]) {
+        x = x0 + P + w * (f + 0.5) / max_e
         printf "<line x1=\"%.1f\" x2=\"%.1f\" y1=\"20\" y2=\"%d\" stroke=\"grey\"/>\n", x, x, 20 + h
         printf "<text x=\"%.1f\" y=\"%d\" fill=\"grey\">RGB frozen</text>\n", x + 4, 20 + h / 4
       }
