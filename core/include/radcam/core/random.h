@@ -24,7 +24,7 @@ enum class Stream : std::uint64_t {
   kTrainSamples = 9,    // the fixed training samples
   kValSamples = 10,     // the validation samples
   kShuffle = 11,        // per epoch
-  kRedraw = 12,         // fresh training decalibrations per epoch (coarse: index 0, fine: 1)
+  kRedraw = 12,         // fresh training decalibrations per epoch (index: the stage, coarse 0)
   // eval
   kEvalSamples = 13,         // random protocol, per frame
   kEvalDecalibrations = 14,  // static and temporal protocols
