@@ -49,6 +49,23 @@ class TrainerTest : public test::TempDirTest {
     for (std::size_t r = 0; r < t.rows(); ++r) out.push_back(t.Text(r, t.Column(name)));
     return out;
   }
+  // The first frame of `dataset` and its true extrinsic decalibrated by `angles` (degrees).
+  struct FrameInput {
+    cv::Mat image;
+    CameraModel camera;
+    std::vector<Eigen::Vector3d> points;
+    Eigen::Isometry3d H;
+  };
+  static FrameInput DecalibratedFirstFrame(const std::string& dataset, const TiltPanRoll& angles) {
+    const Dataset d = Dataset::Open(dataset);
+    const FrameEntry& f = d.frames()[0];
+    FrameInput in{d.ReadImage(f), d.rig(0).camera.Model(), {}, {}};
+    for (const auto& p : d.ReadRadar(f)) in.points.push_back(p.position_m);
+    Decalibration dec;
+    dec.angles = angles;
+    in.H = Decalibrate(dec, Eigen::Isometry3d(d.rig(0).T_camera_radar));
+    return in;
+  }
   static std::string ErrorOf(const TrainRequest& r) {
     try {
       Train(r, [](const std::string&) {});
@@ -358,15 +375,7 @@ TEST_F(TrainerTest, AFineStageAddedOnResumeTrainsAloneAndRunsLast) {
   const fs::path model(r.out);
   const std::string coarse_log = ReadWholeFile((model / "coarse/log.csv").string());
   const std::string fine_log = ReadWholeFile((model / "fine/log.csv").string());
-  const Dataset d = Dataset::Open(r.val_data.front());
-  const FrameEntry& f = d.frames()[0];
-  std::vector<Eigen::Vector3d> points;
-  for (const auto& p : d.ReadRadar(f)) points.push_back(p.position_m);
-  const CameraModel camera = d.rig(0).camera.Model();
-  Decalibration dec;
-  dec.angles = {3, -4, 2};
-  const Eigen::Isometry3d H = Decalibrate(dec, Eigen::Isometry3d(d.rig(0).T_camera_radar));
-  const cv::Mat image = d.ReadImage(f);
+  const auto [image, camera, points, H] = DecalibratedFirstFrame(r.val_data.front(), {3, -4, 2});
   const auto two = CascadeModel::Load(r.out, 1).Run(image, camera, H, points);
 
   r.resume = true;
@@ -420,15 +429,7 @@ TEST_F(TrainerTest, SavedModelPredictsTheSameOnEveryComputePath) {
   TrainRequest r = Request(1);
 
   Train(r, [](const std::string&) {});
-  const Dataset d = Dataset::Open(r.val_data.front());
-  const FrameEntry& f = d.frames()[0];
-  std::vector<Eigen::Vector3d> points;
-  for (const auto& p : d.ReadRadar(f)) points.push_back(p.position_m);
-  const CameraModel camera = d.rig(0).camera.Model();
-  Decalibration dec;
-  dec.angles = {4, -3, 2};
-  const Eigen::Isometry3d H = Decalibrate(dec, Eigen::Isometry3d(d.rig(0).T_camera_radar));
-  const cv::Mat image = d.ReadImage(f);
+  const auto [image, camera, points, H] = DecalibratedFirstFrame(r.val_data.front(), {4, -3, 2});
   const auto reference = CascadeModel::Load(r.out, 1, ComputeOptions{false, Precision::kFloat32})
                              .Run(image, camera, H, points);
   const auto fast = CascadeModel::Load(r.out, 1).Run(image, camera, H, points);
