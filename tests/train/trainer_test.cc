@@ -110,6 +110,7 @@ TEST_F(TrainerTest, ADivergedEpochGoesBackToTheBestWeights) {
   // default rate the tiny set's validation loss can fall 8 epochs in a row).
   r.options.learning_rate = 0.02;
   r.options.divergence_factor = 1.0000001;
+  r.options.training_divergence_factor = 0;  // the training-loss guard has its own test
   r.stage = Stage::kCoarse;
   std::vector<std::string> lines;
   Train(r, [&](const std::string& l) { lines.push_back(l); });
@@ -146,6 +147,7 @@ TEST_F(TrainerTest, ADivergedEpochGoesBackToTheBestWeights) {
   off.out = (dir_ / "off").string();
   off.stage = Stage::kCoarse;
   off.options.divergence_factor = 0;
+  off.options.training_divergence_factor = 0;
   Train(off, [](const std::string&) {});
   EXPECT_EQ(Column(fs::path(off.out) / "coarse" / "log.csv", "lr")[diverged], "0.02");
   // A run stopped after that epoch with the guard off goes back when resumed with it on.
@@ -166,6 +168,50 @@ TEST_F(TrainerTest, ADivergedEpochGoesBackToTheBestWeights) {
   r.options.divergence_factor = 0.5;
   EXPECT_FALSE(r.options.IsValid(&why));
   EXPECT_EQ(why, "train.divergence_factor must be 0 (off) or > 1, got 0.5");
+}
+
+// The training-loss guard: an epoch whose training loss rose above the lowest before it while the
+// validation loss did not improve goes back too, with the validation guard off; earlier epochs,
+// including any whose training loss rose while the validation improved, are left alone.
+TEST_F(TrainerTest, ATrainingLossSpikeGoesBackWhereTheValidationDidNotImprove) {
+  TrainRequest off = Request(8);
+  off.options.learning_rate = 0.02;  // as above: a bumpy training loss on any CPU
+  off.options.divergence_factor = 0;
+  off.options.training_divergence_factor = 0;
+  off.stage = Stage::kCoarse;
+  Train(off, [](const std::string&) {});
+  const fs::path off_log = fs::path(off.out) / "coarse" / "log.csv";
+  const auto train = Column(off_log, "train_loss"), val = Column(off_log, "val_loss");
+  double lowest = std::stod(train[0]), best = std::stod(val[0]);
+  int diverged = -1;
+  for (std::size_t e = 1; e < train.size() && diverged < 0; ++e) {
+    if (std::stod(train[e]) > 1.0000001 * lowest && std::stod(val[e]) >= best)
+      diverged = static_cast<int>(e);
+    lowest = std::min(lowest, std::stod(train[e]));
+    best = std::min(best, std::stod(val[e]));
+  }
+  ASSERT_GE(diverged, 1) << "no epoch's training loss rose without a better validation";
+
+  TrainRequest r = off;
+  r.out = (dir_ / "guarded").string();
+  r.options.training_divergence_factor = 1.0000001;
+  std::vector<std::string> lines;
+  Train(r, [&](const std::string& l) { lines.push_back(l); });
+  const fs::path log = fs::path(r.out) / "coarse" / "log.csv";
+  const auto lr = Column(log, "lr");
+  for (int e = 0; e < diverged; ++e) EXPECT_EQ(lr[e], "0.02") << "epoch " << e + 1;
+  EXPECT_DOUBLE_EQ(std::stod(lr[diverged]), 0.02 * 0.2);
+  EXPECT_EQ(Column(log, "train_loss")[diverged], train[diverged]);  // the same epoch, then back
+  bool said = false;
+  for (const auto& l : lines) {
+    said |= l.rfind("coarse: epoch " + std::to_string(diverged + 1) + " diverged (training loss",
+                    0) == 0;
+  }
+  EXPECT_TRUE(said);
+  std::string why;
+  r.options.training_divergence_factor = 0.9;
+  EXPECT_FALSE(r.options.IsValid(&why));
+  EXPECT_EQ(why, "train.training_divergence_factor must be 0 (off) or > 1, got 0.9");
 }
 
 TEST_F(TrainerTest, ResumedRunContinuesAtTheNextEpoch) {

@@ -265,6 +265,9 @@ struct EpochState {
   int best_epoch = 0;
   int bad_for_lr = 0, bad_for_stop = 0;
   double lr = 0;
+  // The lowest training loss of the epochs before the last one; not saved: a resumed run derives
+  // it from the log, which older model folders have too.
+  double lowest_train_loss = 1e300;
   template <class A>
   void Serialize(A* a) {
     a->Visit("epoch", &epoch);
@@ -637,16 +640,37 @@ struct EpochResult {
   }
 };
 
-bool Diverged(const TrainOptions& o, const EpochState& s, double val_loss) {
-  return o.divergence_factor > 0 && s.best_epoch > 0 &&
-         val_loss > o.divergence_factor * s.best_val_loss;
+// Why the epoch just trained is a divergence, or "" where it is not: its validation loss exceeds
+// divergence_factor times the best, or its training loss training_divergence_factor times the
+// lowest of the epochs before it while the validation did not improve. The second catches a spike
+// inside the epoch that Adam climbed back from only part of the way before the validation (the
+// perspectives fine stage: training 0.027 -> 0.93, validation 1.4x the best); an epoch that
+// improved the validation is never taken back.
+std::string Divergence(const TrainOptions& o, const EpochState& s, double val_loss,
+                       double train_loss) {
+  if (s.best_epoch == 0) return "";
+  char why[160];
+  if (o.divergence_factor > 0 && val_loss > o.divergence_factor * s.best_val_loss) {
+    std::snprintf(why, sizeof(why), "validation loss %.4f > %g x the best, %.4f at epoch %d",
+                  val_loss, o.divergence_factor, s.best_val_loss, s.best_epoch);
+    return why;
+  }
+  if (o.training_divergence_factor > 0 &&
+      train_loss > o.training_divergence_factor * s.lowest_train_loss &&
+      val_loss >= s.best_val_loss) {
+    std::snprintf(why, sizeof(why),
+                  "training loss %.4f > %g x the lowest before it, %.4f; validation not improved",
+                  train_loss, o.training_divergence_factor, s.lowest_train_loss);
+    return why;
+  }
+  return "";
 }
 
 // After a divergence: the best epoch's weights and optimiser state (a fresh optimiser where a
 // checkpoint before best_optimizer.pt existed has none), the learning rate reduced. Returns the
 // log line.
 std::string RollBack(CalibNet& net, torch::optim::Adam& adam, const fs::path& dir,
-                     const StageContext& c, double val_loss, EpochState* state) {
+                     const StageContext& c, const std::string& why, EpochState* state) {
   LoadCheckpoint(net, (dir / "best.pt").string());
   net->to(c.device);
   net->SetCompute(c.o.compute);
@@ -659,12 +683,10 @@ std::string RollBack(CalibNet& net, torch::optim::Adam& adam, const fs::path& di
   state->lr *= c.o.lr_factor;
   state->bad_for_lr = 0;
   SetLearningRate(adam, state->lr);
-  char line[300];
+  char line[400];
   std::snprintf(line, sizeof(line),
-                "epoch %d diverged (validation loss %.4f > %g x the best, %.4f at epoch %d): back "
-                "to epoch %d's weights and %s, learning rate %.2g",
-                state->epoch, val_loss, c.o.divergence_factor, state->best_val_loss,
-                state->best_epoch, state->best_epoch,
+                "epoch %d diverged (%s): back to epoch %d's weights and %s, learning rate %.2g",
+                state->epoch, why.c_str(), state->best_epoch,
                 have_optimizer ? "optimiser state" : "a fresh optimiser", state->lr);
   return line;
 }
@@ -682,9 +704,17 @@ std::vector<std::string> ResumeStage(CalibNet& net, torch::optim::Adam& adam, co
   net->SetCompute(c.o.compute);
   std::vector<std::string> rows = CompletedLogRows(dir / "log.csv", state->epoch);
   log("resuming after epoch " + std::to_string(state->epoch));
+  if (rows.empty()) return rows;
   const CsvTable t = CsvTable::Read((dir / "log.csv").string());
-  const double last_val_loss = rows.empty() ? 0 : t.Number(rows.size() - 1, t.Column("val_loss"));
-  if (Diverged(c.o, *state, last_val_loss)) log(RollBack(net, adam, dir, c, last_val_loss, state));
+  const std::size_t last = rows.size() - 1;
+  for (std::size_t r = 0; r < last; ++r)
+    state->lowest_train_loss =
+        std::min(state->lowest_train_loss, t.Number(r, t.Column("train_loss")));
+  const std::string why = Divergence(c.o, *state, t.Number(last, t.Column("val_loss")),
+                                     t.Number(last, t.Column("train_loss")));
+  state->lowest_train_loss =
+      std::min(state->lowest_train_loss, t.Number(last, t.Column("train_loss")));
+  if (!why.empty()) log(RollBack(net, adam, dir, c, why, state));
   return rows;
 }
 
@@ -823,9 +853,11 @@ class StageTrainer {
     last_epoch_s_ = seconds;
     state_.epoch = epoch;
     std::string rolled_back;
-    if (Diverged(o_, state_, v.loss)) {
+    const std::string why = Divergence(o_, state_, v.loss, train_loss);
+    state_.lowest_train_loss = std::min(state_.lowest_train_loss, train_loss);
+    if (!why.empty()) {
       ++state_.bad_for_stop;
-      rolled_back = RollBack(net_, *adam_, dir_, context_, v.loss, &state_);
+      rolled_back = RollBack(net_, *adam_, dir_, context_, why, &state_);
     } else if (UpdateSchedule(o_, v.loss, epoch, &state_, *adam_)) {
       if (context_.writer()) {
         SaveAtomically(net_, dir_ / "best.pt");
@@ -978,6 +1010,10 @@ void TrainOptions::Validate(const Validator& v) const {
   if (!(divergence_factor == 0 || divergence_factor > 1) || !std::isfinite(divergence_factor))
     return v.Fail("divergence_factor",
                   " must be 0 (off) or > 1, got " + FormatNumber(divergence_factor));
+  if (!(training_divergence_factor == 0 || training_divergence_factor > 1) ||
+      !std::isfinite(training_divergence_factor))
+    return v.Fail("training_divergence_factor",
+                  " must be 0 (off) or > 1, got " + FormatNumber(training_divergence_factor));
   if (!(geodesic_alpha >= 0))
     return v.Fail("geodesic_alpha", " must be >= 0, got " + FormatNumber(geodesic_alpha));
   if (loss_axis_weights.size() != 3)

@@ -40,6 +40,10 @@ struct TrainOptions {
   // best epoch's weights and optimiser state and reduces the learning rate by lr_factor. 0: off
   // (the paper). A departure from the paper, a safety net for long runs (docs/training.md).
   double divergence_factor = 2.0;
+  // So is an epoch whose training loss exceeds this many times the lowest of the epochs before it
+  // while the validation loss did not improve: a spike Adam climbed back from only part of the way
+  // before the validation. 0: off (the paper); a departure from it as above.
+  double training_divergence_factor = 2.0;
   LossFunction loss = LossFunction::kEuclidean;
   double geodesic_alpha = 0.005;
   // Weights of the tilt, pan and roll errors in the Euclidean loss (see EuclideanLoss); the
@@ -87,6 +91,7 @@ struct TrainOptions {
     a->Visit("lr_patience_epochs", &lr_patience_epochs);
     a->Visit("early_stop_epochs", &early_stop_epochs);
     a->Visit("divergence_factor", &divergence_factor);
+    a->Visit("training_divergence_factor", &training_divergence_factor);
     a->Visit("loss", &loss);
     a->Visit("geodesic_alpha", &geodesic_alpha);
     a->Visit("loss_axis_weights", &loss_axis_weights);
