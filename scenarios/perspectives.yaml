@@ -24,12 +24,14 @@ station:
   view: forward
   gantry_height_m: {uniform: [6.5, 9.5]}
   camera:
-    focal_length_mm: {choice: [16, 25, 35]}
+    # The paper's 25 mm, and the lenses of the real site's public calibrations: 16 mm pitched
+    # 12.7 deg, 50 mm pitched 3.4 deg (docs/scenario.md).
+    focal_length_mm: {choice: [16, 25, 35, 50]}
     pose:
       lateral_m: {uniform: [-6, -2]}
       height_m: {uniform: [0.5, 1.5]}
       yaw_deg: {normal: [0, 3], min: -8, max: 8}
-      pitch_deg: {uniform: [3, 10]}
+      pitch_deg: {uniform: [3, 13]}
       roll_deg: {normal: [0, 0.8], min: -3, max: 3}
   radar:
     pose:

@@ -15,8 +15,8 @@
 # threads, 0: the cores other work leaves idle), FREEZE (freeze_rgb_after_epochs, 0: end to end
 # as the paper; N: the RGB stream trains N epochs per stage, then its features are cached and
 # the remaining epochs run ~10x faster, docs/training.md), TRAIN (the training scenario,
-# a9-gantry: the paper's one station; perspectives: EPISODES randomised stations, 48, the frames
-# split between them, 38,400 by default since they keep ~78 % of their frames).
+# a9-gantry: the paper's one station; perspectives: EPISODES randomised stations, 400, the frames
+# split between them, 44,000 by default since they keep ~70 % of their frames).
 # FINE_STAGES (fine_stages, 1: the paper's coarse + fine; 2 adds fine2, trained on the fine
 # stage's residuals; raised on a finished model folder, only the new stage trains: copy the
 # model folder to another OUT and link its data/ to keep the two-stage model beside it).
@@ -27,10 +27,10 @@
 # Every step resumes, so an interrupted run continues when started again.
 set -euo pipefail
 radcam="$(realpath "${1:-build/radcam}")"
-TRAIN="${TRAIN:-a9-gantry}" EPISODES="${EPISODES:-48}"
+TRAIN="${TRAIN:-a9-gantry}" EPISODES="${EPISODES:-400}"
 case "$TRAIN" in
   a9-gantry) default_out=out/bench/accuracy default_frames=30000 ;;
-  perspectives) default_out=out/bench/accuracy-perspectives default_frames=38400 ;;
+  perspectives) default_out=out/bench/accuracy-stations default_frames=44000 ;;
   *) echo "bench/accuracy: TRAIN=$TRAIN: expected a9-gantry or perspectives" >&2; exit 2 ;;
 esac
 out="$(realpath -m "${2:-$default_out}")"
