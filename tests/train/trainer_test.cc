@@ -172,7 +172,8 @@ TEST_F(TrainerTest, ADivergedEpochGoesBackToTheBestWeights) {
 
 // The training-loss guard: an epoch whose training loss rose above the lowest before it while the
 // validation loss did not improve goes back too, with the validation guard off; earlier epochs,
-// including any whose training loss rose while the validation improved, are left alone.
+// including any whose training loss rose while the validation improved, are left alone; a
+// resumed run applies it to the epoch it stopped after.
 TEST_F(TrainerTest, ATrainingLossSpikeGoesBackWhereTheValidationDidNotImprove) {
   TrainRequest off = Request(8);
   off.options.learning_rate = 0.02;  // as above: a bumpy training loss on any CPU
@@ -208,6 +209,22 @@ TEST_F(TrainerTest, ATrainingLossSpikeGoesBackWhereTheValidationDidNotImprove) {
                     0) == 0;
   }
   EXPECT_TRUE(said);
+  // A run stopped right after that epoch with the guard off goes back when resumed with it on:
+  // the lowest training loss before it comes from the log.
+  TrainRequest later = off;
+  later.out = (dir_ / "later").string();
+  later.options.epochs = diverged + 1;
+  Train(later, [](const std::string&) {});
+  later.options.epochs = diverged + 2;
+  later.options.training_divergence_factor = 1.0000001;
+  later.resume = true;
+  bool went_back = false;
+  Train(later, [&](const std::string& l) {
+    went_back |=
+        l.rfind("coarse: epoch " + std::to_string(diverged + 1) + " diverged (training loss", 0) ==
+        0;
+  });
+  EXPECT_TRUE(went_back);
   std::string why;
   r.options.training_divergence_factor = 0.9;
   EXPECT_FALSE(r.options.IsValid(&why));
