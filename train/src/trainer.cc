@@ -386,11 +386,17 @@ double PhysicalMemoryBytes() {
   return static_cast<double>(sysconf(_SC_PHYS_PAGES)) * static_cast<double>(sysconf(_SC_PAGE_SIZE));
 }
 
-// Whether caching `frames` RGB features (floats per frame) stays within a quarter of the
-// machine's memory.
-bool FeaturesFit(std::size_t frames, std::int64_t floats_per_frame) {
-  return static_cast<double>(frames) * floats_per_frame * sizeof(float) <=
-         0.25 * PhysicalMemoryBytes();
+// The bytes of one frame's cached RGB features: they keep the stream's output type, bf16 under
+// the fast paths' bf16 autocast, fp32 otherwise.
+double FeatureBytesPerFrame(const CalibNet& net) {
+  const bool bf16 = net->compute().fast_paths && net->compute().precision == Precision::kBFloat16;
+  return static_cast<double>(net->RgbFeatureSize()) * (bf16 ? 2 : 4);
+}
+
+// Whether caching the RGB features of `frames` frames stays within a quarter of the machine's
+// memory.
+bool FeaturesFit(std::size_t frames, const CalibNet& net) {
+  return static_cast<double>(frames) * FeatureBytesPerFrame(net) <= 0.25 * PhysicalMemoryBytes();
 }
 
 template <class T>
@@ -491,9 +497,9 @@ std::vector<int> ShuffledOrder(std::size_t n, std::uint64_t seed, int epoch) {
 }
 
 void CheckFeaturesFit(std::size_t frames, const CalibNet& net) {
-  if (FeaturesFit(frames, net->RgbFeatureSize())) return;
+  if (FeaturesFit(frames, net)) return;
   throw Error("train.freeze_rgb_after_epochs: the RGB features of " + std::to_string(frames) +
-              " frames need " + FormatNumber(frames * net->RgbFeatureSize() * 4e-9) +
+              " frames need " + FormatNumber(frames * FeatureBytesPerFrame(net) * 1e-9) +
               " GB, more than a quarter of this machine's " +
               FormatNumber(PhysicalMemoryBytes() / 1e9) + " GB; train end to end (0)");
 }
@@ -972,7 +978,7 @@ FixedStage LoadFixedStage(const fs::path& weights, const TrainOptions& o,
   FixedStage f{net,
                {&train_frames, {}, net->compute().fast_paths},
                {&val_frames, {}, net->compute().fast_paths}};
-  if (o.redraw_each_epoch && FeaturesFit(train_frames.size(), net->RgbFeatureSize()))
+  if (o.redraw_each_epoch && FeaturesFit(train_frames.size(), net))
     f.train.features = RgbFeaturesOf(net, train_frames, norm, device);
   return f;
 }
