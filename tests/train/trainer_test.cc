@@ -141,6 +141,14 @@ TEST_F(TrainerTest, ADivergedEpochGoesBackToTheBestWeights) {
   LoadCheckpoint(b, (fs::path(stop.out) / "coarse" / "best.pt").string());
   for (std::size_t i = 0; i < a->parameters().size(); ++i)
     EXPECT_TRUE(torch::equal(a->parameters()[i], b->parameters()[i])) << i;
+  // Resumed, it does not take that epoch back a second time (nor cut the rate again).
+  stop.options.epochs = diverged + 2;
+  stop.resume = true;
+  bool again = false;
+  Train(stop, [&](const std::string& l) {
+    again |= l.rfind("coarse: epoch " + std::to_string(diverged + 1) + " diverged", 0) == 0;
+  });
+  EXPECT_FALSE(again);
   // Off, the same run keeps its full learning rate through that epoch.
   TrainRequest off = Request(8);
   off.options.learning_rate = r.options.learning_rate;

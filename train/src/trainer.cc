@@ -265,6 +265,9 @@ struct EpochState {
   int best_epoch = 0;
   int bad_for_lr = 0, bad_for_stop = 0;
   double lr = 0;
+  // Whether the divergence guard took the last epoch back, so that a resumed run does not take
+  // it back (and cut the learning rate) a second time.
+  bool last_epoch_taken_back = false;
   // The lowest training loss of the epochs before the last one; not saved: a resumed run derives
   // it from the log, which older model folders have too.
   double lowest_train_loss = 1e300;
@@ -276,6 +279,7 @@ struct EpochState {
     a->Visit("bad_for_lr", &bad_for_lr);
     a->Visit("bad_for_stop", &bad_for_stop);
     a->Visit("lr", &lr);
+    a->Visit("last_epoch_taken_back", &last_epoch_taken_back);
   }
 };
 
@@ -698,8 +702,8 @@ std::string RollBack(CalibNet& net, torch::optim::Adam& adam, const fs::path& di
 }
 
 // Resuming: the state, weights and optimiser of the last completed epoch, and the log rows up
-// to it; a run stopped after a divergence it did not yet take back (or before the guard) goes
-// back to its best epoch now.
+// to it; a run stopped after a divergence it did not take back (the guard off, or a model folder
+// from before it) goes back to its best epoch now.
 std::vector<std::string> ResumeStage(CalibNet& net, torch::optim::Adam& adam, const fs::path& dir,
                                      const StageContext& c, EpochState* state,
                                      const std::function<void(const std::string&)>& log) {
@@ -720,7 +724,10 @@ std::vector<std::string> ResumeStage(CalibNet& net, torch::optim::Adam& adam, co
                                      t.Number(last, t.Column("train_loss")));
   state->lowest_train_loss =
       std::min(state->lowest_train_loss, t.Number(last, t.Column("train_loss")));
-  if (!why.empty()) log(RollBack(net, adam, dir, c, why, state));
+  if (!why.empty() && !state->last_epoch_taken_back) {
+    log(RollBack(net, adam, dir, c, why, state));
+    state->last_epoch_taken_back = true;
+  }
   return rows;
 }
 
@@ -861,6 +868,7 @@ class StageTrainer {
     std::string rolled_back;
     const std::string why = Divergence(o_, state_, v.loss, train_loss);
     state_.lowest_train_loss = std::min(state_.lowest_train_loss, train_loss);
+    state_.last_epoch_taken_back = !why.empty();
     if (!why.empty()) {
       ++state_.bad_for_stop;
       rolled_back = RollBack(net_, *adam_, dir_, context_, why, &state_);
