@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <functional>
 
 #include <gtest/gtest.h>
 
@@ -66,6 +67,34 @@ class TrainerTest : public test::TempDirTest {
     in.H = Decalibrate(dec, Eigen::Isometry3d(d.rig(0).T_camera_radar));
     return in;
   }
+  // The progress lines of training `r`.
+  static std::vector<std::string> TrainLines(const TrainRequest& r) {
+    std::vector<std::string> lines;
+    Train(r, [&](const std::string& l) { lines.push_back(l); });
+    return lines;
+  }
+  // Whether a line says the divergence guard took (0-based) `epoch` back; `why` starts its reason.
+  static bool SaysDiverged(const std::vector<std::string>& lines, int epoch,
+                           const std::string& why = "") {
+    const std::string said = "coarse: epoch " + std::to_string(epoch + 1) + " diverged" +
+                             (why.empty() ? "" : " (" + why);
+    for (const auto& l : lines)
+      if (l.rfind(said, 0) == 0) return true;
+    return false;
+  }
+  // `r` (at `out`) trained for `epochs` epochs, then resumed for one more with `change` applied to
+  // its options: the resumed run's lines.
+  static std::vector<std::string> StoppedThenResumed(
+      TrainRequest r, const fs::path& out, int epochs,
+      const std::function<void(TrainOptions*)>& change) {
+    r.out = out.string();
+    r.options.epochs = epochs;
+    Train(r, [](const std::string&) {});
+    r.options.epochs = epochs + 1;
+    change(&r.options);
+    r.resume = true;
+    return TrainLines(r);
+  }
   static std::string ErrorOf(const TrainRequest& r) {
     try {
       Train(r, [](const std::string&) {});
@@ -112,8 +141,7 @@ TEST_F(TrainerTest, ADivergedEpochGoesBackToTheBestWeights) {
   r.options.divergence_factor = 1.0000001;
   r.options.training_divergence_factor = 0;  // the training-loss guard has its own test
   r.stage = Stage::kCoarse;
-  std::vector<std::string> lines;
-  Train(r, [&](const std::string& l) { lines.push_back(l); });
+  const std::vector<std::string> lines = TrainLines(r);
   const fs::path dir = fs::path(r.out) / "coarse";
   const auto loss = Column(dir / "log.csv", "val_loss"), lr = Column(dir / "log.csv", "lr");
   // The first epoch after the first improvement that was not one.
@@ -125,10 +153,7 @@ TEST_F(TrainerTest, ADivergedEpochGoesBackToTheBestWeights) {
   }
   ASSERT_GE(diverged, 1) << "no epoch was worse than the best: the test needs one";
   EXPECT_DOUBLE_EQ(std::stod(lr[diverged]), 0.02 * 0.2);  // reduced at once
-  bool said = false;
-  for (const auto& l : lines)
-    said |= l.rfind("coarse: epoch " + std::to_string(diverged + 1) + " diverged", 0) == 0;
-  EXPECT_TRUE(said);
+  EXPECT_TRUE(SaysDiverged(lines, diverged));
   EXPECT_TRUE(fs::exists(dir / "best_optimizer.pt"));
   // The same run stopped right after that epoch (training is reproducible on one thread) ends
   // with the best epoch's weights in last.pt.
@@ -144,11 +169,7 @@ TEST_F(TrainerTest, ADivergedEpochGoesBackToTheBestWeights) {
   // Resumed, it does not take that epoch back a second time (nor cut the rate again).
   stop.options.epochs = diverged + 2;
   stop.resume = true;
-  bool again = false;
-  Train(stop, [&](const std::string& l) {
-    again |= l.rfind("coarse: epoch " + std::to_string(diverged + 1) + " diverged", 0) == 0;
-  });
-  EXPECT_FALSE(again);
+  EXPECT_FALSE(SaysDiverged(TrainLines(stop), diverged));
   // Off, the same run keeps its full learning rate through that epoch.
   TrainRequest off = Request(8);
   off.options.learning_rate = r.options.learning_rate;
@@ -159,19 +180,10 @@ TEST_F(TrainerTest, ADivergedEpochGoesBackToTheBestWeights) {
   Train(off, [](const std::string&) {});
   EXPECT_EQ(Column(fs::path(off.out) / "coarse" / "log.csv", "lr")[diverged], "0.02");
   // A run stopped after that epoch with the guard off goes back when resumed with it on.
-  TrainRequest later = off;
-  later.out = (dir_ / "later").string();
-  later.options.epochs = diverged + 1;
-  Train(later, [](const std::string&) {});
-  later.options.epochs = diverged + 2;
-  later.options.divergence_factor = 1.0000001;
-  later.resume = true;
-  std::vector<std::string> resumed;
-  Train(later, [&](const std::string& l) { resumed.push_back(l); });
-  bool went_back = false;
-  for (const auto& l : resumed)
-    went_back |= l.rfind("coarse: epoch " + std::to_string(diverged + 1) + " diverged", 0) == 0;
-  EXPECT_TRUE(went_back);
+  EXPECT_TRUE(
+      SaysDiverged(StoppedThenResumed(off, dir_ / "later", diverged + 1,
+                                      [](TrainOptions* o) { o->divergence_factor = 1.0000001; }),
+                   diverged));
   std::string why;
   r.options.divergence_factor = 0.5;
   EXPECT_FALSE(r.options.IsValid(&why));
@@ -204,35 +216,19 @@ TEST_F(TrainerTest, ATrainingLossSpikeGoesBackWhereTheValidationDidNotImprove) {
   TrainRequest r = off;
   r.out = (dir_ / "guarded").string();
   r.options.training_divergence_factor = 1.0000001;
-  std::vector<std::string> lines;
-  Train(r, [&](const std::string& l) { lines.push_back(l); });
+  const std::vector<std::string> lines = TrainLines(r);
   const fs::path log = fs::path(r.out) / "coarse" / "log.csv";
   const auto lr = Column(log, "lr");
   for (int e = 0; e < diverged; ++e) EXPECT_EQ(lr[e], "0.02") << "epoch " << e + 1;
   EXPECT_DOUBLE_EQ(std::stod(lr[diverged]), 0.02 * 0.2);
   EXPECT_EQ(Column(log, "train_loss")[diverged], train[diverged]);  // the same epoch, then back
-  bool said = false;
-  for (const auto& l : lines) {
-    said |= l.rfind("coarse: epoch " + std::to_string(diverged + 1) + " diverged (training loss",
-                    0) == 0;
-  }
-  EXPECT_TRUE(said);
+  EXPECT_TRUE(SaysDiverged(lines, diverged, "training loss"));
   // A run stopped right after that epoch with the guard off goes back when resumed with it on:
   // the lowest training loss before it comes from the log.
-  TrainRequest later = off;
-  later.out = (dir_ / "later").string();
-  later.options.epochs = diverged + 1;
-  Train(later, [](const std::string&) {});
-  later.options.epochs = diverged + 2;
-  later.options.training_divergence_factor = 1.0000001;
-  later.resume = true;
-  bool went_back = false;
-  Train(later, [&](const std::string& l) {
-    went_back |=
-        l.rfind("coarse: epoch " + std::to_string(diverged + 1) + " diverged (training loss", 0) ==
-        0;
-  });
-  EXPECT_TRUE(went_back);
+  EXPECT_TRUE(SaysDiverged(
+      StoppedThenResumed(off, dir_ / "later", diverged + 1,
+                         [](TrainOptions* o) { o->training_divergence_factor = 1.0000001; }),
+      diverged, "training loss"));
   std::string why;
   r.options.training_divergence_factor = 0.9;
   EXPECT_FALSE(r.options.IsValid(&why));
