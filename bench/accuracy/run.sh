@@ -20,6 +20,10 @@
 # FINE_STAGES (fine_stages, 1: the paper's coarse + fine; 2 adds fine2, trained on the fine
 # stage's residuals; raised on a finished model folder, only the new stage trains: copy the
 # model folder to another OUT and link its data/ to keep the two-stage model beside it).
+# TRAIN_SET (overrides for the training and validation scenario, 'key=value' pairs separated by
+# ';', e.g. 'station.camera.focal_length_mm={choice: [16, 25, 35]};station.camera.pose.pitch_deg={uniform: [3, 10]}'
+# for the perspectives ranges before commit 0757e3e; a dataset generated under other overrides is
+# refused by its fingerprint, so give each its own OUT).
 # T3 is a station of another kind than a9-gantry, which no training set contains: a 6-lane
 # motorway in an 800 m left-hand curve, a 16 mm lens on a lower gantry, a steeper view (9.5 deg).
 # The temporal protocol applies each decalibration to every test sample, so its stage numbers are
@@ -40,6 +44,9 @@ FINE_STAGES="${FINE_STAGES:-1}"
 last=fine  # the last stage's weights: the model is finished when they are there
 [ "$FINE_STAGES" -gt 1 ] && last="fine$FINE_STAGES"
 small=(--set sampling.image_width_px=240 --set sampling.image_height_px=150)
+train_set=()
+IFS=';' read -r -a pairs <<<"${TRAIN_SET:-}"
+for pair in "${pairs[@]}"; do if [ -n "$pair" ]; then train_set+=(--set "$pair"); fi; done
 mkdir -p "$out"
 # Every run appends its timings, so a resumed run keeps the earlier runs' (a resumed step takes less).
 echo "run-started $(date -u +%F_%H:%M_UTC)" >>"$out/timings.txt"
@@ -54,15 +61,15 @@ timed() {  # timed NAME CMD...: runs CMD, appends "NAME seconds" to OUT/timings.
 step "generate train ($FRAMES frames of $TRAIN), val, T1, T2, T3 ($TEST_FRAMES each)"
 if [ "$TRAIN" = a9-gantry ]; then
   timed gen-train "$radcam" generate --scenario a9-gantry --out "$out/data/train" \
-    --frames "$FRAMES" --seed 201 "${small[@]}"
+    --frames "$FRAMES" --seed 201 "${train_set[@]}" "${small[@]}"
   timed gen-val "$radcam" generate --scenario a9-gantry --out "$out/data/val" --frames 1000 \
-    --seed 202 "${small[@]}"
+    --seed 202 "${train_set[@]}" "${small[@]}"
 else
   timed gen-train "$radcam" generate --scenario perspectives --out "$out/data/train" \
-    --frames $((FRAMES / EPISODES)) --seed 211 --set "sampling.episodes=$EPISODES" "${small[@]}"
+    --frames $((FRAMES / EPISODES)) --seed 211 --set "sampling.episodes=$EPISODES" "${train_set[@]}" "${small[@]}"
   # 20 validation stations of 65 frames: ~1,000 samples, as the one-station run's validation.
   timed gen-val "$radcam" generate --scenario perspectives --out "$out/data/val" --frames 65 \
-    --seed 212 --set sampling.episodes=20 "${small[@]}"
+    --seed 212 --set sampling.episodes=20 "${train_set[@]}" "${small[@]}"
 fi
 timed gen-T1 "$radcam" generate --scenario a9-gantry --out "$out/data/T1" --frames "$TEST_FRAMES" \
   --seed 203 --set traffic.warmup_s=900 "${small[@]}"
@@ -105,6 +112,7 @@ done
 {
   printf '\n## Set-up\n\nTrained on %s' "$TRAIN"
   [ "$TRAIN" = perspectives ] && printf ' (%s stations)' "$EPISODES"
+  [ -n "${TRAIN_SET:-}" ] && printf ', with %s' "$TRAIN_SET"
   printf '. Training frames %s, test frames %s each, at most %s epochs and %s min ' \
     "$FRAMES" "$TEST_FRAMES" "$EPOCHS" "$BUDGET_MIN"
   printf '(0: no budget) per stage, %s fine stage(s), the RGB stream frozen after %s epochs of ' \
