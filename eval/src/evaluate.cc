@@ -41,6 +41,7 @@ namespace fs = std::filesystem;
 using S = EvalStage;
 
 struct Frame {
+  std::string id;
   cv::Mat image;
   CameraModel camera;
   Eigen::Isometry3d H;
@@ -119,10 +120,42 @@ Summary Summarise(const std::vector<RotationError>& errors) {
 
 namespace {
 
+TiltPanRoll MeanOf(const std::vector<TiltPanRoll>& v) {
+  TiltPanRoll m;
+  for (const TiltPanRoll& x : v)
+    m.tilt_deg += x.tilt_deg, m.pan_deg += x.pan_deg, m.roll_deg += x.roll_deg;
+  const double n = std::max<std::size_t>(1, v.size());
+  m.tilt_deg /= n, m.pan_deg /= n, m.roll_deg /= n;
+  return m;
+}
+
+}  // namespace
+
+SignedErrorSummary SummariseSigned(const std::vector<TiltPanRoll>& initial,
+                                   const std::vector<TiltPanRoll>& stage) {
+  SignedErrorSummary s;
+  s.bias = MeanOf(stage);
+  const TiltPanRoll mx = MeanOf(initial);
+  for (double TiltPanRoll::*axis :
+       {&TiltPanRoll::tilt_deg, &TiltPanRoll::pan_deg, &TiltPanRoll::roll_deg}) {
+    double sxy = 0, sxx = 0;
+    for (std::size_t i = 0; i < initial.size() && i < stage.size(); ++i) {
+      const double dx = initial[i].*axis - mx.*axis;
+      sxy += dx * (stage[i].*axis - s.bias.*axis);
+      sxx += dx * dx;
+    }
+    s.residual_slope.*axis = sxx > 1e-12 ? sxy / sxx : 0;
+  }
+  return s;
+}
+
+namespace {
+
 std::vector<Frame> LoadFrames(const Dataset& d) {
   std::vector<Frame> frames;
   for (const FrameEntry& e : d.frames()) {
     Frame f;
+    f.id = e.id;
     const RigRecord& rig = d.rig(e.rig_id);
     f.camera = rig.camera.Model();
     f.H = ToRigidTransform(rig.T_camera_radar, "T_camera_radar");
@@ -166,6 +199,8 @@ void RunRandom(const train::CascadeModel& model, const std::vector<Frame>& frame
     record(S::kCoarse, e.H_coarse.linear(), f.H.linear());
     record(S::kFine, e.H_fine.linear(), f.H.linear());
     rep->untrusted_samples += !e.within_trained_range;
+    rep->sample_frames.push_back(f.id);
+    rep->sample_trusted.push_back(e.within_trained_range);
     ++rep->samples;
   }
 }
@@ -203,6 +238,7 @@ void RunStatic(const train::CascadeModel& model, const std::vector<Frame>& frame
   for (int k = 0; k < o.decalibrations; ++k) {
     const Decalibration dec = sampler.Sample();
     PerStage<std::vector<RotationError>> per;
+    PerStage<std::vector<TiltPanRoll>> per_signed;
     std::vector<std::pair<int, Eigen::Quaterniond>> corrections;  // (rig, total correction)
     std::vector<const Frame*> used;
     std::vector<train::CascadeModel::Input> inputs;
@@ -222,6 +258,9 @@ void RunStatic(const train::CascadeModel& model, const std::vector<Frame>& frame
       per[S::kInitial].push_back(RotationErrorDeg(H_init.linear(), f.H.linear()));
       per[S::kCoarse].push_back(RotationErrorDeg(e.H_coarse.linear(), f.H.linear()));
       per[S::kFine].push_back(RotationErrorDeg(e.H_fine.linear(), f.H.linear()));
+      per_signed[S::kInitial].push_back(Signed(H_init.linear(), f.H.linear()));
+      per_signed[S::kCoarse].push_back(Signed(e.H_coarse.linear(), f.H.linear()));
+      per_signed[S::kFine].push_back(Signed(e.H_fine.linear(), f.H.linear()));
       corrections.emplace_back(f.rig,
                                Eigen::Quaterniond(e.H_fine.linear() * H_init.linear().transpose()));
       rep->untrusted_samples += !e.within_trained_range;
@@ -230,8 +269,10 @@ void RunStatic(const train::CascadeModel& model, const std::vector<Frame>& frame
     if (per[S::kInitial].empty()) continue;
     for (EvalStage stage : kEvalStages) {
       rep->errors[stage].push_back(Mean(per[stage]));
-      rep->signed_errors[stage].push_back({});
+      rep->signed_errors[stage].push_back(MeanOf(per_signed[stage]));
     }
+    rep->decalibrations.push_back(dec.angles);
+    rep->decalibration_samples.push_back(static_cast<long>(used.size()));
     if (o.protocol == Protocol::kTemporal)
       AddTemporalWindows(corrections, dec, o.windows, &window_errors);
     log("decalibration " + std::to_string(k + 1) + "/" + std::to_string(o.decalibrations) +
@@ -268,7 +309,13 @@ Report Evaluate(const std::vector<std::string>& data, const std::string& model_d
     throw Error(data.front() + ": no sample keeps " + std::to_string(model.sample().min_projected) +
                 " detections in the image under any decalibration tried");
   }
-  for (EvalStage stage : kEvalStages) rep.stages[stage] = Summarise(rep.errors[stage]);
+  for (EvalStage stage : kEvalStages) {
+    rep.stages[stage] = Summarise(rep.errors[stage]);
+    const SignedErrorSummary signed_summary =
+        SummariseSigned(rep.signed_errors[S::kInitial], rep.signed_errors[stage]);
+    rep.bias[stage] = signed_summary.bias;
+    rep.residual_slope[stage] = signed_summary.residual_slope;
+  }
   return rep;
 }
 
@@ -276,6 +323,10 @@ namespace {
 
 nlohmann::json Json(const RotationError& e) {
   return {{"tilt", e.tilt_deg}, {"pan", e.pan_deg}, {"roll", e.roll_deg}, {"total", e.total_deg}};
+}
+
+nlohmann::json Json(const TiltPanRoll& e) {
+  return {{"tilt", e.tilt_deg}, {"pan", e.pan_deg}, {"roll", e.roll_deg}};
 }
 
 void WritePng(const cv::Mat& img, const fs::path& path) {
@@ -419,6 +470,8 @@ void WriteReport(const Report& rep, const std::string& folder) {
     j["medians"][name] = Json(s.median);
     j["p95"][name] = Json(s.p95);
     j["counts"][name] = s.count;
+    j["bias"][name] = Json(rep.bias[stage]);
+    j["residual_slope"][name] = Json(rep.residual_slope[stage]);
   }
   for (const auto& [w, s] : rep.temporal)
     j["temporal"].push_back({{"window", w}, {"fine", Json(s.mean)}});
@@ -464,6 +517,17 @@ void WriteReport(const Report& rep, const std::string& folder) {
                   s.p95.roll_deg, s.p95.total_deg);
     md << line;
   }
+  md << "\nMean signed error (bias, degrees) and the share of the initial error each stage "
+        "leaves (the slope of its signed error on the initial one; 0: all corrected):\n\n"
+        "| stage | bias tilt / pan / roll | left tilt / pan / roll |\n|---|---|---|\n";
+  for (EvalStage stage : {S::kCoarse, S::kFine}) {
+    if (rep.stages[stage].count == 0) continue;
+    const TiltPanRoll &b = rep.bias[stage], &k = rep.residual_slope[stage];
+    std::snprintf(line, sizeof(line), "| %s | %+.2f / %+.2f / %+.2f | %.2f / %.2f / %.2f |\n",
+                  std::string(EnumName(stage)).c_str(), b.tilt_deg, b.pan_deg, b.roll_deg,
+                  k.tilt_deg, k.pan_deg, k.roll_deg);
+    md << line;
+  }
   if (!rep.temporal.empty()) {
     md << "\nTemporal averaging (fine corrections of consecutive frames averaged), mean error:\n\n"
           "| window | tilt | pan | roll | total |\n|---|---|---|---|---|\n";
@@ -489,18 +553,45 @@ void WriteReport(const Report& rep, const std::string& folder) {
   if (rep.protocol != Protocol::kRandom) {
     // Per-decalibration errors (static) and error against window length (temporal) as a table
     // file for plotting, one row each.
+    // The decalibration applied and the fine stage's mean signed error follow, so a plot can
+    // show what is left of each angle.
     std::string csv =
         "decalibration,initial_total_deg,coarse_total_deg,fine_total_deg,fine_tilt_deg,fine_pan_"
-        "deg,fine_roll_deg\n";
+        "deg,fine_roll_deg,samples,applied_tilt_deg,applied_pan_deg,applied_roll_deg,fine_tilt_"
+        "signed_deg,fine_pan_signed_deg,fine_roll_signed_deg\n";
     const auto& fine = rep.errors[S::kFine];
     for (std::size_t k = 0; k < fine.size(); ++k) {
-      char line[160];
-      std::snprintf(line, sizeof(line), "%zu,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f\n", k,
+      const TiltPanRoll& a = rep.decalibrations[k];
+      const TiltPanRoll& s = rep.signed_errors[S::kFine][k];
+      char line[320];
+      std::snprintf(line, sizeof(line),
+                    "%zu,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%ld,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f\n", k,
                     rep.errors[S::kInitial][k].total_deg, rep.errors[S::kCoarse][k].total_deg,
-                    fine[k].total_deg, fine[k].tilt_deg, fine[k].pan_deg, fine[k].roll_deg);
+                    fine[k].total_deg, fine[k].tilt_deg, fine[k].pan_deg, fine[k].roll_deg,
+                    rep.decalibration_samples[k], a.tilt_deg, a.pan_deg, a.roll_deg, s.tilt_deg,
+                    s.pan_deg, s.roll_deg);
       csv += line;
     }
     WriteFileAtomically((dir / "per_decalibration.csv").string(), csv);
+  } else {
+    // Every sample's signed error per stage, for analyses the report does not make.
+    std::string csv =
+        "frame,initial_tilt_deg,initial_pan_deg,initial_roll_deg,coarse_tilt_deg,"
+        "coarse_pan_deg,coarse_roll_deg,fine_tilt_deg,fine_pan_deg,fine_roll_deg,"
+        "fine_total_deg,trusted\n";
+    for (std::size_t i = 0; i < rep.sample_frames.size(); ++i) {
+      csv += rep.sample_frames[i];
+      char line[256];
+      for (EvalStage stage : kEvalStages) {
+        const TiltPanRoll& e = rep.signed_errors[stage][i];
+        std::snprintf(line, sizeof(line), ",%.4f,%.4f,%.4f", e.tilt_deg, e.pan_deg, e.roll_deg);
+        csv += line;
+      }
+      std::snprintf(line, sizeof(line), ",%.4f,%d\n", rep.errors[S::kFine][i].total_deg,
+                    rep.sample_trusted[i] ? 1 : 0);
+      csv += line;
+    }
+    WriteFileAtomically((dir / "samples.csv").string(), csv);
   }
 }
 

@@ -9,6 +9,7 @@
 
 #include "../testing/temp_dir.h"
 #include "../testing/tiny_dataset.h"
+#include "radcam/core/csv.h"
 #include "radcam/core/dataset.h"
 #include "radcam/core/decalibration.h"
 #include "radcam/core/error.h"
@@ -133,6 +134,49 @@ TEST_F(EvalTest, RandomProtocolWritesTheWholeReport) {
   // The initial error is the sampled decalibration's: a few degrees, as drawn.
   EXPECT_GT(j["stages"]["initial"]["total"].get<double>(), 1.0);
   EXPECT_LT(j["stages"]["initial"]["total"].get<double>(), 15.0);
+
+  // samples.csv: one row per sample whose signed errors give back the report's mean absolute
+  // errors and biases.
+  const CsvTable csv = CsvTable::Read((out / "samples.csv").string());
+  ASSERT_EQ(csv.rows(), 6u);
+  double abs_tilt = 0, signed_pan = 0, total = 0;
+  for (std::size_t i = 0; i < csv.rows(); ++i) {
+    EXPECT_EQ(csv.Text(i, csv.Column("frame")), r.sample_frames[i]);
+    abs_tilt += std::abs(csv.Number(i, csv.Column("fine_tilt_deg"))) / 6;
+    signed_pan += csv.Number(i, csv.Column("fine_pan_deg")) / 6;
+    total += csv.Number(i, csv.Column("fine_total_deg")) / 6;
+    const double trusted = csv.Number(i, csv.Column("trusted"));
+    EXPECT_TRUE(trusted == 0 || trusted == 1);
+  }
+  EXPECT_NEAR(abs_tilt, j["stages"]["fine"]["tilt"].get<double>(), 1e-3);
+  EXPECT_NEAR(signed_pan, j["bias"]["fine"]["pan"].get<double>(), 1e-3);
+  EXPECT_NEAR(total, j["stages"]["fine"]["total"].get<double>(), 1e-3);
+  // The initial error leaves all of itself.
+  for (const char* axis : {"tilt", "pan", "roll"})
+    EXPECT_NEAR(j["residual_slope"]["initial"][axis].get<double>(), 1.0, 1e-9) << axis;
+  EXPECT_TRUE(j["residual_slope"]["fine"]["roll"].is_number());
+}
+
+// The slope of a stage's signed error on the initial one is the share of the decalibration it
+// leaves: a cascade that undoes 70 % of every angle leaves 0.3 of it, whatever the bias.
+GTEST_TEST(Metrics, ResidualSlopeIsTheShareOfTheDecalibrationLeft) {
+  Rng rng(3);
+  std::vector<TiltPanRoll> initial, fine;
+  double mean_tilt = 0;
+  for (int i = 0; i < 200; ++i) {
+    const TiltPanRoll a{rng.Uniform(-10, 10), rng.Uniform(-10, 10), rng.Uniform(-5, 5)};
+    initial.push_back(a);
+    fine.push_back({0.3 * a.tilt_deg + 0.5, 0.3 * a.pan_deg - 0.2, a.roll_deg});
+    mean_tilt += fine.back().tilt_deg / 200;
+  }
+  const SignedErrorSummary s = SummariseSigned(initial, fine);
+  EXPECT_NEAR(s.residual_slope.tilt_deg, 0.3, 1e-9);
+  EXPECT_NEAR(s.residual_slope.pan_deg, 0.3, 1e-9);
+  EXPECT_NEAR(s.residual_slope.roll_deg, 1.0, 1e-9);
+  EXPECT_NEAR(s.bias.tilt_deg, mean_tilt, 1e-12);
+  // Nothing to fit against: no slope rather than a division by zero.
+  EXPECT_EQ(SummariseSigned({{1, 2, 3}, {1, 2, 3}}, {{0, 0, 0}, {1, 1, 1}}).residual_slope.tilt_deg,
+            0.0);
 }
 
 TEST_F(EvalTest, StaticAndTemporalProtocolsAverageOverSamples) {
@@ -167,7 +211,22 @@ TEST_F(EvalTest, StaticAndTemporalProtocolsAverageOverSamples) {
   EXPECT_NEAR(one.total_deg, fine.total_deg, 1e-6);
   WriteReport(r, (dir_ / "report").string());
   EXPECT_TRUE(fs::exists(dir_ / "report/report.md"));
-  EXPECT_TRUE(fs::exists(dir_ / "report/per_decalibration.csv"));
+  // per_decalibration.csv: each decalibration's initial signed error is the decalibration
+  // applied (it acts on the camera side of the true extrinsic).
+  const CsvTable csv = CsvTable::Read((dir_ / "report/per_decalibration.csv").string());
+  ASSERT_EQ(csv.rows(), 3u);
+  for (std::size_t k = 0; k < 3; ++k) {
+    EXPECT_EQ(csv.Number(k, csv.Column("samples")), 8);
+    EXPECT_NEAR(csv.Number(k, csv.Column("applied_tilt_deg")),
+                r.signed_errors[EvalStage::kInitial][k].tilt_deg, 1e-3);
+    EXPECT_NEAR(csv.Number(k, csv.Column("applied_roll_deg")),
+                r.signed_errors[EvalStage::kInitial][k].roll_deg, 1e-3);
+    EXPECT_LE(std::abs(csv.Number(k, csv.Column("applied_pan_deg"))), 3.0);
+    EXPECT_LE(std::abs(csv.Number(k, csv.Column("fine_tilt_signed_deg"))),
+              csv.Number(k, csv.Column("fine_tilt_deg")) + 1e-3);
+  }
+  EXPECT_NEAR(r.residual_slope[EvalStage::kInitial].tilt_deg, 1.0, 1e-9);
+  EXPECT_NEAR(r.residual_slope[EvalStage::kInitial].roll_deg, 1.0, 1e-9);
   EXPECT_TRUE(fs::exists(dir_ / "report/static.png"));
   EXPECT_TRUE(fs::exists(dir_ / "report/temporal.png"));
 }

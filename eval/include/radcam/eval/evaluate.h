@@ -42,6 +42,14 @@ struct Summary {
 };
 Summary Summarise(const std::vector<RotationError>& errors);
 
+// A stage's signed errors against the initial ones, per axis: their mean (the bias) and the
+// least-squares slope of one on the other (0 where the initial errors do not vary).
+struct SignedErrorSummary {
+  TiltPanRoll bias, residual_slope;
+};
+SignedErrorSummary SummariseSigned(const std::vector<TiltPanRoll>& initial,
+                                   const std::vector<TiltPanRoll>& stage);
+
 // The stages an evaluation reports, in the cascade's order; named by EnumNames ("initial",
 // "coarse", "fine") in report.json, report.md and thresholds.
 enum class EvalStage { kInitial, kCoarse, kFine };
@@ -65,8 +73,22 @@ struct Report {
   // initial, coarse, fine: per sample (random) or per decalibration, the mean over its samples
   // (static, temporal).
   PerStage<std::vector<RotationError>> errors;
-  PerStage<std::vector<TiltPanRoll>> signed_errors;  // for the histograms
-  PerStage<Summary> stages;                          // count 0: the stage was not evaluated
+  // Signed errors (estimate times truth^-1 as tilt / pan / roll), aligned with `errors`: per
+  // sample (random) or the mean over a decalibration's samples (static, temporal).
+  PerStage<std::vector<TiltPanRoll>> signed_errors;
+  PerStage<Summary> stages;  // count 0: the stage was not evaluated
+  // What the mean absolute error does not say: whether a stage's error is a bias, and how much of
+  // the initial error it leaves. Per axis, the mean signed error, and the least-squares slope of
+  // the signed error on the initial one (1: nothing corrected, 0: corrected whatever its size;
+  // a model that undershoots by 10 % has 0.1).
+  PerStage<TiltPanRoll> bias, residual_slope;
+  // Random protocol: the frame id and trust of each sample, aligned with `errors`.
+  std::vector<std::string> sample_frames;
+  std::vector<bool> sample_trusted;
+  // Static and temporal protocols: each decalibration applied (degrees) and its sample count,
+  // aligned with `errors`.
+  std::vector<TiltPanRoll> decalibrations;
+  std::vector<long> decalibration_samples;
   // Window length -> fine error after averaging, one value per decalibration (the mean over its
   // windows), so window 1 equals the static fine error.
   std::vector<std::pair<int, Summary>> temporal;
@@ -82,7 +104,8 @@ struct Report {
 Report Evaluate(const std::vector<std::string>& data, const std::string& model,
                 const EvalOptions& options, const std::function<void(const std::string&)>& log);
 
-// report.json, report.md and pictures (histograms.png; temporal.png for the temporal protocol).
+// report.json, report.md, pictures (histograms.png; static.png and temporal.png for those
+// protocols) and one table for plotting: samples.csv (random) or per_decalibration.csv.
 void WriteReport(const Report& report, const std::string& folder);
 
 // The online use: runs the cascade over every frame of a station's data starting from the
