@@ -23,7 +23,8 @@
 # TRAIN_SET (overrides for the training and validation scenario, 'key=value' pairs separated by
 # ';', e.g. 'station.camera.focal_length_mm={choice: [16, 25, 35]};station.camera.pose.pitch_deg={uniform: [3, 10]}'
 # for the perspectives ranges before commit 0757e3e; a dataset generated under other overrides is
-# refused by its fingerprint, so give each its own OUT).
+# refused by its fingerprint, so give each its own OUT). TRAIN_OPTIONS (training options for
+# `radcam train --set`, 'key=value' pairs separated by ';', e.g. 'camera_turn_deg=[3, 3, 2]').
 # T3 is a station of another kind than a9-gantry, which no training set contains: a 6-lane
 # motorway in an 800 m left-hand curve, a 16 mm lens on a lower gantry, a steeper view (9.5 deg).
 # The temporal protocol applies each decalibration to every test sample, so its stage numbers are
@@ -47,6 +48,9 @@ small=(--set sampling.image_width_px=240 --set sampling.image_height_px=150)
 train_set=()
 IFS=';' read -r -a pairs <<<"${TRAIN_SET:-}"
 for pair in "${pairs[@]}"; do if [ -n "$pair" ]; then train_set+=(--set "$pair"); fi; done
+train_options=()
+IFS=';' read -r -a pairs <<<"${TRAIN_OPTIONS:-}"
+for pair in "${pairs[@]}"; do if [ -n "$pair" ]; then train_options+=(--set "$pair"); fi; done
 mkdir -p "$out"
 # Every run appends its timings, so a resumed run keeps the earlier runs' (a resumed step takes less).
 echo "run-started $(date -u +%F_%H:%M_UTC)" >>"$out/timings.txt"
@@ -88,7 +92,7 @@ if [ ! -f "$out/model/$last.pt" ]; then
   [ -f "$out/model/coarse/state.yaml" ] && resume=(--resume)
   timed train "$radcam" train --data "$out/data/train" --val "$out/data/val" --out "$out/model" \
     --epochs "$EPOCHS" --budget-minutes "$BUDGET_MIN" --threads "$THREADS" "${resume[@]}" \
-    --set "freeze_rgb_after_epochs=$FREEZE" --set "fine_stages=$FINE_STAGES" |
+    --set "freeze_rgb_after_epochs=$FREEZE" --set "fine_stages=$FINE_STAGES" "${train_options[@]}" |
     tee "$out/train-summary.txt"
 fi
 
@@ -113,6 +117,7 @@ done
   printf '\n## Set-up\n\nTrained on %s' "$TRAIN"
   [ "$TRAIN" = perspectives ] && printf ' (%s stations)' "$EPISODES"
   [ -n "${TRAIN_SET:-}" ] && printf ', with %s' "$TRAIN_SET"
+  [ -n "${TRAIN_OPTIONS:-}" ] && printf '; training options %s' "$TRAIN_OPTIONS"
   printf '. Training frames %s, test frames %s each, at most %s epochs and %s min ' \
     "$FRAMES" "$TEST_FRAMES" "$EPOCHS" "$BUDGET_MIN"
   printf '(0: no budget) per stage, %s fine stage(s), the RGB stream frozen after %s epochs of ' \

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
 
 #include "../testing/eigen.h"
 #include "radcam/core/error.h"
@@ -88,6 +89,48 @@ GTEST_TEST(SampleBuilder, FewDetectionsAreRejectedAfterTheAllowedDraws) {
   EXPECT_GT(passed, 0);
   EXPECT_LT(passed, 300);
   EXPECT_GT(redrawn, 0);
+}
+
+// The turned image shows each detection where the turned extrinsic projects it: image and
+// extrinsic turn together, so a sample drawn from the turned frame is as consistent as one from
+// the frame itself.
+GTEST_TEST(TurnCamera, ImageAndExtrinsicTurnTogether) {
+  const CameraModel net = Native().Rescaled(240, 150);
+  const Eigen::Isometry3d H = Extrinsic();
+  std::vector<Eigen::Vector3d> points;
+  for (int i = 0; i < 6; ++i) points.emplace_back(70 + 25 * i, -6 + 2.5 * i, -1.0);
+  // A dark image with a bright 3x3 square at each detection's projection.
+  cv::Mat image(150, 240, CV_8UC3, cv::Scalar(20, 20, 20));
+  for (const auto& p : points) {
+    const Projection pr = ProjectPoint(net, H, p);
+    ASSERT_TRUE(pr.in_image);
+    cv::rectangle(image,
+                  cv::Rect(int(std::lround(pr.uv.x())) - 1, int(std::lround(pr.uv.y())) - 1, 3, 3),
+                  cv::Scalar(255, 255, 255), cv::FILLED);
+  }
+  const TiltPanRoll angles{2.0, -3.0, 1.5};
+  cv::Mat turned = image.clone();
+  const Eigen::Isometry3d H_turned = TurnCamera(angles, net, H, &turned);
+  Decalibration d;
+  d.angles = angles;
+  EXPECT_TRUE(test::MatricesNear(H_turned.matrix(), Decalibrate(d, H).matrix(), 1e-12));
+  int moved = 0;
+  for (const auto& p : points) {
+    const Projection before = ProjectPoint(net, H, p), after = ProjectPoint(net, H_turned, p);
+    ASSERT_TRUE(after.in_image);
+    moved += (after.uv - before.uv).norm() > 10;
+    const cv::Vec3b& at =
+        turned.at<cv::Vec3b>(int(std::lround(after.uv.y())), int(std::lround(after.uv.x())));
+    EXPECT_GT(at[0], 200) << "detection at " << after.uv.transpose();
+  }
+  EXPECT_EQ(moved, 6);  // 3 deg of pan moves every detection by ~28 px at this lens
+  // No turn, no change.
+  cv::Mat same = image.clone();
+  TurnCamera({0, 0, 0}, net, H, &same);
+  EXPECT_EQ(cv::norm(same, image, cv::NORM_INF), 0);
+  CameraModel distorted = net;
+  distorted.distortion.k1 = -0.1;
+  EXPECT_THROW(TurnCamera(angles, distorted, H, &same), Error);
 }
 
 GTEST_TEST(SampleOptions, ValidationNamesField) {

@@ -235,6 +235,34 @@ TEST_F(TrainerTest, ATrainingLossSpikeGoesBackWhereTheValidationDidNotImprove) {
   EXPECT_EQ(why, "train.training_divergence_factor must be 0 (off) or > 1, got 0.9");
 }
 
+// camera_turn_deg changes the training frames (the run is deterministic, so an untouched one
+// would log the same training loss) and is recorded with the model; validation stays as it was.
+TEST_F(TrainerTest, CameraTurnsChangeTheTrainingFrames) {
+  TrainRequest plain = Request(1);
+  plain.stage = Stage::kCoarse;
+  plain.out = (dir_ / "plain").string();
+  Train(plain, [](const std::string&) {});
+  TrainRequest turned = plain;
+  turned.out = (dir_ / "turned").string();
+  turned.options.camera_turn_deg = {3, 3, 1};
+  Train(turned, [](const std::string&) {});
+  TrainRequest again = turned;
+  again.out = (dir_ / "again").string();
+  Train(again, [](const std::string&) {});
+  const auto log = [](const TrainRequest& r) { return fs::path(r.out) / "coarse/log.csv"; };
+  EXPECT_NE(Column(log(turned), "train_loss"), Column(log(plain), "train_loss"));
+  EXPECT_EQ(Column(log(again), "train_loss"), Column(log(turned), "train_loss"));  // seeded
+  EXPECT_EQ(LoadTrainOptions((fs::path(turned.out) / "train.yaml").string()).camera_turn_deg,
+            (std::vector<double>{3, 3, 1}));
+  std::string why;
+  turned.options.camera_turn_deg = {3, -1, 0};
+  EXPECT_FALSE(turned.options.IsValid(&why));
+  EXPECT_EQ(why, "train.camera_turn_deg must be in [0, 20] degrees, got -1");
+  turned.options.camera_turn_deg = {3, 3};
+  EXPECT_FALSE(turned.options.IsValid(&why));
+  EXPECT_EQ(why, "train.camera_turn_deg must be [tilt, pan, roll], got 2 values");
+}
+
 TEST_F(TrainerTest, ResumedRunContinuesAtTheNextEpoch) {
   TrainRequest r = Request(2);
   r.stage = Stage::kCoarse;

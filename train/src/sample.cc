@@ -43,6 +43,28 @@ cv::Mat RadarImage(const CameraModel& camera, const Eigen::Isometry3d& H,
   return radar;
 }
 
+Eigen::Isometry3d TurnCamera(const TiltPanRoll& angles, const CameraModel& camera,
+                             const Eigen::Isometry3d& H, cv::Mat* image) {
+  if (!camera.distortion.IsZero())
+    throw Error("turning a camera needs an undistorted image; this camera has distortion");
+  if (image->cols != camera.width || image->rows != camera.height) {
+    throw Error("turning a camera: the image is " + std::to_string(image->cols) + "x" +
+                std::to_string(image->rows) + ", its camera " + std::to_string(camera.width) + "x" +
+                std::to_string(camera.height));
+  }
+  Decalibration turn;
+  turn.angles = angles;
+  const Eigen::Matrix3d K = camera.K();
+  const Eigen::Matrix3d M = K * turn.Transform().linear() * K.inverse();
+  cv::Mat m(3, 3, CV_64F);
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) m.at<double>(r, c) = M(r, c);
+  cv::Mat turned;
+  cv::warpPerspective(*image, turned, m, image->size(), cv::INTER_LINEAR, cv::BORDER_REFLECT_101);
+  *image = turned;
+  return Decalibrate(turn, H);
+}
+
 SampleBuilder::SampleBuilder(const SampleOptions& options) : options_(options) {
   std::string why;
   if (!options_.IsValid(&why)) throw Error(why);

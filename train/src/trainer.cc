@@ -77,9 +77,18 @@ struct Item {
   Eigen::Quaterniond label;
 };
 
+// Every frame's camera turned by U(+-turn_deg) (TrainOptions::camera_turn_deg), or left as it
+// is when they are all 0.
+struct CameraTurns {
+  std::vector<double> turn_deg = {0, 0, 0};
+  std::uint64_t seed = 0;
+  bool any() const { return turn_deg[0] > 0 || turn_deg[1] > 0 || turn_deg[2] > 0; }
+};
+
 // Loads every frame of the datasets, in parallel, images resized once to the network size.
 std::vector<Frame> LoadFrames(const std::vector<std::string>& folders, const SampleOptions& so,
-                              int threads, const std::function<void(const std::string&)>& log) {
+                              int threads, const std::function<void(const std::string&)>& log,
+                              const CameraTurns& turns = {}) {
   const Dataset d = Dataset::Open(folders);
   if (d.frames().empty()) throw Error("dataset " + folders.front() + " has no frames");
   std::vector<Frame> frames(d.frames().size());
@@ -96,6 +105,18 @@ std::vector<Frame> LoadFrames(const std::vector<std::string>& folders, const Sam
         cv::resize(image, f.image, cv::Size(so.width_px, so.height_px), 0, 0,
                    image.cols >= so.width_px ? cv::INTER_AREA : cv::INTER_LINEAR);
         for (const RadarRecord& r : d.ReadRadar(e)) f.points.push_back(r.position_m);
+        if (turns.any()) {
+          Rng rng(DeriveSeed(turns.seed, Stream::kCameraTurns, i));
+          const double* a = turns.turn_deg.data();
+          const TiltPanRoll angles{rng.Uniform(-a[0], a[0]), rng.Uniform(-a[1], a[1]),
+                                   rng.Uniform(-a[2], a[2])};
+          try {
+            f.H_gt =
+                TurnCamera(angles, f.camera.Rescaled(so.width_px, so.height_px), f.H_gt, &f.image);
+          } catch (const Error& err) {
+            throw Error(e.folder + ": frame " + e.id + ": train.camera_turn_deg: " + err.what());
+          }
+        }
       }
     } catch (...) {
       errors[t] = std::current_exception();
@@ -1050,6 +1071,13 @@ void TrainOptions::Validate(const Validator& v) const {
   if (freeze_rgb_after_epochs < 0)
     return v.Fail("freeze_rgb_after_epochs",
                   " must be >= 0 (0: never), got " + std::to_string(freeze_rgb_after_epochs));
+  if (camera_turn_deg.size() != 3)
+    return v.Fail("camera_turn_deg", " must be [tilt, pan, roll], got " +
+                                         std::to_string(camera_turn_deg.size()) + " values");
+  for (double a : camera_turn_deg) {
+    if (!(a >= 0 && a <= 20))
+      return v.Fail("camera_turn_deg", " must be in [0, 20] degrees, got " + FormatNumber(a));
+  }
   if (samples_per_frame < 1)
     return v.Fail("samples_per_frame", " must be >= 1, got " + std::to_string(samples_per_frame));
   if (threads < 0) return v.Fail("threads", " must be >= 0, got " + std::to_string(threads));
@@ -1107,7 +1135,9 @@ std::vector<StageSummary> Train(const TrainRequest& req,
                                  : " (auto: this CPU has no native bf16)")
            : "") +
       ", " + std::to_string(torch::get_num_threads()) + " torch threads");
-  const auto train_frames = LoadFrames(req.train_data, o.sample, o.loader_threads + 1, log);
+  const auto train_frames =
+      LoadFrames(req.train_data, o.sample, o.loader_threads + 1, log,
+                 CameraTurns{o.camera_turn_deg, DeriveSeed(o.seed, Stream::kCameraTurns, 0)});
   const auto val_frames = LoadFrames(req.val_data, o.sample, o.loader_threads + 1, log);
   const auto train_items = BuildItems(train_frames, o, DeriveSeed(o.seed, Stream::kTrainSamples, 0),
                                       req.train_data.front());

@@ -28,6 +28,8 @@ enum class Stream : std::uint64_t {
   // eval
   kEvalSamples = 13,         // random protocol, per frame
   kEvalDecalibrations = 14,  // static and temporal protocols
+  // train, per training frame
+  kCameraTurns = 15,  // TrainOptions::camera_turn_deg
 };
 
 // A seed for index `index` of stream `stream` under `seed`.

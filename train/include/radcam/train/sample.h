@@ -60,6 +60,14 @@ struct Sample {
 cv::Mat RadarImage(const CameraModel& network_camera, const Eigen::Isometry3d& H,
                    const std::vector<Eigen::Vector3d>& points_radar, int* projected = nullptr);
 
+// Turns the camera of a frame about its centre by `angles` (tilt, pan, roll, applied on the
+// camera side as decalibrations are): warps `image`, which `camera` describes (undistorted), by
+// K R K^-1, exact for a pure rotation (no parallax), and returns the extrinsic turned with it,
+// R H, so every radar detection projects onto the new image where the old one showed it. The
+// border the turn uncovers is filled by reflection. Throws radcam::Error for a distorted camera.
+Eigen::Isometry3d TurnCamera(const TiltPanRoll& angles, const CameraModel& camera,
+                             const Eigen::Isometry3d& H, cv::Mat* image);
+
 class SampleBuilder {
  public:
   // Throws radcam::Error for invalid options.

@@ -75,7 +75,15 @@ struct TrainOptions {
   // times faster per epoch (docs/training.md). 0: never, the paper's end-to-end schedule. A
   // departure from the paper.
   int freeze_rgb_after_epochs = 0;
-  std::uint64_t seed = 1;  // samples, initialisation, shuffling
+  // Each training frame's camera turned about its centre once, by tilt, pan and roll drawn
+  // from U(+-these) degrees (TurnCamera: the image warped, the true extrinsic turned with it),
+  // so the stations' views vary within a station too. Trained on a few stations' views, the
+  // net also learns where their radar detections lie in the image, and on another station
+  // that prior biases its tilt by ~0.45 deg per degree of camera pitch away from the training
+  // stations' mean (docs/results.md). Validation frames are left as they are. [0, 0, 0]: off
+  // (the paper). Needs undistorted images, as synthetic data has. A departure from the paper.
+  std::vector<double> camera_turn_deg = {0, 0, 0};
+  std::uint64_t seed = 1;  // samples, initialisation, shuffling, camera turns
   int threads = 0;  // torch intra-op threads; 0: the cores other work leaves idle (IdleCores)
   int loader_threads = 1;  // threads building samples and batches beside the network
   Device device = Device::kCpu;
@@ -102,6 +110,7 @@ struct TrainOptions {
     a->Visit("fine_starts_from_coarse", &fine_starts_from_coarse);
     a->Visit("fine_stages", &fine_stages);
     a->Visit("freeze_rgb_after_epochs", &freeze_rgb_after_epochs);
+    a->Visit("camera_turn_deg", &camera_turn_deg);
     a->Visit("seed", &seed);
     a->Visit("threads", &threads);
     a->Visit("loader_threads", &loader_threads);
