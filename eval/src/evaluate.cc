@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <map>
+#include <numeric>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -200,6 +202,7 @@ void RunRandom(const train::CascadeModel& model, const std::vector<Frame>& frame
     record(S::kFine, e.H_fine.linear(), f.H.linear());
     rep->untrusted_samples += !e.within_trained_range;
     rep->sample_frames.push_back(f.id);
+    rep->sample_rigs.push_back(f.rig);
     rep->sample_trusted.push_back(e.within_trained_range);
     ++rep->samples;
   }
@@ -282,6 +285,68 @@ void RunStatic(const train::CascadeModel& model, const std::vector<Frame>& frame
   for (const auto& [w, errs] : window_errors) rep->temporal.emplace_back(w, Summarise(errs));
 }
 
+// Per-station errors and, over five or more stations, the drawn values their bias follows.
+void SummariseStations(const Dataset& d, Report* rep) {
+  std::map<int, std::vector<std::size_t>> by_rig;
+  for (std::size_t i = 0; i < rep->sample_rigs.size(); ++i)
+    by_rig[rep->sample_rigs[i]].push_back(i);
+  if (by_rig.size() < 2) return;
+  for (const auto& [rig, samples] : by_rig) {
+    StationErrors st;
+    st.rig = rig;
+    st.samples = static_cast<long>(samples.size());
+    std::vector<TiltPanRoll> signed_fine;
+    std::vector<RotationError> fine;
+    for (std::size_t i : samples) {
+      signed_fine.push_back(rep->signed_errors[S::kFine][i]);
+      fine.push_back(rep->errors[S::kFine][i]);
+      st.initial_total_deg += rep->errors[S::kInitial][i].total_deg / samples.size();
+    }
+    st.bias = MeanOf(signed_fine);
+    st.mean = Mean(fine);
+    st.drawn = d.rig(rig).drawn;
+    rep->stations.push_back(std::move(st));
+  }
+  if (rep->stations.size() < 5) return;
+  // Every drawn value that is a number at each station and not the same at all of them.
+  std::map<std::string, std::vector<double>> values;
+  for (const StationErrors& st : rep->stations) {
+    for (const DrawnValue& v : st.drawn) {
+      char* end = nullptr;
+      const double x = std::strtod(v.value.c_str(), &end);
+      if (end != v.value.c_str() && *end == '\0' && std::isfinite(x)) values[v.path].push_back(x);
+    }
+  }
+  for (const auto& [path, xs] : values) {
+    if (xs.size() != rep->stations.size()) continue;
+    const double mx = std::accumulate(xs.begin(), xs.end(), 0.0) / xs.size();
+    double sxx = 0;
+    for (double x : xs) sxx += (x - mx) * (x - mx);
+    if (!(sxx > 1e-12 * (1 + mx * mx))) continue;
+    BiasCorrelation c;
+    c.path = path;
+    for (double TiltPanRoll::*axis :
+         {&TiltPanRoll::tilt_deg, &TiltPanRoll::pan_deg, &TiltPanRoll::roll_deg}) {
+      double my = 0;
+      for (const StationErrors& st : rep->stations) my += st.bias.*axis / xs.size();
+      double sxy = 0, syy = 0;
+      for (std::size_t k = 0; k < xs.size(); ++k) {
+        const double dy = rep->stations[k].bias.*axis - my;
+        sxy += (xs[k] - mx) * dy;
+        syy += dy * dy;
+      }
+      c.slope.*axis = sxy / sxx;
+      c.r.*axis = syy > 0 ? sxy / std::sqrt(sxx * syy) : 0;
+    }
+    rep->bias_correlations.push_back(c);
+  }
+  const auto strength = [](const BiasCorrelation& c) {
+    return std::max(std::abs(c.r.tilt_deg), std::abs(c.r.pan_deg));
+  };
+  std::stable_sort(rep->bias_correlations.begin(), rep->bias_correlations.end(),
+                   [&](const auto& a, const auto& b) { return strength(a) > strength(b); });
+}
+
 }  // namespace
 
 Report Evaluate(const std::vector<std::string>& data, const std::string& model_dir,
@@ -302,6 +367,7 @@ Report Evaluate(const std::vector<std::string>& data, const std::string& model_d
   rep.trust_margin_deg = model.trust_margin_deg();
   if (o.protocol == Protocol::kRandom) {
     RunRandom(model, frames, o, &rep);
+    SummariseStations(d, &rep);
   } else {
     RunStatic(model, frames, o, &rep, log);
   }
@@ -475,6 +541,16 @@ void WriteReport(const Report& rep, const std::string& folder) {
   }
   for (const auto& [w, s] : rep.temporal)
     j["temporal"].push_back({{"window", w}, {"fine", Json(s.mean)}});
+  for (const StationErrors& st : rep.stations) {
+    j["stations"].push_back({{"rig", st.rig},
+                             {"samples", st.samples},
+                             {"initial_total", st.initial_total_deg},
+                             {"fine", Json(st.mean)},
+                             {"fine_bias", Json(st.bias)}});
+  }
+  for (const BiasCorrelation& c : rep.bias_correlations)
+    j["bias_correlations"].push_back(
+        {{"path", c.path}, {"r", Json(c.r)}, {"slope", Json(c.slope)}});
   WriteFileAtomically((dir / "report.json").string(), j.dump(2) + "\n");
 
   std::ostringstream md;
@@ -537,6 +613,34 @@ void WriteReport(const Report& rep, const std::string& folder) {
       md << line;
     }
   }
+  if (!rep.stations.empty()) {
+    md << "\nPer station (rig), fine stage (all of them in `stations.csv`, with their drawn "
+          "scenario values):\n\n| rig | samples | initial total | bias tilt / pan / roll | mean "
+          "tilt / pan / roll / total |\n|---|---|---|---|---|\n";
+    for (std::size_t k = 0; k < rep.stations.size() && k < 30; ++k) {
+      const StationErrors& st = rep.stations[k];
+      std::snprintf(line, sizeof(line),
+                    "| %d | %ld | %.2f | %+.2f / %+.2f / %+.2f | %.2f / %.2f / %.2f / %.2f |\n",
+                    st.rig, st.samples, st.initial_total_deg, st.bias.tilt_deg, st.bias.pan_deg,
+                    st.bias.roll_deg, st.mean.tilt_deg, st.mean.pan_deg, st.mean.roll_deg,
+                    st.mean.total_deg);
+      md << line;
+    }
+    if (rep.stations.size() > 30) md << "| ... | | | | |\n";
+  }
+  if (!rep.bias_correlations.empty()) {
+    md << "\nWhat the stations' fine bias follows, over " << rep.stations.size()
+       << " stations (Pearson's r; slope in degrees of bias per unit of the value):\n\n"
+          "| drawn value | tilt r | tilt slope | pan r | pan slope | roll r |\n"
+          "|---|---|---|---|---|---|\n";
+    for (std::size_t k = 0; k < rep.bias_correlations.size() && k < 8; ++k) {
+      const BiasCorrelation& c = rep.bias_correlations[k];
+      std::snprintf(line, sizeof(line), "| %s | %+.2f | %+.3f | %+.2f | %+.3f | %+.2f |\n",
+                    c.path.c_str(), c.r.tilt_deg, c.slope.tilt_deg, c.r.pan_deg, c.slope.pan_deg,
+                    c.r.roll_deg);
+      md << line;
+    }
+  }
   if (rep.protocol == Protocol::kRandom) md << "\n![Error histograms](histograms.png)\n";
   if (rep.protocol != Protocol::kRandom) md << "\n![Errors per decalibration](static.png)\n";
   if (!rep.temporal.empty()) md << "\n![Error against window length](temporal.png)\n";
@@ -576,11 +680,11 @@ void WriteReport(const Report& rep, const std::string& folder) {
   } else {
     // Every sample's signed error per stage, for analyses the report does not make.
     std::string csv =
-        "frame,initial_tilt_deg,initial_pan_deg,initial_roll_deg,coarse_tilt_deg,"
+        "frame,rig,initial_tilt_deg,initial_pan_deg,initial_roll_deg,coarse_tilt_deg,"
         "coarse_pan_deg,coarse_roll_deg,fine_tilt_deg,fine_pan_deg,fine_roll_deg,"
         "fine_total_deg,trusted\n";
     for (std::size_t i = 0; i < rep.sample_frames.size(); ++i) {
-      csv += rep.sample_frames[i];
+      csv += rep.sample_frames[i] + "," + std::to_string(rep.sample_rigs[i]);
       char line[256];
       for (EvalStage stage : kEvalStages) {
         const TiltPanRoll& e = rep.signed_errors[stage][i];
@@ -592,6 +696,35 @@ void WriteReport(const Report& rep, const std::string& folder) {
       csv += line;
     }
     WriteFileAtomically((dir / "samples.csv").string(), csv);
+  }
+  if (!rep.stations.empty()) {
+    // The drawn values as columns, in the first station's order (every synthetic station of one
+    // scenario draws the same ones).
+    std::vector<std::string> paths;
+    for (const DrawnValue& v : rep.stations.front().drawn) paths.push_back(v.path);
+    std::string csv =
+        "rig,samples,initial_total_deg,fine_tilt_deg,fine_pan_deg,fine_roll_deg,"
+        "fine_total_deg,fine_tilt_bias_deg,fine_pan_bias_deg,fine_roll_bias_deg";
+    for (const std::string& p : paths) csv += "," + p;
+    csv += "\n";
+    for (const StationErrors& st : rep.stations) {
+      char line[320];
+      std::snprintf(line, sizeof(line), "%d,%ld,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f", st.rig,
+                    st.samples, st.initial_total_deg, st.mean.tilt_deg, st.mean.pan_deg,
+                    st.mean.roll_deg, st.mean.total_deg, st.bias.tilt_deg, st.bias.pan_deg,
+                    st.bias.roll_deg);
+      csv += line;
+      for (const std::string& p : paths) {
+        std::string value;
+        for (const DrawnValue& v : st.drawn)
+          if (v.path == p) value = v.value;
+        // radcam's CSV has no quoting: a drawn text value never holds a comma, but be sure.
+        std::replace(value.begin(), value.end(), ',', ';');
+        csv += "," + value;
+      }
+      csv += "\n";
+    }
+    WriteFileAtomically((dir / "stations.csv").string(), csv);
   }
 }
 

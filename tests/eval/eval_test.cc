@@ -14,6 +14,7 @@
 #include "radcam/core/decalibration.h"
 #include "radcam/core/error.h"
 #include "radcam/core/file.h"
+#include "radcam/core/rotation.h"
 #include "radcam/eval/compare.h"
 #include "radcam/eval/evaluate.h"
 #include "radcam/train/trainer.h"
@@ -155,6 +156,76 @@ TEST_F(EvalTest, RandomProtocolWritesTheWholeReport) {
   for (const char* axis : {"tilt", "pan", "roll"})
     EXPECT_NEAR(j["residual_slope"]["initial"][axis].get<double>(), 1.0, 1e-9) << axis;
   EXPECT_TRUE(j["residual_slope"]["fine"]["roll"].is_number());
+}
+
+// A test set of several stations gets a row per station, and the drawn values their bias
+// follows: Pearson's r recomputed here from stations.csv, numbers only, constants left out.
+TEST_F(EvalTest, StationsOfATestSetGetTheirBiasAndWhatItFollows) {
+  const std::string model = TinyModel();
+  const fs::path data = dir_ / "stations";
+  {
+    DatasetInfo info;
+    info.fingerprint = "stations";
+    DatasetWriter w(data.string(), info);
+    Rng rng(9);
+    cv::RNG noise(9);
+    for (int k = 0; k < 6; ++k) {
+      RigRecord rig;
+      rig.id = k;
+      rig.camera =
+          CameraRecord::From(CameraModel::FromFocalLength(25, 5.86, 1920, 1200).Rescaled(96, 60));
+      rig.T_camera_radar.topLeftCorner<3, 3>() =
+          RotationFromTiltPanRoll({0.4 * k, 0, 0}) *
+          (Eigen::Matrix3d() << 0, -1, 0, 0, 0, -1, 1, 0, 0).finished();
+      rig.drawn = {{"station.camera.pose.pitch_deg", std::to_string(4 + 0.5 * k)},
+                   {"road.alignment", k % 2 ? "arc" : "straight"},
+                   {"road.lane_width_m", "3.5"}};
+      w.PutRig(rig);
+      for (int f = 0; f < 3; ++f) {
+        cv::Mat image(60, 96, CV_8UC3);
+        noise.fill(image, cv::RNG::UNIFORM, 0, 255);
+        std::vector<RadarRecord> radar(40);
+        for (auto& r : radar)
+          r.position_m = {rng.Uniform(60, 200), rng.Uniform(-6, 6), rng.Uniform(-2, 1)};
+        w.WriteFrame(
+            {"s" + std::to_string(k) + "-" + std::to_string(f), 1.0 * f, k, "", "", "", ""}, image,
+            radar, nullptr);
+      }
+    }
+  }
+  EvalOptions o;
+  o.threads = 1;
+  const Report r = Evaluate({data.string()}, model, o, [](const std::string&) {});
+  ASSERT_EQ(r.stations.size(), 6u);
+  long samples = 0;
+  for (const StationErrors& st : r.stations) samples += st.samples;
+  EXPECT_EQ(samples, r.samples);
+  ASSERT_EQ(r.bias_correlations.size(), 1u);  // the text and the constant are no numbers to follow
+  EXPECT_EQ(r.bias_correlations[0].path, "station.camera.pose.pitch_deg");
+  WriteReport(r, (dir_ / "report").string());
+  const CsvTable csv = CsvTable::Read((dir_ / "report/stations.csv").string());
+  ASSERT_EQ(csv.rows(), 6u);
+  const int pitch = csv.Column("station.camera.pose.pitch_deg"),
+            bias = csv.Column("fine_tilt_bias_deg");
+  ASSERT_GE(pitch, 0);
+  ASSERT_GE(bias, 0);
+  EXPECT_EQ(csv.Text(1, csv.Column("road.alignment")), "arc");
+  double mx = 0, my = 0;
+  for (std::size_t k = 0; k < 6; ++k) mx += csv.Number(k, pitch) / 6, my += csv.Number(k, bias) / 6;
+  double sxy = 0, sxx = 0, syy = 0;
+  for (std::size_t k = 0; k < 6; ++k) {
+    const double dx = csv.Number(k, pitch) - mx, dy = csv.Number(k, bias) - my;
+    sxy += dx * dy, sxx += dx * dx, syy += dy * dy;
+  }
+  EXPECT_NEAR(r.bias_correlations[0].r.tilt_deg, sxy / std::sqrt(sxx * syy), 1e-3);
+  EXPECT_NEAR(r.bias_correlations[0].slope.tilt_deg, sxy / sxx, 1e-3);
+  std::ifstream in(dir_ / "report/report.json");
+  const nlohmann::json j = nlohmann::json::parse(in);
+  EXPECT_EQ(j["stations"].size(), 6u);
+  EXPECT_EQ(j["bias_correlations"][0]["path"], "station.camera.pose.pitch_deg");
+  EXPECT_NE(ReadWholeFile((dir_ / "report/report.md").string())
+                .find("What the stations' fine bias follows"),
+            std::string::npos);
 }
 
 // The slope of a stage's signed error on the initial one is the share of the decalibration it

@@ -15,6 +15,7 @@
 #include <opencv2/core.hpp>
 
 #include "radcam/core/camera.h"
+#include "radcam/core/config.h"
 #include "radcam/core/extrinsic_file.h"
 #include "radcam/core/rotation.h"
 
@@ -65,6 +66,22 @@ struct PerStage {
   const T& operator[](EvalStage s) const { return values[static_cast<std::size_t>(s)]; }
 };
 
+// One station (rig) of a test set of several, random protocol: its fine errors, degrees.
+struct StationErrors {
+  int rig = 0;
+  long samples = 0;
+  TiltPanRoll bias;    // mean signed error
+  RotationError mean;  // mean absolute error
+  double initial_total_deg = 0;
+  std::vector<DrawnValue> drawn;  // what the scenario drew for it (synthetic data)
+};
+// How the stations' fine bias follows one of their drawn scenario values: over the stations,
+// Pearson's r and the least-squares slope (degrees of bias per unit of the value), per axis.
+struct BiasCorrelation {
+  std::string path;  // e.g. "station.camera.pose.pitch_deg"
+  TiltPanRoll r, slope;
+};
+
 struct Report {
   Protocol protocol = Protocol::kRandom;
   std::string dataset, model;
@@ -82,9 +99,16 @@ struct Report {
   // the signed error on the initial one (1: nothing corrected, 0: corrected whatever its size;
   // a model that undershoots by 10 % has 0.1).
   PerStage<TiltPanRoll> bias, residual_slope;
-  // Random protocol: the frame id and trust of each sample, aligned with `errors`.
+  // Random protocol: the frame id, rig and trust of each sample, aligned with `errors`.
   std::vector<std::string> sample_frames;
+  std::vector<int> sample_rigs;
   std::vector<bool> sample_trusted;
+  // Random protocol on several stations: each one's errors; when five or more have drawn values,
+  // the values their bias follows, the strongest (largest |r| of tilt or pan) first. A model
+  // that generalises has no station bias to explain; one that learnt its training stations'
+  // views has a bias that follows how far a station's view is from theirs.
+  std::vector<StationErrors> stations;
+  std::vector<BiasCorrelation> bias_correlations;
   // Static and temporal protocols: each decalibration applied (degrees) and its sample count,
   // aligned with `errors`.
   std::vector<TiltPanRoll> decalibrations;
