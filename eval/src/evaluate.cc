@@ -514,11 +514,7 @@ std::string FineStagesNote(int fine_stages) {
          names + ")";
 }
 
-}  // namespace
-
-void WriteReport(const Report& rep, const std::string& folder) {
-  const fs::path dir(folder);
-  fs::create_directories(dir);
+nlohmann::json ReportJson(const Report& rep) {
   nlohmann::json j;
   j["protocol"] = std::string(EnumName(rep.protocol));
   j["dataset"] = rep.dataset;
@@ -551,8 +547,10 @@ void WriteReport(const Report& rep, const std::string& folder) {
   for (const BiasCorrelation& c : rep.bias_correlations)
     j["bias_correlations"].push_back(
         {{"path", c.path}, {"r", Json(c.r)}, {"slope", Json(c.slope)}});
-  WriteFileAtomically((dir / "report.json").string(), j.dump(2) + "\n");
+  return j;
+}
 
+std::string ReportMarkdown(const Report& rep) {
   std::ostringstream md;
   char line[256];
   md << "# radcam evaluation: " << EnumName(rep.protocol) << " protocol\n\n";
@@ -647,13 +645,12 @@ void WriteReport(const Report& rep, const std::string& folder) {
   for (std::size_t i = 0; i < rep.overlays.size(); ++i) {
     md << "\n![Sample " << i << ": initial, coarse, fine](overlay-" << i << ".png)\n";
   }
-  WriteFileAtomically((dir / "report.md").string(), md.str());
-  if (rep.protocol == Protocol::kRandom) Histograms(rep, dir / "histograms.png");
-  for (std::size_t i = 0; i < rep.overlays.size(); ++i) {
-    WritePng(rep.overlays[i], dir / ("overlay-" + std::to_string(i) + ".png"));
-  }
-  if (rep.protocol != Protocol::kRandom) StaticDistribution(rep, dir / "static.png");
-  if (!rep.temporal.empty()) TemporalCurve(rep, dir / "temporal.png");
+  return md.str();
+}
+
+// The tables for plotting: per_decalibration.csv (static, temporal) or samples.csv (random), and
+// stations.csv for a test set of several stations.
+void WriteTables(const Report& rep, const fs::path& dir) {
   if (rep.protocol != Protocol::kRandom) {
     // Per-decalibration errors (static) and error against window length (temporal) as a table
     // file for plotting, one row each.
@@ -726,6 +723,22 @@ void WriteReport(const Report& rep, const std::string& folder) {
     }
     WriteFileAtomically((dir / "stations.csv").string(), csv);
   }
+}
+
+}  // namespace
+
+void WriteReport(const Report& rep, const std::string& folder) {
+  const fs::path dir(folder);
+  fs::create_directories(dir);
+  WriteFileAtomically((dir / "report.json").string(), ReportJson(rep).dump(2) + "\n");
+  WriteFileAtomically((dir / "report.md").string(), ReportMarkdown(rep));
+  if (rep.protocol == Protocol::kRandom) Histograms(rep, dir / "histograms.png");
+  for (std::size_t i = 0; i < rep.overlays.size(); ++i) {
+    WritePng(rep.overlays[i], dir / ("overlay-" + std::to_string(i) + ".png"));
+  }
+  if (rep.protocol != Protocol::kRandom) StaticDistribution(rep, dir / "static.png");
+  if (!rep.temporal.empty()) TemporalCurve(rep, dir / "temporal.png");
+  WriteTables(rep, dir);
 }
 
 Calibration Calibrate(const std::vector<std::string>& data, const std::string& model_dir,
