@@ -1,5 +1,6 @@
-// radcam inspect DIR... [--frame ID [--overlay out.png] [--json]]: a dataset summary, or one
-// frame's detections projected into its image with the ground-truth extrinsic.
+// radcam inspect DIR... [--frame ID [--overlay out.png] [--json] [--turn-deg T,P,R]]: a dataset
+// summary, or one frame's detections projected into its image with the ground-truth extrinsic,
+// optionally with the camera turned as train's camera_turn_deg turns it.
 
 #include <algorithm>
 #include <cstdio>
@@ -17,6 +18,7 @@
 #include "radcam/core/error.h"
 #include "radcam/core/projection.h"
 #include "radcam/core/rigid.h"
+#include "radcam/train/sample.h"
 
 namespace radcam::apps {
 namespace {
@@ -26,6 +28,7 @@ struct InspectArgs {
   std::string frame;
   std::string overlay;
   bool json = false;
+  std::vector<double> turn_deg;  // tilt, pan, roll; empty: as recorded
 };
 
 void Summary(const Dataset& d) {
@@ -86,7 +89,17 @@ void Frame(const Dataset& d, const InspectArgs& args) {
   const FrameEntry& f = *it;
   const RigRecord& rig = d.rig(f.rig_id);
   const CameraModel camera = rig.camera.Model();
-  const Eigen::Isometry3d H = ToRigidTransform(rig.T_camera_radar, "T_camera_radar");
+  Eigen::Isometry3d H = ToRigidTransform(rig.T_camera_radar, "T_camera_radar");
+  cv::Mat image;
+  if (!args.overlay.empty() || !args.turn_deg.empty()) image = d.ReadImage(f);
+  const bool turned = !args.turn_deg.empty();
+  if (turned) {
+    // What a training frame looks like under camera_turn_deg: the image warped, the extrinsic
+    // turned with it (truth boxes are not turned, so they are left out).
+    const CameraModel stored = camera.Rescaled(image.cols, image.rows);
+    H = train::TurnCamera({args.turn_deg[0], args.turn_deg[1], args.turn_deg[2]}, stored, H,
+                          &image);
+  }
   const auto radar = d.ReadRadar(f);
   FrameTruth truth;
   if (!f.truth.empty()) truth = d.ReadTruth(f);
@@ -109,11 +122,10 @@ void Frame(const Dataset& d, const InspectArgs& args) {
   if (args.json) std::cout << out.dump(2) << "\n";
 
   if (!args.overlay.empty()) {
-    cv::Mat image = d.ReadImage(f);
     // Scale drawing to the image: 240 px wide images get thin marks.
     const int r = std::max(2, image.cols / 160);
     for (const TruthVehicle& v : truth.vehicles) {
-      if (v.box_u0 < 0) continue;
+      if (v.box_u0 < 0 || turned) continue;
       cv::rectangle(image, cv::Point(v.box_u0, v.box_v0), cv::Point(v.box_u1 - 1, v.box_v1 - 1),
                     cv::Scalar(80, 200, 80), 1);
     }
@@ -132,8 +144,11 @@ void Frame(const Dataset& d, const InspectArgs& args) {
     if (!cv::imwrite(args.overlay, image)) throw Error(args.overlay + ": cannot write the overlay");
     std::cerr << "overlay of frame " << f.id << " (" << radar.size()
               << " detections; blue: detections through the dataset's extrinsic"
-              << (f.truth.empty() ? "" : ", red x: clutter, green: truth boxes") << ") -> "
-              << args.overlay << "\n";
+              << (turned ? " turned with the camera" : "")
+              << (f.truth.empty() ? ""
+                  : turned        ? ", red x: clutter"
+                                  : ", red x: clutter, green: truth boxes")
+              << ") -> " << args.overlay << "\n";
   }
   if (!args.json && args.overlay.empty()) {
     int in_image = 0;
@@ -156,9 +171,17 @@ void AddInspectCommand(CLI::App& app) {
                   "write the frame's image with detections drawn (needs --frame)");
   cmd->add_flag("--json", args->json,
                 "print the frame's detections projected into its image as JSON");
+  cmd->add_option("--turn-deg", args->turn_deg,
+                  "tilt,pan,roll: turn the camera about its centre first, as train's "
+                  "camera_turn_deg does (the image warped, the extrinsic turned with it)")
+      ->delimiter(',')
+      ->expected(3);
   cmd->callback([args] {
     if ((args->json || !args->overlay.empty()) && args->frame.empty()) {
       throw CLI::ValidationError("--overlay and --json need --frame ID");
+    }
+    if (!args->turn_deg.empty() && args->overlay.empty() && !args->json) {
+      throw CLI::ValidationError("--turn-deg needs --overlay or --json");
     }
     const Dataset d = Dataset::Open(args->folders);
     if (args->frame.empty()) {

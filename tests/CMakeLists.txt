@@ -87,7 +87,7 @@ endif()
 if(TARGET radcam)
   find_package(nlohmann_json REQUIRED)
   add_executable(radcam_apps_tests apps/distributed_test.cc apps/export_test.cc apps/generate_test.cc
-    apps/import_test.cc)
+    apps/import_test.cc apps/inspect_test.cc)
   target_compile_definitions(radcam_apps_tests PRIVATE RADCAM_BINARY="$<TARGET_FILE:radcam>"
     KITTI_READER="${CMAKE_CURRENT_SOURCE_DIR}/apps/kitti_reader.py"
     NUSCENES_READER="${CMAKE_CURRENT_SOURCE_DIR}/apps/nuscenes_reader.py"
