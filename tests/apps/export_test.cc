@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "../testing/eigen.h"
+#include "../testing/process.h"
 #include "../testing/temp_dir.h"
 #include "radcam/core/csv.h"
 #include "radcam/core/dataset.h"
@@ -27,15 +28,8 @@ namespace fs = std::filesystem;
 
 class ExportTest : public test::TempDirTest {
  protected:
-  // Runs a command line; returns its exit code and, in *output, what it printed.
   static int Shell(const std::string& command, std::string* output = nullptr) {
-    FILE* pipe = ::popen((command + " 2>&1").c_str(), "r");
-    std::string text;
-    char buffer[4096];
-    while (std::size_t n = std::fread(buffer, 1, sizeof(buffer), pipe)) text.append(buffer, n);
-    const int status = ::pclose(pipe);
-    if (output) *output = text;
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    return test::Shell(command, output);
   }
   // Export then import, frame by frame: the imported rig's extrinsic is the source's (1e-12)
   // and its camera the source's without distortion; every detection lies within

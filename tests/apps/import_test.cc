@@ -13,6 +13,7 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "../testing/process.h"
 #include "../testing/temp_dir.h"
 #include "radcam/core/dataset.h"
 
@@ -24,13 +25,8 @@ namespace fs = std::filesystem;
 class ImportTest : public test::TempDirTest {
  protected:
   static std::string Capture(const std::string& args, int* rc) {
-    const std::string command = RADCAM_BINARY " " + args + " 2>&1";
-    FILE* pipe = ::popen(command.c_str(), "r");
     std::string out;
-    char buffer[4096];
-    while (std::size_t n = std::fread(buffer, 1, sizeof(buffer), pipe)) out.append(buffer, n);
-    const int status = ::pclose(pipe);
-    *rc = WEXITSTATUS(status);
+    *rc = test::Shell(RADCAM_BINARY " " + args, &out);
     return out;
   }
   static void Write(const fs::path& p, const std::string& text) {

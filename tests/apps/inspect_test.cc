@@ -1,13 +1,13 @@
 // radcam inspect --turn-deg: the detections through the turned extrinsic land where the
 // homography K R K^-1 moves them in the image, computed here from the rig's camera alone.
 
-#include <cstdio>
 #include <filesystem>
 #include <string>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "../testing/process.h"
 #include "../testing/temp_dir.h"
 #include "../testing/tiny_dataset.h"
 #include "radcam/core/dataset.h"
@@ -21,11 +21,8 @@ namespace fs = std::filesystem;
 class InspectTest : public test::TempDirTest {
  protected:
   static std::string Capture(const std::string& args, int* rc) {
-    FILE* pipe = ::popen((RADCAM_BINARY " " + args + " 2>&1").c_str(), "r");
     std::string out;
-    char buffer[4096];
-    while (std::size_t n = std::fread(buffer, 1, sizeof(buffer), pipe)) out.append(buffer, n);
-    *rc = WEXITSTATUS(::pclose(pipe));
+    *rc = test::Shell(RADCAM_BINARY " " + args, &out);
     return out;
   }
   static nlohmann::json Json(const std::string& args) {

@@ -1,7 +1,8 @@
 #pragma once
 
-// Child processes for end-to-end tests that need several at once (the ranks of a distributed
-// run): start with extra environment variables and output to a file, wait with a deadline, kill.
+// Child processes for end-to-end tests: one command line run to its end with its output captured
+// (Shell), or several at once (the ranks of a distributed run): start with extra environment
+// variables and output to a file, wait with a deadline, kill.
 
 #include <arpa/inet.h>
 #include <netinet/in.h>
@@ -11,6 +12,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -18,6 +20,18 @@
 #include <vector>
 
 namespace radcam::test {
+
+// Runs a command line through /bin/sh, stderr into stdout; returns its exit code (-1 when it did
+// not exit) and, in *output, what it printed.
+inline int Shell(const std::string& command, std::string* output = nullptr) {
+  FILE* pipe = ::popen((command + " 2>&1").c_str(), "r");
+  std::string text;
+  char buffer[4096];
+  while (std::size_t n = std::fread(buffer, 1, sizeof(buffer), pipe)) text.append(buffer, n);
+  const int status = ::pclose(pipe);
+  if (output) *output = text;
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
 
 // A TCP port on 127.0.0.1 that was free a moment ago (the kernel's choice for port 0).
 inline int FreeLocalPort() {
