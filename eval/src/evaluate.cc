@@ -4,7 +4,6 @@
 #include <cmath>
 #include <filesystem>
 #include <map>
-#include <numeric>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -131,23 +130,47 @@ TiltPanRoll MeanOf(const std::vector<TiltPanRoll>& v) {
   return m;
 }
 
+constexpr double TiltPanRoll::*kAxes[] = {&TiltPanRoll::tilt_deg, &TiltPanRoll::pan_deg,
+                                          &TiltPanRoll::roll_deg};
+
+std::vector<double> AxisOf(const std::vector<TiltPanRoll>& v, double TiltPanRoll::*axis) {
+  std::vector<double> out;
+  for (const TiltPanRoll& x : v) out.push_back(x.*axis);
+  return out;
+}
+
+// Least-squares line of y on x: slope and Pearson's r, both 0 where x does not vary.
+struct LineFit {
+  bool x_varies = false;
+  double slope = 0, r = 0;
+};
+LineFit FitLine(const std::vector<double>& x, const std::vector<double>& y) {
+  const std::size_t n = std::min(x.size(), y.size());
+  LineFit f;
+  if (n == 0) return f;
+  double mx = 0, my = 0;
+  for (std::size_t i = 0; i < n; ++i) mx += x[i] / n, my += y[i] / n;
+  double sxx = 0, sxy = 0, syy = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    sxx += (x[i] - mx) * (x[i] - mx);
+    sxy += (x[i] - mx) * (y[i] - my);
+    syy += (y[i] - my) * (y[i] - my);
+  }
+  f.x_varies = sxx > 1e-12 * (1 + mx * mx);
+  if (!f.x_varies) return f;
+  f.slope = sxy / sxx;
+  f.r = syy > 0 ? sxy / std::sqrt(sxx * syy) : 0;
+  return f;
+}
+
 }  // namespace
 
 SignedErrorSummary SummariseSigned(const std::vector<TiltPanRoll>& initial,
                                    const std::vector<TiltPanRoll>& stage) {
   SignedErrorSummary s;
   s.bias = MeanOf(stage);
-  const TiltPanRoll mx = MeanOf(initial);
-  for (double TiltPanRoll::*axis :
-       {&TiltPanRoll::tilt_deg, &TiltPanRoll::pan_deg, &TiltPanRoll::roll_deg}) {
-    double sxy = 0, sxx = 0;
-    for (std::size_t i = 0; i < initial.size() && i < stage.size(); ++i) {
-      const double dx = initial[i].*axis - mx.*axis;
-      sxy += dx * (stage[i].*axis - s.bias.*axis);
-      sxx += dx * dx;
-    }
-    s.residual_slope.*axis = sxx > 1e-12 ? sxy / sxx : 0;
-  }
+  for (double TiltPanRoll::*axis : kAxes)
+    s.residual_slope.*axis = FitLine(AxisOf(initial, axis), AxisOf(stage, axis)).slope;
   return s;
 }
 
@@ -317,28 +340,20 @@ void SummariseStations(const Dataset& d, Report* rep) {
       if (end != v.value.c_str() && *end == '\0' && std::isfinite(x)) values[v.path].push_back(x);
     }
   }
+  std::vector<TiltPanRoll> biases;
+  for (const StationErrors& st : rep->stations) biases.push_back(st.bias);
   for (const auto& [path, xs] : values) {
     if (xs.size() != rep->stations.size()) continue;
-    const double mx = std::accumulate(xs.begin(), xs.end(), 0.0) / xs.size();
-    double sxx = 0;
-    for (double x : xs) sxx += (x - mx) * (x - mx);
-    if (!(sxx > 1e-12 * (1 + mx * mx))) continue;
     BiasCorrelation c;
     c.path = path;
-    for (double TiltPanRoll::*axis :
-         {&TiltPanRoll::tilt_deg, &TiltPanRoll::pan_deg, &TiltPanRoll::roll_deg}) {
-      double my = 0;
-      for (const StationErrors& st : rep->stations) my += st.bias.*axis / xs.size();
-      double sxy = 0, syy = 0;
-      for (std::size_t k = 0; k < xs.size(); ++k) {
-        const double dy = rep->stations[k].bias.*axis - my;
-        sxy += (xs[k] - mx) * dy;
-        syy += dy * dy;
-      }
-      c.slope.*axis = sxy / sxx;
-      c.r.*axis = syy > 0 ? sxy / std::sqrt(sxx * syy) : 0;
+    bool varies = true;
+    for (double TiltPanRoll::*axis : kAxes) {
+      const LineFit f = FitLine(xs, AxisOf(biases, axis));
+      varies = f.x_varies;
+      c.slope.*axis = f.slope;
+      c.r.*axis = f.r;
     }
-    rep->bias_correlations.push_back(c);
+    if (varies) rep->bias_correlations.push_back(c);
   }
   const auto strength = [](const BiasCorrelation& c) {
     return std::max(std::abs(c.r.tilt_deg), std::abs(c.r.pan_deg));
@@ -652,10 +667,8 @@ std::string ReportMarkdown(const Report& rep) {
 // stations.csv for a test set of several stations.
 void WriteTables(const Report& rep, const fs::path& dir) {
   if (rep.protocol != Protocol::kRandom) {
-    // Per-decalibration errors (static) and error against window length (temporal) as a table
-    // file for plotting, one row each.
-    // The decalibration applied and the fine stage's mean signed error follow, so a plot can
-    // show what is left of each angle.
+    // One row per decalibration: its errors, then the decalibration applied and the fine
+    // stage's mean signed error, so a plot can show what is left of each angle.
     std::string csv =
         "decalibration,initial_total_deg,coarse_total_deg,fine_total_deg,fine_tilt_deg,fine_pan_"
         "deg,fine_roll_deg,samples,applied_tilt_deg,applied_pan_deg,applied_roll_deg,fine_tilt_"

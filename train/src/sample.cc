@@ -1,5 +1,6 @@
 #include "radcam/train/sample.h"
 
+#include <opencv2/core/eigen.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "radcam/core/error.h"
@@ -55,10 +56,8 @@ Eigen::Isometry3d TurnCamera(const TiltPanRoll& angles, const CameraModel& camer
   Decalibration turn;
   turn.angles = angles;
   const Eigen::Matrix3d K = camera.K();
-  const Eigen::Matrix3d M = K * turn.Transform().linear() * K.inverse();
-  cv::Mat m(3, 3, CV_64F);
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) m.at<double>(r, c) = M(r, c);
+  cv::Mat m;
+  cv::eigen2cv(Eigen::Matrix3d(K * turn.Transform().linear() * K.inverse()), m);
   cv::Mat turned;
   cv::warpPerspective(*image, turned, m, image->size(), cv::INTER_LINEAR, cv::BORDER_REFLECT_101);
   *image = turned;
