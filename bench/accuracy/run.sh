@@ -45,12 +45,15 @@ FINE_STAGES="${FINE_STAGES:-1}"
 last=fine  # the last stage's weights: the model is finished when they are there
 [ "$FINE_STAGES" -gt 1 ] && last="fine$FINE_STAGES"
 small=(--set sampling.image_width_px=240 --set sampling.image_height_px=150)
-train_set=()
-IFS=';' read -r -a pairs <<<"${TRAIN_SET:-}"
-for pair in "${pairs[@]}"; do if [ -n "$pair" ]; then train_set+=(--set "$pair"); fi; done
-train_options=()
-IFS=';' read -r -a pairs <<<"${TRAIN_OPTIONS:-}"
-for pair in "${pairs[@]}"; do if [ -n "$pair" ]; then train_options+=(--set "$pair"); fi; done
+set_args() {  # set_args ARRAY 'k=v;k=v': appends --set k=v for each pair to ARRAY
+  local -n into="$1"
+  local pairs pair
+  IFS=';' read -r -a pairs <<<"$2"
+  for pair in "${pairs[@]}"; do if [ -n "$pair" ]; then into+=(--set "$pair"); fi; done
+}
+train_set=() train_options=()
+set_args train_set "${TRAIN_SET:-}"
+set_args train_options "${TRAIN_OPTIONS:-}"
 mkdir -p "$out"
 # Every run appends its timings, so a resumed run keeps the earlier runs' (a resumed step takes less).
 echo "run-started $(date -u +%F_%H:%M_UTC)" >>"$out/timings.txt"
