@@ -201,6 +201,7 @@ void RunRandom(const train::CascadeModel& model, const std::vector<Frame>& frame
                const EvalOptions& o, Report* rep) {
   const train::SampleBuilder builder(model.sample());
   std::vector<const Frame*> used;
+  std::vector<int> projected;
   std::vector<train::CascadeModel::Input> inputs;
   for (std::size_t i = 0; i < frames.size(); ++i) {
     const Frame& f = frames[i];
@@ -208,6 +209,7 @@ void RunRandom(const train::CascadeModel& model, const std::vector<Frame>& frame
     const auto s = builder.Build(cv::Mat(), f.camera, f.H, f.points, rng);
     if (!s) continue;
     used.push_back(&f);
+    projected.push_back(s->projected);
     inputs.push_back(InputOf(f, Decalibrate(s->decalibration, f.H)));
   }
   const auto estimates = model.RunBatch(inputs);
@@ -227,6 +229,7 @@ void RunRandom(const train::CascadeModel& model, const std::vector<Frame>& frame
     rep->sample_frames.push_back(f.id);
     rep->sample_rigs.push_back(f.rig);
     rep->sample_trusted.push_back(e.within_trained_range);
+    rep->sample_detections.push_back(projected[i]);
     ++rep->samples;
   }
 }
@@ -308,6 +311,42 @@ void RunStatic(const train::CascadeModel& model, const std::vector<Frame>& frame
   for (const auto& [w, errs] : window_errors) rep->temporal.emplace_back(w, Summarise(errs));
 }
 
+// The fine errors by fifths of the samples ordered by detections in the image, and the line of
+// the signed error on the count.
+void SummariseDetections(Report* rep) {
+  const std::vector<int>& n = rep->sample_detections;
+  if (n.size() < 25) return;
+  std::vector<std::size_t> order(n.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](auto a, auto b) { return n[a] < n[b]; });
+  std::size_t begin = 0;
+  for (int k = 1; k <= 5 && begin < order.size(); ++k) {
+    std::size_t end = k == 5 ? order.size() : order.size() * k / 5;
+    while (end < order.size() && end > begin && n[order[end]] == n[order[end - 1]]) ++end;
+    if (end <= begin) continue;
+    DetectionBin bin;
+    bin.min_detections = n[order[begin]];
+    bin.max_detections = n[order[end - 1]];
+    bin.samples = static_cast<long>(end - begin);
+    std::vector<TiltPanRoll> signed_fine;
+    std::vector<RotationError> fine;
+    for (std::size_t j = begin; j < end; ++j) {
+      signed_fine.push_back(rep->signed_errors[S::kFine][order[j]]);
+      fine.push_back(rep->errors[S::kFine][order[j]]);
+    }
+    bin.bias = MeanOf(signed_fine);
+    bin.mean = Mean(fine);
+    rep->by_detections.push_back(bin);
+    begin = end;
+  }
+  const std::vector<double> counts(n.begin(), n.end());
+  for (double TiltPanRoll::*axis : kAxes) {
+    const LineFit f = FitLine(counts, AxisOf(rep->signed_errors[S::kFine], axis));
+    rep->detections_slope.*axis = f.slope;
+    rep->detections_r.*axis = f.r;
+  }
+}
+
 // Per-station errors and, over five or more stations, the drawn values their bias follows.
 void SummariseStations(const Dataset& d, Report* rep) {
   std::map<int, std::vector<std::size_t>> by_rig;
@@ -383,6 +422,7 @@ Report Evaluate(const std::vector<std::string>& data, const std::string& model_d
   if (o.protocol == Protocol::kRandom) {
     RunRandom(model, frames, o, &rep);
     SummariseStations(d, &rep);
+    SummariseDetections(&rep);
   } else {
     RunStatic(model, frames, o, &rep, log);
   }
@@ -562,6 +602,17 @@ nlohmann::json ReportJson(const Report& rep) {
   for (const BiasCorrelation& c : rep.bias_correlations)
     j["bias_correlations"].push_back(
         {{"path", c.path}, {"r", Json(c.r)}, {"slope", Json(c.slope)}});
+  for (const DetectionBin& b : rep.by_detections) {
+    j["by_detections"]["bins"].push_back({{"min_detections", b.min_detections},
+                                          {"max_detections", b.max_detections},
+                                          {"samples", b.samples},
+                                          {"fine", Json(b.mean)},
+                                          {"fine_bias", Json(b.bias)}});
+  }
+  if (!rep.by_detections.empty()) {
+    j["by_detections"]["slope"] = Json(rep.detections_slope);
+    j["by_detections"]["r"] = Json(rep.detections_r);
+  }
   return j;
 }
 
@@ -654,6 +705,25 @@ std::string ReportMarkdown(const Report& rep) {
       md << line;
     }
   }
+  if (!rep.by_detections.empty()) {
+    const TiltPanRoll &k = rep.detections_slope, &r = rep.detections_r;
+    std::snprintf(line, sizeof(line),
+                  "\nFine stage against the detections in the image (each fifth of the samples; "
+                  "the signed error's slope per detection: tilt %+.3f (r %+.2f), pan %+.3f "
+                  "(r %+.2f), roll %+.3f (r %+.2f) deg):\n\n",
+                  k.tilt_deg, r.tilt_deg, k.pan_deg, r.pan_deg, k.roll_deg, r.roll_deg);
+    md << line
+       << "| detections | samples | bias tilt / pan / roll | mean tilt / pan / roll / "
+          "total |\n|---|---|---|---|\n";
+    for (const DetectionBin& b : rep.by_detections) {
+      std::snprintf(line, sizeof(line),
+                    "| %d-%d | %ld | %+.2f / %+.2f / %+.2f | %.2f / %.2f / %.2f / %.2f |\n",
+                    b.min_detections, b.max_detections, b.samples, b.bias.tilt_deg, b.bias.pan_deg,
+                    b.bias.roll_deg, b.mean.tilt_deg, b.mean.pan_deg, b.mean.roll_deg,
+                    b.mean.total_deg);
+      md << line;
+    }
+  }
   if (rep.protocol == Protocol::kRandom) md << "\n![Error histograms](histograms.png)\n";
   if (rep.protocol != Protocol::kRandom) md << "\n![Errors per decalibration](static.png)\n";
   if (!rep.temporal.empty()) md << "\n![Error against window length](temporal.png)\n";
@@ -690,11 +760,12 @@ void WriteTables(const Report& rep, const fs::path& dir) {
   } else {
     // Every sample's signed error per stage, for analyses the report does not make.
     std::string csv =
-        "frame,rig,initial_tilt_deg,initial_pan_deg,initial_roll_deg,coarse_tilt_deg,"
+        "frame,rig,detections,initial_tilt_deg,initial_pan_deg,initial_roll_deg,coarse_tilt_deg,"
         "coarse_pan_deg,coarse_roll_deg,fine_tilt_deg,fine_pan_deg,fine_roll_deg,"
         "fine_total_deg,trusted\n";
     for (std::size_t i = 0; i < rep.sample_frames.size(); ++i) {
-      csv += rep.sample_frames[i] + "," + std::to_string(rep.sample_rigs[i]);
+      csv += rep.sample_frames[i] + "," + std::to_string(rep.sample_rigs[i]) + "," +
+             std::to_string(rep.sample_detections[i]);
       char line[256];
       for (EvalStage stage : kEvalStages) {
         const TiltPanRoll& e = rep.signed_errors[stage][i];

@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -225,6 +226,88 @@ TEST_F(EvalTest, StationsOfATestSetGetTheirBiasAndWhatItFollows) {
   EXPECT_EQ(j["bias_correlations"][0]["path"], "station.camera.pose.pitch_deg");
   EXPECT_NE(ReadWholeFile((dir_ / "report/report.md").string())
                 .find("What the stations' fine bias follows"),
+            std::string::npos);
+}
+
+// Each sample's detections in the image are reported, and the fine error by fifths of the samples
+// ordered by them: bins that partition the samples, recomputed here from samples.csv.
+TEST_F(EvalTest, RandomProtocolGivesTheErrorAgainstTheDetectionsInTheImage) {
+  const std::string model = TinyModel();
+  const fs::path data = dir_ / "counts";
+  std::map<std::string, int> points_of;
+  {
+    DatasetInfo info;
+    info.fingerprint = "counts";
+    DatasetWriter w(data.string(), info);
+    RigRecord rig;
+    rig.camera =
+        CameraRecord::From(CameraModel::FromFocalLength(25, 5.86, 1920, 1200).Rescaled(96, 60));
+    rig.T_camera_radar.topLeftCorner<3, 3>() << 0, -1, 0, 0, 0, -1, 1, 0, 0;
+    w.PutRig(rig);
+    Rng rng(4);
+    cv::RNG noise(4);
+    for (int f = 0; f < 40; ++f) {
+      cv::Mat image(60, 96, CV_8UC3);
+      noise.fill(image, cv::RNG::UNIFORM, 0, 255);
+      std::vector<RadarRecord> radar(12 + f);  // 12 to 51 detections
+      for (auto& r : radar)
+        r.position_m = {rng.Uniform(60, 200), rng.Uniform(-6, 6), rng.Uniform(-2, 1)};
+      const std::string id = "c" + std::to_string(f);
+      points_of[id] = static_cast<int>(radar.size());
+      w.WriteFrame({id, 1.0 * f, 0, "", "", "", ""}, image, radar, nullptr);
+    }
+  }
+  EvalOptions o;
+  o.threads = 1;
+  const Report r = Evaluate({data.string()}, model, o, [](const std::string&) {});
+  ASSERT_GE(r.samples, 25);
+  ASSERT_EQ(r.sample_detections.size(), static_cast<std::size_t>(r.samples));
+  for (std::size_t i = 0; i < r.sample_detections.size(); ++i) {
+    EXPECT_GE(r.sample_detections[i], 10);  // the paper's filter
+    EXPECT_LE(r.sample_detections[i], points_of.at(r.sample_frames[i]));
+  }
+  ASSERT_GE(r.by_detections.size(), 3u);
+  long binned = 0;
+  for (std::size_t k = 0; k < r.by_detections.size(); ++k) {
+    const DetectionBin& b = r.by_detections[k];
+    EXPECT_LE(b.min_detections, b.max_detections);
+    if (k > 0) {
+      EXPECT_GT(b.min_detections, r.by_detections[k - 1].max_detections);
+    }
+    binned += b.samples;
+  }
+  EXPECT_EQ(binned, r.samples);
+
+  WriteReport(r, (dir_ / "report").string());
+  const CsvTable csv = CsvTable::Read((dir_ / "report/samples.csv").string());
+  ASSERT_EQ(csv.rows(), static_cast<std::size_t>(r.samples));
+  const int n = csv.Column("detections"), tilt = csv.Column("fine_tilt_deg");
+  for (const DetectionBin& b : r.by_detections) {
+    double bias = 0, mean = 0;
+    long count = 0;
+    for (std::size_t i = 0; i < csv.rows(); ++i) {
+      if (csv.Number(i, n) < b.min_detections || csv.Number(i, n) > b.max_detections) continue;
+      bias += csv.Number(i, tilt), mean += std::abs(csv.Number(i, tilt)), ++count;
+    }
+    ASSERT_EQ(count, b.samples);
+    EXPECT_NEAR(b.bias.tilt_deg, bias / count, 1e-3);
+    EXPECT_NEAR(b.mean.tilt_deg, mean / count, 1e-3);
+  }
+  double mx = 0, my = 0;
+  const double rows = static_cast<double>(csv.rows());
+  for (std::size_t i = 0; i < csv.rows(); ++i)
+    mx += csv.Number(i, n) / rows, my += csv.Number(i, tilt) / rows;
+  double sxy = 0, sxx = 0;
+  for (std::size_t i = 0; i < csv.rows(); ++i)
+    sxy += (csv.Number(i, n) - mx) * (csv.Number(i, tilt) - my),
+        sxx += (csv.Number(i, n) - mx) * (csv.Number(i, n) - mx);
+  EXPECT_NEAR(r.detections_slope.tilt_deg, sxy / sxx, 1e-4);
+  std::ifstream in(dir_ / "report/report.json");
+  const nlohmann::json j = nlohmann::json::parse(in);
+  EXPECT_EQ(j["by_detections"]["bins"].size(), r.by_detections.size());
+  EXPECT_NEAR(j["by_detections"]["slope"]["tilt"].get<double>(), r.detections_slope.tilt_deg, 1e-9);
+  EXPECT_NE(ReadWholeFile((dir_ / "report/report.md").string())
+                .find("Fine stage against the detections in the image"),
             std::string::npos);
 }
 

@@ -263,6 +263,57 @@ TEST_F(TrainerTest, CameraTurnsChangeTheTrainingFrames) {
   EXPECT_EQ(why, "train.camera_turn_deg must be [tilt, pan, roll], got 2 values");
 }
 
+// detection_dropout thins each training sample's detections (the log's mean count falls, the
+// sample count and the validation samples stay), through the fine stage too, seeded; it is
+// recorded with the model and refused outside [0, 1).
+TEST_F(TrainerTest, DetectionDropoutThinsTheTrainingSamplesOnly) {
+  TrainRequest plain = Request(1);
+  plain.out = (dir_ / "plain").string();
+  TrainRequest thinned = plain;
+  thinned.out = (dir_ / "thinned").string();
+  thinned.options.detection_dropout = 0.6;
+  TrainRequest again = thinned;
+  again.out = (dir_ / "again").string();
+  // "samples: N for training (M detections in the image on average...), V for validation"
+  const auto samples_line = [](const std::vector<std::string>& lines) {
+    for (const std::string& l : lines)
+      if (l.rfind("samples: ", 0) == 0) return l;
+    return std::string();
+  };
+  const auto mean_of = [](const std::string& line) {
+    const std::size_t open = line.find('(');
+    return open == std::string::npos ? -1.0 : std::stod(line.substr(open + 1));
+  };
+  const auto count_of = [](const std::string& line, const std::string& what) {
+    const std::size_t end = line.find(what);
+    const std::size_t begin = line.rfind(' ', end - 2) + 1;
+    return std::stol(line.substr(begin, end - begin));
+  };
+  const std::string p = samples_line(TrainLines(plain)), t = samples_line(TrainLines(thinned));
+  ASSERT_FALSE(p.empty());
+  ASSERT_FALSE(t.empty());
+  EXPECT_NE(t.find("after detection_dropout"), std::string::npos) << t;
+  // 40 detections per frame, each dropped with probability U(0, 0.6): ~30 % fewer on average.
+  EXPECT_LT(mean_of(t), 0.85 * mean_of(p)) << p << "\n" << t;
+  EXPECT_GT(mean_of(t), 0.5 * mean_of(p)) << p << "\n" << t;
+  EXPECT_EQ(count_of(t, " for training"), count_of(p, " for training"));
+  EXPECT_EQ(count_of(t, " for validation"), count_of(p, " for validation"));
+  Train(again, [](const std::string&) {});
+  for (const char* stage : {"coarse", "fine"}) {
+    const auto log = [&](const TrainRequest& r) {
+      return Column(fs::path(r.out) / stage / "log.csv", "train_loss");
+    };
+    EXPECT_NE(log(thinned), log(plain)) << stage;
+    EXPECT_EQ(log(again), log(thinned)) << stage;  // seeded
+  }
+  EXPECT_EQ(LoadTrainOptions((fs::path(thinned.out) / "train.yaml").string()).detection_dropout,
+            0.6);
+  std::string why;
+  thinned.options.detection_dropout = 1;
+  EXPECT_FALSE(thinned.options.IsValid(&why));
+  EXPECT_EQ(why, "train.detection_dropout must be in [0, 1) (the largest share dropped), got 1");
+}
+
 TEST_F(TrainerTest, ResumedRunContinuesAtTheNextEpoch) {
   TrainRequest r = Request(2);
   r.stage = Stage::kCoarse;

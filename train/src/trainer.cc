@@ -75,7 +75,29 @@ struct Item {
   SparseRadar radar;    // network size, inverse depth
   Eigen::Isometry3d H;  // the extrinsic the radar image was projected with
   Eigen::Quaterniond label;
+  int projected = 0;  // detections in the image (the paper's filter counts them)
+  // The frame's detections this sample keeps (TrainOptions::detection_dropout), in order; empty:
+  // all of them.
+  std::vector<int> kept;
 };
+
+const std::vector<Eigen::Vector3d>& PointsOf(const Frame& f, const Item& it,
+                                             std::vector<Eigen::Vector3d>* storage) {
+  if (it.kept.empty()) return f.points;
+  storage->clear();
+  for (int i : it.kept) storage->push_back(f.points[i]);
+  return *storage;
+}
+
+// Each detection of `points` kept with probability 1 - q, q ~ U(0, dropout): their indices.
+std::vector<int> DropDetections(std::size_t points, double dropout, Rng& rng) {
+  const double q = rng.Uniform(0, dropout);
+  std::vector<int> kept;
+  for (std::size_t i = 0; i < points; ++i) {
+    if (rng.Uniform01() >= q) kept.push_back(static_cast<int>(i));
+  }
+  return kept;
+}
 
 // Every frame's camera turned by U(+-turn_deg) (TrainOptions::camera_turn_deg), or left as it
 // is when they are all 0.
@@ -135,9 +157,10 @@ std::vector<Frame> LoadFrames(const std::vector<std::string>& folders, const Sam
 }
 
 // The dataset D: samples_per_frame decalibrated samples per frame, each from its own seed, so the
-// result does not depend on the thread count.
+// result does not depend on the thread count. `dropout`: TrainOptions::detection_dropout, drawn
+// per sample from its own seed under `seed`.
 std::vector<Item> BuildItems(const std::vector<Frame>& frames, const TrainOptions& o,
-                             std::uint64_t seed, const std::string& what) {
+                             std::uint64_t seed, const std::string& what, double dropout = 0) {
   const SampleBuilder builder(o.sample);
   const int per = o.samples_per_frame;
   std::vector<std::optional<Item>> slots(frames.size() * per);
@@ -148,9 +171,26 @@ std::vector<Item> BuildItems(const std::vector<Frame>& frames, const TrainOption
       for (std::size_t k = t; k < slots.size(); k += threads) {
         const Frame& f = frames[k / per];
         Rng rng(Rng::DeriveSeed(seed, k));
-        if (auto s = builder.Build(cv::Mat(), f.camera, f.H_gt, f.points, rng)) {
-          slots[k] = Item{static_cast<int>(k / per), SparseRadar::From(s->radar),
-                          Decalibrate(s->decalibration, f.H_gt), s->label};
+        Item it;
+        it.frame = static_cast<int>(k / per);
+        std::vector<Eigen::Vector3d> subset;
+        if (dropout > 0) {
+          Rng drop(DeriveSeed(seed, Stream::kDetectionDropout, k));
+          it.kept = DropDetections(f.points.size(), dropout, drop);
+          if (it.kept.size() == f.points.size()) it.kept.clear();
+        }
+        Rng kept_rng = rng;
+        auto s = builder.Build(cv::Mat(), f.camera, f.H_gt, PointsOf(f, it, &subset), rng);
+        if (!s && !it.kept.empty()) {
+          it.kept.clear();
+          s = builder.Build(cv::Mat(), f.camera, f.H_gt, f.points, kept_rng);
+        }
+        if (s) {
+          it.radar = SparseRadar::From(s->radar);
+          it.H = Decalibrate(s->decalibration, f.H_gt);
+          it.label = s->label;
+          it.projected = s->projected;
+          slots[k] = std::move(it);
         }
       }
     });
@@ -978,9 +1018,11 @@ std::vector<Item> Residuals(CalibNet& stage, const RgbSource& rgb, const std::ve
     const Eigen::Quaterniond q_hat =
         pred[i].coeffs().norm() > 1e-12 ? pred[i].normalized() : Eigen::Quaterniond::Identity();
     out[i].frame = items[i].frame;
+    out[i].kept = items[i].kept;
     out[i].H = ApplyCorrection(q_hat, items[i].H);
-    out[i].radar = SparseRadar::From(
-        RadarImage(f.camera.Rescaled(so.width_px, so.height_px), out[i].H, f.points));
+    std::vector<Eigen::Vector3d> subset;
+    out[i].radar = SparseRadar::From(RadarImage(f.camera.Rescaled(so.width_px, so.height_px),
+                                                out[i].H, PointsOf(f, items[i], &subset)));
     out[i].label = ResidualLabel(items[i].label, q_hat);
   }
   return out;
@@ -1078,6 +1120,9 @@ void TrainOptions::Validate(const Validator& v) const {
     if (!(a >= 0 && a <= 20))
       return v.Fail("camera_turn_deg", " must be in [0, 20] degrees, got " + FormatNumber(a));
   }
+  if (!(detection_dropout >= 0 && detection_dropout < 1))
+    return v.Fail("detection_dropout", " must be in [0, 1) (the largest share dropped), got " +
+                                           FormatNumber(detection_dropout));
   if (samples_per_frame < 1)
     return v.Fail("samples_per_frame", " must be >= 1, got " + std::to_string(samples_per_frame));
   if (threads < 0) return v.Fail("threads", " must be >= 0, got " + std::to_string(threads));
@@ -1140,10 +1185,16 @@ std::vector<StageSummary> Train(const TrainRequest& req,
                  CameraTurns{o.camera_turn_deg, DeriveSeed(o.seed, Stream::kCameraTurns, 0)});
   const auto val_frames = LoadFrames(req.val_data, o.sample, o.loader_threads + 1, log);
   const auto train_items = BuildItems(train_frames, o, DeriveSeed(o.seed, Stream::kTrainSamples, 0),
-                                      req.train_data.front());
+                                      req.train_data.front(), o.detection_dropout);
   const auto val_items =
       BuildItems(val_frames, o, DeriveSeed(o.seed, Stream::kValSamples, 0), req.val_data.front());
-  log("samples: " + std::to_string(train_items.size()) + " for training, " +
+  double detections = 0;
+  for (const Item& it : train_items) detections += it.projected;
+  char mean_detections[32];
+  std::snprintf(mean_detections, sizeof(mean_detections), "%.1f", detections / train_items.size());
+  log("samples: " + std::to_string(train_items.size()) + " for training (" + mean_detections +
+      " detections in the image on average" +
+      (o.detection_dropout > 0 ? ", after detection_dropout" : "") + "), " +
       std::to_string(val_items.size()) + " for validation (frames with fewer than " +
       std::to_string(o.sample.min_projected) + " projected detections after " +
       std::to_string(o.sample.max_draws) + " draws are dropped)");
@@ -1188,7 +1239,7 @@ std::vector<StageSummary> Train(const TrainRequest& req,
   auto draw = [&](std::uint64_t stage, int epoch) {
     return BuildItems(train_frames, o,
                       Rng::DeriveSeed(DeriveSeed(o.seed, Stream::kRedraw, stage), epoch),
-                      req.train_data.front());
+                      req.train_data.front(), o.detection_dropout);
   };
   if (req.stage != Stage::kFine) {
     ItemSource redraw;

@@ -30,6 +30,8 @@ enum class Stream : std::uint64_t {
   kEvalDecalibrations = 14,  // static and temporal protocols
   // train, per training frame
   kCameraTurns = 15,  // TrainOptions::camera_turn_deg
+  // train, per training sample
+  kDetectionDropout = 16,  // TrainOptions::detection_dropout
 };
 
 // A seed for index `index` of stream `stream` under `seed`.

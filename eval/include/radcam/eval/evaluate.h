@@ -82,6 +82,14 @@ struct BiasCorrelation {
   TiltPanRoll r, slope;
 };
 
+// The samples of one range of detection counts, random protocol: their fine errors, degrees.
+struct DetectionBin {
+  int min_detections = 0, max_detections = 0;  // in the image at the initial extrinsic
+  long samples = 0;
+  TiltPanRoll bias;    // mean signed error
+  RotationError mean;  // mean absolute error
+};
+
 struct Report {
   Protocol protocol = Protocol::kRandom;
   std::string dataset, model;
@@ -103,6 +111,16 @@ struct Report {
   std::vector<std::string> sample_frames;
   std::vector<int> sample_rigs;
   std::vector<bool> sample_trusted;
+  // Random protocol: the detections in the image at each sample's initial extrinsic (what the
+  // network's radar input holds), aligned with `errors`.
+  std::vector<int> sample_detections;
+  // Random protocol, 25 samples or more: the fine errors of each fifth of the samples by
+  // detections (fewest first; samples of one count share a bin), and the least-squares line of
+  // the fine signed error on the count (degrees per detection; Pearson's r). A model whose
+  // estimate moves with how many vehicles a frame holds has a slope here that no station
+  // explains.
+  std::vector<DetectionBin> by_detections;
+  TiltPanRoll detections_slope, detections_r;
   // Random protocol on several stations: each one's errors; when five or more have drawn values,
   // the values their bias follows, the strongest (largest |r| of tilt or pan) first. A model
   // that generalises has no station bias to explain; one that learnt its training stations'

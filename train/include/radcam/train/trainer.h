@@ -83,7 +83,16 @@ struct TrainOptions {
   // stations' mean (docs/results.md). Validation frames are left as they are. [0, 0, 0]: off
   // (the paper). Needs undistorted images, as synthetic data has. A departure from the paper.
   std::vector<double> camera_turn_deg = {0, 0, 0};
-  std::uint64_t seed = 1;  // samples, initialisation, shuffling, camera turns
+  // Each training sample loses a share of its frame's radar detections, drawn from U(0, this)
+  // per sample, each detection dropped with that probability (a sample that the drop would take
+  // below the paper's filter keeps them all). In radcam's stations the count of detections in the
+  // image follows the decalibration (a pan turns part of the road out of view), and nets trained
+  // without this learnt the count as a cue: on a station they were not trained on, their tilt
+  // moved by -0.03 deg and their pan by +0.06 deg per detection, and halving a test set's
+  // detections moved its tilt bias by +0.5 deg (docs/results.md). Validation samples keep every
+  // detection. 0: off (the paper). A departure from the paper.
+  double detection_dropout = 0;
+  std::uint64_t seed = 1;  // samples, initialisation, shuffling, camera turns, detection dropout
   int threads = 0;  // torch intra-op threads; 0: the cores other work leaves idle (IdleCores)
   int loader_threads = 1;  // threads building samples and batches beside the network
   Device device = Device::kCpu;
@@ -111,6 +120,7 @@ struct TrainOptions {
     a->Visit("fine_stages", &fine_stages);
     a->Visit("freeze_rgb_after_epochs", &freeze_rgb_after_epochs);
     a->Visit("camera_turn_deg", &camera_turn_deg);
+    a->Visit("detection_dropout", &detection_dropout);
     a->Visit("seed", &seed);
     a->Visit("threads", &threads);
     a->Visit("loader_threads", &loader_threads);
