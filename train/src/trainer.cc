@@ -177,6 +177,8 @@ std::vector<Item> BuildItems(const std::vector<Frame>& frames, const TrainOption
         if (dropout > 0) {
           Rng drop(DeriveSeed(seed, Stream::kDetectionDropout, k));
           it.kept = DropDetections(f.points.size(), dropout, drop);
+          // None dropped: `kept` empty says all. All dropped: the filter refuses the subset, and
+          // the sample keeps them all below, which an empty `kept` says too.
           if (it.kept.size() == f.points.size()) it.kept.clear();
         }
         Rng kept_rng = rng;
