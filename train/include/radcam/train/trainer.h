@@ -85,12 +85,10 @@ struct TrainOptions {
   std::vector<double> camera_turn_deg = {0, 0, 0};
   // Each training sample loses a share of its frame's radar detections, drawn from U(0, this)
   // per sample, each detection dropped with that probability (a sample that the drop would take
-  // below the paper's filter keeps them all). In radcam's stations the count of detections in the
-  // image follows the decalibration (a pan turns part of the road out of view), and nets trained
-  // without this learnt the count as a cue: on a station they were not trained on, their tilt
-  // moved by -0.03 deg and their pan by +0.06 deg per detection, and halving a test set's
-  // detections moved its tilt bias by +0.5 deg (docs/results.md). Validation samples keep every
-  // detection. 0: off (the paper). A departure from the paper.
+  // below the paper's filter keeps them all), so one frame and decalibration are seen with
+  // different counts. Tried against the nets' count-dependent bias on unseen stations: at 0.5
+  // it left that bias as it was (docs/training.md, "Dropped detections"). Validation samples
+  // keep every detection. 0: off (the paper). A departure from the paper.
   double detection_dropout = 0;
   std::uint64_t seed = 1;  // samples, initialisation, shuffling, camera turns, detection dropout
   int threads = 0;  // torch intra-op threads; 0: the cores other work leaves idle (IdleCores)
