@@ -2,7 +2,6 @@
 
 #include <filesystem>
 #include <fstream>
-#include <map>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -233,38 +232,17 @@ TEST_F(EvalTest, StationsOfATestSetGetTheirBiasAndWhatItFollows) {
 // ordered by them: bins that partition the samples, recomputed here from samples.csv.
 TEST_F(EvalTest, RandomProtocolGivesTheErrorAgainstTheDetectionsInTheImage) {
   const std::string model = TinyModel();
-  const fs::path data = dir_ / "counts";
-  std::map<std::string, int> points_of;
-  {
-    DatasetInfo info;
-    info.fingerprint = "counts";
-    DatasetWriter w(data.string(), info);
-    RigRecord rig;
-    rig.camera =
-        CameraRecord::From(CameraModel::FromFocalLength(25, 5.86, 1920, 1200).Rescaled(96, 60));
-    rig.T_camera_radar.topLeftCorner<3, 3>() << 0, -1, 0, 0, 0, -1, 1, 0, 0;
-    w.PutRig(rig);
-    Rng rng(4);
-    cv::RNG noise(4);
-    for (int f = 0; f < 40; ++f) {
-      cv::Mat image(60, 96, CV_8UC3);
-      noise.fill(image, cv::RNG::UNIFORM, 0, 255);
-      std::vector<RadarRecord> radar(12 + f);  // 12 to 51 detections
-      for (auto& r : radar)
-        r.position_m = {rng.Uniform(60, 200), rng.Uniform(-6, 6), rng.Uniform(-2, 1)};
-      const std::string id = "c" + std::to_string(f);
-      points_of[id] = static_cast<int>(radar.size());
-      w.WriteFrame({id, 1.0 * f, 0, "", "", "", ""}, image, radar, nullptr);
-    }
-  }
+  // Frame f has 12 + f detections, 12 to 51.
+  const std::string data = test::MakeTinyDataset(dir_ / "counts", 40, 12, 4, 1);
+  const auto points_of = [](const std::string& frame) { return 12 + std::stoi(frame.substr(1)); };
   EvalOptions o;
   o.threads = 1;
-  const Report r = Evaluate({data.string()}, model, o, [](const std::string&) {});
+  const Report r = Evaluate({data}, model, o, [](const std::string&) {});
   ASSERT_GE(r.samples, 25);
   ASSERT_EQ(r.sample_detections.size(), static_cast<std::size_t>(r.samples));
   for (std::size_t i = 0; i < r.sample_detections.size(); ++i) {
     EXPECT_GE(r.sample_detections[i], 10);  // the paper's filter
-    EXPECT_LE(r.sample_detections[i], points_of.at(r.sample_frames[i]));
+    EXPECT_LE(r.sample_detections[i], points_of(r.sample_frames[i]));
   }
   ASSERT_GE(r.by_detections.size(), 3u);
   long binned = 0;

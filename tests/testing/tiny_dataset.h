@@ -1,7 +1,8 @@
 #pragma once
 
 // A hand-made dataset for training and evaluation tests: noise images of a 25 mm camera scaled to
-// 96x60 and `points` radar detections 60-200 m ahead of it.
+// 96x60 and `points` radar detections 60-200 m ahead of it (frame f: points + f * points_step),
+// frames named f0, f1, ...
 
 #include <filesystem>
 #include <string>
@@ -14,7 +15,7 @@
 namespace radcam::test {
 
 inline std::string MakeTinyDataset(const std::filesystem::path& out, int frames, int points,
-                                   std::uint64_t seed) {
+                                   std::uint64_t seed, int points_step = 0) {
   std::filesystem::remove_all(out);
   DatasetInfo info;
   info.fingerprint = out.filename().string();
@@ -31,7 +32,7 @@ inline std::string MakeTinyDataset(const std::filesystem::path& out, int frames,
   for (int f = 0; f < frames; ++f) {
     cv::Mat image(60, 96, CV_8UC3);
     noise.fill(image, cv::RNG::UNIFORM, 0, 255);
-    std::vector<RadarRecord> radar(points);
+    std::vector<RadarRecord> radar(points + f * points_step);
     for (auto& r : radar)
       r.position_m = {rng.Uniform(60, 200), rng.Uniform(-6, 6), rng.Uniform(-2, 1)};
     w.WriteFrame({"f" + std::to_string(f), 1.0 * f, 0, "", "", "", ""}, image, radar, nullptr);
