@@ -11,6 +11,7 @@
 #include "../testing/eigen.h"
 #include "../testing/temp_dir.h"
 #include "../testing/tiny_dataset.h"
+#include "radcam/core/config.h"
 #include "radcam/core/csv.h"
 #include "radcam/core/dataset.h"
 #include "radcam/core/decalibration.h"
@@ -312,6 +313,50 @@ TEST_F(TrainerTest, DetectionDropoutThinsTheTrainingSamplesOnly) {
   thinned.options.detection_dropout = 1;
   EXPECT_FALSE(thinned.options.IsValid(&why));
   EXPECT_EQ(why, "train.detection_dropout must be in [0, 1) (the largest share dropped), got 1");
+}
+
+// radar_per_detection stores the training samples' mean count as the reference, and inference
+// scales each input by reference / its detections in the image: at a reference equal to a
+// frame's count its coarse estimate is the summed model's, at twice the count it is not.
+TEST_F(TrainerTest, RadarPerDetectionScalesEachInputByTheReferenceOverItsCount) {
+  TrainRequest averaged = Request(1);
+  averaged.options.radar_per_detection = true;
+  averaged.out = (dir_ / "averaged").string();
+  std::string samples;
+  for (const std::string& l : TrainLines(averaged))
+    if (l.rfind("samples: ", 0) == 0) samples = l;
+  Normalisation n;
+  ConfigDocument::FromFile((fs::path(averaged.out) / "normalisation.yaml").string()).Read(&n);
+  ASSERT_NE(samples.find('('), std::string::npos) << samples;
+  EXPECT_NEAR(n.radar_reference_detections, std::stod(samples.substr(samples.find('(') + 1)),
+              0.051);
+  EXPECT_TRUE(
+      LoadTrainOptions((fs::path(averaged.out) / "train.yaml").string()).radar_per_detection);
+
+  TrainRequest summed = Request(1);
+  summed.out = (dir_ / "summed").string();
+  Train(summed, [](const std::string&) {});
+  const FrameInput in = DecalibratedFirstFrame(summed.val_data.front(), {2, -3, 1});
+  int projected = 0;
+  RadarImage(in.camera.Rescaled(64, 40), in.H, in.points, &projected);
+  ASSERT_GT(projected, 0);
+  const auto coarse_with_reference = [&](double reference) {
+    const fs::path norm_file = fs::path(summed.out) / "normalisation.yaml";
+    Normalisation m;
+    ConfigDocument::FromFile(norm_file.string()).Read(&m);
+    EXPECT_EQ(m.radar_reference_detections, 0);  // the summed model's
+    m.radar_reference_detections = reference;
+    const fs::path copy = dir_ / ("reference-" + std::to_string(reference));
+    fs::create_directories(copy);
+    for (const char* f : {"train.yaml", "coarse.pt", "fine.pt"})
+      fs::copy_file(fs::path(summed.out) / f, copy / f, fs::copy_options::overwrite_existing);
+    WriteFileAtomically((copy / "normalisation.yaml").string(), ToYaml(m));
+    return CascadeModel::Load(copy.string(), 1).Run(in.image, in.camera, in.H, in.points).q_coarse;
+  };
+  const Eigen::Quaterniond plain =
+      CascadeModel::Load(summed.out, 1).Run(in.image, in.camera, in.H, in.points).q_coarse;
+  EXPECT_LT((coarse_with_reference(projected).coeffs() - plain.coeffs()).norm(), 1e-6);
+  EXPECT_GT((coarse_with_reference(2.0 * projected).coeffs() - plain.coeffs()).norm(), 1e-6);
 }
 
 TEST_F(TrainerTest, ResumedRunContinuesAtTheNextEpoch) {

@@ -94,8 +94,9 @@ std::vector<CascadeModel::Estimate> CascadeModel::RunBatch(const std::vector<Inp
       cv::Mat small;
       cv::resize(*in.image, small, cv::Size(W, H), 0, 0,
                  in.image->cols >= W ? cv::INTER_AREA : cv::INTER_LINEAR);
-      FillInputs(small, RadarImage(cameras.back(), in.H_init, *in.points), impl_->norm,
-                 rgb[i - begin], radar[i - begin]);
+      int projected = 0;
+      const cv::Mat r = RadarImage(cameras.back(), in.H_init, *in.points, &projected);
+      FillInputs(small, r, projected, impl_->norm, rgb[i - begin], radar[i - begin]);
     }
     // The image tensor serves every stage; only the radar input is re-projected in between.
     auto predict = [&](CalibNet& net) {
@@ -117,9 +118,10 @@ std::vector<CascadeModel::Estimate> CascadeModel::RunBatch(const std::vector<Inp
     }
     for (std::size_t stage_index = 0; stage_index < impl_->fine.size(); ++stage_index) {
       for (long k = 0; k < B; ++k) {
-        const cv::Mat r = RadarImage(cameras[k], out[begin + k].H_fine, *inputs[begin + k].points) *
-                          impl_->norm.radar_scale;
-        std::memcpy(radar[k].data_ptr<float>(), r.ptr<float>(), sizeof(float) * H * W);
+        int projected = 0;
+        const cv::Mat r =
+            RadarImage(cameras[k], out[begin + k].H_fine, *inputs[begin + k].points, &projected);
+        FillRadar(r, projected, impl_->norm, radar[k]);
       }
       const auto q = predict(impl_->fine[stage_index]);
       for (long k = 0; k < B; ++k) {

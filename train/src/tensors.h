@@ -38,17 +38,19 @@ inline void FillImage(const cv::Mat& image, const Normalisation& n, torch::Tenso
   }
 }
 
-// radar: CV_32F inverse depth at the network size; radar_out a contiguous 1 x H x W float tensor.
-inline void FillRadar(const cv::Mat& radar, const Normalisation& n, torch::Tensor radar_out) {
-  const cv::Mat scaled = radar * n.radar_scale;
+// radar: CV_32F inverse depth at the network size, `projected` detections in it; radar_out a
+// contiguous 1 x H x W float tensor.
+inline void FillRadar(const cv::Mat& radar, int projected, const Normalisation& n,
+                      torch::Tensor radar_out) {
+  const cv::Mat scaled = radar * n.RadarFactor(projected);
   std::memcpy(radar_out.data_ptr<float>(), scaled.ptr<float>(),
               sizeof(float) * radar.rows * radar.cols);
 }
 
-inline void FillInputs(const cv::Mat& image, const cv::Mat& radar, const Normalisation& n,
-                       torch::Tensor rgb, torch::Tensor radar_out) {
+inline void FillInputs(const cv::Mat& image, const cv::Mat& radar, int projected,
+                       const Normalisation& n, torch::Tensor rgb, torch::Tensor radar_out) {
   FillImage(image, n, rgb);
-  FillRadar(radar, n, radar_out);
+  FillRadar(radar, projected, n, radar_out);
 }
 
 }  // namespace radcam::train

@@ -211,8 +211,10 @@ std::vector<Item> BuildItems(const std::vector<Frame>& frames, const TrainOption
   return items;
 }
 
-Normalisation ComputeNormalisation(const std::vector<Frame>& frames,
-                                   const std::vector<Item>& items) {
+// `per_detection`: TrainOptions::radar_per_detection, the reference the training samples' mean
+// count of detections in the image.
+Normalisation ComputeNormalisation(const std::vector<Frame>& frames, const std::vector<Item>& items,
+                                   bool per_detection) {
   Normalisation n;
   double sum[3] = {0, 0, 0}, sq[3] = {0, 0, 0};
   double count = 0;
@@ -237,6 +239,11 @@ Normalisation ComputeNormalisation(const std::vector<Frame>& frames,
     }
   }
   n.radar_scale = cells > 0 && inv_depth > 0 ? cells / inv_depth : 1.0;  // nonzero cells ~ 1
+  if (per_detection) {
+    double detections = 0;
+    for (const Item& it : items) detections += it.projected;
+    n.radar_reference_detections = detections / std::max<std::size_t>(1, items.size());
+  }
   return n;
 }
 
@@ -269,7 +276,7 @@ Batch MakeBatch(const RgbSource& rgb, const std::vector<Item>& items, const std:
     } else {
       FillImage((*rgb.frames)[it.frame].image, n, b.rgb[k]);
     }
-    it.radar.Fill(n.radar_scale, b.radar[k]);
+    it.radar.Fill(n.RadarFactor(it.projected), b.radar[k]);
     const Eigen::Quaterniond q = CanonicalQuaternion(it.label);
     b.label[k] = torch::tensor({static_cast<float>(q.w()), static_cast<float>(q.x()),
                                 static_cast<float>(q.y()), static_cast<float>(q.z())});
@@ -1023,8 +1030,9 @@ std::vector<Item> Residuals(CalibNet& stage, const RgbSource& rgb, const std::ve
     out[i].kept = items[i].kept;
     out[i].H = ApplyCorrection(q_hat, items[i].H);
     std::vector<Eigen::Vector3d> subset;
-    out[i].radar = SparseRadar::From(RadarImage(f.camera.Rescaled(so.width_px, so.height_px),
-                                                out[i].H, PointsOf(f, items[i], &subset)));
+    out[i].radar =
+        SparseRadar::From(RadarImage(f.camera.Rescaled(so.width_px, so.height_px), out[i].H,
+                                     PointsOf(f, items[i], &subset), &out[i].projected));
     out[i].label = ResidualLabel(items[i].label, q_hat);
   }
   return out;
@@ -1218,7 +1226,7 @@ std::vector<StageSummary> Train(const TrainRequest& req,
   } else if (!req.init_from.empty() && fs::exists(fs::path(req.init_from) / "normalisation.yaml")) {
     ConfigDocument::FromFile((fs::path(req.init_from) / "normalisation.yaml").string()).Read(&norm);
   } else {
-    norm = ComputeNormalisation(train_frames, train_items);
+    norm = ComputeNormalisation(train_frames, train_items, o.radar_per_detection);
   }
   if (writer) {
     WriteFileAtomically(norm_file.string(), ToYaml(norm));

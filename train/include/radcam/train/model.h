@@ -3,6 +3,7 @@
 // A trained model folder (coarse.pt, fine.pt, normalisation.yaml, train.yaml) for inference:
 // the cascade of method.md on one frame. No torch in this header.
 
+#include <algorithm>
 #include <memory>
 #include <string>
 #include <vector>
@@ -21,12 +22,23 @@ namespace radcam::train {
 struct Normalisation {
   double mean[3] = {0, 0, 0}, stddev[3] = {1, 1, 1};  // per BGR channel, of pixel / 255
   double radar_scale = 1.0;                           // multiplies inverse depth (1 / metres)
+  // 0: the radar input as the paper's, summed over the detections. > 0 (TrainOptions::
+  // radar_per_detection): each sample's input also times this / its detections in the image, so
+  // the embedding is an average per detection at this count (the training samples' mean).
+  double radar_reference_detections = 0;
+  // The factor of a sample's inverse depths with `projected` detections in the image.
+  double RadarFactor(int projected) const {
+    return radar_reference_detections > 0
+               ? radar_scale * radar_reference_detections / std::max(1, projected)
+               : radar_scale;
+  }
   template <class A>
   void Serialize(A* a) {
     std::vector<double> m(mean, mean + 3), s(stddev, stddev + 3);
     a->Visit("mean_bgr", &m);
     a->Visit("std_bgr", &s);
     a->Visit("radar_scale", &radar_scale);
+    a->Visit("radar_reference_detections", &radar_reference_detections);
     for (int i = 0; i < 3 && m.size() == 3 && s.size() == 3; ++i) mean[i] = m[i], stddev[i] = s[i];
   }
 };

@@ -90,6 +90,12 @@ struct TrainOptions {
   // it left that bias as it was (docs/training.md, "Dropped detections"). Validation samples
   // keep every detection. 0: off (the paper). A departure from the paper.
   double detection_dropout = 0;
+  // The radar input of each sample also times R / its detections in the image, R the training
+  // samples' mean count (Normalisation::radar_reference_detections): the radar embedding, a
+  // sum over the detections in the paper's network, becomes an average. On stations a model was
+  // not trained on, its offset grows with the count; applied at inference only to a summed
+  // model it took T2's tilt from 0.46 to 0.38 deg (docs/results.md). false: the paper.
+  bool radar_per_detection = false;
   std::uint64_t seed = 1;  // samples, initialisation, shuffling, camera turns, detection dropout
   int threads = 0;  // torch intra-op threads; 0: the cores other work leaves idle (IdleCores)
   int loader_threads = 1;  // threads building samples and batches beside the network
@@ -119,6 +125,7 @@ struct TrainOptions {
     a->Visit("freeze_rgb_after_epochs", &freeze_rgb_after_epochs);
     a->Visit("camera_turn_deg", &camera_turn_deg);
     a->Visit("detection_dropout", &detection_dropout);
+    a->Visit("radar_per_detection", &radar_per_detection);
     a->Visit("seed", &seed);
     a->Visit("threads", &threads);
     a->Visit("loader_threads", &loader_threads);
