@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <utility>
 
 #include <gtest/gtest.h>
 
@@ -95,6 +96,16 @@ class TrainerTest : public test::TempDirTest {
     change(&r.options);
     r.resume = true;
     return TrainLines(r);
+  }
+  // The mean detections in the image of the "samples: N for training (M detections ...)" line of
+  // `lines`, and the line; -1 without it.
+  static std::pair<double, std::string> MeanDetections(const std::vector<std::string>& lines) {
+    for (const std::string& l : lines) {
+      const std::size_t open = l.find('(');
+      if (l.rfind("samples: ", 0) == 0 && open != std::string::npos)
+        return {std::stod(l.substr(open + 1)), l};
+    }
+    return {-1, ""};
   }
   static std::string ErrorOf(const TrainRequest& r) {
     try {
@@ -276,27 +287,19 @@ TEST_F(TrainerTest, DetectionDropoutThinsTheTrainingSamplesOnly) {
   TrainRequest again = thinned;
   again.out = (dir_ / "again").string();
   // "samples: N for training (M detections in the image on average...), V for validation"
-  const auto samples_line = [](const std::vector<std::string>& lines) {
-    for (const std::string& l : lines)
-      if (l.rfind("samples: ", 0) == 0) return l;
-    return std::string();
-  };
-  const auto mean_of = [](const std::string& line) {
-    const std::size_t open = line.find('(');
-    return open == std::string::npos ? -1.0 : std::stod(line.substr(open + 1));
-  };
   const auto count_of = [](const std::string& line, const std::string& what) {
     const std::size_t end = line.find(what);
     const std::size_t begin = line.rfind(' ', end - 2) + 1;
     return std::stol(line.substr(begin, end - begin));
   };
-  const std::string p = samples_line(TrainLines(plain)), t = samples_line(TrainLines(thinned));
+  const auto [p_mean, p] = MeanDetections(TrainLines(plain));
+  const auto [t_mean, t] = MeanDetections(TrainLines(thinned));
   ASSERT_FALSE(p.empty());
   ASSERT_FALSE(t.empty());
   EXPECT_NE(t.find("after detection_dropout"), std::string::npos) << t;
   // 40 detections per frame, each dropped with probability U(0, 0.6): ~30 % fewer on average.
-  EXPECT_LT(mean_of(t), 0.85 * mean_of(p)) << p << "\n" << t;
-  EXPECT_GT(mean_of(t), 0.5 * mean_of(p)) << p << "\n" << t;
+  EXPECT_LT(t_mean, 0.85 * p_mean) << p << "\n" << t;
+  EXPECT_GT(t_mean, 0.5 * p_mean) << p << "\n" << t;
   EXPECT_EQ(count_of(t, " for training"), count_of(p, " for training"));
   EXPECT_EQ(count_of(t, " for validation"), count_of(p, " for validation"));
   Train(again, [](const std::string&) {});
@@ -322,14 +325,11 @@ TEST_F(TrainerTest, RadarPerDetectionScalesEachInputByTheReferenceOverItsCount) 
   TrainRequest averaged = Request(1);
   averaged.options.radar_per_detection = true;
   averaged.out = (dir_ / "averaged").string();
-  std::string samples;
-  for (const std::string& l : TrainLines(averaged))
-    if (l.rfind("samples: ", 0) == 0) samples = l;
+  const auto [mean, samples] = MeanDetections(TrainLines(averaged));
+  ASSERT_FALSE(samples.empty());
   Normalisation n;
   ConfigDocument::FromFile((fs::path(averaged.out) / "normalisation.yaml").string()).Read(&n);
-  ASSERT_NE(samples.find('('), std::string::npos) << samples;
-  EXPECT_NEAR(n.radar_reference_detections, std::stod(samples.substr(samples.find('(') + 1)),
-              0.051);
+  EXPECT_NEAR(n.radar_reference_detections, mean, 0.051) << samples;
   EXPECT_TRUE(
       LoadTrainOptions((fs::path(averaged.out) / "train.yaml").string()).radar_per_detection);
 

@@ -181,11 +181,11 @@ std::vector<Item> BuildItems(const std::vector<Frame>& frames, const TrainOption
           // the sample keeps them all below, which an empty `kept` says too.
           if (it.kept.size() == f.points.size()) it.kept.clear();
         }
-        Rng kept_rng = rng;
         auto s = builder.Build(cv::Mat(), f.camera, f.H_gt, PointsOf(f, it, &subset), rng);
-        if (!s && !it.kept.empty()) {
+        if (!s && !it.kept.empty()) {  // the same draws, with every detection
           it.kept.clear();
-          s = builder.Build(cv::Mat(), f.camera, f.H_gt, f.points, kept_rng);
+          Rng again(Rng::DeriveSeed(seed, k));
+          s = builder.Build(cv::Mat(), f.camera, f.H_gt, f.points, again);
         }
         if (s) {
           it.radar = SparseRadar::From(s->radar);
@@ -209,6 +209,13 @@ std::vector<Item> BuildItems(const std::vector<Frame>& frames, const TrainOption
                 "sample.min_projected would help");
   }
   return items;
+}
+
+// The samples' mean count of detections in the image.
+double MeanProjected(const std::vector<Item>& items) {
+  double detections = 0;
+  for (const Item& it : items) detections += it.projected;
+  return detections / std::max<std::size_t>(1, items.size());
 }
 
 // `per_detection`: TrainOptions::radar_per_detection, the reference the training samples' mean
@@ -239,11 +246,7 @@ Normalisation ComputeNormalisation(const std::vector<Frame>& frames, const std::
     }
   }
   n.radar_scale = cells > 0 && inv_depth > 0 ? cells / inv_depth : 1.0;  // nonzero cells ~ 1
-  if (per_detection) {
-    double detections = 0;
-    for (const Item& it : items) detections += it.projected;
-    n.radar_reference_detections = detections / std::max<std::size_t>(1, items.size());
-  }
+  if (per_detection) n.radar_reference_detections = MeanProjected(items);
   return n;
 }
 
@@ -1198,10 +1201,8 @@ std::vector<StageSummary> Train(const TrainRequest& req,
                                       req.train_data.front(), o.detection_dropout);
   const auto val_items =
       BuildItems(val_frames, o, DeriveSeed(o.seed, Stream::kValSamples, 0), req.val_data.front());
-  double detections = 0;
-  for (const Item& it : train_items) detections += it.projected;
   char mean_detections[32];
-  std::snprintf(mean_detections, sizeof(mean_detections), "%.1f", detections / train_items.size());
+  std::snprintf(mean_detections, sizeof(mean_detections), "%.1f", MeanProjected(train_items));
   log("samples: " + std::to_string(train_items.size()) + " for training (" + mean_detections +
       " detections in the image on average" +
       (o.detection_dropout > 0 ? ", after detection_dropout" : "") + "), " +
