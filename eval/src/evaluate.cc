@@ -5,6 +5,8 @@
 #include <filesystem>
 #include <map>
 #include <sstream>
+#include <tuple>
+#include <utility>
 
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -311,6 +313,18 @@ void RunStatic(const train::CascadeModel& model, const std::vector<Frame>& frame
   for (const auto& [w, errs] : window_errors) rep->temporal.emplace_back(w, Summarise(errs));
 }
 
+// The fine stage's bias and mean absolute error over some of the samples (indices).
+std::pair<TiltPanRoll, RotationError> FineErrorsOf(const Report& rep,
+                                                   const std::vector<std::size_t>& samples) {
+  std::vector<TiltPanRoll> signed_fine;
+  std::vector<RotationError> fine;
+  for (std::size_t i : samples) {
+    signed_fine.push_back(rep.signed_errors[S::kFine][i]);
+    fine.push_back(rep.errors[S::kFine][i]);
+  }
+  return {MeanOf(signed_fine), Mean(fine)};
+}
+
 // The fine errors by fifths of the samples ordered by detections in the image, and the line of
 // the signed error on the count.
 void SummariseDetections(Report* rep) {
@@ -328,14 +342,8 @@ void SummariseDetections(Report* rep) {
     bin.min_detections = n[order[begin]];
     bin.max_detections = n[order[end - 1]];
     bin.samples = static_cast<long>(end - begin);
-    std::vector<TiltPanRoll> signed_fine;
-    std::vector<RotationError> fine;
-    for (std::size_t j = begin; j < end; ++j) {
-      signed_fine.push_back(rep->signed_errors[S::kFine][order[j]]);
-      fine.push_back(rep->errors[S::kFine][order[j]]);
-    }
-    bin.bias = MeanOf(signed_fine);
-    bin.mean = Mean(fine);
+    std::tie(bin.bias, bin.mean) =
+        FineErrorsOf(*rep, std::vector<std::size_t>(order.begin() + begin, order.begin() + end));
     rep->by_detections.push_back(bin);
     begin = end;
   }
@@ -357,15 +365,9 @@ void SummariseStations(const Dataset& d, Report* rep) {
     StationErrors st;
     st.rig = rig;
     st.samples = static_cast<long>(samples.size());
-    std::vector<TiltPanRoll> signed_fine;
-    std::vector<RotationError> fine;
-    for (std::size_t i : samples) {
-      signed_fine.push_back(rep->signed_errors[S::kFine][i]);
-      fine.push_back(rep->errors[S::kFine][i]);
+    for (std::size_t i : samples)
       st.initial_total_deg += rep->errors[S::kInitial][i].total_deg / samples.size();
-    }
-    st.bias = MeanOf(signed_fine);
-    st.mean = Mean(fine);
+    std::tie(st.bias, st.mean) = FineErrorsOf(*rep, samples);
     st.drawn = d.rig(rig).drawn;
     rep->stations.push_back(std::move(st));
   }
