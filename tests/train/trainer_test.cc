@@ -534,6 +534,50 @@ TEST_F(TrainerTest, InitFromStartsFromAnotherModel) {
   EXPECT_NE(ErrorOf(c).find("no coarse.pt in that model folder"), std::string::npos) << ErrorOf(c);
 }
 
+// radar_per_detection decides how a run started --init-from scales its radar input, whichever
+// way the model it starts from did, and the log says when the two differ.
+TEST_F(TrainerTest, InitFromFollowsRadarPerDetection) {
+  TrainRequest summed = Request(1);
+  summed.stage = Stage::kCoarse;
+  Train(summed, [](const std::string&) {});
+  const auto reference_of = [](const std::string& out) {
+    Normalisation n;
+    ConfigDocument::FromFile((fs::path(out) / "normalisation.yaml").string()).Read(&n);
+    return n.radar_reference_detections;
+  };
+  ASSERT_EQ(reference_of(summed.out), 0);
+
+  TrainRequest averaged = summed;
+  averaged.out = (dir_ / "averaged").string();
+  averaged.init_from = summed.out;
+  averaged.options.radar_per_detection = true;
+  const std::vector<std::string> lines = TrainLines(averaged);
+  const auto [mean, samples] = MeanDetections(lines);
+  ASSERT_FALSE(samples.empty());
+  EXPECT_NEAR(reference_of(averaged.out), mean, 0.051) << samples;
+  const auto said = [](const std::vector<std::string>& log, const std::string& what) {
+    for (const std::string& line : log)
+      if (line.find(what) != std::string::npos) return true;
+    return false;
+  };
+  EXPECT_TRUE(said(lines,
+                   "that model sums its radar input over the detections, this run "
+                   "averages it"));
+
+  TrainRequest summed_again = averaged;
+  summed_again.out = (dir_ / "summed-again").string();
+  summed_again.init_from = averaged.out;
+  summed_again.options.radar_per_detection = false;
+  EXPECT_TRUE(said(TrainLines(summed_again), "that model averages its radar input"));
+  EXPECT_EQ(reference_of(summed_again.out), 0);
+
+  TrainRequest same = averaged;
+  same.out = (dir_ / "averaged-again").string();
+  same.init_from = averaged.out;
+  EXPECT_FALSE(said(TrainLines(same), "--init-from"));
+  EXPECT_EQ(reference_of(same.out), reference_of(averaged.out));
+}
+
 TEST_F(TrainerTest, TrainedModelRunsTheCascadeOnAFrame) {
   TrainRequest r = Request(1);
   Train(r, [](const std::string&) {});

@@ -1226,6 +1226,22 @@ std::vector<StageSummary> Train(const TrainRequest& req,
     ConfigDocument::FromFile(norm_file.string()).Read(&norm);
   } else if (!req.init_from.empty() && fs::exists(fs::path(req.init_from) / "normalisation.yaml")) {
     ConfigDocument::FromFile((fs::path(req.init_from) / "normalisation.yaml").string()).Read(&norm);
+    // The option decides how this run's radar input is scaled, not the model it starts from:
+    // otherwise a summed model fine-tuned with radar_per_detection=true would silently go on
+    // summing (and the reverse).
+    const bool averaged = norm.radar_reference_detections > 0;
+    if (averaged != o.radar_per_detection) {
+      norm.radar_reference_detections = o.radar_per_detection ? MeanProjected(train_items) : 0;
+      char reference[32];
+      std::snprintf(reference, sizeof(reference), "%.1f", norm.radar_reference_detections);
+      log("--init-from " + req.init_from + ": that model " + (averaged ? "averages" : "sums") +
+          " its radar input over the detections, this run " +
+          (o.radar_per_detection
+               ? std::string("averages it (radar_per_detection=true, reference ") + reference +
+                     " detections)"
+               : std::string("sums it (radar_per_detection=false)")) +
+          ": its radar weights start on another input scale");
+    }
   } else {
     norm = ComputeNormalisation(train_frames, train_items, o.radar_per_detection);
   }
