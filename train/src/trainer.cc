@@ -1157,6 +1157,44 @@ TrainOptions LoadTrainOptions(const std::string& path, const std::vector<std::st
   return o;
 }
 
+namespace {
+
+// The model's input normalisation: its own when resuming or training the fine stage alone,
+// else the --init-from model's, else computed from the training samples.
+Normalisation StartingNormalisation(const TrainRequest& req, const fs::path& norm_file,
+                                    const std::vector<Frame>& train_frames,
+                                    const std::vector<Item>& train_items,
+                                    const std::function<void(const std::string&)>& log) {
+  const TrainOptions& o = req.options;
+  Normalisation norm;
+  if ((req.resume || req.stage == Stage::kFine) && fs::exists(norm_file)) {
+    ConfigDocument::FromFile(norm_file.string()).Read(&norm);
+  } else if (!req.init_from.empty() && fs::exists(fs::path(req.init_from) / "normalisation.yaml")) {
+    ConfigDocument::FromFile((fs::path(req.init_from) / "normalisation.yaml").string()).Read(&norm);
+    // The option decides how this run's radar input is scaled, not the model it starts from:
+    // otherwise a summed model fine-tuned with radar_per_detection=true would silently go on
+    // summing (and the reverse).
+    const bool averaged = norm.radar_reference_detections > 0;
+    if (averaged != o.radar_per_detection) {
+      norm.radar_reference_detections = o.radar_per_detection ? MeanProjected(train_items) : 0;
+      char reference[32];
+      std::snprintf(reference, sizeof(reference), "%.1f", norm.radar_reference_detections);
+      log("--init-from " + req.init_from + ": that model " + (averaged ? "averages" : "sums") +
+          " its radar input over the detections, this run " +
+          (o.radar_per_detection
+               ? std::string("averages it (radar_per_detection=true, reference ") + reference +
+                     " detections)"
+               : std::string("sums it (radar_per_detection=false)")) +
+          ": its radar weights start on another input scale");
+    }
+  } else {
+    norm = ComputeNormalisation(train_frames, train_items, o.radar_per_detection);
+  }
+  return norm;
+}
+
+}  // namespace
+
 std::vector<StageSummary> Train(const TrainRequest& req,
                                 const std::function<void(const std::string&)>& rank_log) {
   const TrainOptions& o = req.options;
@@ -1220,31 +1258,8 @@ std::vector<StageSummary> Train(const TrainRequest& req,
         " of the " + std::to_string(val_items.size()) + " validation samples");
   }
 
-  Normalisation norm;
   const fs::path norm_file = model / "normalisation.yaml";
-  if ((req.resume || req.stage == Stage::kFine) && fs::exists(norm_file)) {
-    ConfigDocument::FromFile(norm_file.string()).Read(&norm);
-  } else if (!req.init_from.empty() && fs::exists(fs::path(req.init_from) / "normalisation.yaml")) {
-    ConfigDocument::FromFile((fs::path(req.init_from) / "normalisation.yaml").string()).Read(&norm);
-    // The option decides how this run's radar input is scaled, not the model it starts from:
-    // otherwise a summed model fine-tuned with radar_per_detection=true would silently go on
-    // summing (and the reverse).
-    const bool averaged = norm.radar_reference_detections > 0;
-    if (averaged != o.radar_per_detection) {
-      norm.radar_reference_detections = o.radar_per_detection ? MeanProjected(train_items) : 0;
-      char reference[32];
-      std::snprintf(reference, sizeof(reference), "%.1f", norm.radar_reference_detections);
-      log("--init-from " + req.init_from + ": that model " + (averaged ? "averages" : "sums") +
-          " its radar input over the detections, this run " +
-          (o.radar_per_detection
-               ? std::string("averages it (radar_per_detection=true, reference ") + reference +
-                     " detections)"
-               : std::string("sums it (radar_per_detection=false)")) +
-          ": its radar weights start on another input scale");
-    }
-  } else {
-    norm = ComputeNormalisation(train_frames, train_items, o.radar_per_detection);
-  }
+  Normalisation norm = StartingNormalisation(req, norm_file, train_frames, train_items, log);
   if (writer) {
     WriteFileAtomically(norm_file.string(), ToYaml(norm));
     TrainOptions written = o;
