@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <regex>
 #include <utility>
 
 #include <gtest/gtest.h>
@@ -532,6 +533,40 @@ TEST_F(TrainerTest, InitFromStartsFromAnotherModel) {
   TrainRequest c = b;
   c.init_from = (dir_ / "no-such-model").string();
   EXPECT_NE(ErrorOf(c).find("no coarse.pt in that model folder"), std::string::npos) << ErrorOf(c);
+}
+
+// A long epoch says how far it has got: with progress_interval_s near 0 every batch but the last
+// gives a line, its samples counting up to the epoch's; 0 gives none.
+TEST_F(TrainerTest, ProgressLinesCountTheSamplesInsideAnEpoch) {
+  TrainRequest r = Request(1);
+  r.stage = Stage::kCoarse;
+  r.options.progress_interval_s = 1e-9;
+  const std::regex progress(
+      R"(coarse epoch 1/1: (\d+) of (\d+) samples \((\d+) %\), train loss so far [0-9.]+, \d+ )"
+      R"(samples/s, training ends in ~\d+ s)");
+  std::vector<std::size_t> done;
+  std::size_t total = 0;
+  const std::vector<std::string> lines = TrainLines(r);
+  for (const std::string& line : lines) {
+    std::smatch m;
+    if (!std::regex_match(line, m, progress)) continue;
+    done.push_back(std::stoul(m[1]));
+    total = std::stoul(m[2]);
+  }
+  const auto [mean, samples] = MeanDetections(lines);
+  ASSERT_FALSE(samples.empty());
+  const std::size_t training_samples = std::stoul(samples.substr(std::string("samples: ").size()));
+  EXPECT_EQ(total, training_samples);
+  // Batches of 4: one line after each batch but the last.
+  ASSERT_EQ(done.size(), (training_samples + 3) / 4 - 1);
+  for (std::size_t i = 0; i < done.size(); ++i) EXPECT_EQ(done[i], 4 * (i + 1));
+
+  r.options.progress_interval_s = 0;
+  r.out = (dir_ / "quiet").string();
+  for (const std::string& line : TrainLines(r))
+    EXPECT_FALSE(std::regex_search(line, std::regex("samples \\(\\d+ %\\)"))) << line;
+  r.options.progress_interval_s = -1;
+  EXPECT_EQ(ErrorOf(r), "train.progress_interval_s must be >= 0 (0: no progress lines), got -1");
 }
 
 // radar_per_detection decides how a run started --init-from scales its radar input, whichever

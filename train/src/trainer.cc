@@ -636,10 +636,15 @@ void CheckReplicasAgree(CalibNet& net, const StageContext& c, int epoch) {
   }
 }
 
+// Called after each batch with the samples done and in all (this rank's) and the mean training
+// loss so far.
+using BatchProgress = std::function<void(std::size_t, std::size_t, double)>;
+
 // One pass over the samples in `order` (distributed: this rank's share of it, gradients averaged
 // over the ranks every step); the mean training loss over all ranks.
 double TrainEpoch(CalibNet& net, torch::optim::Adam& adam, const StageContext& c,
-                  const RgbSource& rgb, const std::vector<Item>& items, std::vector<int> order) {
+                  const RgbSource& rgb, const std::vector<Item>& items, std::vector<int> order,
+                  const BatchProgress& progress) {
   if (c.group) order = RankShare(order, c.group->rank(), c.group->size());
   const bool frozen = rgb.features.defined();
   net->train();
@@ -649,6 +654,8 @@ double TrainEpoch(CalibNet& net, torch::optim::Adam& adam, const StageContext& c
   }
   double loss_sum = 0;
   long batches = 0;
+  std::size_t done = 0;
+  const std::size_t total = order.size();
   Loader loader(rgb, items, std::move(order), c.o.batch_size, c.norm);
   Batch b;
   while (loader.Next(&b)) {
@@ -668,6 +675,8 @@ double TrainEpoch(CalibNet& net, torch::optim::Adam& adam, const StageContext& c
     adam.step();
     loss_sum += loss.item<double>();
     ++batches;
+    done += static_cast<std::size_t>(b.label.size(0));
+    progress(done, total, loss_sum / batches);
   }
   if (c.group) {
     torch::Tensor t = torch::tensor({loss_sum, static_cast<double>(batches)},
@@ -919,6 +928,27 @@ class StageTrainer {
     return false;
   }
 
+  // Progress lines inside an epoch, every progress_interval_s seconds (none on the last batch:
+  // the epoch's own line follows).
+  BatchProgress EpochProgress(int epoch, Clock::time_point t0) {
+    auto last = std::make_shared<Clock::time_point>(t0);
+    return [this, epoch, t0, last](std::size_t done, std::size_t total, double loss) {
+      const auto now = Clock::now();
+      if (o_.progress_interval_s <= 0 || done >= total ||
+          std::chrono::duration<double>(now - *last).count() < o_.progress_interval_s)
+        return;
+      *last = now;
+      const double s = std::chrono::duration<double>(now - t0).count();
+      char line[192];
+      std::snprintf(line, sizeof(line),
+                    "%s epoch %d/%d: %zu of %zu samples (%.0f %%), train loss so far %.4f, %.0f "
+                    "samples/s, training ends in ~%.0f s",
+                    name_.c_str(), epoch, o_.epochs, done, total, 100.0 * done / total, loss,
+                    done / std::max(1e-9, s), s * (total - done) / done);
+      log_(line);
+    };
+  }
+
   void RunEpoch(int epoch) {
     const auto t0 = Clock::now();
     std::vector<Item> redrawn;
@@ -927,8 +957,9 @@ class StageTrainer {
     const bool frozen = o_.freeze_rgb_after_epochs > 0 && epoch > o_.freeze_rgb_after_epochs;
     if (frozen && !train_rgb_.features.defined())
       log_(name_ + ": " + FreezeRgbStream(net_, context_, &train_rgb_, &val_rgb_));
-    const double train_loss = TrainEpoch(net_, *adam_, context_, train_rgb_, epoch_items,
-                                         ShuffledOrder(epoch_items.size(), o_.seed, epoch));
+    const double train_loss =
+        TrainEpoch(net_, *adam_, context_, train_rgb_, epoch_items,
+                   ShuffledOrder(epoch_items.size(), o_.seed, epoch), EpochProgress(epoch, t0));
     const double train_s = std::chrono::duration<double>(Clock::now() - t0).count();
     trained_samples_ += static_cast<double>(epoch_items.size());
     training_seconds_ += train_s;
@@ -1123,6 +1154,9 @@ void TrainOptions::Validate(const Validator& v) const {
   if (!(stage_budget_minutes >= 0) || !std::isfinite(stage_budget_minutes))
     return v.Fail("stage_budget_minutes",
                   " must be >= 0 (0: no budget), got " + FormatNumber(stage_budget_minutes));
+  if (!(progress_interval_s >= 0) || !std::isfinite(progress_interval_s))
+    return v.Fail("progress_interval_s",
+                  " must be >= 0 (0: no progress lines), got " + FormatNumber(progress_interval_s));
   if (freeze_rgb_after_epochs < 0)
     return v.Fail("freeze_rgb_after_epochs",
                   " must be >= 0 (0: never), got " + std::to_string(freeze_rgb_after_epochs));

@@ -60,6 +60,9 @@ struct TrainOptions {
   // Wall-clock budget per stage in minutes (0: none): no epoch starts that would end past it,
   // judged by the last epoch's duration.
   double stage_budget_minutes = 0;
+  // Seconds between progress lines inside an epoch (samples done, rate, the epoch's ETA); an
+  // end-to-end epoch of 31,000 samples takes 35 min on a 2-core AVX2 machine. 0: none.
+  double progress_interval_s = 60;
   // Start the fine net from the trained coarse net's weights instead of a fresh initialisation
   // (the paper trains both from their own initialisation). The fine net's task is the coarse
   // one at a smaller scale, so on a CPU budget it starts where the coarse net ended.
@@ -120,6 +123,7 @@ struct TrainOptions {
     a->Visit("samples_per_frame", &samples_per_frame);
     a->Visit("redraw_each_epoch", &redraw_each_epoch);
     a->Visit("stage_budget_minutes", &stage_budget_minutes);
+    a->Visit("progress_interval_s", &progress_interval_s);
     a->Visit("fine_starts_from_coarse", &fine_starts_from_coarse);
     a->Visit("fine_stages", &fine_stages);
     a->Visit("freeze_rgb_after_epochs", &freeze_rgb_after_epochs);
