@@ -563,8 +563,9 @@ TEST_F(TrainerTest, ProgressLinesCountTheSamplesInsideAnEpoch) {
 
   r.options.progress_interval_s = 0;
   r.out = (dir_ / "quiet").string();
+  const std::regex any_progress("samples \\(\\d+ %\\)");
   for (const std::string& line : TrainLines(r))
-    EXPECT_FALSE(std::regex_search(line, std::regex("samples \\(\\d+ %\\)"))) << line;
+    EXPECT_FALSE(std::regex_search(line, any_progress)) << line;
   r.options.progress_interval_s = -1;
   EXPECT_EQ(ErrorOf(r), "train.progress_interval_s must be >= 0 (0: no progress lines), got -1");
 }

@@ -931,13 +931,12 @@ class StageTrainer {
   // Progress lines inside an epoch, every progress_interval_s seconds (none on the last batch:
   // the epoch's own line follows).
   BatchProgress EpochProgress(int epoch, Clock::time_point t0) {
-    auto last = std::make_shared<Clock::time_point>(t0);
-    return [this, epoch, t0, last](std::size_t done, std::size_t total, double loss) {
+    return [this, epoch, t0, last = t0](std::size_t done, std::size_t total, double loss) mutable {
       const auto now = Clock::now();
       if (o_.progress_interval_s <= 0 || done >= total ||
-          std::chrono::duration<double>(now - *last).count() < o_.progress_interval_s)
+          std::chrono::duration<double>(now - last).count() < o_.progress_interval_s)
         return;
-      *last = now;
+      last = now;
       const double s = std::chrono::duration<double>(now - t0).count();
       char line[192];
       std::snprintf(line, sizeof(line),
