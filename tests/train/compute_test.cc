@@ -225,6 +225,23 @@ GTEST_TEST(ComputeOptions, AutoPrecisionIsBf16OnlyWhereTheCpuComputesIt) {
   EXPECT_NE(net->compute().precision, Precision::kAuto);  // decided once, when set
 }
 
+// The training log's compute line: an explicit bf16 on a CPU that only emulates it must say so,
+// since it trains slower than fp32 there (docs/results.md, "Speed").
+GTEST_TEST(ComputeOptions, DescribeSaysWhatThisCpuComputesAndWhy) {
+  const bool native = CpuHasNativeBf16();
+  EXPECT_EQ((ComputeOptions{true, Precision::kAuto}).Describe(),
+            native ? "fast paths, bf16 (auto: this CPU computes bf16 natively)"
+                   : "fast paths, fp32 (auto: this CPU has no native bf16)");
+  EXPECT_EQ((ComputeOptions{false, Precision::kAuto}).Describe(),
+            "reference paths, fp32 (auto: bf16 needs the fast paths)");
+  EXPECT_EQ(kFast.Describe(), "fast paths, fp32");
+  EXPECT_EQ(kReference.Describe(), "reference paths, fp32");
+  EXPECT_EQ(kFastBf16.Describe(),
+            native ? "fast paths, bf16"
+                   : "fast paths, bf16 (this CPU has no native bf16: oneDNN emulates it, slower "
+                     "than fp32; auto would take fp32)");
+}
+
 // With every core kept busy by this test, fewer threads than cores are left for torch.
 GTEST_TEST(IdleCores, CountsTheCoresOtherWorkLeavesIdle) {
   const int cores = static_cast<int>(std::thread::hardware_concurrency());

@@ -75,4 +75,19 @@ Precision ComputeOptions::ResolvedPrecision() const {
   return fast_paths && CpuHasNativeBf16() ? Precision::kBFloat16 : Precision::kFloat32;
 }
 
+std::string ComputeOptions::Describe() const {
+  std::string s = fast_paths ? "fast paths, " : "reference paths, ";
+  s += ResolvedPrecision() == Precision::kBFloat16 ? "bf16" : "fp32";
+  const bool native = CpuHasNativeBf16();
+  if (precision == Precision::kAuto) {
+    s += !fast_paths ? " (auto: bf16 needs the fast paths)"
+         : native    ? " (auto: this CPU computes bf16 natively)"
+                     : " (auto: this CPU has no native bf16)";
+  } else if (precision == Precision::kBFloat16 && !native) {
+    s += " (this CPU has no native bf16: oneDNN emulates it, slower than fp32; auto would take "
+         "fp32)";
+  }
+  return s;
+}
+
 }  // namespace radcam::train

@@ -1256,14 +1256,8 @@ std::vector<StageSummary> Train(const TrainRequest& req,
   std::unique_ptr<ProcessGroup> group;
   if (req.world.distributed()) group = ProcessGroup::Connect(req.world);
 
-  const bool bf16 = o.compute.ResolvedPrecision() == Precision::kBFloat16;
-  log(std::string("compute: ") + (o.compute.fast_paths ? "fast paths" : "reference paths") + ", " +
-      (bf16 ? "bf16" : "fp32") +
-      (o.compute.precision == Precision::kAuto
-           ? (CpuHasNativeBf16() ? " (auto: this CPU computes bf16 natively)"
-                                 : " (auto: this CPU has no native bf16)")
-           : "") +
-      ", " + std::to_string(torch::get_num_threads()) + " torch threads");
+  log("compute: " + o.compute.Describe() + ", " + std::to_string(torch::get_num_threads()) +
+      " torch threads");
   const auto train_frames =
       LoadFrames(req.train_data, o.sample, o.loader_threads + 1, log,
                  CameraTurns{o.camera_turn_deg, DeriveSeed(o.seed, Stream::kCameraTurns, 0)});

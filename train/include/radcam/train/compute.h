@@ -44,6 +44,10 @@ struct ComputeOptions {
   void Validate(const Validator& v) const;
   // kAuto decided for this machine (fp32 on the reference paths).
   Precision ResolvedPrecision() const;
+  // For the training log: the paths and the precision they compute in, and why on this CPU,
+  // e.g. "fast paths, fp32 (auto: this CPU has no native bf16)". A bf16 chosen where the CPU
+  // only emulates it is said to be slower, since nothing else would tell a user why.
+  std::string Describe() const;
 };
 
 // Torch threads for "0: all cores": the cores left idle by other work, measured over `window_s`
