@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <map>
 #include <regex>
 #include <utility>
 
@@ -568,6 +569,45 @@ TEST_F(TrainerTest, ProgressLinesCountTheSamplesInsideAnEpoch) {
     EXPECT_FALSE(std::regex_search(line, any_progress)) << line;
   r.options.progress_interval_s = -1;
   EXPECT_EQ(ErrorOf(r), "train.progress_interval_s must be >= 0 (0: no progress lines), got -1");
+}
+
+// Caching the RGB features is a pass over every frame, minutes long on a real set: it logs
+// progress lines as an epoch does, for the stage being frozen and for a fixed earlier stage.
+TEST_F(TrainerTest, CachingTheRgbFeaturesPrintsProgressLines) {
+  TrainRequest r = Request(2);
+  r.train_data = {MakeDataset("train70", 70, 40, 1)};
+  r.options.freeze_rgb_after_epochs = 1;
+  r.options.progress_interval_s = 1e-9;
+  const std::regex caching(R"((.+): caching (?:the|its) RGB stream's features: (\d+) of (\d+) )"
+                           R"(frames \((\d+) %\), \d+ frames/s, done in ~\d+ s)");
+  const std::regex cached(
+      R"(coarse: RGB stream frozen after epoch 1; its features of (\d+) frames .*)");
+  std::map<std::string, std::vector<std::size_t>> done;
+  std::map<std::string, std::size_t> total;
+  std::size_t cached_frames = 0;
+  for (const std::string& line : TrainLines(r)) {
+    std::smatch m;
+    if (std::regex_match(line, m, cached)) cached_frames = std::stoul(m[1]);
+    if (!std::regex_match(line, m, caching)) continue;
+    done[m[1]].push_back(std::stoul(m[2]));
+    total[m[1]] = std::stoul(m[3]);
+  }
+  // Batches of 32 over the 70 training frames, then the 6 validation frames after them: a line
+  // after every batch but the last.
+  ASSERT_EQ(cached_frames, 76u);
+  EXPECT_EQ(total["coarse"], 76u);
+  EXPECT_EQ(done["coarse"], (std::vector<std::size_t>{32, 64, 70}));
+  // The fine stage's coarse net, fixed, caches the training frames' features for the redrawn
+  // samples' residuals.
+  EXPECT_EQ(total["coarse (fixed)"], 70u);
+  EXPECT_EQ(done["coarse (fixed)"], (std::vector<std::size_t>{32, 64}));
+  // The fine stage freezes its own stream too.
+  EXPECT_EQ(done["fine"], (std::vector<std::size_t>{32, 64, 70}));
+
+  r.options.progress_interval_s = 0;
+  r.out = (dir_ / "quiet").string();
+  for (const std::string& line : TrainLines(r))
+    EXPECT_FALSE(std::regex_match(line, caching)) << line;
 }
 
 // radar_per_detection decides how a run started --init-from scales its radar input, whichever

@@ -434,10 +434,33 @@ Metrics Evaluate(CalibNet& net, const RgbSource& rgb, const std::vector<Item>& a
   return m;
 }
 
+using FramesDone = std::function<void(std::size_t)>;
+
+// A pass over `all` frames that takes minutes (caching features) logs a line every `interval_s`
+// seconds (none after the last batch), as the epochs do (EpochProgress).
+FramesDone FramesProgress(const std::string& what, std::size_t all, double interval_s,
+                          const std::function<void(const std::string&)>& log) {
+  const auto t0 = Clock::now();
+  return [what, all, interval_s, &log, t0, last = t0](std::size_t done) mutable {
+    const auto now = Clock::now();
+    if (interval_s <= 0 || done >= all ||
+        std::chrono::duration<double>(now - last).count() < interval_s)
+      return;
+    last = now;
+    const double s = std::chrono::duration<double>(now - t0).count();
+    char line[96];
+    std::snprintf(line, sizeof(line),
+                  ": %zu of %zu frames (%.0f %%), %.0f frames/s, done in ~%.0f s", done, all,
+                  100.0 * done / all, done / std::max(1e-9, s), s * (all - done) / done);
+    log(what + line);
+  };
+}
+
 // The RGB stream's output for every frame, computed once (the stream in evaluation mode). Not
 // under InferenceMode: the features feed layers that train and save their inputs for backward.
+// `progress` gets the frames done after each batch.
 torch::Tensor RgbFeaturesOf(CalibNet& net, const std::vector<Frame>& frames, const Normalisation& n,
-                            const torch::Device& device) {
+                            const torch::Device& device, const FramesDone& progress) {
   torch::NoGradGuard no_grad;
   const bool was_training = net->backbone->is_training();
   net->backbone->eval();
@@ -453,6 +476,7 @@ torch::Tensor RgbFeaturesOf(CalibNet& net, const std::vector<Frame>& frames, con
     if (!out.defined())
       out = torch::empty({static_cast<long>(frames.size()), f.size(1)}, f.options());
     out.slice(0, b, e).copy_(f);
+    progress(e);
   }
   net->backbone->train(was_training);
   net->mlpconv->train(was_training);
@@ -583,9 +607,11 @@ void CheckFeaturesFit(std::size_t frames, const CalibNet& net) {
 
 // Freezes the RGB stream: no gradients (an undefined grad makes Adam skip the parameter; a zero
 // one would still move it by its momentum), running statistics fixed, features computed once.
-// Returns the log line.
-std::string FreezeRgbStream(CalibNet& net, const StageContext& c, RgbSource* train,
-                            RgbSource* val) {
+// Returns the log line. The caching is a forward pass over every frame (minutes where an epoch
+// takes half an hour), so it logs progress lines as the epochs do.
+std::string FreezeRgbStream(CalibNet& net, const StageContext& c, RgbSource* train, RgbSource* val,
+                            const std::string& stage,
+                            const std::function<void(const std::string&)>& log) {
   for (auto* stream : {&net->backbone, &net->mlpconv}) {
     for (auto& p : (*stream)->parameters()) {
       p.requires_grad_(false);
@@ -593,8 +619,12 @@ std::string FreezeRgbStream(CalibNet& net, const StageContext& c, RgbSource* tra
     }
   }
   const auto t0 = Clock::now();
-  train->features = RgbFeaturesOf(net, *train->frames, c.norm, c.device);
-  val->features = RgbFeaturesOf(net, *val->frames, c.norm, c.device);
+  const std::size_t n_train = train->frames->size();
+  const auto progress = FramesProgress(stage + ": caching the RGB stream's features",
+                                       n_train + val->frames->size(), c.o.progress_interval_s, log);
+  train->features = RgbFeaturesOf(net, *train->frames, c.norm, c.device, progress);
+  val->features = RgbFeaturesOf(net, *val->frames, c.norm, c.device,
+                                [&](std::size_t done) { progress(n_train + done); });
   char line[200];
   std::snprintf(line, sizeof(line),
                 "RGB stream frozen after epoch %d; its features of %zu frames cached (%.0f MB, "
@@ -955,7 +985,7 @@ class StageTrainer {
     const std::vector<Item>& epoch_items = redrawn.empty() ? data_.train_items : redrawn;
     const bool frozen = o_.freeze_rgb_after_epochs > 0 && epoch > o_.freeze_rgb_after_epochs;
     if (frozen && !train_rgb_.features.defined())
-      log_(name_ + ": " + FreezeRgbStream(net_, context_, &train_rgb_, &val_rgb_));
+      log_(name_ + ": " + FreezeRgbStream(net_, context_, &train_rgb_, &val_rgb_, name_, log_));
     const double train_loss =
         TrainEpoch(net_, *adam_, context_, train_rgb_, epoch_items,
                    ShuffledOrder(epoch_items.size(), o_.seed, epoch), EpochProgress(epoch, t0));
@@ -1082,7 +1112,8 @@ struct FixedStage {
 FixedStage LoadFixedStage(const fs::path& weights, const TrainOptions& o,
                           const std::vector<Frame>& train_frames,
                           const std::vector<Frame>& val_frames, const Normalisation& norm,
-                          const torch::Device& device) {
+                          const torch::Device& device,
+                          const std::function<void(const std::string&)>& log) {
   CalibNet net(o.Network());
   LoadCheckpoint(net, weights.string());
   net->to(device);
@@ -1093,7 +1124,10 @@ FixedStage LoadFixedStage(const fs::path& weights, const TrainOptions& o,
                {&train_frames, {}, net->compute().fast_paths},
                {&val_frames, {}, net->compute().fast_paths}};
   if (o.redraw_each_epoch && FeaturesFit(train_frames.size(), net))
-    f.train.features = RgbFeaturesOf(net, train_frames, norm, device);
+    f.train.features = RgbFeaturesOf(
+        net, train_frames, norm, device,
+        FramesProgress(weights.stem().string() + " (fixed): caching its RGB stream's features",
+                       train_frames.size(), o.progress_interval_s, log));
   return f;
 }
 
@@ -1327,7 +1361,7 @@ std::vector<StageSummary> Train(const TrainRequest& req,
       if (!fs::exists(weights))
         throw Error(req.out + ": stage " + StageName(static_cast<int>(fixed.size()) + 1) +
                     " needs a trained " + name + ".pt there");
-      fixed.push_back(LoadFixedStage(weights, o, train_frames, val_frames, norm, device));
+      fixed.push_back(LoadFixedStage(weights, o, train_frames, val_frames, norm, device, log));
     };
     auto residuals = [&](std::vector<Item> items, bool val) {
       for (FixedStage& f : fixed)
