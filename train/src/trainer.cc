@@ -959,7 +959,8 @@ class StageTrainer {
   }
 
   // Progress lines inside an epoch, every progress_interval_s seconds (none on the last batch:
-  // the epoch's own line follows).
+  // the epoch's own line follows). `t0` is when the batches start: the redraw and a feature
+  // cache before them (13 min on the perspectives set) would make the rate and the end wrong.
   BatchProgress EpochProgress(int epoch, Clock::time_point t0) {
     return [this, epoch, t0, last = t0](std::size_t done, std::size_t total, double loss) mutable {
       const auto now = Clock::now();
@@ -986,9 +987,9 @@ class StageTrainer {
     const bool frozen = o_.freeze_rgb_after_epochs > 0 && epoch > o_.freeze_rgb_after_epochs;
     if (frozen && !train_rgb_.features.defined())
       log_(name_ + ": " + FreezeRgbStream(net_, context_, &train_rgb_, &val_rgb_, name_, log_));
-    const double train_loss =
-        TrainEpoch(net_, *adam_, context_, train_rgb_, epoch_items,
-                   ShuffledOrder(epoch_items.size(), o_.seed, epoch), EpochProgress(epoch, t0));
+    const double train_loss = TrainEpoch(net_, *adam_, context_, train_rgb_, epoch_items,
+                                         ShuffledOrder(epoch_items.size(), o_.seed, epoch),
+                                         EpochProgress(epoch, Clock::now()));
     const double train_s = std::chrono::duration<double>(Clock::now() - t0).count();
     trained_samples_ += static_cast<double>(epoch_items.size());
     training_seconds_ += train_s;
