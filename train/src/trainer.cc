@@ -434,24 +434,42 @@ Metrics Evaluate(CalibNet& net, const RgbSource& rgb, const std::vector<Item>& a
   return m;
 }
 
+// When a progress line is due: every `interval_s` seconds (0: never), none once the work is done
+// (the step's own line follows); with the rate and the time left, counted from construction.
+class ProgressClock {
+ public:
+  explicit ProgressClock(double interval_s)
+      : interval_s_(interval_s), t0_(Clock::now()), last_(t0_) {}
+  bool Due(std::size_t done, std::size_t total, double* per_s, double* left_s) {
+    const auto now = Clock::now();
+    if (interval_s_ <= 0 || done >= total ||
+        std::chrono::duration<double>(now - last_).count() < interval_s_)
+      return false;
+    last_ = now;
+    const double s = std::chrono::duration<double>(now - t0_).count();
+    *per_s = done / std::max(1e-9, s);
+    *left_s = s * (total - done) / done;
+    return true;
+  }
+
+ private:
+  double interval_s_;
+  Clock::time_point t0_, last_;
+};
+
 using FramesDone = std::function<void(std::size_t)>;
 
-// A pass over `all` frames that takes minutes (caching features) logs a line every `interval_s`
-// seconds (none after the last batch), as the epochs do (EpochProgress).
+// A pass over `all` frames that takes minutes (caching features) logs progress lines, as the
+// epochs do (EpochProgress).
 FramesDone FramesProgress(const std::string& what, std::size_t all, double interval_s,
                           const std::function<void(const std::string&)>& log) {
-  const auto t0 = Clock::now();
-  return [what, all, interval_s, &log, t0, last = t0](std::size_t done) mutable {
-    const auto now = Clock::now();
-    if (interval_s <= 0 || done >= all ||
-        std::chrono::duration<double>(now - last).count() < interval_s)
-      return;
-    last = now;
-    const double s = std::chrono::duration<double>(now - t0).count();
+  return [what, all, &log, clock = ProgressClock(interval_s)](std::size_t done) mutable {
+    double per_s = 0, left_s = 0;
+    if (!clock.Due(done, all, &per_s, &left_s)) return;
     char line[96];
     std::snprintf(line, sizeof(line),
                   ": %zu of %zu frames (%.0f %%), %.0f frames/s, done in ~%.0f s", done, all,
-                  100.0 * done / all, done / std::max(1e-9, s), s * (all - done) / done);
+                  100.0 * done / all, per_s, left_s);
     log(what + line);
   };
 }
@@ -958,23 +976,19 @@ class StageTrainer {
     return false;
   }
 
-  // Progress lines inside an epoch, every progress_interval_s seconds (none on the last batch:
-  // the epoch's own line follows). `t0` is when the batches start: the redraw and a feature
-  // cache before them (13 min on the perspectives set) would make the rate and the end wrong.
-  BatchProgress EpochProgress(int epoch, Clock::time_point t0) {
-    return [this, epoch, t0, last = t0](std::size_t done, std::size_t total, double loss) mutable {
-      const auto now = Clock::now();
-      if (o_.progress_interval_s <= 0 || done >= total ||
-          std::chrono::duration<double>(now - last).count() < o_.progress_interval_s)
-        return;
-      last = now;
-      const double s = std::chrono::duration<double>(now - t0).count();
+  // Progress lines inside an epoch. Made when the batches start: the redraw and a feature cache
+  // before them (13 min on the perspectives set) would make the rate and the end wrong.
+  BatchProgress EpochProgress(int epoch) {
+    return [this, epoch, clock = ProgressClock(o_.progress_interval_s)](
+               std::size_t done, std::size_t total, double loss) mutable {
+      double per_s = 0, left_s = 0;
+      if (!clock.Due(done, total, &per_s, &left_s)) return;
       char line[192];
       std::snprintf(line, sizeof(line),
                     "%s epoch %d/%d: %zu of %zu samples (%.0f %%), train loss so far %.4f, %.0f "
                     "samples/s, training ends in ~%.0f s",
-                    name_.c_str(), epoch, o_.epochs, done, total, 100.0 * done / total, loss,
-                    done / std::max(1e-9, s), s * (total - done) / done);
+                    name_.c_str(), epoch, o_.epochs, done, total, 100.0 * done / total, loss, per_s,
+                    left_s);
       log_(line);
     };
   }
@@ -987,9 +1001,9 @@ class StageTrainer {
     const bool frozen = o_.freeze_rgb_after_epochs > 0 && epoch > o_.freeze_rgb_after_epochs;
     if (frozen && !train_rgb_.features.defined())
       log_(name_ + ": " + FreezeRgbStream(net_, context_, &train_rgb_, &val_rgb_, name_, log_));
-    const double train_loss = TrainEpoch(net_, *adam_, context_, train_rgb_, epoch_items,
-                                         ShuffledOrder(epoch_items.size(), o_.seed, epoch),
-                                         EpochProgress(epoch, Clock::now()));
+    const double train_loss =
+        TrainEpoch(net_, *adam_, context_, train_rgb_, epoch_items,
+                   ShuffledOrder(epoch_items.size(), o_.seed, epoch), EpochProgress(epoch));
     const double train_s = std::chrono::duration<double>(Clock::now() - t0).count();
     trained_samples_ += static_cast<double>(epoch_items.size());
     training_seconds_ += train_s;

@@ -60,8 +60,9 @@ struct TrainOptions {
   // Wall-clock budget per stage in minutes (0: none): no epoch starts that would end past it,
   // judged by the last epoch's duration.
   double stage_budget_minutes = 0;
-  // Seconds between progress lines inside an epoch (samples done, rate, the epoch's ETA); an
-  // end-to-end epoch of 31,000 samples takes 35 min on a 2-core AVX2 machine. 0: none.
+  // Seconds between progress lines inside an epoch (samples done, rate, the epoch's ETA) and
+  // while RGB features are cached; an end-to-end epoch of 31,000 samples takes 21-35 min on a
+  // 2-core AVX2 machine, its feature cache 13 min. 0: none.
   double progress_interval_s = 60;
   // Start the fine net from the trained coarse net's weights instead of a fresh initialisation
   // (the paper trains both from their own initialisation). The fine net's task is the coarse
