@@ -1,7 +1,7 @@
 # Training: samples (no torch), the libtorch network, trainer and cascade.
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 add_library(radcam_train src/batch_norm_relu6.cc src/cascade.cc src/compute.cc src/options.cc src/model.cc
-  src/network.cc src/process_group.cc src/sample.cc src/trainer.cc src/world.cc)
+  src/feature_cache.cc src/network.cc src/process_group.cc src/sample.cc src/trainer.cc src/world.cc)
 add_library(radcam::train ALIAS radcam_train)
 target_include_directories(radcam_train PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 # Torch is in the public headers of train/ (network.h), so it is PUBLIC here, and only here and

@@ -109,6 +109,24 @@ class TrainerTest : public test::TempDirTest {
     }
     return {-1, ""};
   }
+  // Trains `r` until a line starting with `at` is logged and stops it there, as a session's end
+  // kills a run: nothing after that line runs. Whether such a line came.
+  static bool TrainUntil(const TrainRequest& r, const std::string& at) {
+    struct Killed {};
+    try {
+      Train(r, [&](const std::string& l) {
+        if (l.rfind(at, 0) == 0) throw Killed{};
+      });
+    } catch (const Killed&) {
+      return true;
+    }
+    return false;
+  }
+  static bool HasLine(const std::vector<std::string>& lines, const std::string& part) {
+    for (const auto& l : lines)
+      if (l.find(part) != std::string::npos) return true;
+    return false;
+  }
   static std::string ErrorOf(const TrainRequest& r) {
     try {
       Train(r, [](const std::string&) {});
@@ -608,6 +626,74 @@ TEST_F(TrainerTest, CachingTheRgbFeaturesPrintsProgressLines) {
   r.out = (dir_ / "quiet").string();
   for (const std::string& line : TrainLines(r))
     EXPECT_FALSE(std::regex_match(line, caching)) << line;
+}
+
+// A run killed in a frozen epoch keeps the RGB features it cached beside its checkpoints (its
+// own stream's, and the coarse net's as the fine stage's fixed stage); resumed, it reads them back
+// instead of computing them, trains as the uninterrupted run did, and removes them when it ends.
+TEST_F(TrainerTest, AKilledRunResumesFromItsCachedFeatures) {
+  TrainRequest whole = Request(3);
+  whole.options.freeze_rgb_after_epochs = 1;
+  const std::vector<std::string> whole_lines = TrainLines(whole);
+  EXPECT_TRUE(HasLine(whole_lines, "removed the cached RGB features kept for a resumed run"));
+
+  TrainRequest r = whole;
+  r.out = (dir_ / "killed").string();
+  const fs::path model(r.out);
+  ASSERT_TRUE(TrainUntil(r, "coarse epoch 2/3: train loss"));
+  EXPECT_TRUE(fs::exists(model / "coarse/rgb_features.bin"));
+  r.resume = true;
+  ASSERT_TRUE(TrainUntil(r, "fine epoch 2/3: train loss"));
+  EXPECT_TRUE(fs::exists(model / "coarse/rgb_features_fixed.bin"));
+  EXPECT_TRUE(fs::exists(model / "fine/rgb_features.bin"));
+  const std::vector<std::string> lines = TrainLines(r);
+  EXPECT_TRUE(HasLine(lines, "coarse (fixed): its features of 12 training frames"));
+  EXPECT_TRUE(HasLine(lines, "read from " + (model / "coarse/rgb_features_fixed.bin").string()));
+  EXPECT_TRUE(HasLine(lines, "fine: RGB stream frozen after epoch 1; its features of 18 frames"));
+  EXPECT_TRUE(HasLine(lines, "read from " + (model / "fine/rgb_features.bin").string()));
+  EXPECT_FALSE(HasLine(lines, "computing them again"));
+  for (const char* stage : {"coarse", "fine"}) {
+    for (const char* column : {"train_loss", "val_loss"}) {
+      EXPECT_EQ(Column(model / stage / "log.csv", column),
+                Column(fs::path(whole.out) / stage / "log.csv", column))
+          << stage << " " << column;
+    }
+  }
+  for (const char* file :
+       {"coarse/rgb_features.bin", "coarse/rgb_features_fixed.bin", "fine/rgb_features.bin"})
+    EXPECT_FALSE(fs::exists(model / file)) << file;
+}
+
+// A cache that is cut short, or holds another key (other weights or frames), is computed again,
+// and the run trains as the uninterrupted one.
+TEST_F(TrainerTest, ABadFeatureCacheIsComputedAgain) {
+  TrainRequest whole = Request(3);
+  whole.stage = Stage::kCoarse;
+  whole.options.freeze_rgb_after_epochs = 1;
+  Train(whole, [](const std::string&) {});
+  const auto cached = [&](const std::string& name,
+                          const std::function<void(const fs::path&)>& spoil) {
+    TrainRequest r = whole;
+    r.out = (dir_ / name).string();
+    const fs::path file = fs::path(r.out) / "coarse/rgb_features.bin";
+    EXPECT_TRUE(TrainUntil(r, "coarse epoch 2/3: train loss"));
+    spoil(file);
+    r.resume = true;
+    const std::vector<std::string> lines = TrainLines(r);
+    EXPECT_EQ(Column(fs::path(r.out) / "coarse/log.csv", "train_loss"),
+              Column(fs::path(whole.out) / "coarse/log.csv", "train_loss"));
+    return lines;
+  };
+  const auto cut =
+      cached("cut", [](const fs::path& f) { fs::resize_file(f, fs::file_size(f) / 2); });
+  EXPECT_TRUE(HasLine(cut, "rgb_features.bin is cut short"));
+  EXPECT_TRUE(HasLine(cut, ": computing them again"));
+  const auto other = cached("other", [](const fs::path& f) {
+    std::fstream io(f, std::ios::in | std::ios::out | std::ios::binary);
+    io.seekp(8);  // the key, after the magic
+    io.put('x');
+  });
+  EXPECT_TRUE(HasLine(other, "rgb_features.bin holds the features of other weights or frames"));
 }
 
 // radar_per_detection decides how a run started --init-from scales its radar input, whichever

@@ -18,6 +18,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "feature_cache.h"
 #include "process_group.h"
 #include "radcam/core/config.h"
 #include "radcam/core/csv.h"
@@ -260,6 +261,7 @@ struct RgbSource {
   const std::vector<Frame>* frames = nullptr;
   torch::Tensor features;
   bool channels_last = false;
+  std::uint64_t stream_key = 0;  // StreamKey of the stream the features came from
 };
 
 Batch MakeBatch(const RgbSource& rgb, const std::vector<Item>& items, const std::vector<int>& index,
@@ -518,6 +520,90 @@ bool FeaturesFit(std::size_t frames, const CalibNet& net) {
   return static_cast<double>(frames) * FeatureBytesPerFrame(net) <= 0.25 * PhysicalMemoryBytes();
 }
 
+// The feature caches in a stage's folder: its own frozen stream's, and its stream's as a fixed
+// stage of later ones (folded batch norm, so other numbers). Kept while a run may resume.
+constexpr const char* kFeatureFile = "rgb_features.bin";
+constexpr const char* kFixedFeatureFile = "rgb_features_fixed.bin";
+
+// A finished run resumes only when given more epochs or stages, and would not want gigabytes of
+// features kept for that in every model folder it leaves.
+void RemoveFeatureFiles(const fs::path& model, const std::function<void(const std::string&)>& log) {
+  std::uintmax_t bytes = 0;
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(model, ec)) {
+    if (!entry.is_directory()) continue;
+    for (const char* name : {kFeatureFile, kFixedFeatureFile}) {
+      const fs::path file = entry.path() / name;
+      const auto size = fs::file_size(file, ec);
+      if (!ec && fs::remove(file, ec)) bytes += size;
+    }
+  }
+  if (bytes == 0) return;
+  char size[32];
+  std::snprintf(size, sizeof(size), bytes >= 1e9 ? "%.1f GB" : "%.0f MB",
+                bytes / (bytes >= 1e9 ? 1e9 : 1e6));
+  log("removed the cached RGB features kept for a resumed run (" + std::string(size) + ")");
+}
+
+// The weights (and running statistics) of the RGB stream and the paths it runs on: what its
+// output depends on besides the frames.
+std::uint64_t StreamKey(CalibNet& net) {
+  return FeatureKey()
+      .Add(*net->backbone)
+      .Add(*net->mlpconv)
+      .Add(static_cast<std::uint64_t>(net->compute().fast_paths))
+      .Add(static_cast<std::uint64_t>(net->compute().precision))
+      .value();
+}
+
+// What the cached features of `sets` (their images as the network sees them, standardised by
+// `n`) depend on: ~3 s for the 39,700 frames of the perspectives set, against 13 min to compute.
+std::uint64_t FeaturesKey(std::uint64_t stream_key,
+                          const std::vector<const std::vector<Frame>*>& sets,
+                          const Normalisation& n) {
+  FeatureKey key;
+  key.Add(stream_key);
+  for (int c = 0; c < 3; ++c) key.Add(n.mean[c]).Add(n.stddev[c]);
+  for (const auto* frames : sets) {
+    key.Add(static_cast<std::uint64_t>(frames->size()));
+    for (const Frame& f : *frames) {
+      key.Add(static_cast<std::uint64_t>(f.image.rows))
+          .Add(static_cast<std::uint64_t>(f.image.cols));
+      for (int r = 0; r < f.image.rows; ++r)
+        key.Add(f.image.ptr(r), f.image.cols * f.image.elemSize());
+    }
+  }
+  return key.value();
+}
+
+// The features of `sets` read from `file` where it holds them (`key`), else computed by
+// `compute` and, by the writing rank, kept there for a resumed run (a failure to keep them is
+// logged, not fatal). Returns how they came, for the log line.
+std::string CachedFeatures(const fs::path& file, std::uint64_t key, bool writer,
+                           std::vector<torch::Tensor*> out,
+                           const std::function<std::vector<torch::Tensor>()>& compute,
+                           const std::string& stage,
+                           const std::function<void(const std::string&)>& log) {
+  std::string why;
+  std::vector<torch::Tensor> t =
+      file.empty() ? std::vector<torch::Tensor>{} : ReadFeatureFile(file, key, &why);
+  if (t.size() == out.size()) {
+    for (std::size_t i = 0; i < t.size(); ++i) *out[i] = std::move(t[i]);
+    return "read from " + file.string();
+  }
+  if (!why.empty()) log(stage + ": " + why + ": computing them again");
+  t = compute();
+  for (std::size_t i = 0; i < t.size(); ++i) *out[i] = t[i];
+  if (file.empty() || !writer) return "computed";
+  try {
+    WriteFeatureFile(file, key, t);
+  } catch (const Error& e) {
+    log(stage + ": " + e.what() + "; a resumed run will compute them again");
+    return "computed";
+  }
+  return "computed, kept in " + file.string() + " until training ends";
+}
+
 template <class T>
 void SaveAtomically(T& object, const fs::path& path) {
   const fs::path tmp = path.string() + ".tmp";
@@ -628,7 +714,7 @@ void CheckFeaturesFit(std::size_t frames, const CalibNet& net) {
 // Returns the log line. The caching is a forward pass over every frame (minutes where an epoch
 // takes half an hour), so it logs progress lines as the epochs do.
 std::string FreezeRgbStream(CalibNet& net, const StageContext& c, RgbSource* train, RgbSource* val,
-                            const std::string& stage,
+                            const std::string& stage, const fs::path& cache,
                             const std::function<void(const std::string&)>& log) {
   for (auto* stream : {&net->backbone, &net->mlpconv}) {
     for (auto& p : (*stream)->parameters()) {
@@ -638,19 +724,28 @@ std::string FreezeRgbStream(CalibNet& net, const StageContext& c, RgbSource* tra
   }
   const auto t0 = Clock::now();
   const std::size_t n_train = train->frames->size();
-  const auto progress = FramesProgress(stage + ": caching the RGB stream's features",
-                                       n_train + val->frames->size(), c.o.progress_interval_s, log);
-  train->features = RgbFeaturesOf(net, *train->frames, c.norm, c.device, progress);
-  val->features = RgbFeaturesOf(net, *val->frames, c.norm, c.device,
-                                [&](std::size_t done) { progress(n_train + done); });
-  char line[200];
+  train->stream_key = val->stream_key = StreamKey(net);
+  const std::string how = CachedFeatures(
+      cache, FeaturesKey(train->stream_key, {train->frames, val->frames}, c.norm), c.writer(),
+      {&train->features, &val->features},
+      [&] {
+        const auto progress =
+            FramesProgress(stage + ": caching the RGB stream's features",
+                           n_train + val->frames->size(), c.o.progress_interval_s, log);
+        torch::Tensor t = RgbFeaturesOf(net, *train->frames, c.norm, c.device, progress);
+        torch::Tensor v = RgbFeaturesOf(net, *val->frames, c.norm, c.device,
+                                        [&](std::size_t done) { progress(n_train + done); });
+        return std::vector<torch::Tensor>{t, v};
+      },
+      stage, log);
+  char line[160];
   std::snprintf(line, sizeof(line),
                 "RGB stream frozen after epoch %d; its features of %zu frames cached (%.0f MB, "
-                "%.1f s)",
+                "%.1f s, ",
                 c.o.freeze_rgb_after_epochs, train->frames->size() + val->frames->size(),
                 (train->features.nbytes() + val->features.nbytes()) / 1e6,
                 std::chrono::duration<double>(Clock::now() - t0).count());
-  return line;
+  return line + how + ")";
 }
 
 // Rank 0's weights and running statistics into every rank (DDP's start; before validation too,
@@ -995,12 +1090,17 @@ class StageTrainer {
 
   void RunEpoch(int epoch) {
     const auto t0 = Clock::now();
+    // Each epoch's dropout masks from its own seed: a resumed run trains as an uninterrupted one.
+    torch::manual_seed(
+        Rng::DeriveSeed(DeriveSeed(o_.seed, Stream::kNetworkDropout, index_), epoch));
     std::vector<Item> redrawn;
     if (data_.redraw && epoch > 1) redrawn = data_.redraw(epoch);
     const std::vector<Item>& epoch_items = redrawn.empty() ? data_.train_items : redrawn;
     const bool frozen = o_.freeze_rgb_after_epochs > 0 && epoch > o_.freeze_rgb_after_epochs;
     if (frozen && !train_rgb_.features.defined())
-      log_(name_ + ": " + FreezeRgbStream(net_, context_, &train_rgb_, &val_rgb_, name_, log_));
+      log_(name_ + ": " +
+           FreezeRgbStream(net_, context_, &train_rgb_, &val_rgb_, name_, dir_ / kFeatureFile,
+                           log_));
     const double train_loss =
         TrainEpoch(net_, *adam_, context_, train_rgb_, epoch_items,
                    ShuffledOrder(epoch_items.size(), o_.seed, epoch), EpochProgress(epoch));
@@ -1020,6 +1120,12 @@ class StageTrainer {
     if (!why.empty()) {
       ++state_.bad_for_stop;
       rolled_back = RollBack(net_, *adam_, dir_, context_, why, &state_);
+      // Back to weights from before the freeze, the stream is another: features from this one
+      // would train the head on inputs the saved model never computes.
+      if (train_rgb_.features.defined() && StreamKey(net_) != train_rgb_.stream_key) {
+        train_rgb_.features = val_rgb_.features = torch::Tensor();
+        rolled_back += "; its RGB stream is that epoch's, so its features are cached again";
+      }
     } else if (UpdateSchedule(o_, v.loss, epoch, &state_, *adam_)) {
       if (context_.writer()) {
         SaveAtomically(net_, dir_ / "best.pt");
@@ -1124,11 +1230,13 @@ struct FixedStage {
   RgbSource train, val;
 };
 
-FixedStage LoadFixedStage(const fs::path& weights, const TrainOptions& o,
+FixedStage LoadFixedStage(const fs::path& weights, const StageContext& c,
                           const std::vector<Frame>& train_frames,
-                          const std::vector<Frame>& val_frames, const Normalisation& norm,
-                          const torch::Device& device,
+                          const std::vector<Frame>& val_frames,
                           const std::function<void(const std::string&)>& log) {
+  const TrainOptions& o = c.o;
+  const Normalisation& norm = c.norm;
+  const torch::Device& device = c.device;
   CalibNet net(o.Network());
   LoadCheckpoint(net, weights.string());
   net->to(device);
@@ -1138,11 +1246,26 @@ FixedStage LoadFixedStage(const fs::path& weights, const TrainOptions& o,
   FixedStage f{net,
                {&train_frames, {}, net->compute().fast_paths},
                {&val_frames, {}, net->compute().fast_paths}};
-  if (o.redraw_each_epoch && FeaturesFit(train_frames.size(), net))
-    f.train.features = RgbFeaturesOf(
-        net, train_frames, norm, device,
-        FramesProgress(weights.stem().string() + " (fixed): caching its RGB stream's features",
-                       train_frames.size(), o.progress_interval_s, log));
+  if (o.redraw_each_epoch && FeaturesFit(train_frames.size(), net)) {
+    const std::string stage = weights.stem().string() + " (fixed)";
+    f.train.stream_key = StreamKey(net);
+    const auto t0 = Clock::now();
+    const std::string how = CachedFeatures(
+        weights.parent_path() / weights.stem() / kFixedFeatureFile,
+        FeaturesKey(f.train.stream_key, {&train_frames}, norm), c.writer(), {&f.train.features},
+        [&] {
+          return std::vector<torch::Tensor>{
+              RgbFeaturesOf(net, train_frames, norm, device,
+                            FramesProgress(stage + ": caching its RGB stream's features",
+                                           train_frames.size(), o.progress_interval_s, log))};
+        },
+        stage, log);
+    char line[160];
+    std::snprintf(line, sizeof(line), ": its features of %zu training frames (%.0f MB, %.1f s, ",
+                  train_frames.size(), f.train.features.nbytes() / 1e6,
+                  std::chrono::duration<double>(Clock::now() - t0).count());
+    log(stage + line + how + ")");
+  }
   return f;
 }
 
@@ -1376,7 +1499,7 @@ std::vector<StageSummary> Train(const TrainRequest& req,
       if (!fs::exists(weights))
         throw Error(req.out + ": stage " + StageName(static_cast<int>(fixed.size()) + 1) +
                     " needs a trained " + name + ".pt there");
-      fixed.push_back(LoadFixedStage(weights, o, train_frames, val_frames, norm, device, log));
+      fixed.push_back(LoadFixedStage(weights, context, train_frames, val_frames, log));
     };
     auto residuals = [&](std::vector<Item> items, bool val) {
       for (FixedStage& f : fixed)
@@ -1404,6 +1527,7 @@ std::vector<StageSummary> Train(const TrainRequest& req,
       if (k < o.fine_stages) fix(name);
     }
   }
+  if (writer) RemoveFeatureFiles(model, log);
   return summaries;
 }
 

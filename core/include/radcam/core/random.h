@@ -32,6 +32,8 @@ enum class Stream : std::uint64_t {
   kCameraTurns = 15,  // TrainOptions::camera_turn_deg
   // train, per training sample
   kDetectionDropout = 16,  // TrainOptions::detection_dropout
+  // train, per stage, then per epoch: DeriveSeed(DeriveSeed(seed, this, stage), epoch)
+  kNetworkDropout = 17,  // the head's dropout masks (torch's generator)
 };
 
 // A seed for index `index` of stream `stream` under `seed`.
