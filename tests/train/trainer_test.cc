@@ -659,6 +659,13 @@ TEST_F(TrainerTest, AKilledRunResumesFromItsCachedFeatures) {
           << stage << " " << column;
     }
   }
+  for (const char* stage : {"coarse.pt", "fine.pt"}) {
+    CalibNet a(r.options.Network()), b(r.options.Network());
+    LoadCheckpoint(a, (model / stage).string());
+    LoadCheckpoint(b, (fs::path(whole.out) / stage).string());
+    for (std::size_t i = 0; i < a->parameters().size(); ++i)
+      EXPECT_TRUE(torch::equal(a->parameters()[i], b->parameters()[i])) << stage << " " << i;
+  }
   for (const char* file :
        {"coarse/rgb_features.bin", "coarse/rgb_features_fixed.bin", "fine/rgb_features.bin"})
     EXPECT_FALSE(fs::exists(model / file)) << file;
