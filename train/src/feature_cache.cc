@@ -36,8 +36,8 @@ FeatureKey& FeatureKey::Add(const void* bytes, std::size_t n) {
     h_ = Mix(h_, w);
   }
   std::uint64_t tail = 0;
-  std::memcpy(&tail, p + i, n - i);
-  h_ = Mix(Mix(h_, tail), n);  // the length, so that trailing zeros count
+  if (n > i) std::memcpy(&tail, p + i, n - i);  // never from null (an empty tensor's data)
+  h_ = Mix(Mix(h_, tail), n);                   // the length, so that trailing zeros count
   return *this;
 }
 
