@@ -585,8 +585,7 @@ std::string CachedFeatures(const fs::path& file, std::uint64_t key, bool writer,
                            const std::string& stage,
                            const std::function<void(const std::string&)>& log) {
   std::string why;
-  std::vector<torch::Tensor> t =
-      file.empty() ? std::vector<torch::Tensor>{} : ReadFeatureFile(file, key, &why);
+  std::vector<torch::Tensor> t = ReadFeatureFile(file, key, &why);
   if (t.size() == out.size()) {
     for (std::size_t i = 0; i < t.size(); ++i) *out[i] = std::move(t[i]);
     return "read from " + file.string();
@@ -594,7 +593,7 @@ std::string CachedFeatures(const fs::path& file, std::uint64_t key, bool writer,
   if (!why.empty()) log(stage + ": " + why + ": computing them again");
   t = compute();
   for (std::size_t i = 0; i < t.size(); ++i) *out[i] = t[i];
-  if (file.empty() || !writer) return "computed";
+  if (!writer) return "computed";
   try {
     WriteFeatureFile(file, key, t);
   } catch (const Error& e) {
