@@ -76,7 +76,7 @@ if(Python3_Interpreter_FOUND AND CLANG_TIDY AND CMAKE_EXPORT_COMPILE_COMMANDS)
   add_test(NAME Style.ClangTidy
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/clang_tidy.py ${PROJECT_SOURCE_DIR}
       ${PROJECT_BINARY_DIR} ${CLANG_TIDY})
-  set_tests_properties(Style.ClangTidy PROPERTIES TIMEOUT 900)
+  set_tests_properties(Style.ClangTidy PROPERTIES TIMEOUT 900 COST 25)
 endif()
 find_program(CLANG_FORMAT clang-format)
 if(CLANG_FORMAT)
@@ -100,7 +100,9 @@ if(TARGET radcam)
   gtest_discover_tests(radcam_apps_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
   add_test(NAME Demo.QuickPlanWritesTheIndexAndResumes
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/demo_test.sh $<TARGET_FILE:radcam>)
-  set_tests_properties(Demo.QuickPlanWritesTheIndexAndResumes PROPERTIES TIMEOUT 300)
+  # COST (seconds, about): a fresh clone has no timings for ctest to order by, and the longest
+  # tests started last would finish alone on one core.
+  set_tests_properties(Demo.QuickPlanWritesTheIndexAndResumes PROPERTIES TIMEOUT 300 COST 120)
 endif()
 
 # Slurm for real (tests/deploy/slurm_test.sh): a single-node cluster on this machine runs
@@ -111,7 +113,7 @@ if(TARGET radcam)
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/deploy/slurm_test.sh $<TARGET_FILE:radcam>
       ${PROJECT_SOURCE_DIR})
   set_tests_properties(Deploy.SlurmRunsTheGenerateArrayAndDistributedTraining PROPERTIES
-    TIMEOUT 600 SKIP_RETURN_CODE 77)
+    TIMEOUT 600 SKIP_RETURN_CODE 77 COST 40)
 endif()
 
 # The Kubernetes manifests and the Containerfile, read for the fields a distributed run needs.
