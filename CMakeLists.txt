@@ -24,6 +24,12 @@ if(RADCAM_WERROR)
   target_compile_options(radcam_warnings INTERFACE -Werror)
 endif()
 
+# The test files themselves (not the rooms they test) are built for build time, not run time:
+# -O1 where the rooms get -O3 (a quarter less compile time on the test files measured), -O0 in the
+# sanitizer build, whose instrumentation takes 1.6 times as long to compile at -O1 (measured).
+add_library(radcam_test_code INTERFACE)
+target_compile_options(radcam_test_code INTERFACE $<IF:$<CONFIG:Debug>,-O0,-O1>)
+
 # RADCAM_SANITIZE: sanitizers for every target of this tree, e.g. "address,undefined"
 # (./run test --sanitize builds build-asan/ with it; docs/hardening.md).
 set(RADCAM_SANITIZE "" CACHE STRING "Sanitizers to build with (-fsanitize=...), e.g. address,undefined")

@@ -8,6 +8,10 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 add_executable(radcam main.cc calibrate_command.cc compare_command.cc demo.cc demo_command.cc eval_command.cc export_command.cc generate_command.cc import_command.cc inspect_command.cc progress.cc scenario_command.cc
   train_command.cc)
 target_include_directories(radcam PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
+# CLI11 (header-only in Debian) alone takes ~13 s to parse per translation unit, and every
+# command's file includes it: parse it, and the other large headers, once.
+target_precompile_headers(radcam PRIVATE <CLI/CLI.hpp> <Eigen/Core> <Eigen/Geometry>
+  <opencv2/core.hpp> <nlohmann/json.hpp>)
 target_link_libraries(radcam PRIVATE radcam::eval radcam::train radcam::synth radcam::sim radcam::render radcam::radar_model radcam::scenarios
   radcam::core CLI11::CLI11 Threads::Threads nlohmann_json::nlohmann_json opencv_imgproc opencv_imgcodecs
   radcam_warnings)

@@ -32,3 +32,7 @@ target_include_directories(radcam_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/includ
 target_link_libraries(radcam_core PUBLIC Eigen3::Eigen opencv_core PRIVATE yaml-cpp opencv_imgcodecs opencv_imgproc
   nlohmann_json::nlohmann_json radcam_warnings)
 target_include_directories(radcam_core SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
+# Eigen, OpenCV's core, nlohmann/json and yaml-cpp take ~11 s to parse per translation unit on
+# this project's 2-core machines: parse them once.
+target_precompile_headers(radcam_core PRIVATE <Eigen/Core> <Eigen/Geometry> <opencv2/core.hpp>
+  <nlohmann/json.hpp> <yaml-cpp/yaml.h>)

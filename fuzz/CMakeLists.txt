@@ -17,7 +17,8 @@ target_link_libraries(radcam_fuzz_util PUBLIC radcam::core opencv_core opencv_im
 
 if(NOT RADCAM_FUZZ)
   add_library(radcam_fuzz_replay_main STATIC replay_main.cc)
-  target_link_libraries(radcam_fuzz_replay_main PRIVATE radcam_fuzz_util radcam_warnings)
+  target_link_libraries(radcam_fuzz_replay_main PRIVATE radcam_fuzz_util radcam_warnings
+    radcam_test_code)
 endif()
 
 foreach(name ${RADCAM_FUZZERS})
@@ -29,7 +30,7 @@ foreach(name ${RADCAM_FUZZERS})
   else()
     set(exe radcam_fuzz_replay_${name})
     add_executable(${exe} ${name}_fuzzer.cc)
-    target_link_libraries(${exe} PRIVATE radcam_fuzz_replay_main)
+    target_link_libraries(${exe} PRIVATE radcam_fuzz_replay_main radcam_test_code)
     add_test(NAME Fuzz.Replay.${name} COMMAND ${exe} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name})
   endif()
   target_link_libraries(${exe} PRIVATE radcam_fuzz_util radcam_warnings)

@@ -23,6 +23,8 @@ add_library(radcam::render ALIAS radcam_render)
 target_include_directories(radcam_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_include_directories(radcam_render SYSTEM PRIVATE ${OSMESA_INCLUDE_DIR})
+# Eigen and OpenCV's core: parsed once rather than per translation unit.
+target_precompile_headers(radcam_render PRIVATE <Eigen/Core> <Eigen/Geometry> <opencv2/core.hpp>)
 target_link_libraries(radcam_render
   PUBLIC radcam::core opencv_core
   PRIVATE ${OSMESA_LIBRARY} opencv_imgproc tinyobjloader::tinyobjloader radcam_warnings)

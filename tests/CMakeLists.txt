@@ -26,7 +26,11 @@ add_executable(radcam_core_tests
 )
 find_package(nlohmann_json REQUIRED)
 target_link_libraries(radcam_core_tests PRIVATE radcam::core GTest::gtest_main ${OpenCV_LIBS}
-  nlohmann_json::nlohmann_json radcam_warnings)
+  nlohmann_json::nlohmann_json radcam_warnings radcam_test_code)
+# GoogleTest, Eigen, OpenCV's core and nlohmann/json take ~12 s to parse per test file on this
+# project's 2-core machines: parse them once per test executable.
+target_precompile_headers(radcam_core_tests PRIVATE <gtest/gtest.h> <Eigen/Core> <Eigen/Geometry>
+  <opencv2/core.hpp> <nlohmann/json.hpp>)
 gtest_discover_tests(radcam_core_tests DISCOVERY_TIMEOUT 60)
 
 # Each room's tests live in tests/ROOM/ with their own CMakeLists.txt and executable.
@@ -68,11 +72,16 @@ find_package(Python3 COMPONENTS Interpreter)
 if(Python3_Interpreter_FOUND)
   add_test(NAME Style.FunctionSize
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/function_size.py ${PROJECT_SOURCE_DIR})
+  add_test(NAME Style.FunctionSizeFindsEveryKindOfDefinition
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/function_size_test.py
+      ${CMAKE_CURRENT_SOURCE_DIR})
 endif()
+# The same ratchet through clang-tidy (.clang-tidy) over the rooms that do not parse libtorch
+# (tests/clang_tidy.py): a cross-check of Style.FunctionSize, off by default because it parses
+# every file again (about 4 min of a 2-core machine's test time).
+option(RADCAM_CLANG_TIDY "Add the Style.ClangTidy cross-check of the function-size ratchet" OFF)
 find_program(CLANG_TIDY clang-tidy)
-if(Python3_Interpreter_FOUND AND CLANG_TIDY AND CMAKE_EXPORT_COMPILE_COMMANDS)
-  # The same ratchet through clang-tidy (.clang-tidy), which also sees member functions defined in
-  # a class body; the rooms that parse libtorch are left to Style.FunctionSize (tests/clang_tidy.py).
+if(RADCAM_CLANG_TIDY AND Python3_Interpreter_FOUND AND CLANG_TIDY AND CMAKE_EXPORT_COMPILE_COMMANDS)
   add_test(NAME Style.ClangTidy
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/clang_tidy.py ${PROJECT_SOURCE_DIR}
       ${PROJECT_BINARY_DIR} ${CLANG_TIDY})
@@ -95,14 +104,18 @@ if(TARGET radcam)
     OPENLABEL_VALIDATOR="${CMAKE_CURRENT_SOURCE_DIR}/apps/validate_openlabel.py"
     OPENLABEL_SCHEMA="${CMAKE_CURRENT_SOURCE_DIR}/data/openlabel_json_schema-v1.0.0.json")
   target_link_libraries(radcam_apps_tests PRIVATE radcam::scenarios radcam::core ${OpenCV_LIBS}
-    opencv_imgcodecs nlohmann_json::nlohmann_json GTest::gtest_main radcam_warnings)
+    opencv_imgcodecs nlohmann_json::nlohmann_json GTest::gtest_main radcam_warnings
+    radcam_test_code)
+  target_precompile_headers(radcam_apps_tests PRIVATE <gtest/gtest.h> <opencv2/core.hpp>
+    <nlohmann/json.hpp>)
   add_dependencies(radcam_apps_tests radcam)
   gtest_discover_tests(radcam_apps_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
   add_test(NAME Demo.QuickPlanWritesTheIndexAndResumes
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/demo_test.sh $<TARGET_FILE:radcam>)
   # COST (seconds, about): a fresh clone has no timings for ctest to order by, and the longest
-  # tests started last would finish alone on one core.
-  set_tests_properties(Demo.QuickPlanWritesTheIndexAndResumes PROPERTIES TIMEOUT 300 COST 120)
+  # tests started last would finish alone on one core. TIMEOUT guards a hang: on a fresh clone's
+  # ctest the demo took 224 s beside the other tests, and more on a busier machine.
+  set_tests_properties(Demo.QuickPlanWritesTheIndexAndResumes PROPERTIES TIMEOUT 600 COST 120)
 endif()
 
 # Slurm for real (tests/deploy/slurm_test.sh): a single-node cluster on this machine runs
@@ -120,5 +133,6 @@ endif()
 find_package(yaml-cpp REQUIRED)
 add_executable(radcam_deploy_tests deploy/manifest_test.cc)
 target_compile_definitions(radcam_deploy_tests PRIVATE RADCAM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(radcam_deploy_tests PRIVATE yaml-cpp GTest::gtest_main radcam_warnings)
+target_link_libraries(radcam_deploy_tests PRIVATE yaml-cpp GTest::gtest_main radcam_warnings
+  radcam_test_code)
 gtest_discover_tests(radcam_deploy_tests DISCOVERY_TIMEOUT 60)

@@ -5,9 +5,11 @@ grow. Fails naming each offender with its file, line, length and parameters.
 
   function_size.py ROOT [--write]      (--write rewrites the allowlist to today's offenders)
 
-Reads clang-formatted code (Google style): a definition starts at column 0 and its body ends at
-the next line that is exactly "}". Lambdas and member functions defined in a class body count
-with their enclosing function or class, which is coarser but never hides a long function.
+Reads clang-formatted code (Google style), .cc and .h files alike: a free definition starts at
+column 0 and its body ends at the next line that is exactly "}"; a member function defined in a
+class body starts at the class's member indent and ends at the next line of that indent that is
+exactly "}" (it is named Class::Function). Lambdas count with their enclosing function, as
+clang-tidy's readability-function-size counts them.
 """
 import os
 import re
@@ -40,25 +42,63 @@ def parameters(signature):
     return 0 if inside.strip("( ") in ("", "void") else commas + 1
 
 
+CLASS = re.compile(r"^( *)(?:template <.*> )?(?:class|struct|union) +(\w+)[^;()]*\{$")
+NOT_MEMBERS = re.compile(r"^(public:|private:|protected:|using|typedef|friend|static_assert|"
+                         r"enum|class|struct|union|return|#|//)")
+
+
+def code(line):
+    """The line without its trailing comment (clang-format puts spaces before one)."""
+    return re.sub(r"(^|\s)//.*$", "", line).rstrip()
+
+
+def definition(lines, i, indent, prefix):
+    """The function whose signature starts at lines[i] with `indent` spaces: (name, first line,
+    length, parameters, last line), or None where lines[i] starts no definition. The signature
+    runs to the first line ending in "{" (a definition) or in ";" or "}" (a declaration, or a
+    definition on one line, which no limit can catch)."""
+    j = i
+    while j < len(lines) and not code(lines[j]).endswith(("{", ";", "}")):
+        j += 1
+    if j >= len(lines) or not code(lines[j]).endswith("{"):
+        return None
+    close = " " * indent + "}"
+    end = j + 1
+    while end < len(lines) and lines[end] != close:
+        end += 1
+    name = re.match(r"[^(]*?([\w:~]+(?:<[^(]*>)?)\s*\(", lines[i])
+    return (prefix + (name.group(1) if name else lines[i].strip()[:40]), i + 1, end - i + 1,
+            parameters(" ".join(lines[i:j + 1])), end)
+
+
 def functions(path):
     lines = open(path, encoding="utf-8").read().split("\n")
     i = 0
     while i < len(lines):
         line = lines[i]
-        if line and not line[0].isspace() and "(" in line and not NOT_FUNCTIONS.match(line):
-            # The signature runs to the first line ending in "{" (a definition) or ";" (not one).
-            j = i
-            while j < len(lines) and not lines[j].rstrip().endswith(("{", ";")):
-                j += 1
-            if j < len(lines) and lines[j].rstrip().endswith("{"):
-                end = j + 1
-                while end < len(lines) and lines[end] != "}":
-                    end += 1
-                name = re.match(r"[^(]*?([\w:~]+(?:<[^(]*>)?)\s*\(", line)
-                yield (name.group(1) if name else line[:40], i + 1, end - i + 1,
-                       parameters(" ".join(lines[i:j + 1])))
-                i = end
+        if line and not line[0].isspace() and "(" in code(line) and not NOT_FUNCTIONS.match(line):
+            found = definition(lines, i, 0, "")
+            if found:
+                yield found[:4]
+                i = found[4]
         i += 1
+    # Member functions defined in class bodies, at any depth (nested and local classes too).
+    for k, line in enumerate(lines):
+        head = CLASS.match(line)
+        if not head:
+            continue
+        indent = len(head.group(1)) + 2
+        close = head.group(1) + "};"
+        i = k + 1
+        while i < len(lines) and lines[i] != close:
+            member = lines[i]
+            if (len(member) > indent and member[:indent].isspace() and member[indent] != " " and
+                    "(" in code(member) and not NOT_MEMBERS.match(member[indent:])):
+                found = definition(lines, i, indent, head.group(2) + "::")
+                if found:
+                    yield found[:4]
+                    i = found[4]
+            i += 1
 
 
 def main():
@@ -74,7 +114,7 @@ def main():
     for room in ROOMS:
         for folder, _, files in os.walk(os.path.join(root, room)):
             for f in sorted(files):
-                if not f.endswith(".cc"):
+                if not f.endswith((".cc", ".h")):
                     continue
                 path = os.path.join(folder, f)
                 rel = os.path.relpath(path, root)
@@ -95,7 +135,11 @@ def main():
             out.write("# Functions over 150 lines or 7 parameters when the ratchet began "
                       "(tests/function_size.py):\n# they may shrink, not grow. FILE:FUNCTION "
                       "LINES PARAMETERS\n")
-            for key, length, params in sorted(offenders):
+            worst = {}
+            for key, length, params in offenders:  # overloads share a key: their largest figures
+                old = worst.get(key, (0, 0))
+                worst[key] = (max(old[0], length), max(old[1], params))
+            for key, (length, params) in sorted(worst.items()):
                 out.write(f"{key} {length} {params}\n")
         return 0
     for p in problems:

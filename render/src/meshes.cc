@@ -22,7 +22,7 @@ class Builder {
       : mesh_(mesh), rotation_(rotation), translation_(translation), id_(id) {}
 
   // A planar quad a b c d (any winding); `outward` picks the normal's side.
-  // NOLINTNEXTLINE(readability-function-size): grandfathered (not in the allowlist)
+  // NOLINTNEXTLINE(readability-function-size): allowlisted
   void Quad(const Vector3f& a, const Vector3f& b, const Vector3f& c, const Vector3f& d,
             const Vector3f& outward, const Vector3f& colour, Material m,
             const float* uv = nullptr) {
@@ -38,7 +38,7 @@ class Builder {
   // A hexahedron from a bottom rectangle at z0 (x in [bx0, bx1], |y| <= bw) and a top rectangle
   // at z1 (x in [tx0, tx1], |y| <= tw). Faces: 0 front (+x), 1 back (-x), 2 left (+y), 3 right
   // (-y), 4 top, 5 bottom.
-  // NOLINTNEXTLINE(readability-function-size): grandfathered (not in the allowlist)
+  // NOLINTNEXTLINE(readability-function-size): allowlisted
   void Frustum(float z0, float z1, float bx0, float bx1, float bw, float tx0, float tx1, float tw,
                const Vector3f colour[6], const Material material[6], bool bottom = false) {
     const Vector3f b00(bx0, -bw, z0), b10(bx1, -bw, z0), b11(bx1, bw, z0), b01(bx0, bw, z0);
@@ -51,7 +51,7 @@ class Builder {
     if (bottom) Quad(b00, b10, b11, b01, {0, 0, -1}, colour[5], material[5]);
   }
 
-  // NOLINTNEXTLINE(readability-function-size): grandfathered (not in the allowlist)
+  // NOLINTNEXTLINE(readability-function-size): allowlisted
   void Frustum(float z0, float z1, float bx0, float bx1, float bw, float tx0, float tx1, float tw,
                const Vector3f& colour, Material m, bool bottom = false) {
     const Vector3f c[6] = {colour, colour, colour, colour, colour, colour};

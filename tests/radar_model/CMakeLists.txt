@@ -1,4 +1,4 @@
 add_executable(radcam_radar_model_tests radar_model_test.cc)
 target_link_libraries(radcam_radar_model_tests PRIVATE radcam::radar_model GTest::gtest_main
-  radcam_warnings)
+  radcam_warnings radcam_test_code)
 gtest_discover_tests(radcam_radar_model_tests DISCOVERY_TIMEOUT 60)

@@ -10,5 +10,7 @@ add_executable(radcam_render_tests
 # The tests reach the renderer's internal (GL-free) helpers in render/src as well.
 target_include_directories(radcam_render_tests PRIVATE ${PROJECT_SOURCE_DIR}/render/src)
 target_link_libraries(radcam_render_tests PRIVATE radcam::render GTest::gtest_main opencv_core
-  opencv_imgproc opencv_imgcodecs radcam_warnings)
+  opencv_imgproc opencv_imgcodecs radcam_warnings radcam_test_code)
+target_precompile_headers(radcam_render_tests PRIVATE <gtest/gtest.h> <Eigen/Core> <Eigen/Geometry>
+  <opencv2/core.hpp>)
 gtest_discover_tests(radcam_render_tests DISCOVERY_TIMEOUT 60)

@@ -1,4 +1,4 @@
 add_executable(radcam_scenarios_tests scenario_test.cc)
 target_link_libraries(radcam_scenarios_tests PRIVATE radcam::scenarios GTest::gtest_main
-  radcam_warnings)
+  radcam_warnings radcam_test_code)
 gtest_discover_tests(radcam_scenarios_tests DISCOVERY_TIMEOUT 60)

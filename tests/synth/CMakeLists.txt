@@ -1,3 +1,4 @@
 add_executable(radcam_synth_tests synth_test.cc)
-target_link_libraries(radcam_synth_tests PRIVATE radcam::synth GTest::gtest_main radcam_warnings)
+target_link_libraries(radcam_synth_tests PRIVATE radcam::synth GTest::gtest_main radcam_warnings
+  radcam_test_code)
 gtest_discover_tests(radcam_synth_tests DISCOVERY_TIMEOUT 60)

@@ -228,6 +228,8 @@ Tensor FloatVector(const std::vector<double>& v) {
 struct Function : public torch::autograd::Function<Function> {
   // Saved: x, weight, and per channel mean, invstd (the statistics used), and whether they are
   // the batch's own (so the backward has the statistics' terms).
+  // NOLINTNEXTLINE(readability-function-size): allowlisted; autograd passes the tensors a
+  // backward needs as forward's own parameters, so they cannot be gathered into a struct.
   static Tensor forward(AutogradContext* ctx, const Tensor& input, const Tensor& weight,
                         const Tensor& bias, Tensor running_mean, Tensor running_var,
                         double momentum, double eps, bool batch_stats) {
