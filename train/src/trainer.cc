@@ -578,29 +578,38 @@ std::uint64_t FeaturesKey(std::uint64_t stream_key,
 
 // The features of `sets` read from `file` where it holds them (`key`), else computed by
 // `compute` and, by the writing rank, kept there for a resumed run (a failure to keep them is
-// logged, not fatal). Returns how they came, for the log line.
+// logged, not fatal). Returns their size, the time taken and how they came, for the log line.
 std::string CachedFeatures(const fs::path& file, std::uint64_t key, bool writer,
                            std::vector<torch::Tensor*> out,
                            const std::function<std::vector<torch::Tensor>()>& compute,
                            const std::string& stage,
                            const std::function<void(const std::string&)>& log) {
+  const auto t0 = Clock::now();
+  const auto done = [&](const std::string& how) {
+    double bytes = 0;
+    for (const torch::Tensor* t : out) bytes += t->nbytes();
+    char figures[64];
+    std::snprintf(figures, sizeof(figures), "%.0f MB, %.1f s, ", bytes / 1e6,
+                  std::chrono::duration<double>(Clock::now() - t0).count());
+    return figures + how;
+  };
   std::string why;
   std::vector<torch::Tensor> t = ReadFeatureFile(file, key, &why);
   if (t.size() == out.size()) {
     for (std::size_t i = 0; i < t.size(); ++i) *out[i] = std::move(t[i]);
-    return "read from " + file.string();
+    return done("read from " + file.string());
   }
   if (!why.empty()) log(stage + ": " + why + ": computing them again");
   t = compute();
   for (std::size_t i = 0; i < t.size(); ++i) *out[i] = t[i];
-  if (!writer) return "computed";
+  if (!writer) return done("computed");
   try {
     WriteFeatureFile(file, key, t);
   } catch (const Error& e) {
     log(stage + ": " + e.what() + "; a resumed run will compute them again");
-    return "computed";
+    return done("computed");
   }
-  return "computed, kept in " + file.string() + " until training ends";
+  return done("computed, kept in " + file.string() + " until training ends");
 }
 
 template <class T>
@@ -721,7 +730,6 @@ std::string FreezeRgbStream(CalibNet& net, const StageContext& c, RgbSource* tra
       p.mutable_grad() = torch::Tensor();
     }
   }
-  const auto t0 = Clock::now();
   const std::size_t n_train = train->frames->size();
   train->stream_key = val->stream_key = StreamKey(net);
   const std::string how = CachedFeatures(
@@ -737,14 +745,9 @@ std::string FreezeRgbStream(CalibNet& net, const StageContext& c, RgbSource* tra
         return std::vector<torch::Tensor>{t, v};
       },
       stage, log);
-  char line[160];
-  std::snprintf(line, sizeof(line),
-                "RGB stream frozen after epoch %d; its features of %zu frames cached (%.0f MB, "
-                "%.1f s, ",
-                c.o.freeze_rgb_after_epochs, train->frames->size() + val->frames->size(),
-                (train->features.nbytes() + val->features.nbytes()) / 1e6,
-                std::chrono::duration<double>(Clock::now() - t0).count());
-  return line + how + ")";
+  return "RGB stream frozen after epoch " + std::to_string(c.o.freeze_rgb_after_epochs) +
+         "; its features of " + std::to_string(n_train + val->frames->size()) + " frames cached (" +
+         how + ")";
 }
 
 // Rank 0's weights and running statistics into every rank (DDP's start; before validation too,
@@ -1248,7 +1251,6 @@ FixedStage LoadFixedStage(const fs::path& weights, const StageContext& c,
   if (o.redraw_each_epoch && FeaturesFit(train_frames.size(), net)) {
     const std::string stage = weights.stem().string() + " (fixed)";
     f.train.stream_key = StreamKey(net);
-    const auto t0 = Clock::now();
     const std::string how = CachedFeatures(
         weights.parent_path() / weights.stem() / kFixedFeatureFile,
         FeaturesKey(f.train.stream_key, {&train_frames}, norm), c.writer(), {&f.train.features},
@@ -1259,11 +1261,8 @@ FixedStage LoadFixedStage(const fs::path& weights, const StageContext& c,
                                            train_frames.size(), o.progress_interval_s, log))};
         },
         stage, log);
-    char line[160];
-    std::snprintf(line, sizeof(line), ": its features of %zu training frames (%.0f MB, %.1f s, ",
-                  train_frames.size(), f.train.features.nbytes() / 1e6,
-                  std::chrono::duration<double>(Clock::now() - t0).count());
-    log(stage + line + how + ")");
+    log(stage + ": its features of " + std::to_string(train_frames.size()) + " training frames (" +
+        how + ")");
   }
   return f;
 }
