@@ -32,6 +32,7 @@ void AddCalibrateCommand(CLI::App& app) {
     std::string model, extrinsic, out;
     int threads = 0;
     double trust_margin_deg = 2.0;
+    int restarts = 0;
     bool force = false;
     std::string format = "radcam";
   };
@@ -48,6 +49,11 @@ void AddCalibrateCommand(CLI::App& app) {
   cmd->add_option("--trust-margin-deg", args->trust_margin_deg,
                   "degrees beyond the model's trained decalibration range a correction may imply "
                   "and still be trusted")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--restarts", args->restarts,
+                  "cascade passes per frame after the first, from around its estimate, averaged "
+                  "with it (0: the paper's single pass)")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--force", args->force, "write the correction even when it is not trusted");
@@ -76,6 +82,7 @@ void AddCalibrateCommand(CLI::App& app) {
     options.current = given;
     options.threads = args->threads;
     options.trust_margin_deg = args->trust_margin_deg;
+    options.restarts = args->restarts;
     const eval::Calibration c = eval::Calibrate(
         args->data, args->model, options, [](const std::string& l) { std::cerr << l << "\n"; });
     std::printf(

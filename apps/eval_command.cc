@@ -1,5 +1,6 @@
 // radcam eval --data DIR[,DIR...] --model MODEL --protocol random|static|temporal --out REPORT
-//             [--decalibrations 100] [--window N]... [--seed S] [--check thresholds.yaml]
+//             [--decalibrations 100] [--window N]... [--seed S] [--restarts N]
+//             [--check thresholds.yaml]
 
 #include <cstdint>
 #include <iostream>
@@ -44,6 +45,11 @@ void AddEvalCommand(CLI::App& app, int* exit_code) {
   cmd->add_option("--trust-margin-deg", args->options.trust_margin_deg,
                   "degrees beyond the trained decalibration range a correction may imply and "
                   "still count as trusted (report: untrusted_samples)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--restarts", args->options.restarts,
+                  "cascade passes per sample after the first, from around its estimate, "
+                  "averaged with it (0: the paper's single pass)")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--check", args->check,

@@ -194,8 +194,9 @@ std::vector<Frame> LoadFrames(const Dataset& d) {
   return frames;
 }
 
-train::CascadeModel::Input InputOf(const Frame& f, const Eigen::Isometry3d& H_init) {
-  return train::CascadeModel::Input{&f.image, &f.camera, H_init, &f.points};
+train::CascadeModel::Input InputOf(const Frame& f, const Eigen::Isometry3d& H_init,
+                                   std::uint64_t seed) {
+  return train::CascadeModel::Input{&f.image, &f.camera, H_init, &f.points, seed};
 }
 
 // Random protocol: one fresh decalibration per sample, drawn with the paper's filter.
@@ -207,12 +208,13 @@ void RunRandom(const train::CascadeModel& model, const std::vector<Frame>& frame
   std::vector<train::CascadeModel::Input> inputs;
   for (std::size_t i = 0; i < frames.size(); ++i) {
     const Frame& f = frames[i];
-    Rng rng(DeriveSeed(o.seed, Stream::kEvalSamples, i));
+    const std::uint64_t seed = DeriveSeed(o.seed, Stream::kEvalSamples, i);
+    Rng rng(seed);
     const auto s = builder.Build(cv::Mat(), f.camera, f.H, f.points, rng);
     if (!s) continue;
     used.push_back(&f);
     projected.push_back(s->projected);
-    inputs.push_back(InputOf(f, Decalibrate(s->decalibration, f.H)));
+    inputs.push_back(InputOf(f, Decalibrate(s->decalibration, f.H), seed));
   }
   const auto estimates = model.RunBatch(inputs);
   auto record = [&](EvalStage stage, const Eigen::Matrix3d& est, const Eigen::Matrix3d& truth) {
@@ -273,13 +275,15 @@ void RunStatic(const train::CascadeModel& model, const std::vector<Frame>& frame
     std::vector<std::pair<int, Eigen::Quaterniond>> corrections;  // (rig, total correction)
     std::vector<const Frame*> used;
     std::vector<train::CascadeModel::Input> inputs;
-    for (const Frame& f : frames) {
+    const std::uint64_t restart_seeds = DeriveSeed(o.seed, Stream::kEvalDecalibrations, 1 + k);
+    for (std::size_t i = 0; i < frames.size(); ++i) {
+      const Frame& f = frames[i];
       const Eigen::Isometry3d H_init = Decalibrate(dec, f.H);
       int projected = 0;
       train::RadarImage(f.camera.Rescaled(so.width_px, so.height_px), H_init, f.points, &projected);
       if (projected < so.min_projected) continue;
       used.push_back(&f);
-      inputs.push_back(InputOf(f, H_init));
+      inputs.push_back(InputOf(f, H_init, Rng::DeriveSeed(restart_seeds, i)));
     }
     const auto estimates = model.RunBatch(inputs);
     for (std::size_t i = 0; i < used.size(); ++i) {
@@ -411,6 +415,7 @@ Report Evaluate(const std::vector<std::string>& data, const std::string& model_d
     throw Error("--decalibrations must be >= 1, got " + std::to_string(o.decalibrations));
   train::CascadeModel model = train::CascadeModel::Load(model_dir, o.threads);
   model.set_trust_margin_deg(o.trust_margin_deg);
+  model.set_restarts(o.restarts);
   const Dataset d = Dataset::Open(data);
   if (d.frames().empty()) throw Error(data.front() + ": no frames to evaluate");
   const std::vector<Frame> frames = LoadFrames(d);
@@ -421,6 +426,7 @@ Report Evaluate(const std::vector<std::string>& data, const std::string& model_d
   rep.fine_stages = model.fine_stages();
   rep.frames = static_cast<long>(frames.size());
   rep.trust_margin_deg = model.trust_margin_deg();
+  rep.restarts = model.restarts();
   if (o.protocol == Protocol::kRandom) {
     RunRandom(model, frames, o, &rep);
     SummariseStations(d, &rep);
@@ -581,6 +587,7 @@ nlohmann::json ReportJson(const Report& rep) {
   j["samples"] = rep.samples;
   j["untrusted_samples"] = rep.untrusted_samples;
   j["trust_margin_deg"] = rep.trust_margin_deg;
+  j["restarts"] = rep.restarts;
   for (EvalStage stage : kEvalStages) {
     const Summary& s = rep.stages[stage];
     if (s.count == 0) continue;
@@ -627,6 +634,10 @@ std::string ReportMarkdown(const Report& rep) {
      << (rep.protocol == Protocol::kRandom ? ""
                                            : ", errors per decalibration = mean over its samples")
      << FineStagesNote(rep.fine_stages)
+     << (rep.restarts > 0 ? "; each sample's estimate is the average of the cascade from its "
+                            "initial extrinsic and " + std::to_string(rep.restarts) +
+                                " restarts around the first estimate"
+                          : "")
      << ".\n\nMean absolute error, degrees:\n\n| stage | tilt | pan | roll | total "
         "|\n|---|---|---|---|---|\n";
   for (EvalStage stage : kEvalStages) {
@@ -832,6 +843,7 @@ Calibration Calibrate(const std::vector<std::string>& data, const std::string& m
                       const std::function<void(const std::string&)>& log) {
   train::CascadeModel model = train::CascadeModel::Load(model_dir, o.threads);
   model.set_trust_margin_deg(o.trust_margin_deg);
+  model.set_restarts(o.restarts);
   const Dataset d = Dataset::Open(data);
   if (d.frames().empty()) throw Error(data.front() + ": no frames to calibrate with");
   if (d.info().rigs.size() != 1) {
@@ -847,14 +859,17 @@ Calibration Calibrate(const std::vector<std::string>& data, const std::string& m
   const CameraModel camera = rig.camera.Model();
   c.camera = camera;
   std::vector<Eigen::Quaterniond> trusted, untrusted;
+  std::uint64_t seeds = 0;  // one restart seed per frame used, in order
   // A stream of frames, read and run in chunks so a long recording is never all in memory.
   constexpr std::size_t kChunk = 64;
   std::vector<cv::Mat> images;
   std::vector<std::vector<Eigen::Vector3d>> points;
   auto flush = [&] {
     std::vector<train::CascadeModel::Input> inputs;
-    for (std::size_t i = 0; i < images.size(); ++i)
-      inputs.push_back({&images[i], &camera, c.initial, &points[i]});
+    for (std::size_t i = 0; i < images.size(); ++i) {
+      inputs.push_back({&images[i], &camera, c.initial, &points[i],
+                        DeriveSeed(o.seed, Stream::kRestarts, seeds++)});
+    }
     for (const auto& est : model.RunBatch(inputs)) {
       (est.within_trained_range ? trusted : untrusted)
           .emplace_back(est.H_fine.linear() * c.initial.linear().transpose());

@@ -75,14 +75,15 @@ class EvalTest : public test::TempDirTest {
   std::string MakeDataset(const std::string& name, int frames, std::uint64_t seed) {
     return test::MakeTinyDataset(dir_ / name, frames, 40, seed);
   }
-  std::string TinyModel(const DecalibrationOptions& decalibration = {}, int fine_stages = 1) {
+  std::string TinyModel(const DecalibrationOptions& decalibration = {}, int fine_stages = 1,
+                        int epochs = 1) {
     train::TrainRequest r;
     r.options.sample.decalibration = decalibration;
     r.options.fine_stages = fine_stages;
     r.train_data = {MakeDataset("train", 8, 1)};
     r.val_data = {MakeDataset("val", 4, 2)};
     r.out = (dir_ / "model").string();
-    r.options.epochs = 1;
+    r.options.epochs = epochs;
     r.options.batch_size = 4;
     r.options.threads = 1;
     r.options.sample.width_px = 64;
@@ -156,6 +157,42 @@ TEST_F(EvalTest, RandomProtocolWritesTheWholeReport) {
   for (const char* axis : {"tilt", "pan", "roll"})
     EXPECT_NEAR(j["residual_slope"]["initial"][axis].get<double>(), 1.0, 1e-9) << axis;
   EXPECT_TRUE(j["residual_slope"]["fine"]["roll"].is_number());
+}
+
+// Restarts change the estimates, not the samples: the same decalibrations and initial errors,
+// other coarse and fine errors, and the report says how many restarts each sample had.
+TEST_F(EvalTest, RestartsKeepTheSamplesAndAreReported) {
+  // Trained until some of its estimates are near enough for restarts around them to keep the
+  // filter's detections (the exact passes are TrainerTest's).
+  const std::string model = TinyModel({}, 1, 4);
+  const std::string test = MakeDataset("test", 6, 3);
+  EvalOptions o;
+  o.threads = 1;
+  const Report single = Evaluate({test}, model, o, [](const std::string&) {});
+  o.restarts = 2;
+  const Report restarted = Evaluate({test}, model, o, [](const std::string&) {});
+  EXPECT_EQ(single.restarts, 0);
+  EXPECT_EQ(restarted.restarts, 2);
+  ASSERT_EQ(restarted.samples, single.samples);
+  EXPECT_EQ(restarted.sample_frames, single.sample_frames);
+  EXPECT_EQ(restarted.stages[EvalStage::kInitial].mean.total_deg,
+            single.stages[EvalStage::kInitial].mean.total_deg);
+  EXPECT_NE(restarted.stages[EvalStage::kFine].mean.total_deg,
+            single.stages[EvalStage::kFine].mean.total_deg);
+  const fs::path out = dir_ / "report";
+  WriteReport(restarted, out.string());
+  std::ifstream in(out / "report.json");
+  EXPECT_EQ(nlohmann::json::parse(in)["restarts"], 2);
+  EXPECT_NE(ReadWholeFile((out / "report.md").string()).find("and 2 restarts"), std::string::npos);
+
+  o.protocol = Protocol::kStatic;
+  o.decalibrations = 2;
+  const Report static_restarted = Evaluate({test}, model, o, [](const std::string&) {});
+  o.restarts = 0;
+  const Report static_single = Evaluate({test}, model, o, [](const std::string&) {});
+  EXPECT_EQ(static_restarted.samples, static_single.samples);
+  EXPECT_NE(static_restarted.stages[EvalStage::kFine].mean.total_deg,
+            static_single.stages[EvalStage::kFine].mean.total_deg);
 }
 
 // A test set of several stations gets a row per station, and the drawn values their bias

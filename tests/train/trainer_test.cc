@@ -21,6 +21,7 @@
 #include "radcam/core/error.h"
 #include "radcam/core/file.h"
 #include "radcam/core/random.h"
+#include "radcam/core/rotation.h"
 #include "radcam/train/cascade.h"
 #include "radcam/train/model.h"
 #include "radcam/train/network.h"
@@ -877,6 +878,62 @@ TEST_F(TrainerTest, BatchedInferenceMatchesOneFrameAtATime) {
   }
   // Different inputs give different estimates (the batch is not one sample repeated).
   EXPECT_GT((batched[0].q_coarse.coeffs() - batched[1].q_coarse.coeffs()).norm(), 1e-7);
+}
+
+// With restarts the estimate is the rotation average of the first pass and of passes started
+// from decalibrations of its result, drawn from the trained range with the input's seed; the
+// same seed gives the same estimate, another seed another.
+TEST_F(TrainerTest, RestartsAverageTheCascadeFromAroundItsFirstEstimate) {
+  // Trained long enough for its first estimate to be within a few degrees, so that restarts
+  // drawn around it keep the filter's detections in the image.
+  TrainRequest r = Request(4);
+  Train(r, [](const std::string&) {});
+  CascadeModel model = CascadeModel::Load(r.out, 1);
+  const auto [image, camera, points, H] = DecalibratedFirstFrame(r.val_data.front(), {4, -3, 2});
+  const CascadeModel::Input input{&image, &camera, H, &points, 7};
+  const CascadeModel::Estimate first = model.RunBatch({input}).front();
+
+  // The passes the restarts must run, drawn and filtered as the model documents.
+  const SampleOptions& so = model.sample();
+  DecalibrationOptions range = so.decalibration;
+  range.translation_m = 0;
+  DecalibrationSampler sampler(range, DeriveSeed(7, Stream::kRestarts, 0));
+  std::vector<Eigen::Quaterniond> coarse{Eigen::Quaterniond(first.H_coarse.linear() *
+                                                            H.linear().transpose())};
+  std::vector<Eigen::Quaterniond> fine{
+      Eigen::Quaterniond(first.H_fine.linear() * H.linear().transpose())};
+  for (int k = 0; k < 3; ++k) {
+    for (int draw = 0; draw < so.max_draws; ++draw) {
+      const Eigen::Isometry3d start = Decalibrate(sampler.Sample(), first.H_fine);
+      int projected = 0;
+      RadarImage(camera.Rescaled(so.width_px, so.height_px), start, points, &projected);
+      if (projected < so.min_projected) continue;
+      const auto pass = model.Run(image, camera, start, points);
+      coarse.emplace_back(pass.H_coarse.linear() * H.linear().transpose());
+      fine.emplace_back(pass.H_fine.linear() * H.linear().transpose());
+      break;
+    }
+  }
+  ASSERT_GT(fine.size(), 1u) << "no restart kept the filter's detections";
+
+  model.set_restarts(3);
+  const CascadeModel::Estimate restarted = model.RunBatch({input}).front();
+  EXPECT_TRUE(test::MatricesNear(restarted.H_coarse.matrix(),
+                                 ApplyCorrection(AverageRotations(coarse), H).matrix(), 1e-5));
+  EXPECT_TRUE(test::MatricesNear(restarted.H_fine.matrix(),
+                                 ApplyCorrection(AverageRotations(fine), H).matrix(), 1e-5));
+  EXPECT_TRUE(test::MatricesNear(
+      restarted.H_fine.matrix(),
+      CascadeEstimate(restarted.q_coarse, restarted.q_fine, H).matrix(), 1e-9));
+  // The restarts moved the estimate, deterministically per seed.
+  EXPECT_FALSE(test::MatricesNear(restarted.H_fine.matrix(), first.H_fine.matrix(), 1e-9));
+  EXPECT_TRUE(test::MatricesNear(model.RunBatch({input}).front().H_fine.matrix(),
+                                 restarted.H_fine.matrix(), 1e-12));
+  CascadeModel::Input other = input;
+  other.seed = 8;
+  EXPECT_FALSE(test::MatricesNear(model.RunBatch({other}).front().H_fine.matrix(),
+                                  restarted.H_fine.matrix(), 1e-9));
+  EXPECT_THROW(model.set_restarts(-1), Error);
 }
 
 TEST_F(TrainerTest, BudgetEndsAStageBeforeAnEpochWouldOverrun) {

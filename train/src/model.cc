@@ -8,6 +8,7 @@
 
 #include "radcam/core/config.h"
 #include "radcam/core/error.h"
+#include "radcam/core/random.h"
 #include "radcam/train/cascade.h"
 #include "radcam/train/network.h"
 #include "radcam/train/trainer.h"
@@ -76,8 +77,79 @@ CascadeModel::Estimate CascadeModel::Run(const cv::Mat& image, const CameraModel
   return RunBatch({Input{&image, &camera, H_init, &points}}).front();
 }
 
+void CascadeModel::set_restarts(int restarts) {
+  if (restarts < 0) throw Error("restarts: " + std::to_string(restarts) + " (expected >= 0)");
+  restarts_ = restarts;
+}
+
 std::vector<CascadeModel::Estimate> CascadeModel::RunBatch(const std::vector<Input>& inputs,
                                                            int batch_size) const {
+  std::vector<Estimate> out = RunPass(inputs, batch_size);
+  if (restarts_ > 0) out = Restart(inputs, std::move(out), batch_size);
+  const SampleOptions& so = impl_->options.sample;
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    Estimate& e = out[i];
+    e.implied_decalibration =
+        ImpliedDecalibration(e.H_fine.linear() * inputs[i].H_init.linear().transpose());
+    e.within_trained_range =
+        WithinRange(so.decalibration, e.implied_decalibration, trust_margin_deg_);
+  }
+  return out;
+}
+
+std::vector<CascadeModel::Estimate> CascadeModel::Restart(const std::vector<Input>& inputs,
+                                                          std::vector<Estimate> first,
+                                                          int batch_size) const {
+  const SampleOptions& so = impl_->options.sample;
+  DecalibrationOptions range = so.decalibration;
+  range.translation_m = 0;  // the passes differ in rotation only, so their corrections average
+  std::vector<Input> again;
+  std::vector<std::size_t> owner;
+  for (std::size_t i = 0; i < inputs.size(); ++i) {
+    DecalibrationSampler sampler(range, DeriveSeed(inputs[i].seed, Stream::kRestarts, 0));
+    const CameraModel camera = inputs[i].camera->Rescaled(so.width_px, so.height_px);
+    for (int k = 0; k < restarts_; ++k) {
+      for (int draw = 0; draw < so.max_draws; ++draw) {
+        const Eigen::Isometry3d H = Decalibrate(sampler.Sample(), first[i].H_fine);
+        int projected = 0;
+        RadarImage(camera, H, *inputs[i].points, &projected);
+        if (projected < so.min_projected) continue;
+        again.push_back(inputs[i]);
+        again.back().H_init = H;
+        owner.push_back(i);
+        break;
+      }
+    }
+  }
+  const std::vector<Estimate> passes = RunPass(again, batch_size);
+  // Every pass's result is a rotation of the input's H_init on the camera side, so averaging
+  // those rotations averages the passes exactly.
+  std::vector<std::vector<Eigen::Quaterniond>> coarse(inputs.size()), fine(inputs.size());
+  auto correction = [&](std::size_t i, const Eigen::Isometry3d& H) {
+    return Eigen::Quaterniond(H.linear() * inputs[i].H_init.linear().transpose());
+  };
+  for (std::size_t i = 0; i < inputs.size(); ++i) {
+    coarse[i].push_back(correction(i, first[i].H_coarse));
+    fine[i].push_back(correction(i, first[i].H_fine));
+  }
+  for (std::size_t j = 0; j < passes.size(); ++j) {
+    coarse[owner[j]].push_back(correction(owner[j], passes[j].H_coarse));
+    fine[owner[j]].push_back(correction(owner[j], passes[j].H_fine));
+  }
+  for (std::size_t i = 0; i < inputs.size(); ++i) {
+    Estimate& e = first[i];
+    e.q_coarse = AverageRotations(coarse[i]);
+    const Eigen::Quaterniond q_total = AverageRotations(fine[i]);
+    e.q_fine = has_fine() ? (q_total * e.q_coarse.conjugate()).normalized()
+                          : Eigen::Quaterniond::Identity();
+    e.H_coarse = ApplyCorrection(e.q_coarse, inputs[i].H_init);
+    e.H_fine = has_fine() ? ApplyCorrection(q_total, inputs[i].H_init) : e.H_coarse;
+  }
+  return first;
+}
+
+std::vector<CascadeModel::Estimate> CascadeModel::RunPass(const std::vector<Input>& inputs,
+                                                          int batch_size) const {
   const SampleOptions& so = impl_->options.sample;
   const c10::InferenceMode inference;
   std::vector<Estimate> out(inputs.size());
@@ -130,13 +202,6 @@ std::vector<CascadeModel::Estimate> CascadeModel::RunBatch(const std::vector<Inp
         e.H_fine = ApplyCorrection(q[k], e.H_fine);
       }
     }
-  }
-  for (std::size_t i = 0; i < out.size(); ++i) {
-    Estimate& e = out[i];
-    e.implied_decalibration =
-        ImpliedDecalibration(e.H_fine.linear() * inputs[i].H_init.linear().transpose());
-    e.within_trained_range =
-        WithinRange(so.decalibration, e.implied_decalibration, trust_margin_deg_);
   }
   return out;
 }

@@ -34,6 +34,8 @@ enum class Stream : std::uint64_t {
   kDetectionDropout = 16,  // TrainOptions::detection_dropout
   // train, per stage, then per epoch: DeriveSeed(DeriveSeed(seed, this, stage), epoch)
   kNetworkDropout = 17,  // the head's dropout masks (torch's generator)
+  // inference, per input: the cascade's restarts (train::CascadeModel::set_restarts)
+  kRestarts = 18,
 };
 
 // A seed for index `index` of stream `stream` under `seed`.

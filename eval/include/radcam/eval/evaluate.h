@@ -4,6 +4,7 @@
 // synthetic or recorded alike, and the report folder they write.
 
 #include <array>
+#include <cstdint>
 #include <functional>
 #include <map>
 #include <string>
@@ -34,6 +35,9 @@ struct EvalOptions {
   std::uint64_t seed = 1;
   int threads = 0;
   double trust_margin_deg = 2.0;  // see train::CascadeModel::trust_margin_deg
+  // Passes of the cascade after the first, averaged with it (train::CascadeModel::set_restarts);
+  // 0: the paper's single pass. Each sample's draws come from `seed` and the sample.
+  int restarts = 0;
 };
 
 // Mean, median and 95th percentile of absolute errors, per axis and total, degrees.
@@ -141,6 +145,7 @@ struct Report {
   // (CascadeModel's trust check): what calibrate would refuse to apply.
   long untrusted_samples = 0;
   double trust_margin_deg = 2.0;
+  int restarts = 0;  // the cascade's restarts per sample (EvalOptions::restarts)
 };
 
 Report Evaluate(const std::vector<std::string>& data, const std::string& model,
@@ -158,6 +163,8 @@ struct CalibrateOptions {
   const Eigen::Isometry3d* current = nullptr;  // the extrinsic to correct; null: the dataset's
   int threads = 0;                             // torch threads, 0: all cores
   double trust_margin_deg = 2.0;               // see train::CascadeModel::trust_margin_deg
+  int restarts = 0;        // per frame, see train::CascadeModel::set_restarts; 0: one pass
+  std::uint64_t seed = 1;  // the restarts' draws
 };
 struct Calibration {
   Eigen::Isometry3d T_camera_radar = Eigen::Isometry3d::Identity();

@@ -4,6 +4,7 @@
 // the cascade of method.md on one frame. No torch in this header.
 
 #include <algorithm>
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -75,6 +76,14 @@ class CascadeModel {
   // trusted; 2 by default (the fine stage's typical error on its own station is ~1-3 deg).
   double trust_margin_deg() const { return trust_margin_deg_; }
   void set_trust_margin_deg(double degrees) { trust_margin_deg_ = degrees; }
+  // Restarts; 0, the default, is the paper's single pass. With n > 0 the cascade runs n more
+  // times, each from a decalibration of its first estimate drawn from the trained range (those
+  // that leave fewer than the filter's detections in the image are drawn again, as in
+  // training), and the estimate is the rotation average of all n + 1 passes, stage by stage.
+  // What one pass gets wrong for where it started averages out; an offset the net has for the
+  // station does not (docs/results.md, "Restarts"). Costs n + 1 passes.
+  int restarts() const { return restarts_; }
+  void set_restarts(int restarts);
   // image: the frame as stored, described by `camera`; H_init the extrinsic to correct;
   // points: the frame's radar detections (radar frame). Re-projects between the stages.
   Estimate Run(const cv::Mat& image, const CameraModel& camera, const Eigen::Isometry3d& H_init,
@@ -87,14 +96,20 @@ class CascadeModel {
     const CameraModel* camera = nullptr;
     Eigen::Isometry3d H_init = Eigen::Isometry3d::Identity();
     const std::vector<Eigen::Vector3d>* points = nullptr;
+    std::uint64_t seed = 0;  // the restarts' draws: the same input and seed, the same estimate
   };
   std::vector<Estimate> RunBatch(const std::vector<Input>& inputs, int batch_size = 32) const;
 
  private:
   struct Impl;
   explicit CascadeModel(std::unique_ptr<Impl> impl);
+  std::vector<Estimate> RunPass(const std::vector<Input>& inputs, int batch_size) const;
+  std::vector<Estimate> Restart(const std::vector<Input>& inputs, std::vector<Estimate> first,
+                                int batch_size) const;
+
   std::unique_ptr<Impl> impl_;
   double trust_margin_deg_ = 2.0;
+  int restarts_ = 0;
 };
 
 }  // namespace radcam::train
