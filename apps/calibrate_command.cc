@@ -32,7 +32,7 @@ void AddCalibrateCommand(CLI::App& app) {
     std::string model, extrinsic, out;
     int threads = 0;
     double trust_margin_deg = 2.0;
-    int restarts = 0;
+    int restart_pairs = 0;
     bool force = false;
     std::string format = "radcam";
   };
@@ -51,9 +51,9 @@ void AddCalibrateCommand(CLI::App& app) {
                   "and still be trusted")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
-  cmd->add_option("--restarts", args->restarts,
-                  "cascade passes per frame after the first, from around its estimate, averaged "
-                  "with it (0: the paper's single pass)")
+  cmd->add_option("--restart-pairs", args->restart_pairs,
+                  "per frame, opposite pairs of cascade passes from around its first estimate, "
+                  "averaged with it (0: the paper's single pass)")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--force", args->force, "write the correction even when it is not trusted");
@@ -82,7 +82,7 @@ void AddCalibrateCommand(CLI::App& app) {
     options.current = given;
     options.threads = args->threads;
     options.trust_margin_deg = args->trust_margin_deg;
-    options.restarts = args->restarts;
+    options.restart_pairs = args->restart_pairs;
     const eval::Calibration c = eval::Calibrate(
         args->data, args->model, options, [](const std::string& l) { std::cerr << l << "\n"; });
     std::printf(

@@ -1,5 +1,5 @@
 // radcam eval --data DIR[,DIR...] --model MODEL --protocol random|static|temporal --out REPORT
-//             [--decalibrations 100] [--window N]... [--seed S] [--restarts N]
+//             [--decalibrations 100] [--window N]... [--seed S] [--restart-pairs N]
 //             [--check thresholds.yaml]
 
 #include <cstdint>
@@ -47,8 +47,8 @@ void AddEvalCommand(CLI::App& app, int* exit_code) {
                   "still count as trusted (report: untrusted_samples)")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
-  cmd->add_option("--restarts", args->options.restarts,
-                  "cascade passes per sample after the first, from around its estimate, "
+  cmd->add_option("--restart-pairs", args->options.restart_pairs,
+                  "per sample, opposite pairs of cascade passes from around its first estimate, "
                   "averaged with it (0: the paper's single pass)")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);

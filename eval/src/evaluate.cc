@@ -415,7 +415,7 @@ Report Evaluate(const std::vector<std::string>& data, const std::string& model_d
     throw Error("--decalibrations must be >= 1, got " + std::to_string(o.decalibrations));
   train::CascadeModel model = train::CascadeModel::Load(model_dir, o.threads);
   model.set_trust_margin_deg(o.trust_margin_deg);
-  model.set_restarts(o.restarts);
+  model.set_restart_pairs(o.restart_pairs);
   const Dataset d = Dataset::Open(data);
   if (d.frames().empty()) throw Error(data.front() + ": no frames to evaluate");
   const std::vector<Frame> frames = LoadFrames(d);
@@ -426,7 +426,7 @@ Report Evaluate(const std::vector<std::string>& data, const std::string& model_d
   rep.fine_stages = model.fine_stages();
   rep.frames = static_cast<long>(frames.size());
   rep.trust_margin_deg = model.trust_margin_deg();
-  rep.restarts = model.restarts();
+  rep.restart_pairs = model.restart_pairs();
   if (o.protocol == Protocol::kRandom) {
     RunRandom(model, frames, o, &rep);
     SummariseStations(d, &rep);
@@ -587,7 +587,7 @@ nlohmann::json ReportJson(const Report& rep) {
   j["samples"] = rep.samples;
   j["untrusted_samples"] = rep.untrusted_samples;
   j["trust_margin_deg"] = rep.trust_margin_deg;
-  j["restarts"] = rep.restarts;
+  j["restart_pairs"] = rep.restart_pairs;
   for (EvalStage stage : kEvalStages) {
     const Summary& s = rep.stages[stage];
     if (s.count == 0) continue;
@@ -634,10 +634,12 @@ std::string ReportMarkdown(const Report& rep) {
      << (rep.protocol == Protocol::kRandom ? ""
                                            : ", errors per decalibration = mean over its samples")
      << FineStagesNote(rep.fine_stages)
-     << (rep.restarts > 0 ? "; each sample's estimate is the average of the cascade from its "
-                            "initial extrinsic and " + std::to_string(rep.restarts) +
-                                " restarts around the first estimate"
-                          : "")
+     << (rep.restart_pairs > 0
+             ? "; each sample's estimate is the average of the cascade from its initial "
+               "extrinsic and from " +
+                   std::to_string(rep.restart_pairs) +
+                   " opposite pairs of restarts around the first estimate"
+             : "")
      << ".\n\nMean absolute error, degrees:\n\n| stage | tilt | pan | roll | total "
         "|\n|---|---|---|---|---|\n";
   for (EvalStage stage : kEvalStages) {
@@ -843,7 +845,7 @@ Calibration Calibrate(const std::vector<std::string>& data, const std::string& m
                       const std::function<void(const std::string&)>& log) {
   train::CascadeModel model = train::CascadeModel::Load(model_dir, o.threads);
   model.set_trust_margin_deg(o.trust_margin_deg);
-  model.set_restarts(o.restarts);
+  model.set_restart_pairs(o.restart_pairs);
   const Dataset d = Dataset::Open(data);
   if (d.frames().empty()) throw Error(data.front() + ": no frames to calibrate with");
   if (d.info().rigs.size() != 1) {

@@ -160,7 +160,7 @@ TEST_F(EvalTest, RandomProtocolWritesTheWholeReport) {
 }
 
 // Restarts change the estimates, not the samples: the same decalibrations and initial errors,
-// other coarse and fine errors, and the report says how many restarts each sample had.
+// other coarse and fine errors, and the report says how many pairs of restarts each sample had.
 TEST_F(EvalTest, RestartsKeepTheSamplesAndAreReported) {
   // Trained until some of its estimates are near enough for restarts around them to keep the
   // filter's detections (the exact passes are TrainerTest's).
@@ -169,10 +169,10 @@ TEST_F(EvalTest, RestartsKeepTheSamplesAndAreReported) {
   EvalOptions o;
   o.threads = 1;
   const Report single = Evaluate({test}, model, o, [](const std::string&) {});
-  o.restarts = 2;
+  o.restart_pairs = 2;
   const Report restarted = Evaluate({test}, model, o, [](const std::string&) {});
-  EXPECT_EQ(single.restarts, 0);
-  EXPECT_EQ(restarted.restarts, 2);
+  EXPECT_EQ(single.restart_pairs, 0);
+  EXPECT_EQ(restarted.restart_pairs, 2);
   ASSERT_EQ(restarted.samples, single.samples);
   EXPECT_EQ(restarted.sample_frames, single.sample_frames);
   EXPECT_EQ(restarted.stages[EvalStage::kInitial].mean.total_deg,
@@ -182,13 +182,13 @@ TEST_F(EvalTest, RestartsKeepTheSamplesAndAreReported) {
   const fs::path out = dir_ / "report";
   WriteReport(restarted, out.string());
   std::ifstream in(out / "report.json");
-  EXPECT_EQ(nlohmann::json::parse(in)["restarts"], 2);
-  EXPECT_NE(ReadWholeFile((out / "report.md").string()).find("and 2 restarts"), std::string::npos);
+  EXPECT_EQ(nlohmann::json::parse(in)["restart_pairs"], 2);
+  EXPECT_NE(ReadWholeFile((out / "report.md").string()).find("from 2 opposite pairs of restarts"), std::string::npos);
 
   o.protocol = Protocol::kStatic;
   o.decalibrations = 2;
   const Report static_restarted = Evaluate({test}, model, o, [](const std::string&) {});
-  o.restarts = 0;
+  o.restart_pairs = 0;
   const Report static_single = Evaluate({test}, model, o, [](const std::string&) {});
   EXPECT_EQ(static_restarted.samples, static_single.samples);
   EXPECT_NE(static_restarted.stages[EvalStage::kFine].mean.total_deg,

@@ -880,10 +880,10 @@ TEST_F(TrainerTest, BatchedInferenceMatchesOneFrameAtATime) {
   EXPECT_GT((batched[0].q_coarse.coeffs() - batched[1].q_coarse.coeffs()).norm(), 1e-7);
 }
 
-// With restarts the estimate is the rotation average of the first pass and of passes started
-// from decalibrations of its result, drawn from the trained range with the input's seed; the
-// same seed gives the same estimate, another seed another.
-TEST_F(TrainerTest, RestartsAverageTheCascadeFromAroundItsFirstEstimate) {
+// With restart pairs the estimate is the rotation average of the first pass and of passes started
+// from rotations of its result drawn from the trained range and from their inverses, with the
+// input's seed; the same seed gives the same estimate, another seed another.
+TEST_F(TrainerTest, RestartPairsAverageTheCascadeFromAroundItsFirstEstimate) {
   // Trained long enough for its first estimate to be within a few degrees, so that restarts
   // drawn around it keep the filter's detections in the image.
   TrainRequest r = Request(4);
@@ -898,25 +898,32 @@ TEST_F(TrainerTest, RestartsAverageTheCascadeFromAroundItsFirstEstimate) {
   DecalibrationOptions range = so.decalibration;
   range.translation_m = 0;
   DecalibrationSampler sampler(range, DeriveSeed(7, Stream::kRestarts, 0));
-  std::vector<Eigen::Quaterniond> coarse{Eigen::Quaterniond(first.H_coarse.linear() *
-                                                            H.linear().transpose())};
-  std::vector<Eigen::Quaterniond> fine{
-      Eigen::Quaterniond(first.H_fine.linear() * H.linear().transpose())};
-  for (int k = 0; k < 3; ++k) {
+  auto correction = [&](const Eigen::Isometry3d& estimate) {
+    return Eigen::Quaterniond(estimate.linear() * H.linear().transpose());
+  };
+  std::vector<Eigen::Quaterniond> coarse{correction(first.H_coarse)};
+  std::vector<Eigen::Quaterniond> fine{correction(first.H_fine)};
+  auto keeps_filter = [&](const Eigen::Isometry3d& start) {
+    int projected = 0;
+    RadarImage(camera.Rescaled(so.width_px, so.height_px), start, points, &projected);
+    return projected >= so.min_projected;
+  };
+  for (int k = 0; k < 2; ++k) {
     for (int draw = 0; draw < so.max_draws; ++draw) {
-      const Eigen::Isometry3d start = Decalibrate(sampler.Sample(), first.H_fine);
-      int projected = 0;
-      RadarImage(camera.Rescaled(so.width_px, so.height_px), start, points, &projected);
-      if (projected < so.min_projected) continue;
-      const auto pass = model.Run(image, camera, start, points);
-      coarse.emplace_back(pass.H_coarse.linear() * H.linear().transpose());
-      fine.emplace_back(pass.H_fine.linear() * H.linear().transpose());
+      const Eigen::Isometry3d turn = sampler.Sample().Transform();
+      const Eigen::Isometry3d there = turn * first.H_fine, back = turn.inverse() * first.H_fine;
+      if (!keeps_filter(there) || !keeps_filter(back)) continue;
+      for (const Eigen::Isometry3d& start : {there, back}) {
+        const auto pass = model.Run(image, camera, start, points);
+        coarse.push_back(correction(pass.H_coarse));
+        fine.push_back(correction(pass.H_fine));
+      }
       break;
     }
   }
-  ASSERT_GT(fine.size(), 1u) << "no restart kept the filter's detections";
+  ASSERT_GT(fine.size(), 1u) << "no restart pair kept the filter's detections";
 
-  model.set_restarts(3);
+  model.set_restart_pairs(2);
   const CascadeModel::Estimate restarted = model.RunBatch({input}).front();
   EXPECT_TRUE(test::MatricesNear(restarted.H_coarse.matrix(),
                                  ApplyCorrection(AverageRotations(coarse), H).matrix(), 1e-5));
@@ -933,7 +940,7 @@ TEST_F(TrainerTest, RestartsAverageTheCascadeFromAroundItsFirstEstimate) {
   other.seed = 8;
   EXPECT_FALSE(test::MatricesNear(model.RunBatch({other}).front().H_fine.matrix(),
                                   restarted.H_fine.matrix(), 1e-9));
-  EXPECT_THROW(model.set_restarts(-1), Error);
+  EXPECT_THROW(model.set_restart_pairs(-1), Error);
 }
 
 TEST_F(TrainerTest, BudgetEndsAStageBeforeAnEpochWouldOverrun) {

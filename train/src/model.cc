@@ -77,15 +77,15 @@ CascadeModel::Estimate CascadeModel::Run(const cv::Mat& image, const CameraModel
   return RunBatch({Input{&image, &camera, H_init, &points}}).front();
 }
 
-void CascadeModel::set_restarts(int restarts) {
-  if (restarts < 0) throw Error("restarts: " + std::to_string(restarts) + " (expected >= 0)");
-  restarts_ = restarts;
+void CascadeModel::set_restart_pairs(int pairs) {
+  if (pairs < 0) throw Error("restart pairs: " + std::to_string(pairs) + " (expected >= 0)");
+  restart_pairs_ = pairs;
 }
 
 std::vector<CascadeModel::Estimate> CascadeModel::RunBatch(const std::vector<Input>& inputs,
                                                            int batch_size) const {
   std::vector<Estimate> out = RunPass(inputs, batch_size);
-  if (restarts_ > 0) out = Restart(inputs, std::move(out), batch_size);
+  if (restart_pairs_ > 0) out = Restart(inputs, std::move(out), batch_size);
   const SampleOptions& so = impl_->options.sample;
   for (std::size_t i = 0; i < out.size(); ++i) {
     Estimate& e = out[i];
@@ -108,15 +108,22 @@ std::vector<CascadeModel::Estimate> CascadeModel::Restart(const std::vector<Inpu
   for (std::size_t i = 0; i < inputs.size(); ++i) {
     DecalibrationSampler sampler(range, DeriveSeed(inputs[i].seed, Stream::kRestarts, 0));
     const CameraModel camera = inputs[i].camera->Rescaled(so.width_px, so.height_px);
-    for (int k = 0; k < restarts_; ++k) {
+    auto keeps_filter = [&](const Eigen::Isometry3d& H) {
+      int projected = 0;
+      RadarImage(camera, H, *inputs[i].points, &projected);
+      return projected >= so.min_projected;
+    };
+    for (int k = 0; k < restart_pairs_; ++k) {
       for (int draw = 0; draw < so.max_draws; ++draw) {
-        const Eigen::Isometry3d H = Decalibrate(sampler.Sample(), first[i].H_fine);
-        int projected = 0;
-        RadarImage(camera, H, *inputs[i].points, &projected);
-        if (projected < so.min_projected) continue;
-        again.push_back(inputs[i]);
-        again.back().H_init = H;
-        owner.push_back(i);
+        const Eigen::Isometry3d turn = sampler.Sample().Transform();
+        const Eigen::Isometry3d there = turn * first[i].H_fine;
+        const Eigen::Isometry3d back = turn.inverse() * first[i].H_fine;
+        if (!keeps_filter(there) || !keeps_filter(back)) continue;
+        for (const Eigen::Isometry3d& H : {there, back}) {
+          again.push_back(inputs[i]);
+          again.back().H_init = H;
+          owner.push_back(i);
+        }
         break;
       }
     }

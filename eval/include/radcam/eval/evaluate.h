@@ -35,9 +35,10 @@ struct EvalOptions {
   std::uint64_t seed = 1;
   int threads = 0;
   double trust_margin_deg = 2.0;  // see train::CascadeModel::trust_margin_deg
-  // Passes of the cascade after the first, averaged with it (train::CascadeModel::set_restarts);
-  // 0: the paper's single pass. Each sample's draws come from `seed` and the sample.
-  int restarts = 0;
+  // Opposite pairs of restarts of the cascade, averaged with the first pass
+  // (train::CascadeModel::set_restart_pairs); 0: the paper's single pass. Each sample's draws
+  // come from `seed` and the sample.
+  int restart_pairs = 0;
 };
 
 // Mean, median and 95th percentile of absolute errors, per axis and total, degrees.
@@ -145,7 +146,7 @@ struct Report {
   // (CascadeModel's trust check): what calibrate would refuse to apply.
   long untrusted_samples = 0;
   double trust_margin_deg = 2.0;
-  int restarts = 0;  // the cascade's restarts per sample (EvalOptions::restarts)
+  int restart_pairs = 0;  // per sample (EvalOptions::restart_pairs)
 };
 
 Report Evaluate(const std::vector<std::string>& data, const std::string& model,
@@ -163,7 +164,7 @@ struct CalibrateOptions {
   const Eigen::Isometry3d* current = nullptr;  // the extrinsic to correct; null: the dataset's
   int threads = 0;                             // torch threads, 0: all cores
   double trust_margin_deg = 2.0;               // see train::CascadeModel::trust_margin_deg
-  int restarts = 0;        // per frame, see train::CascadeModel::set_restarts; 0: one pass
+  int restart_pairs = 0;   // per frame, see train::CascadeModel::set_restart_pairs; 0: one pass
   std::uint64_t seed = 1;  // the restarts' draws
 };
 struct Calibration {

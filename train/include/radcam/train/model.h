@@ -76,14 +76,16 @@ class CascadeModel {
   // trusted; 2 by default (the fine stage's typical error on its own station is ~1-3 deg).
   double trust_margin_deg() const { return trust_margin_deg_; }
   void set_trust_margin_deg(double degrees) { trust_margin_deg_ = degrees; }
-  // Restarts; 0, the default, is the paper's single pass. With n > 0 the cascade runs n more
-  // times, each from a decalibration of its first estimate drawn from the trained range (those
-  // that leave fewer than the filter's detections in the image are drawn again, as in
-  // training), and the estimate is the rotation average of all n + 1 passes, stage by stage.
-  // What one pass gets wrong for where it started averages out; an offset the net has for the
-  // station does not (docs/results.md, "Restarts"). Costs n + 1 passes.
-  int restarts() const { return restarts_; }
-  void set_restarts(int restarts);
+  // Restarts; 0 pairs, the default, is the paper's single pass. With n pairs the cascade runs
+  // 2n more times, from n rotations of its first estimate drawn from the trained decalibration
+  // range and from their inverses (a pair whose either start leaves fewer than the filter's
+  // detections in the image is drawn again, as in training), and the estimate is the rotation
+  // average of all 2n + 1 passes, stage by stage. What one pass gets wrong for where it
+  // started averages out, and in opposite pairs so does the part of a start that the net leaves
+  // uncorrected (an axis it has not learnt would otherwise take on the restarts' own error); an
+  // offset the net has for the station does not (docs/training.md, "Restarts").
+  int restart_pairs() const { return restart_pairs_; }
+  void set_restart_pairs(int pairs);
   // image: the frame as stored, described by `camera`; H_init the extrinsic to correct;
   // points: the frame's radar detections (radar frame). Re-projects between the stages.
   Estimate Run(const cv::Mat& image, const CameraModel& camera, const Eigen::Isometry3d& H_init,
@@ -109,7 +111,7 @@ class CascadeModel {
 
   std::unique_ptr<Impl> impl_;
   double trust_margin_deg_ = 2.0;
-  int restarts_ = 0;
+  int restart_pairs_ = 0;
 };
 
 }  // namespace radcam::train
