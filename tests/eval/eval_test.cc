@@ -183,7 +183,8 @@ TEST_F(EvalTest, RestartsKeepTheSamplesAndAreReported) {
   WriteReport(restarted, out.string());
   std::ifstream in(out / "report.json");
   EXPECT_EQ(nlohmann::json::parse(in)["restart_pairs"], 2);
-  EXPECT_NE(ReadWholeFile((out / "report.md").string()).find("from 2 opposite pairs of restarts"), std::string::npos);
+  EXPECT_NE(ReadWholeFile((out / "report.md").string()).find("from 2 opposite pairs of restarts"),
+            std::string::npos);
 
   o.protocol = Protocol::kStatic;
   o.decalibrations = 2;

@@ -929,9 +929,9 @@ TEST_F(TrainerTest, RestartPairsAverageTheCascadeFromAroundItsFirstEstimate) {
                                  ApplyCorrection(AverageRotations(coarse), H).matrix(), 1e-5));
   EXPECT_TRUE(test::MatricesNear(restarted.H_fine.matrix(),
                                  ApplyCorrection(AverageRotations(fine), H).matrix(), 1e-5));
-  EXPECT_TRUE(test::MatricesNear(
-      restarted.H_fine.matrix(),
-      CascadeEstimate(restarted.q_coarse, restarted.q_fine, H).matrix(), 1e-9));
+  EXPECT_TRUE(test::MatricesNear(restarted.H_fine.matrix(),
+                                 CascadeEstimate(restarted.q_coarse, restarted.q_fine, H).matrix(),
+                                 1e-9));
   // The restarts moved the estimate, deterministically per seed.
   EXPECT_FALSE(test::MatricesNear(restarted.H_fine.matrix(), first.H_fine.matrix(), 1e-9));
   EXPECT_TRUE(test::MatricesNear(model.RunBatch({input}).front().H_fine.matrix(),
