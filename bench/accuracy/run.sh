@@ -25,6 +25,8 @@
 # for the perspectives ranges before commit 0757e3e; a dataset generated under other overrides is
 # refused by its fingerprint, so give each its own OUT). TRAIN_OPTIONS (training options for
 # `radcam train --set`, 'key=value' pairs separated by ';', e.g. 'camera_turn_deg=[3, 3, 2]').
+# RESTART_PAIRS (0: none; N > 0 adds each test set's random protocol with `--restart-pairs N`,
+# the cascade's estimate averaged with N opposite pairs of restarts, docs/training.md).
 # T3 is a station of another kind than a9-gantry, which no training set contains: a 6-lane
 # motorway in an 800 m left-hand curve, a 16 mm lens on a lower gantry, a steeper view (9.5 deg).
 # The temporal protocol applies each decalibration to every test sample, so its stage numbers are
@@ -42,6 +44,7 @@ out="$(realpath -m "${2:-$default_out}")"
 FRAMES="${FRAMES:-$default_frames}" TEST_FRAMES="${TEST_FRAMES:-2600}" BUDGET_MIN="${BUDGET_MIN:-0}"
 EPOCHS="${EPOCHS:-100}" DECALS="${DECALS:-100}" THREADS="${THREADS:-0}" FREEZE="${FREEZE:-0}"
 FINE_STAGES="${FINE_STAGES:-1}"
+RESTART_PAIRS="${RESTART_PAIRS:-0}"
 last=fine  # the last stage's weights: the model is finished when they are there
 [ "$FINE_STAGES" -gt 1 ] && last="fine$FINE_STAGES"
 small=(--set sampling.image_width_px=240 --set sampling.image_height_px=150)
@@ -100,18 +103,25 @@ if [ ! -f "$out/model/$last.pt" ]; then
 fi
 
 rows=()
+protocols=(random temporal)
+[ "$RESTART_PAIRS" -gt 0 ] && protocols+=(restarts)
 for set in T1 T2 T3; do
-  for protocol in random temporal; do
+  for protocol in "${protocols[@]}"; do
     report="$out/reports/$set-$protocol"
     label="$set $protocol"
     [ "$protocol" = temporal ] && label="$set static + temporal"
+    extra=()
+    if [ "$protocol" = restarts ]; then
+      report="$out/reports/$set-random-restarts$RESTART_PAIRS"
+      label="$set random, restart pairs: $RESTART_PAIRS"
+      protocol=random extra=(--restart-pairs "$RESTART_PAIRS")
+    fi
     rows+=(--report "$label=$report")
     # A report newer than the model is this model's: skip it when resuming (delete it to evaluate again).
     [ "$report/report.json" -nt "$out/model/$last.pt" ] && continue
-    step "evaluate $protocol on $set"
-    extra=()
+    step "evaluate $label"
     [ "$protocol" != random ] && extra=(--decalibrations "$DECALS")
-    timed "eval-$set-$protocol" "$radcam" eval --data "$out/data/$set" --model "$out/model" \
+    timed "eval-$(basename "$report")" "$radcam" eval --data "$out/data/$set" --model "$out/model" \
       --protocol "$protocol" --out "$report" --threads "$THREADS" "${extra[@]}"
   done
 done
@@ -121,6 +131,7 @@ done
   [ "$TRAIN" = perspectives ] && printf ' (%s stations)' "$EPISODES"
   [ -n "${TRAIN_SET:-}" ] && printf ', with %s' "$TRAIN_SET"
   [ -n "${TRAIN_OPTIONS:-}" ] && printf '; training options %s' "$TRAIN_OPTIONS"
+  [ "$RESTART_PAIRS" -gt 0 ] && printf '; restart pairs: %s in the rows that say so' "$RESTART_PAIRS"
   printf '. Training frames %s, test frames %s each, at most %s epochs and %s min ' \
     "$FRAMES" "$TEST_FRAMES" "$EPOCHS" "$BUDGET_MIN"
   printf '(0: no budget) per stage, %s fine stage(s), the RGB stream frozen after %s epochs of ' \
