@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -434,6 +435,78 @@ TEST_F(TrainerTest, FrozenRgbStreamStaysAsItWasAfterTheEndToEndEpochs) {
             (std::vector<std::string>{"1", "2", "3"}));
   r.options.freeze_rgb_after_epochs = -1;
   EXPECT_EQ(ErrorOf(r), "train.freeze_rgb_after_epochs must be >= 0 (0: never), got -1");
+}
+
+// A frozen epoch that diverges goes back to weights from before the freeze when the best epoch
+// was an earlier end-to-end one: its RGB stream is another than the one the features came
+// from, so they are computed again from it and the stage trains on with that epoch's stream.
+TEST_F(TrainerTest, ARollBackPastTheFreezeCachesTheFeaturesAgain) {
+  TrainRequest r = Request(1);
+  r.stage = Stage::kCoarse;
+  r.options.learning_rate = 0.02;  // a bumpy validation loss on any CPU, as in the tests above
+  r.options.divergence_factor = 0;
+  r.options.training_divergence_factor = 0;
+  // The first freeze point F at which the guard can be set to take back the first frozen
+  // epoch and nothing before it: the best of epochs 1..F is before F, and epoch F + 1 is worse
+  // than every epoch after the best.
+  int freeze = 0, best_epoch = 0;
+  double factor = 0;
+  for (int f = 2; f <= 6 && freeze == 0; ++f) {
+    TrainRequest probe = r;
+    probe.out = (dir_ / ("probe" + std::to_string(f))).string();
+    probe.options.freeze_rgb_after_epochs = f;
+    probe.options.epochs = f + 1;
+    Train(probe, [](const std::string&) {});
+    std::vector<double> val;
+    for (const auto& v : Column(fs::path(probe.out) / "coarse/log.csv", "val_loss"))
+      val.push_back(std::stod(v));
+    const auto best = std::min_element(val.begin(), val.begin() + f);
+    const int b = static_cast<int>(best - val.begin()) + 1;
+    if (b == f) continue;
+    const double after = *std::max_element(best + 1, val.begin() + f) / *best;
+    const double frozen = val[f] / *best;
+    if (frozen <= std::max(1.0, after) * 1.001) continue;
+    freeze = f, best_epoch = b, factor = (std::max(1.0, after) + frozen) / 2;
+  }
+  ASSERT_GT(freeze, 0) << "no freeze point in 2..6 had a worse first frozen epoch";
+
+  TrainRequest guarded = r;
+  guarded.out = (dir_ / "guarded").string();
+  guarded.options.freeze_rgb_after_epochs = freeze;
+  guarded.options.epochs = freeze + 2;
+  guarded.options.divergence_factor = factor;
+  const std::vector<std::string> lines = TrainLines(guarded);
+  std::vector<std::size_t> frozen_at;
+  std::size_t diverged_at = lines.size();
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    if (lines[i].find("coarse: RGB stream frozen after epoch") == 0) frozen_at.push_back(i);
+    if (SaysDiverged({lines[i]}, freeze)) diverged_at = i;
+  }
+  ASSERT_LT(diverged_at, lines.size()) << "epoch " << freeze + 1 << " was not taken back";
+  EXPECT_NE(lines[diverged_at].find("back to epoch " + std::to_string(best_epoch) + "'s weights"),
+            std::string::npos)
+      << lines[diverged_at];
+  EXPECT_NE(lines[diverged_at].find("its features are cached again"), std::string::npos)
+      << lines[diverged_at];
+  // Cached at the freeze, and again after the roll-back (computed: the stream is another).
+  ASSERT_EQ(frozen_at.size(), 2u);
+  EXPECT_LT(frozen_at[0], diverged_at);
+  EXPECT_GT(frozen_at[1], diverged_at);
+  EXPECT_NE(lines[frozen_at[1]].find("computed"), std::string::npos) << lines[frozen_at[1]];
+
+  // The stage ends with the best epoch's RGB stream: the same run stopped at that epoch.
+  TrainRequest upto = r;
+  upto.out = (dir_ / "upto").string();
+  upto.options.freeze_rgb_after_epochs = freeze;
+  upto.options.epochs = best_epoch;
+  Train(upto, [](const std::string&) {});
+  CalibNet at_best(r.options.Network()), last(r.options.Network());
+  LoadCheckpoint(at_best, (fs::path(upto.out) / "coarse/last.pt").string());
+  LoadCheckpoint(last, (fs::path(guarded.out) / "coarse/last.pt").string());
+  const auto a = at_best->backbone->named_parameters(), b = last->backbone->named_parameters();
+  for (const auto& p : a) EXPECT_TRUE(torch::equal(p.value(), b[p.key()])) << p.key();
+  const auto ma = at_best->mlpconv->named_parameters(), mb = last->mlpconv->named_parameters();
+  for (const auto& p : ma) EXPECT_TRUE(torch::equal(p.value(), mb[p.key()])) << p.key();
 }
 
 TEST_F(TrainerTest, SeededTrainingOnOneThreadIsReproducible) {
