@@ -856,6 +856,8 @@ Calibration Calibrate(const std::vector<std::string>& data, const std::string& m
   Calibration c;
   c.has_truth = d.info().source == DatasetSource::kSynthetic;
   c.trust_margin_deg = o.trust_margin_deg;
+  c.model = model_dir;
+  c.restart_pairs = model.restart_pairs();
   const Eigen::Isometry3d truth = ToRigidTransform(rig.T_camera_radar, "T_camera_radar");
   c.initial = o.current ? *o.current : truth;
   const CameraModel camera = rig.camera.Model();
@@ -955,6 +957,8 @@ struct CalibrationFile {
   Eigen::Matrix4d T_camera_radar, initial;
   Eigen::Vector3d correction_tilt_pan_roll_deg;
   double frames_used, spread_mean_deg, spread_max_deg;
+  std::string model;  // what produced it
+  int restart_pairs;
   template <class A>
   void Serialize(A* a) {
     a->Visit("T_camera_radar", &T_camera_radar);
@@ -963,6 +967,8 @@ struct CalibrationFile {
     a->Visit("frames_used", &frames_used);
     a->Visit("spread_mean_deg", &spread_mean_deg);
     a->Visit("spread_max_deg", &spread_max_deg);
+    a->Visit("model", &model);
+    a->Visit("restart_pairs", &restart_pairs);
   }
 };
 
@@ -984,7 +990,9 @@ void WriteCalibration(const Calibration& c, const std::string& path, bool force,
       Eigen::Vector3d(c.correction.tilt_deg, c.correction.pan_deg, c.correction.roll_deg),
       static_cast<double>(c.frames_used),
       c.spread_mean_deg,
-      c.spread_max_deg};
+      c.spread_max_deg,
+      c.model,
+      c.restart_pairs};
   std::string text = "# radcam calibrate: the corrected radar-to-camera extrinsic\n" + ToYaml(out);
   text +=
       "# the averaged correction's standard error, from the spread of the per-frame estimates\n";
@@ -995,6 +1003,7 @@ void WriteCalibration(const Calibration& c, const std::string& path, bool force,
           FormatNumber(c.trust_margin_deg) + " deg), left out of the average\n";
   text += "frames_outside_trained_range: " + std::to_string(c.frames_outside_trained_range) + "\n";
   text += std::string("trusted: ") + (c.trusted ? "true" : "false") + "\n";
+
   if (!c.trusted) text += "# not trusted: " + c.why_not_trusted + "\n";
   if (c.has_truth) {
     // Synthetic data knows the truth: say how far both extrinsics are from it.

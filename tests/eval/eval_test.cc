@@ -430,6 +430,8 @@ TEST_F(EvalTest, CalibrateAveragesTheCorrectionsOfAStation) {
   EXPECT_NE(yaml.find("T_camera_radar:"), std::string::npos);
   EXPECT_NE(yaml.find("frames_used: 6"), std::string::npos) << yaml;
   EXPECT_NE(yaml.find("standard_error_deg: {tilt: "), std::string::npos) << yaml;
+  EXPECT_NE(yaml.find("model: \"" + model + "\""), std::string::npos) << yaml;
+  EXPECT_NE(yaml.find("restart_pairs: 0"), std::string::npos) << yaml;
   // The standard error is the per-frame spread over sqrt(frames): below the mean spread here.
   EXPECT_GT(c.standard_error_deg.pan_deg, 0);
   EXPECT_LT(c.standard_error_deg.pan_deg, c.spread_max_deg);

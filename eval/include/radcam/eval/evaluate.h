@@ -187,6 +187,9 @@ struct Calibration {
   bool has_truth = false;  // the dataset's rig is the truth (synthetic data)
   RotationError initial_error, corrected_error;
   CameraModel camera;  // the station's, for file forms that carry it (kitti's P2)
+  // What produced it, written with it (kRadcam form): the model folder and the restart pairs.
+  std::string model;
+  int restart_pairs = 0;
 };
 Calibration Calibrate(const std::vector<std::string>& data, const std::string& model,
                       const CalibrateOptions& options,
