@@ -76,14 +76,15 @@ class EvalTest : public test::TempDirTest {
     return test::MakeTinyDataset(dir_ / name, frames, 40, seed);
   }
   std::string TinyModel(const DecalibrationOptions& decalibration = {}, int fine_stages = 1,
-                        int epochs = 1) {
+                        int min_projected = train::SampleOptions().min_projected) {
     train::TrainRequest r;
     r.options.sample.decalibration = decalibration;
     r.options.fine_stages = fine_stages;
     r.train_data = {MakeDataset("train", 8, 1)};
     r.val_data = {MakeDataset("val", 4, 2)};
     r.out = (dir_ / "model").string();
-    r.options.epochs = epochs;
+    r.options.sample.min_projected = min_projected;
+    r.options.epochs = 1;
     r.options.batch_size = 4;
     r.options.threads = 1;
     r.options.sample.width_px = 64;
@@ -162,9 +163,9 @@ TEST_F(EvalTest, RandomProtocolWritesTheWholeReport) {
 // Restarts change the estimates, not the samples: the same decalibrations and initial errors,
 // other coarse and fine errors, and the report says how many pairs of restarts each sample had.
 TEST_F(EvalTest, RestartsKeepTheSamplesAndAreReported) {
-  // Trained until some of its estimates are near enough for restarts around them to keep the
-  // filter's detections (the exact passes are TrainerTest's).
-  const std::string model = TinyModel({}, 1, 4);
+  // No filter, so that every restart runs whatever a tiny model's estimates (tens of degrees
+  // off) do to the detections (the filter's part is TrainerTest's).
+  const std::string model = TinyModel({}, 1, 0);
   const std::string test = MakeDataset("test", 6, 3);
   EvalOptions o;
   o.threads = 1;

@@ -955,20 +955,21 @@ TEST_F(TrainerTest, BatchedInferenceMatchesOneFrameAtATime) {
 
 // With restart pairs the estimate is the rotation average of the first pass and of passes started
 // from rotations of its result drawn from the trained range and from their inverses, with the
-// input's seed; the same seed gives the same estimate, another seed another.
+// input's seed; the same seed gives the same estimate, another seed another; starts that fail
+// the filter are not run.
 TEST_F(TrainerTest, RestartPairsAverageTheCascadeFromAroundItsFirstEstimate) {
-  // Trained long enough for its first estimate to be within a few degrees, so that restarts
-  // drawn around it keep the filter's detections in the image.
-  TrainRequest r = Request(4);
+  // No filter, so that every restart runs whatever a tiny model's first estimate (tens of
+  // degrees off) does to the detections; the filter is the model folder's, changed below.
+  TrainRequest r = Request(1);
+  r.options.sample.min_projected = 0;
   Train(r, [](const std::string&) {});
   CascadeModel model = CascadeModel::Load(r.out, 1);
   const auto [image, camera, points, H] = DecalibratedFirstFrame(r.val_data.front(), {4, -3, 2});
   const CascadeModel::Input input{&image, &camera, H, &points, 7};
   const CascadeModel::Estimate first = model.RunBatch({input}).front();
 
-  // The passes the restarts must run, drawn and filtered as the model documents.
-  const SampleOptions& so = model.sample();
-  DecalibrationOptions range = so.decalibration;
+  // The passes the restarts must run, drawn as the model documents.
+  DecalibrationOptions range = model.sample().decalibration;
   range.translation_m = 0;
   DecalibrationSampler sampler(range, DeriveSeed(7, Stream::kRestarts, 0));
   auto correction = [&](const Eigen::Isometry3d& estimate) {
@@ -976,26 +977,14 @@ TEST_F(TrainerTest, RestartPairsAverageTheCascadeFromAroundItsFirstEstimate) {
   };
   std::vector<Eigen::Quaterniond> coarse{correction(first.H_coarse)};
   std::vector<Eigen::Quaterniond> fine{correction(first.H_fine)};
-  auto keeps_filter = [&](const Eigen::Isometry3d& start) {
-    int projected = 0;
-    RadarImage(camera.Rescaled(so.width_px, so.height_px), start, points, &projected);
-    return projected >= so.min_projected;
-  };
   for (int k = 0; k < 2; ++k) {
-    for (int draw = 0; draw < so.max_draws; ++draw) {
-      const Eigen::Isometry3d turn = sampler.Sample().Transform();
-      const Eigen::Isometry3d there = turn * first.H_fine, back = turn.inverse() * first.H_fine;
-      if (!keeps_filter(there) || !keeps_filter(back)) continue;
-      for (const Eigen::Isometry3d& start : {there, back}) {
-        const auto pass = model.Run(image, camera, start, points);
-        coarse.push_back(correction(pass.H_coarse));
-        fine.push_back(correction(pass.H_fine));
-      }
-      break;
+    const Eigen::Isometry3d turn = sampler.Sample().Transform();
+    for (const Eigen::Isometry3d& start : {turn * first.H_fine, turn.inverse() * first.H_fine}) {
+      const auto pass = model.Run(image, camera, start, points);
+      coarse.push_back(correction(pass.H_coarse));
+      fine.push_back(correction(pass.H_fine));
     }
   }
-  ASSERT_GT(fine.size(), 1u) << "no restart pair kept the filter's detections";
-
   model.set_restart_pairs(2);
   const CascadeModel::Estimate restarted = model.RunBatch({input}).front();
   EXPECT_TRUE(test::MatricesNear(restarted.H_coarse.matrix(),
@@ -1014,6 +1003,23 @@ TEST_F(TrainerTest, RestartPairsAverageTheCascadeFromAroundItsFirstEstimate) {
   EXPECT_FALSE(test::MatricesNear(model.RunBatch({other}).front().H_fine.matrix(),
                                   restarted.H_fine.matrix(), 1e-9));
   EXPECT_THROW(model.set_restart_pairs(-1), Error);
+
+  // The same model with a filter no start can pass (more detections than the frame has): no
+  // restart runs and the estimate is the first pass's.
+  const fs::path filtered = dir_ / "filtered";
+  fs::create_directories(filtered);
+  for (const char* f : {"coarse.pt", "fine.pt", "normalisation.yaml"})
+    fs::copy_file(fs::path(r.out) / f, filtered / f);
+  std::string yaml = ReadWholeFile((fs::path(r.out) / "train.yaml").string());
+  const std::size_t at = yaml.find("min_projected: 0");
+  ASSERT_NE(at, std::string::npos) << yaml;
+  yaml.replace(at, std::string("min_projected: 0").size(),
+               "min_projected: " + std::to_string(points.size() + 1));
+  WriteFileAtomically((filtered / "train.yaml").string(), yaml);
+  CascadeModel strict = CascadeModel::Load(filtered.string(), 1);
+  strict.set_restart_pairs(2);
+  EXPECT_TRUE(test::MatricesNear(strict.RunBatch({input}).front().H_fine.matrix(),
+                                 first.H_fine.matrix(), 1e-9));
 }
 
 TEST_F(TrainerTest, BudgetEndsAStageBeforeAnEpochWouldOverrun) {
