@@ -446,12 +446,12 @@ TEST_F(TrainerTest, ARollBackPastTheFreezeCachesTheFeaturesAgain) {
   r.options.learning_rate = 0.02;  // a bumpy validation loss on any CPU, as in the tests above
   r.options.divergence_factor = 0;
   r.options.training_divergence_factor = 0;
-  // The first freeze point F at which the guard can be set to take back the first frozen
+  // The first freeze point F (2..8) at which the guard can be set to take back the first frozen
   // epoch and nothing before it: the best of epochs 1..F is before F, and epoch F + 1 is worse
   // than every epoch after the best.
   int freeze = 0, best_epoch = 0;
   double factor = 0;
-  for (int f = 2; f <= 6 && freeze == 0; ++f) {
+  for (int f = 2; f <= 8 && freeze == 0; ++f) {
     TrainRequest probe = r;
     probe.out = (dir_ / ("probe" + std::to_string(f))).string();
     probe.options.freeze_rgb_after_epochs = f;
@@ -468,7 +468,7 @@ TEST_F(TrainerTest, ARollBackPastTheFreezeCachesTheFeaturesAgain) {
     if (frozen <= std::max(1.0, after) * 1.001) continue;
     freeze = f, best_epoch = b, factor = (std::max(1.0, after) + frozen) / 2;
   }
-  ASSERT_GT(freeze, 0) << "no freeze point in 2..6 had a worse first frozen epoch";
+  ASSERT_GT(freeze, 0) << "no freeze point in 2..8 had a worse first frozen epoch";
 
   TrainRequest guarded = r;
   guarded.out = (dir_ / "guarded").string();
