@@ -279,9 +279,8 @@ void RunStatic(const train::CascadeModel& model, const std::vector<Frame>& frame
     for (std::size_t i = 0; i < frames.size(); ++i) {
       const Frame& f = frames[i];
       const Eigen::Isometry3d H_init = Decalibrate(dec, f.H);
-      int projected = 0;
-      train::RadarImage(f.camera.Rescaled(so.width_px, so.height_px), H_init, f.points, &projected);
-      if (projected < so.min_projected) continue;
+      const CameraModel net = f.camera.Rescaled(so.width_px, so.height_px);
+      if (train::ProjectedDetections(net, H_init, f.points) < so.min_projected) continue;
       used.push_back(&f);
       inputs.push_back(InputOf(f, H_init, Rng::DeriveSeed(restart_seeds, i)));
     }
@@ -862,6 +861,7 @@ Calibration Calibrate(const std::vector<std::string>& data, const std::string& m
   c.initial = o.current ? *o.current : truth;
   const CameraModel camera = rig.camera.Model();
   c.camera = camera;
+  const CameraModel net = camera.Rescaled(model.sample().width_px, model.sample().height_px);
   std::vector<Eigen::Quaterniond> trusted, untrusted;
   std::uint64_t seeds = 0;  // one restart seed per frame used, in order
   // A stream of frames, read and run in chunks so a long recording is never all in memory.
@@ -884,10 +884,8 @@ Calibration Calibrate(const std::vector<std::string>& data, const std::string& m
   for (const FrameEntry& e : d.frames()) {
     std::vector<Eigen::Vector3d> p;
     for (const RadarRecord& r : d.ReadRadar(e)) p.push_back(r.position_m);
-    int projected = 0;
-    train::RadarImage(camera.Rescaled(model.sample().width_px, model.sample().height_px), c.initial,
-                      p, &projected);
-    if (projected < model.sample().min_projected) continue;  // the network was trained on >= this
+    // The network was trained on frames with at least this many.
+    if (train::ProjectedDetections(net, c.initial, p) < model.sample().min_projected) continue;
     images.push_back(d.ReadImage(e));
     points.push_back(std::move(p));
     if (images.size() == kChunk) flush();

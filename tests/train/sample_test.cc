@@ -46,6 +46,23 @@ GTEST_TEST(RadarImage, HoldsInverseDepthAtTheProjectedCell) {
   EXPECT_EQ(cv::countNonZero(radar), 1);
 }
 
+GTEST_TEST(ProjectedDetections, CountsWhatTheRadarImageCounts) {
+  const CameraModel net = Native().Rescaled(240, 150);
+  const std::vector<Eigen::Vector3d> points = Points(60);
+  // Tilts that push more and more of the detections out of the image.
+  std::vector<int> counts;
+  for (const double tilt_deg : {0.0, 4.0, 8.0, 30.0}) {
+    Decalibration d;
+    d.angles.tilt_deg = tilt_deg;
+    const Eigen::Isometry3d H = Decalibrate(d, Extrinsic());
+    int projected = -1;
+    RadarImage(net, H, points, &projected);
+    EXPECT_EQ(ProjectedDetections(net, H, points), projected) << tilt_deg;
+    counts.push_back(projected);
+  }
+  EXPECT_GT(counts.front(), counts.back()) << "the tilts should change the count";
+}
+
 GTEST_TEST(SampleBuilder, LabelUndoesTheDecalibration) {
   const SampleBuilder builder{SampleOptions{}};
   const cv::Mat image(1200, 1920, CV_8UC3, cv::Scalar(30, 60, 90));

@@ -109,9 +109,7 @@ std::vector<CascadeModel::Estimate> CascadeModel::Restart(const std::vector<Inpu
     DecalibrationSampler sampler(range, DeriveSeed(inputs[i].seed, Stream::kRestarts, 0));
     const CameraModel camera = inputs[i].camera->Rescaled(so.width_px, so.height_px);
     auto keeps_filter = [&](const Eigen::Isometry3d& H) {
-      int projected = 0;
-      RadarImage(camera, H, *inputs[i].points, &projected);
-      return projected >= so.min_projected;
+      return ProjectedDetections(camera, H, *inputs[i].points) >= so.min_projected;
     };
     for (int k = 0; k < restart_pairs_; ++k) {
       for (int draw = 0; draw < so.max_draws; ++draw) {

@@ -44,6 +44,13 @@ cv::Mat RadarImage(const CameraModel& camera, const Eigen::Isometry3d& H,
   return radar;
 }
 
+int ProjectedDetections(const CameraModel& camera, const Eigen::Isometry3d& H,
+                        const std::vector<Eigen::Vector3d>& points) {
+  int count = 0;
+  for (const Eigen::Vector3d& p : points) count += ProjectPoint(camera, H, p).in_image;
+  return count;
+}
+
 Eigen::Isometry3d TurnCamera(const TiltPanRoll& angles, const CameraModel& camera,
                              const Eigen::Isometry3d& H, cv::Mat* image) {
   if (!camera.distortion.IsZero())

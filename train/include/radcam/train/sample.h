@@ -60,6 +60,11 @@ struct Sample {
 cv::Mat RadarImage(const CameraModel& network_camera, const Eigen::Isometry3d& H,
                    const std::vector<Eigen::Vector3d>& points_radar, int* projected = nullptr);
 
+// The count RadarImage reports, without the image: what the paper's filter compares with
+// min_projected wherever only the decision is needed (restarts, eval, calibrate).
+int ProjectedDetections(const CameraModel& network_camera, const Eigen::Isometry3d& H,
+                        const std::vector<Eigen::Vector3d>& points_radar);
+
 // Turns the camera of a frame about its centre by `angles` (tilt, pan, roll, applied on the
 // camera side as decalibrations are): warps `image`, which `camera` describes (undistorted), by
 // K R K^-1, exact for a pure rotation (no parallax), and returns the extrinsic turned with it,
