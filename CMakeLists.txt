@@ -61,7 +61,7 @@ if(NOT (train IN_LIST RADCAM_SKIP_ROOMS AND eval IN_LIST RADCAM_SKIP_ROOMS))
 endif()
 # The rooms, in dependency order (../shared/design/architecture.md). A room joins the build when
 # its CMakeLists.txt exists.
-foreach(room core radar_model render scenarios sim synth train eval)
+foreach(room core radar_model refine render scenarios sim synth train eval)
   if(NOT room IN_LIST RADCAM_SKIP_ROOMS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${room}/CMakeLists.txt)
     add_subdirectory(${room})
   endif()

@@ -1,0 +1,95 @@
+#pragma once
+
+// Geometric refinement after the cascade, the paper's closing proposal ("the final results
+// could be revised by solving a classic ... optimization problem"). At a fixed station the
+// moving vehicles stand out from the station's background, and a traffic radar reports each
+// vehicle at its nearest face, a known height above the road: lowered to the road, a detection
+// belongs on the lower edge of its vehicle in the image. The refinement turns the extrinsic on
+// the camera side until the detections lie on lower edges, starting from the cascade's
+// estimate, which puts them within a few pixels. It needs no labels, no vehicle detector and no
+// training, only frames of a camera that does not move.
+
+#include <vector>
+
+#include <Eigen/Geometry>
+#include <opencv2/core.hpp>
+
+#include "radcam/core/camera.h"
+#include "radcam/core/rotation.h"
+
+namespace radcam {
+class Validator;
+}
+
+namespace radcam::refine {
+
+struct RefineOptions {
+  // Frames of a station whose per-pixel median is its background (spread over its recording).
+  int background_frames = 101;
+  // A pixel is part of a moving object when one of its channels differs from the background by
+  // at least this much (8-bit grey levels).
+  int foreground_threshold = 10;
+  // How far above the road the radar reports a detection, metres (the radar model's
+  // reflection_height_m; docs/radar-model.md): each detection is lowered by it along the radar's
+  // z axis.
+  double road_offset_m = 0.5;
+  // A detection further than this from every lower edge counts as this far (pixels of the
+  // stored image): clutter, and detections of vehicles the background hides, cost the same
+  // wherever they land.
+  double truncation_px = 4.0;
+  // The search's first `wide_steps` step sizes truncate at wide_truncation_factor times
+  // truncation_px, so that detections a few pixels off still pull.
+  int wide_steps = 3;
+  double wide_truncation_factor = 2.0;
+  // Pattern search over tilt, pan and roll: the first and last step, degrees; roll's steps are
+  // twice as long (a degree of roll moves a detection far less than one of tilt or pan).
+  double first_step_deg = 0.8;
+  double last_step_deg = 0.025;
+
+  void Validate(const Validator& v) const;
+  bool IsValid(std::string* why) const;  // messages name "refine.KEY" and the value
+};
+
+// The per-pixel median of images of one fixed camera (8-bit BGR, all of one size): its view
+// without the traffic. Throws radcam::Error for no images or images of different sizes.
+cv::Mat MedianBackground(const std::vector<cv::Mat>& images);
+
+// The distance from every pixel of a frame to the nearest lower edge of a moving object (a
+// foreground pixel whose pixel below is background), pixels; a frame without moving objects is
+// far from everything.
+class LowerEdgeDistance {
+ public:
+  LowerEdgeDistance(const cv::Mat& image, const cv::Mat& background, const RefineOptions& options);
+  // Bilinear, clamped to the image.
+  double At(double u, double v) const;
+  const cv::Mat& foreground() const { return foreground_; }  // CV_8U, 255 on moving objects
+  const cv::Mat& distance() const { return distance_; }      // CV_32F
+
+ private:
+  cv::Mat foreground_, distance_;
+};
+
+// One frame's share of the refinement: its edges and its radar detections (radar frame, metres,
+// as reported: the refinement lowers them).
+struct RefineFrame {
+  const LowerEdgeDistance* edges = nullptr;
+  const std::vector<Eigen::Vector3d>* points_radar = nullptr;
+};
+
+struct RefineSummary {
+  TiltPanRoll correction;  // applied on the camera side to the starting extrinsic, degrees
+  // Root mean square of the truncated distances of the detections to the lower edges, pixels
+  // (detections outside the image count as truncated), before and after.
+  double initial_rms_px = 0, final_rms_px = 0;
+  long detections = 0;  // over all frames
+  int evaluations = 0;  // of the cost
+};
+
+// Turns H (T_camera_radar; its translation is kept) on the camera side to minimise the summed
+// squared truncated distances of the lowered detections of all `frames` to their lower edges.
+// `camera` describes the frames' images as stored. Throws radcam::Error for invalid options.
+Eigen::Isometry3d RefineRotation(const CameraModel& camera, const Eigen::Isometry3d& H,
+                                 const std::vector<RefineFrame>& frames,
+                                 const RefineOptions& options, RefineSummary* summary = nullptr);
+
+}  // namespace radcam::refine

@@ -1,0 +1,185 @@
+#include "radcam/refine/refine.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include <opencv2/imgproc.hpp>
+
+#include "radcam/core/decalibration.h"
+#include "radcam/core/error.h"
+#include "radcam/core/projection.h"
+#include "radcam/core/validator.h"
+
+namespace radcam::refine {
+
+bool RefineOptions::IsValid(std::string* why) const {
+  const Validator v("refine.");
+  Validate(v);
+  return v.Report(why);
+}
+
+void RefineOptions::Validate(const Validator& v) const {
+  if (background_frames < 3) {
+    return v.Fail("background_frames",
+                  " must be >= 3 (a median), got " + std::to_string(background_frames));
+  }
+  if (foreground_threshold < 1 || foreground_threshold > 255) {
+    return v.Fail("foreground_threshold",
+                  " must be in [1, 255] grey levels, got " + std::to_string(foreground_threshold));
+  }
+  v.NonNegative("road_offset_m", road_offset_m, "metres");
+  v.Positive("truncation_px", truncation_px, "pixels");
+  if (wide_steps < 0)
+    return v.Fail("wide_steps", " must be >= 0, got " + std::to_string(wide_steps));
+  v.InRange("wide_truncation_factor", wide_truncation_factor, 1, 100, "");
+  v.Positive("last_step_deg", last_step_deg, "degrees");
+  v.InRange("first_step_deg", first_step_deg, last_step_deg, 10, "degrees");
+}
+
+cv::Mat MedianBackground(const std::vector<cv::Mat>& images) {
+  if (images.empty()) throw Error("a station's background needs at least one image, got none");
+  for (const cv::Mat& m : images) {
+    if (m.size() != images.front().size() || m.type() != CV_8UC3) {
+      throw Error("a station's background needs 8-bit BGR images of one size; got " +
+                  std::to_string(m.cols) + "x" + std::to_string(m.rows) + " beside " +
+                  std::to_string(images.front().cols) + "x" + std::to_string(images.front().rows));
+    }
+  }
+  const int n = static_cast<int>(images.size());
+  cv::Mat background(images.front().size(), CV_8UC3);
+  std::vector<unsigned char> values(n);
+  for (int y = 0; y < background.rows; ++y) {
+    for (int x = 0; x < background.cols; ++x) {
+      for (int c = 0; c < 3; ++c) {
+        for (int k = 0; k < n; ++k) values[k] = images[k].at<cv::Vec3b>(y, x)[c];
+        std::nth_element(values.begin(), values.begin() + n / 2, values.end());
+        background.at<cv::Vec3b>(y, x)[c] = values[n / 2];
+      }
+    }
+  }
+  return background;
+}
+
+LowerEdgeDistance::LowerEdgeDistance(const cv::Mat& image, const cv::Mat& background,
+                                     const RefineOptions& options) {
+  if (image.size() != background.size() || image.type() != background.type()) {
+    throw Error("a frame of " + std::to_string(image.cols) + "x" + std::to_string(image.rows) +
+                " against a background of " + std::to_string(background.cols) + "x" +
+                std::to_string(background.rows));
+  }
+  cv::Mat diff;
+  cv::absdiff(image, background, diff);
+  std::vector<cv::Mat> channels;
+  cv::split(diff, channels);
+  cv::Mat largest = channels[0];
+  for (std::size_t c = 1; c < channels.size(); ++c) largest = cv::max(largest, channels[c]);
+  foreground_ = largest >= options.foreground_threshold;
+  // 0 on the lower edges (what distanceTransform measures to), 255 elsewhere.
+  cv::Mat not_edge(image.size(), CV_8U, cv::Scalar(255));
+  for (int y = 0; y < image.rows; ++y) {
+    const unsigned char* here = foreground_.ptr<unsigned char>(y);
+    const unsigned char* below =
+        y + 1 < image.rows ? foreground_.ptr<unsigned char>(y + 1) : nullptr;
+    unsigned char* out = not_edge.ptr<unsigned char>(y);
+    for (int x = 0; x < image.cols; ++x) {
+      if (here[x] && !(below && below[x])) out[x] = 0;
+    }
+  }
+  cv::distanceTransform(not_edge, distance_, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+}
+
+double LowerEdgeDistance::At(double u, double v) const {
+  const int x = std::clamp(static_cast<int>(std::floor(u)), 0, distance_.cols - 2);
+  const int y = std::clamp(static_cast<int>(std::floor(v)), 0, distance_.rows - 2);
+  const double fx = std::clamp(u - x, 0.0, 1.0), fy = std::clamp(v - y, 0.0, 1.0);
+  auto d = [&](int yy, int xx) { return static_cast<double>(distance_.at<float>(yy, xx)); };
+  return (1 - fy) * ((1 - fx) * d(y, x) + fx * d(y, x + 1)) +
+         fy * ((1 - fx) * d(y + 1, x) + fx * d(y + 1, x + 1));
+}
+
+namespace {
+
+struct Problem {
+  const CameraModel& camera;
+  const Eigen::Isometry3d& H;
+  std::vector<std::pair<const LowerEdgeDistance*, std::vector<Eigen::Vector3d>>> frames;
+  long detections = 0;
+  int evaluations = 0;
+
+  Eigen::Isometry3d At(const TiltPanRoll& angles) const {
+    Decalibration turn;
+    turn.angles = angles;
+    return Decalibrate(turn, H);
+  }
+  // Summed squared truncated distances, pixels squared.
+  double Cost(const TiltPanRoll& angles, double truncation_px) {
+    ++evaluations;
+    const Eigen::Isometry3d T = At(angles);
+    double cost = 0;
+    for (const auto& [edges, points] : frames) {
+      for (const Eigen::Vector3d& p : points) {
+        const Projection pr = ProjectPoint(camera, T, p);
+        const double d =
+            pr.in_image ? std::min(edges->At(pr.uv.x(), pr.uv.y()), truncation_px) : truncation_px;
+        cost += d * d;
+      }
+    }
+    return cost;
+  }
+};
+
+}  // namespace
+
+Eigen::Isometry3d RefineRotation(const CameraModel& camera, const Eigen::Isometry3d& H,
+                                 const std::vector<RefineFrame>& frames,
+                                 const RefineOptions& options, RefineSummary* summary) {
+  std::string why;
+  if (!options.IsValid(&why)) throw Error(why);
+  Problem problem{camera, H, {}, 0, 0};
+  for (const RefineFrame& f : frames) {
+    std::vector<Eigen::Vector3d> lowered;
+    for (const Eigen::Vector3d& p : *f.points_radar)
+      lowered.push_back(p - Eigen::Vector3d(0, 0, options.road_offset_m));
+    problem.detections += static_cast<long>(lowered.size());
+    problem.frames.emplace_back(f.edges, std::move(lowered));
+  }
+  TiltPanRoll x;
+  double TiltPanRoll::*const axes[] = {&TiltPanRoll::tilt_deg, &TiltPanRoll::pan_deg,
+                                       &TiltPanRoll::roll_deg};
+  const double initial = problem.Cost(x, options.truncation_px);
+  // Halving steps; at each, move along any axis while that lowers the cost.
+  int level = 0;
+  for (double step = options.first_step_deg; step >= options.last_step_deg * (1 - 1e-9);
+       step /= 2, ++level) {
+    const double truncation =
+        options.truncation_px * (level < options.wide_steps ? options.wide_truncation_factor : 1.0);
+    double best = problem.Cost(x, truncation);
+    for (bool moved = true; moved;) {
+      moved = false;
+      for (double TiltPanRoll::*axis : axes) {
+        for (double sign : {-1.0, 1.0}) {
+          TiltPanRoll y = x;
+          y.*axis += sign * step * (axis == &TiltPanRoll::roll_deg ? 2 : 1);
+          const double c = problem.Cost(y, truncation);
+          if (c < best - 1e-9) {
+            best = c;
+            x = y;
+            moved = true;
+          }
+        }
+      }
+    }
+  }
+  if (summary) {
+    const double n = std::max(1L, problem.detections);
+    summary->correction = x;
+    summary->initial_rms_px = std::sqrt(initial / n);
+    summary->final_rms_px = std::sqrt(problem.Cost(x, options.truncation_px) / n);
+    summary->detections = problem.detections;
+    summary->evaluations = problem.evaluations;
+  }
+  return problem.At(x);
+}
+
+}  // namespace radcam::refine

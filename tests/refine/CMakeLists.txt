@@ -1,0 +1,5 @@
+find_package(OpenCV REQUIRED COMPONENTS core imgproc)
+add_executable(radcam_refine_tests refine_test.cc)
+target_link_libraries(radcam_refine_tests PRIVATE radcam::refine opencv_imgproc GTest::gtest_main
+  radcam_warnings radcam_test_code)
+gtest_discover_tests(radcam_refine_tests DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,177 @@
+#include "radcam/refine/refine.h"
+
+#include <cmath>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
+
+#include "radcam/core/decalibration.h"
+#include "radcam/core/error.h"
+#include "radcam/core/projection.h"
+#include "radcam/core/rotation.h"
+
+namespace radcam::refine {
+namespace {
+
+constexpr double kRadarHeightM = 7.5;  // above the road; the road is z = -7.5 in the radar frame
+
+CameraModel Camera() {
+  return CameraModel::FromFocalLength(25, 5.86, 1920, 1200).Rescaled(240, 150);
+}
+
+// Radar x forward, y left, z up; the camera 0.4 m above it, pitched 7 degrees down.
+Eigen::Isometry3d TrueExtrinsic() {
+  Eigen::Matrix3d axes;
+  axes << 0, -1, 0, 0, 0, -1, 1, 0, 0;
+  Eigen::Isometry3d H = Eigen::Isometry3d::Identity();
+  H.linear() = Eigen::AngleAxisd(7 * M_PI / 180, Eigen::Vector3d::UnitX()) * axes;
+  H.translation() = H.linear() * Eigen::Vector3d(0.2, 0.3, -0.4);
+  return H;
+}
+
+cv::Mat Background() {
+  cv::Mat b(150, 240, CV_8UC3);
+  for (int y = 0; y < b.rows; ++y)
+    for (int x = 0; x < b.cols; ++x)
+      b.at<cv::Vec3b>(y, x) = cv::Vec3b(90 + (x % 7), 100 + (y % 5), 110);
+  return b;
+}
+
+// A frame of box-shaped vehicles receding from the radar (nearest face at `near_m` ahead,
+// centred `lateral_m` left), drawn through the true extrinsic, and the radar detection of each,
+// at the middle of its nearest face 0.5 m above the road.
+struct Scene {
+  cv::Mat image;
+  std::vector<Eigen::Vector3d> detections;
+};
+Scene Draw(const std::vector<std::pair<double, double>>& vehicles) {
+  const CameraModel cam = Camera();
+  const Eigen::Isometry3d H = TrueExtrinsic();
+  Scene s{Background(), {}};
+  for (const auto& [near_m, lateral_m] : vehicles) {
+    std::vector<cv::Point> corners;
+    for (double dx : {0.0, 4.5})
+      for (double dy : {-0.9, 0.9})
+        for (double dz : {0.0, 1.5}) {
+          const Projection p = ProjectPoint(
+              cam, H, Eigen::Vector3d(near_m + dx, lateral_m + dy, -kRadarHeightM + dz));
+          corners.emplace_back(static_cast<int>(std::lround(p.uv.x())),
+                               static_cast<int>(std::lround(p.uv.y())));
+        }
+    std::vector<cv::Point> hull;
+    cv::convexHull(corners, hull);
+    cv::fillConvexPoly(s.image, hull, cv::Scalar(40, 40, 200));
+    s.detections.emplace_back(near_m, lateral_m, -kRadarHeightM + 0.5);
+  }
+  return s;
+}
+
+std::vector<Scene> Traffic() {
+  std::vector<Scene> scenes;
+  const double lanes[] = {-9, -5.5, -2, 1.5, 5};
+  for (int f = 0; f < 6; ++f) {
+    std::vector<std::pair<double, double>> v;
+    for (int k = 0; k < 8; ++k) v.emplace_back(45 + 17 * k + 3 * f, lanes[(k + f) % 5]);
+    scenes.push_back(Draw(v));
+  }
+  return scenes;
+}
+
+GTEST_TEST(MedianBackground, LeavesOutWhatMoves) {
+  const std::vector<Scene> scenes = Traffic();
+  std::vector<cv::Mat> images;
+  for (const Scene& s : scenes) images.push_back(s.image);
+  const cv::Mat median = MedianBackground(images);
+  // Where a vehicle covers a pixel in fewer than half of the frames, the median is the road.
+  const cv::Mat road = Background();
+  cv::Mat covered(150, 240, CV_32S, cv::Scalar(0));
+  for (const cv::Mat& m : images) {
+    cv::Mat diff, moving;
+    cv::absdiff(m, road, diff);
+    cv::cvtColor(diff, moving, cv::COLOR_BGR2GRAY);
+    cv::add(covered, cv::Scalar(1), covered, moving > 0);
+  }
+  long checked = 0, wrong = 0;
+  for (int y = 0; y < 150; ++y)
+    for (int x = 0; x < 240; ++x) {
+      if (covered.at<int>(y, x) >= 3) continue;
+      ++checked;
+      wrong += median.at<cv::Vec3b>(y, x) != road.at<cv::Vec3b>(y, x);
+    }
+  EXPECT_EQ(wrong, 0);
+  EXPECT_GT(checked, 150 * 240 * 9 / 10);
+  EXPECT_THROW(MedianBackground({}), Error);
+  EXPECT_THROW(MedianBackground({images[0], cv::Mat(10, 10, CV_8UC3)}), Error);
+}
+
+GTEST_TEST(LowerEdgeDistance, IsZeroOnTheLowerEdgeOfWhatMovesAndGrowsBelowIt) {
+  cv::Mat frame = Background();
+  cv::rectangle(frame, cv::Rect(100, 40, 30, 20), cv::Scalar(40, 40, 200), cv::FILLED);
+  const LowerEdgeDistance d(frame, Background(), RefineOptions{});
+  EXPECT_EQ(cv::countNonZero(d.foreground()), 30 * 20);
+  EXPECT_NEAR(d.At(115, 59), 0.0, 1e-6);  // the box's last row
+  EXPECT_NEAR(d.At(115, 65), 6.0, 0.05);
+  EXPECT_NEAR(d.At(115, 45), 14.0, 0.05);   // inside, above the edge: not an edge
+  EXPECT_NEAR(d.At(115, 62.5), 3.5, 0.05);  // bilinear between rows
+}
+
+GTEST_TEST(RefineRotation, TurnsADecalibratedExtrinsicBackOntoTheLowerEdges) {
+  const std::vector<Scene> scenes = Traffic();
+  std::vector<cv::Mat> images;
+  for (const Scene& s : scenes) images.push_back(s.image);
+  const cv::Mat background = MedianBackground(images);
+  std::vector<LowerEdgeDistance> edges;
+  for (const Scene& s : scenes) edges.emplace_back(s.image, background, RefineOptions{});
+  std::vector<RefineFrame> frames;
+  for (std::size_t i = 0; i < scenes.size(); ++i)
+    frames.push_back({&edges[i], &scenes[i].detections});
+
+  Decalibration dec;
+  dec.angles = {0.7, -0.6, 1.5};
+  const Eigen::Isometry3d start = Decalibrate(dec, TrueExtrinsic());
+  RefineSummary summary;
+  const Eigen::Isometry3d refined =
+      RefineRotation(Camera(), start, frames, RefineOptions{}, &summary);
+  const RotationError before = RotationErrorDeg(start.linear(), TrueExtrinsic().linear());
+  const RotationError after = RotationErrorDeg(refined.linear(), TrueExtrinsic().linear());
+  EXPECT_GT(before.total_deg, 1.7);
+  EXPECT_LT(after.tilt_deg, 0.1);
+  // Pan is the weak axis: a lower edge is horizontal, and a detection may slide along it.
+  EXPECT_LT(after.pan_deg, 0.35);
+  EXPECT_LT(after.roll_deg, 0.3);
+  EXPECT_EQ(summary.detections, 48);
+  EXPECT_LT(summary.final_rms_px, 1.0);
+  EXPECT_GT(summary.initial_rms_px, 3.0);
+  // The correction reported is the one applied: undoing it gives the start back.
+  Decalibration back;
+  back.angles = summary.correction;
+  EXPECT_TRUE(Decalibrate(back, start).isApprox(refined, 1e-12));
+
+  // Without the road offset, the detections are aimed 0.5 m too high: the tilt comes out off.
+  RefineOptions level;
+  level.road_offset_m = 0;
+  const Eigen::Isometry3d unlowered = RefineRotation(Camera(), start, frames, level);
+  EXPECT_GT(RotationErrorDeg(unlowered.linear(), TrueExtrinsic().linear()).tilt_deg, 0.15);
+}
+
+GTEST_TEST(RefineOptions, IsValidNamesTheFieldAndValue) {
+  std::string why;
+  EXPECT_TRUE(RefineOptions{}.IsValid(&why)) << why;
+  RefineOptions o;
+  o.truncation_px = 0;
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_NE(why.find("refine.truncation_px"), std::string::npos) << why;
+  EXPECT_NE(why.find("got 0"), std::string::npos) << why;
+  o = {};
+  o.first_step_deg = 0.01;
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_NE(why.find("refine.first_step_deg"), std::string::npos) << why;
+  o = {};
+  o.background_frames = 2;
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_NE(why.find("refine.background_frames must be >= 3"), std::string::npos) << why;
+}
+
+}  // namespace
+}  // namespace radcam::refine
