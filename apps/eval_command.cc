@@ -1,5 +1,5 @@
 // radcam eval --data DIR[,DIR...] --model MODEL --protocol random|static|temporal --out REPORT
-//             [--decalibrations 100] [--window N]... [--seed S] [--restart-pairs N]
+//             [--decalibrations 100] [--window N]... [--seed S] [--restart-pairs N] [--refine]
 //             [--check thresholds.yaml]
 
 #include <cstdint>
@@ -52,6 +52,9 @@ void AddEvalCommand(CLI::App& app, int* exit_code) {
                   "averaged with it (0: the paper's single pass)")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
+  cmd->add_flag("--refine", args->options.refine,
+                "also refine each fine estimate against the lower edges of the moving vehicles "
+                "in its frame (a fixed camera; reported as the stage \"refined\")");
   cmd->add_option("--check", args->check,
                   "thresholds YAML: exit 1 listing every metric that is worse");
   cmd->callback([args, exit_code] {
@@ -73,6 +76,7 @@ void AddEvalCommand(CLI::App& app, int* exit_code) {
     eval::WriteReport(report, args->out);
     for (eval::EvalStage stage : eval::kEvalStages) {
       const eval::Summary& s = report.stages[stage];
+      if (s.count == 0) continue;
       std::printf("%-8s tilt %.2f  pan %.2f  roll %.2f  total %.2f deg (mean of %ld)\n",
                   std::string(EnumName(stage)).c_str(), s.mean.tilt_deg, s.mean.pan_deg,
                   s.mean.roll_deg, s.mean.total_deg, s.count);

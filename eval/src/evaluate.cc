@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <map>
 #include <sstream>
+#include <thread>
 #include <tuple>
 #include <utility>
 
@@ -26,7 +27,10 @@ namespace radcam::eval {
 
 const std::vector<std::pair<EvalStage, std::string_view>>& EnumNames(EvalStage) {
   static const std::vector<std::pair<EvalStage, std::string_view>> names = {
-      {EvalStage::kInitial, "initial"}, {EvalStage::kCoarse, "coarse"}, {EvalStage::kFine, "fine"}};
+      {EvalStage::kInitial, "initial"},
+      {EvalStage::kCoarse, "coarse"},
+      {EvalStage::kFine, "fine"},
+      {EvalStage::kRefined, "refined"}};
   return names;
 }
 
@@ -199,9 +203,58 @@ train::CascadeModel::Input InputOf(const Frame& f, const Eigen::Isometry3d& H_in
   return train::CascadeModel::Input{&f.image, &f.camera, H_init, &f.points, seed};
 }
 
+// The refinement's view of a test set (EvalOptions::refine): per frame, the distance to the
+// lower edges of what moves in it, against its station's median background (up to
+// background_frames of the station's frames, spread over them). Empty when it is off.
+std::vector<refine::LowerEdgeDistance> LowerEdgesOf(const std::vector<Frame>& frames,
+                                                    const EvalOptions& o) {
+  std::vector<refine::LowerEdgeDistance> edges;
+  if (!o.refine) return edges;
+  std::string why;
+  if (!o.refine_options.IsValid(&why)) throw Error(why);
+  std::map<int, std::vector<const Frame*>> by_rig;
+  for (const Frame& f : frames) by_rig[f.rig].push_back(&f);
+  std::map<int, cv::Mat> background;
+  for (const auto& [rig, of_rig] : by_rig) {
+    const std::size_t n = std::min<std::size_t>(o.refine_options.background_frames, of_rig.size());
+    std::vector<cv::Mat> images;
+    for (std::size_t k = 0; k < n; ++k) images.push_back(of_rig[k * of_rig.size() / n]->image);
+    background[rig] = refine::MedianBackground(images);
+  }
+  edges.reserve(frames.size());
+  for (const Frame& f : frames) edges.emplace_back(f.image, background[f.rig], o.refine_options);
+  return edges;
+}
+
+// fn(i) for i in [0, n), on `threads` threads (0: every core); fn must be safe to run at once.
+void ParallelFor(std::size_t n, int threads, const std::function<void(std::size_t)>& fn) {
+  const std::size_t workers = std::min<std::size_t>(
+      n, threads > 0 ? threads : std::max(1u, std::thread::hardware_concurrency()));
+  std::vector<std::thread> pool;
+  for (std::size_t w = 0; w < workers; ++w)
+    pool.emplace_back([&, w] {
+      for (std::size_t i = w; i < n; i += workers) fn(i);
+    });
+  for (std::thread& t : pool) t.join();
+}
+
+// The cascade's fine estimate of each sample (frame index, extrinsic), refined in its frame.
+std::vector<Eigen::Isometry3d> Refine(
+    const std::vector<Frame>& frames, const std::vector<refine::LowerEdgeDistance>& edges,
+    const std::vector<std::pair<std::size_t, Eigen::Isometry3d>>& fine, const EvalOptions& o) {
+  std::vector<Eigen::Isometry3d> out(fine.size());
+  ParallelFor(fine.size(), o.threads, [&](std::size_t i) {
+    const Frame& f = frames[fine[i].first];
+    out[i] = refine::RefineRotation(f.camera, fine[i].second, {{&edges[fine[i].first], &f.points}},
+                                    o.refine_options);
+  });
+  return out;
+}
+
 // Random protocol: one fresh decalibration per sample, drawn with the paper's filter.
 void RunRandom(const train::CascadeModel& model, const std::vector<Frame>& frames,
-               const EvalOptions& o, Report* rep) {
+               const std::vector<refine::LowerEdgeDistance>& edges, const EvalOptions& o,
+               Report* rep) {
   const train::SampleBuilder builder(model.sample());
   std::vector<const Frame*> used;
   std::vector<int> projected;
@@ -217,6 +270,13 @@ void RunRandom(const train::CascadeModel& model, const std::vector<Frame>& frame
     inputs.push_back(InputOf(f, Decalibrate(s->decalibration, f.H), seed));
   }
   const auto estimates = model.RunBatch(inputs);
+  std::vector<Eigen::Isometry3d> refined;
+  if (!edges.empty()) {
+    std::vector<std::pair<std::size_t, Eigen::Isometry3d>> fine;
+    for (std::size_t i = 0; i < used.size(); ++i)
+      fine.emplace_back(used[i] - frames.data(), estimates[i].H_fine);
+    refined = Refine(frames, edges, fine, o);
+  }
   auto record = [&](EvalStage stage, const Eigen::Matrix3d& est, const Eigen::Matrix3d& truth) {
     rep->errors[stage].push_back(RotationErrorDeg(est, truth));
     rep->signed_errors[stage].push_back(Signed(est, truth));
@@ -229,6 +289,7 @@ void RunRandom(const train::CascadeModel& model, const std::vector<Frame>& frame
     record(S::kInitial, H_init.linear(), f.H.linear());
     record(S::kCoarse, e.H_coarse.linear(), f.H.linear());
     record(S::kFine, e.H_fine.linear(), f.H.linear());
+    if (!refined.empty()) record(S::kRefined, refined[i].linear(), f.H.linear());
     rep->untrusted_samples += !e.within_trained_range;
     rep->sample_frames.push_back(f.id);
     rep->sample_rigs.push_back(f.rig);
@@ -262,8 +323,8 @@ void AddTemporalWindows(const std::vector<std::pair<int, Eigen::Quaterniond>>& c
 // Static (and temporal) protocol: each decalibration applied to every sample that keeps the
 // paper's detections; its error is the mean over its samples (the paper), per axis.
 void RunStatic(const train::CascadeModel& model, const std::vector<Frame>& frames,
-               const EvalOptions& o, Report* rep,
-               const std::function<void(const std::string&)>& log) {
+               const std::vector<refine::LowerEdgeDistance>& edges, const EvalOptions& o,
+               Report* rep, const std::function<void(const std::string&)>& log) {
   const train::SampleOptions& so = model.sample();
   DecalibrationSampler sampler(so.decalibration,
                                DeriveSeed(o.seed, Stream::kEvalDecalibrations, 0));
@@ -285,10 +346,21 @@ void RunStatic(const train::CascadeModel& model, const std::vector<Frame>& frame
       inputs.push_back(InputOf(f, H_init, Rng::DeriveSeed(restart_seeds, i)));
     }
     const auto estimates = model.RunBatch(inputs);
+    std::vector<Eigen::Isometry3d> refined;
+    if (!edges.empty()) {
+      std::vector<std::pair<std::size_t, Eigen::Isometry3d>> fine;
+      for (std::size_t i = 0; i < used.size(); ++i)
+        fine.emplace_back(used[i] - frames.data(), estimates[i].H_fine);
+      refined = Refine(frames, edges, fine, o);
+    }
     for (std::size_t i = 0; i < used.size(); ++i) {
       const Frame& f = *used[i];
       const Eigen::Isometry3d& H_init = inputs[i].H_init;
       const auto& e = estimates[i];
+      if (!refined.empty()) {
+        per[S::kRefined].push_back(RotationErrorDeg(refined[i].linear(), f.H.linear()));
+        per_signed[S::kRefined].push_back(Signed(refined[i].linear(), f.H.linear()));
+      }
       per[S::kInitial].push_back(RotationErrorDeg(H_init.linear(), f.H.linear()));
       per[S::kCoarse].push_back(RotationErrorDeg(e.H_coarse.linear(), f.H.linear()));
       per[S::kFine].push_back(RotationErrorDeg(e.H_fine.linear(), f.H.linear()));
@@ -302,6 +374,7 @@ void RunStatic(const train::CascadeModel& model, const std::vector<Frame>& frame
     }
     if (per[S::kInitial].empty()) continue;
     for (EvalStage stage : kEvalStages) {
+      if (per[stage].empty()) continue;  // the refinement, when off
       rep->errors[stage].push_back(Mean(per[stage]));
       rep->signed_errors[stage].push_back(MeanOf(per_signed[stage]));
     }
@@ -426,18 +499,22 @@ Report Evaluate(const std::vector<std::string>& data, const std::string& model_d
   rep.frames = static_cast<long>(frames.size());
   rep.trust_margin_deg = model.trust_margin_deg();
   rep.restart_pairs = model.restart_pairs();
+  rep.refined = o.refine;
+  rep.refine_options = o.refine_options;
+  const std::vector<refine::LowerEdgeDistance> edges = LowerEdgesOf(frames, o);
   if (o.protocol == Protocol::kRandom) {
-    RunRandom(model, frames, o, &rep);
+    RunRandom(model, frames, edges, o, &rep);
     SummariseStations(d, &rep);
     SummariseDetections(&rep);
   } else {
-    RunStatic(model, frames, o, &rep, log);
+    RunStatic(model, frames, edges, o, &rep, log);
   }
   if (rep.samples == 0) {
     throw Error(data.front() + ": no sample keeps " + std::to_string(model.sample().min_projected) +
                 " detections in the image under any decalibration tried");
   }
   for (EvalStage stage : kEvalStages) {
+    if (rep.errors[stage].empty()) continue;  // the refinement, when off
     rep.stages[stage] = Summarise(rep.errors[stage]);
     const SignedErrorSummary signed_summary =
         SummariseSigned(rep.signed_errors[S::kInitial], rep.signed_errors[stage]);
@@ -587,6 +664,17 @@ nlohmann::json ReportJson(const Report& rep) {
   j["untrusted_samples"] = rep.untrusted_samples;
   j["trust_margin_deg"] = rep.trust_margin_deg;
   j["restart_pairs"] = rep.restart_pairs;
+  if (rep.refined) {
+    const refine::RefineOptions& r = rep.refine_options;
+    j["refine"] = {{"background_frames", r.background_frames},
+                   {"foreground_threshold", r.foreground_threshold},
+                   {"road_offset_m", r.road_offset_m},
+                   {"truncation_px", r.truncation_px},
+                   {"wide_steps", r.wide_steps},
+                   {"wide_truncation_factor", r.wide_truncation_factor},
+                   {"first_step_deg", r.first_step_deg},
+                   {"last_step_deg", r.last_step_deg}};
+  }
   for (EvalStage stage : kEvalStages) {
     const Summary& s = rep.stages[stage];
     if (s.count == 0) continue;
@@ -639,6 +727,9 @@ std::string ReportMarkdown(const Report& rep) {
                    std::to_string(rep.restart_pairs) +
                    " opposite pairs of restarts around the first estimate"
              : "")
+     << (rep.refined ? "; \"refined\" is the fine estimate refined in its frame against the "
+                       "lower edges of the moving vehicles (radcam eval --refine)"
+                     : "")
      << ".\n\nMean absolute error, degrees:\n\n| stage | tilt | pan | roll | total "
         "|\n|---|---|---|---|---|\n";
   for (EvalStage stage : kEvalStages) {
@@ -674,7 +765,7 @@ std::string ReportMarkdown(const Report& rep) {
   md << "\nMean signed error (bias, degrees) and the share of the initial error each stage "
         "leaves (the slope of its signed error on the initial one; 0: all corrected):\n\n"
         "| stage | bias tilt / pan / roll | left tilt / pan / roll |\n|---|---|---|\n";
-  for (EvalStage stage : {S::kCoarse, S::kFine}) {
+  for (EvalStage stage : {S::kCoarse, S::kFine, S::kRefined}) {
     if (rep.stages[stage].count == 0) continue;
     const TiltPanRoll &b = rep.bias[stage], &k = rep.residual_slope[stage];
     std::snprintf(line, sizeof(line), "| %s | %+.2f / %+.2f / %+.2f | %.2f / %.2f / %.2f |\n",
@@ -776,19 +867,26 @@ void WriteTables(const Report& rep, const fs::path& dir) {
     std::string csv =
         "frame,rig,detections,initial_tilt_deg,initial_pan_deg,initial_roll_deg,coarse_tilt_deg,"
         "coarse_pan_deg,coarse_roll_deg,fine_tilt_deg,fine_pan_deg,fine_roll_deg,"
-        "fine_total_deg,trusted\n";
+        "fine_total_deg,trusted";
+    csv += rep.refined ? ",refined_tilt_deg,refined_pan_deg,refined_roll_deg\n" : "\n";
     for (std::size_t i = 0; i < rep.sample_frames.size(); ++i) {
       csv += rep.sample_frames[i] + "," + std::to_string(rep.sample_rigs[i]) + "," +
              std::to_string(rep.sample_detections[i]);
       char line[256];
-      for (EvalStage stage : kEvalStages) {
+      for (EvalStage stage : {S::kInitial, S::kCoarse, S::kFine}) {
         const TiltPanRoll& e = rep.signed_errors[stage][i];
         std::snprintf(line, sizeof(line), ",%.4f,%.4f,%.4f", e.tilt_deg, e.pan_deg, e.roll_deg);
         csv += line;
       }
-      std::snprintf(line, sizeof(line), ",%.4f,%d\n", rep.errors[S::kFine][i].total_deg,
+      std::snprintf(line, sizeof(line), ",%.4f,%d", rep.errors[S::kFine][i].total_deg,
                     rep.sample_trusted[i] ? 1 : 0);
       csv += line;
+      if (rep.refined) {
+        const TiltPanRoll& e = rep.signed_errors[S::kRefined][i];
+        std::snprintf(line, sizeof(line), ",%.4f,%.4f,%.4f", e.tilt_deg, e.pan_deg, e.roll_deg);
+        csv += line;
+      }
+      csv += "\n";
     }
     WriteFileAtomically((dir / "samples.csv").string(), csv);
   }
@@ -1029,12 +1127,13 @@ struct Axes {
   }
 };
 struct Thresholds {
-  Axes initial, coarse, fine;
+  Axes initial, coarse, fine, refined;
   template <class A>
   void Serialize(A* a) {
     a->Visit("initial", &initial);
     a->Visit("coarse", &coarse);
     a->Visit("fine", &fine);
+    a->Visit("refined", &refined);
   }
 };
 
@@ -1044,8 +1143,9 @@ std::vector<std::string> CheckThresholds(const Report& rep, const std::string& p
   Thresholds t;
   ConfigDocument::FromFile(path).Read(&t);
   std::vector<std::string> worse;
-  for (const auto& [stage, axes] : {std::pair{S::kInitial, t.initial},
-                                    std::pair{S::kCoarse, t.coarse}, std::pair{S::kFine, t.fine}}) {
+  for (const auto& [stage, axes] :
+       {std::pair{S::kInitial, t.initial}, std::pair{S::kCoarse, t.coarse},
+        std::pair{S::kFine, t.fine}, std::pair{S::kRefined, t.refined}}) {
     if (rep.stages[stage].count == 0) continue;
     const RotationError& m = rep.stages[stage].mean;
     for (const auto& [axis, limit, value] :

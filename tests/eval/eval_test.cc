@@ -197,6 +197,56 @@ TEST_F(EvalTest, RestartsKeepTheSamplesAndAreReported) {
             static_single.stages[EvalStage::kFine].mean.total_deg);
 }
 
+// The refinement adds a stage and leaves the cascade's alone; every output names it. (What it
+// does to the error is refine/'s test and bench/refine's figures.)
+TEST_F(EvalTest, RefinementAddsAStageBesideTheCascade) {
+  const std::string model = TinyModel({}, 1, 0);
+  const std::string test = MakeDataset("test", 6, 3);
+  EvalOptions o;
+  o.threads = 1;
+  const Report plain = Evaluate({test}, model, o, [](const std::string&) {});
+  o.refine = true;
+  o.refine_options.background_frames = 5;
+  const Report refined = Evaluate({test}, model, o, [](const std::string&) {});
+  EXPECT_EQ(plain.stages[EvalStage::kRefined].count, 0);
+  ASSERT_EQ(refined.stages[EvalStage::kRefined].count, refined.samples);
+  for (EvalStage stage : {EvalStage::kInitial, EvalStage::kCoarse, EvalStage::kFine}) {
+    EXPECT_EQ(refined.stages[stage].mean.total_deg, plain.stages[stage].mean.total_deg);
+  }
+  // A tiny model's estimates put the detections far off the image: the refinement, finding
+  // nothing in reach, leaves them where they were rather than chase noise.
+  EXPECT_NEAR(refined.stages[EvalStage::kRefined].mean.total_deg,
+              refined.stages[EvalStage::kFine].mean.total_deg, 1.0);
+
+  const fs::path out = dir_ / "refined";
+  WriteReport(refined, out.string());
+  std::ifstream in(out / "report.json");
+  const nlohmann::json j = nlohmann::json::parse(in);
+  EXPECT_EQ(j["counts"]["refined"], refined.samples);
+  EXPECT_EQ(j["refine"]["background_frames"], 5);
+  EXPECT_EQ(j["refine"]["foreground_threshold"], refine::RefineOptions().foreground_threshold);
+  EXPECT_NE(ReadWholeFile((out / "report.md").string()).find("| refined |"), std::string::npos);
+  const std::string csv = ReadWholeFile((out / "samples.csv").string());
+  EXPECT_NE(csv.find(",trusted,refined_tilt_deg,refined_pan_deg,refined_roll_deg\n"),
+            std::string::npos);
+  const fs::path plain_out = dir_ / "plain";
+  WriteReport(plain, plain_out.string());
+  EXPECT_EQ(ReadWholeFile((plain_out / "samples.csv").string()).find("refined"), std::string::npos);
+
+  o.protocol = Protocol::kStatic;
+  o.decalibrations = 2;
+  const Report static_refined = Evaluate({test}, model, o, [](const std::string&) {});
+  EXPECT_EQ(static_refined.stages[EvalStage::kRefined].count, 2);  // one per decalibration
+
+  o.refine_options.truncation_px = -1;
+  try {
+    Evaluate({test}, model, o, [](const std::string&) {});
+    ADD_FAILURE() << "invalid refine options were accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("refine.truncation_px"), std::string::npos) << e.what();
+  }
+}
+
 // A test set of several stations gets a row per station, and the drawn values their bias
 // follows: Pearson's r recomputed here from stations.csv, numbers only, constants left out.
 TEST_F(EvalTest, StationsOfATestSetGetTheirBiasAndWhatItFollows) {

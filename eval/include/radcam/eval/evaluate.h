@@ -19,6 +19,7 @@
 #include "radcam/core/config.h"
 #include "radcam/core/extrinsic_file.h"
 #include "radcam/core/rotation.h"
+#include "radcam/refine/refine.h"
 
 namespace radcam::eval {
 
@@ -39,6 +40,12 @@ struct EvalOptions {
   // (train::CascadeModel::set_restart_pairs); 0: the paper's single pass. Each sample's draws
   // come from `seed` and the sample.
   int restart_pairs = 0;
+  // After the cascade, refine each sample's estimate against the lower edges of the moving
+  // vehicles in its frame (refine/: a fixed camera, whose background is the median of the test
+  // set's frames of its station). Reported as the stage "refined"; the other stages are the
+  // cascade's as without it.
+  bool refine = false;
+  refine::RefineOptions refine_options;
 };
 
 // Mean, median and 95th percentile of absolute errors, per axis and total, degrees.
@@ -56,12 +63,13 @@ struct SignedErrorSummary {
 SignedErrorSummary SummariseSigned(const std::vector<TiltPanRoll>& initial,
                                    const std::vector<TiltPanRoll>& stage);
 
-// The stages an evaluation reports, in the cascade's order; named by EnumNames ("initial",
-// "coarse", "fine") in report.json, report.md and thresholds.
-enum class EvalStage { kInitial, kCoarse, kFine };
+// The stages an evaluation reports, in the cascade's order, then the geometric refinement
+// (EvalOptions::refine); named by EnumNames ("initial", "coarse", "fine", "refined") in
+// report.json, report.md and thresholds.
+enum class EvalStage { kInitial, kCoarse, kFine, kRefined };
 const std::vector<std::pair<EvalStage, std::string_view>>& EnumNames(EvalStage);
 inline constexpr EvalStage kEvalStages[] = {EvalStage::kInitial, EvalStage::kCoarse,
-                                            EvalStage::kFine};
+                                            EvalStage::kFine, EvalStage::kRefined};
 
 // One value per stage, indexed by the stage.
 template <class T>
@@ -147,6 +155,8 @@ struct Report {
   long untrusted_samples = 0;
   double trust_margin_deg = 2.0;
   int restart_pairs = 0;  // per sample (EvalOptions::restart_pairs)
+  bool refined = false;   // EvalOptions::refine: the stage "refined" was evaluated, with
+  refine::RefineOptions refine_options;  // these
 };
 
 Report Evaluate(const std::vector<std::string>& data, const std::string& model,
