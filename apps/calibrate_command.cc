@@ -1,5 +1,6 @@
-// radcam calibrate --data DIR --model MODEL [--extrinsic initial.yaml] --out corrected.yaml:
-// the cascade over a station's frames, corrections averaged over time.
+// radcam calibrate --data DIR --model MODEL [--extrinsic initial.yaml] [--refine]
+//                  --out corrected.yaml:
+// the cascade over a station's frames, corrections averaged over time (and refined).
 
 #include <iostream>
 #include <memory>
@@ -34,6 +35,7 @@ void AddCalibrateCommand(CLI::App& app) {
     double trust_margin_deg = 2.0;
     int restart_pairs = 0;
     bool force = false;
+    bool refine = false;
     std::string format = "radcam";
   };
   auto args = std::make_shared<Args>();
@@ -56,6 +58,9 @@ void AddCalibrateCommand(CLI::App& app) {
                   "averaged with it (0: the paper's single pass)")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
+  cmd->add_flag("--refine", args->refine,
+                "after the cascade, refine the extrinsic over the station's frames against the "
+                "lower edges of its moving vehicles (a fixed camera)");
   cmd->add_flag("--force", args->force, "write the correction even when it is not trusted");
   cmd->add_option("--format", args->format,
                   "radcam (the corrected extrinsic with its confidence and provenance), opencv "
@@ -83,6 +88,7 @@ void AddCalibrateCommand(CLI::App& app) {
     options.threads = args->threads;
     options.trust_margin_deg = args->trust_margin_deg;
     options.restart_pairs = args->restart_pairs;
+    options.refine = args->refine;
     const eval::Calibration c = eval::Calibrate(
         args->data, args->model, options, [](const std::string& l) { std::cerr << l << "\n"; });
     std::printf(
@@ -92,6 +98,13 @@ void AddCalibrateCommand(CLI::App& app) {
         c.correction.tilt_deg, c.correction.pan_deg, c.correction.roll_deg,
         c.standard_error_deg.tilt_deg, c.standard_error_deg.pan_deg, c.standard_error_deg.roll_deg,
         c.frames_used, c.spread_mean_deg, c.spread_max_deg, c.frames_outside_trained_range);
+    if (c.refined) {
+      std::printf(
+          "of which refined: tilt %.3f pan %.3f roll %.3f deg over %ld frames "
+          "(detections to lower edges %.2f -> %.2f px RMS)\n",
+          c.refinement.tilt_deg, c.refinement.pan_deg, c.refinement.roll_deg, c.refine_frames,
+          c.refine_initial_rms_px, c.refine_final_rms_px);
+    }
     if (c.has_truth) {
       std::printf(
           "error against the dataset's true extrinsic: initial tilt %.3f pan %.3f roll %.3f total "

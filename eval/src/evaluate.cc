@@ -937,6 +937,58 @@ void WriteReport(const Report& rep, const std::string& folder) {
   WriteTables(rep, dir);
 }
 
+namespace {
+
+// CalibrateOptions::refine: the corrected extrinsic refined over frames spread over the
+// recording, all at once.
+void RefineCalibration(const Dataset& d, const CalibrateOptions& o, Calibration* c,
+                       const std::function<void(const std::string&)>& log) {
+  std::string why;
+  if (!o.refine_options.IsValid(&why)) throw Error(why);
+  if (o.refine_frames < 1)
+    throw Error("refine_frames must be >= 1, got " + std::to_string(o.refine_frames));
+  const std::vector<FrameEntry>& all = d.frames();
+  auto spread = [&](std::size_t n) {
+    std::vector<const FrameEntry*> out;
+    n = std::min(n, all.size());
+    for (std::size_t k = 0; k < n; ++k) out.push_back(&all[k * all.size() / n]);
+    return out;
+  };
+  std::vector<cv::Mat> images;
+  for (const FrameEntry* e : spread(o.refine_options.background_frames))
+    images.push_back(d.ReadImage(*e));
+  const cv::Mat background = refine::MedianBackground(images);
+  std::vector<refine::LowerEdgeDistance> edges;
+  std::vector<std::vector<Eigen::Vector3d>> points;
+  const std::vector<const FrameEntry*> used = spread(o.refine_frames);
+  edges.reserve(used.size());
+  for (const FrameEntry* e : used) {
+    edges.emplace_back(d.ReadImage(*e), background, o.refine_options);
+    points.emplace_back();
+    for (const RadarRecord& r : d.ReadRadar(*e)) points.back().push_back(r.position_m);
+  }
+  std::vector<refine::RefineFrame> frames;
+  for (std::size_t i = 0; i < used.size(); ++i) frames.push_back({&edges[i], &points[i]});
+  refine::RefineSummary summary;
+  c->T_camera_radar =
+      refine::RefineRotation(c->camera, c->T_camera_radar, frames, o.refine_options, &summary);
+  c->refined = true;
+  c->refinement = summary.correction;
+  c->refine_frames = static_cast<long>(used.size());
+  c->refine_initial_rms_px = summary.initial_rms_px;
+  c->refine_final_rms_px = summary.final_rms_px;
+  c->correction =
+      TiltPanRollFromRotation(c->T_camera_radar.linear() * c->initial.linear().transpose());
+  log("calibrate: refined over " + std::to_string(used.size()) + " frames by tilt " +
+      FormatNumber(summary.correction.tilt_deg) + ", pan " +
+      FormatNumber(summary.correction.pan_deg) + ", roll " +
+      FormatNumber(summary.correction.roll_deg) + " deg; detections to lower edges " +
+      FormatNumber(summary.initial_rms_px) + " -> " + FormatNumber(summary.final_rms_px) +
+      " px RMS");
+}
+
+}  // namespace
+
 Calibration Calibrate(const std::vector<std::string>& data, const std::string& model_dir,
                       const CalibrateOptions& o,
                       const std::function<void(const std::string&)>& log) {
@@ -1015,6 +1067,7 @@ Calibration Calibrate(const std::vector<std::string>& data, const std::string& m
   Eigen::Isometry3d correction = Eigen::Isometry3d::Identity();
   correction.linear() = avg.toRotationMatrix();
   c.T_camera_radar = correction * c.initial;
+  if (o.refine) RefineCalibration(d, o, &c, log);
   const DecalibrationOptions& range = model.sample().decalibration;
   const TiltPanRoll implied = ImpliedDecalibration(avg.toRotationMatrix());
   auto range_text = [&] {
@@ -1099,6 +1152,18 @@ void WriteCalibration(const Calibration& c, const std::string& path, bool force,
           FormatNumber(c.trust_margin_deg) + " deg), left out of the average\n";
   text += "frames_outside_trained_range: " + std::to_string(c.frames_outside_trained_range) + "\n";
   text += std::string("trusted: ") + (c.trusted ? "true" : "false") + "\n";
+  if (c.refined) {
+    text +=
+        "# after the cascade, refined against the lower edges of the moving vehicles "
+        "(radcam calibrate --refine): what it turned (included in the correction above), "
+        "over how many frames, and the RMS distance of the detections to the edges before "
+        "and after, pixels\n";
+    text += "refinement_tilt_pan_roll_deg: [" + FormatNumber(c.refinement.tilt_deg) + ", " +
+            FormatNumber(c.refinement.pan_deg) + ", " + FormatNumber(c.refinement.roll_deg) + "]\n";
+    text += "refine_frames: " + std::to_string(c.refine_frames) + "\n";
+    text += "refine_rms_px: [" + FormatNumber(c.refine_initial_rms_px) + ", " +
+            FormatNumber(c.refine_final_rms_px) + "]\n";
+  }
 
   if (!c.trusted) text += "# not trusted: " + c.why_not_trusted + "\n";
   if (c.has_truth) {

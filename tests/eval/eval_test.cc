@@ -452,6 +452,53 @@ TEST_F(EvalTest, StaticAndTemporalProtocolsAverageOverSamples) {
   EXPECT_TRUE(fs::exists(dir_ / "report/temporal.png"));
 }
 
+// The refinement comes after the averaged correction and is part of it: the written extrinsic
+// is the whole correction applied to the given one, and the file says what the refinement
+// turned. (Its accuracy: refine/'s test, bench/refine.)
+TEST_F(EvalTest, CalibrateRefinesAfterTheCascadeAndSaysByHowMuch) {
+  const std::string model = TinyModel();
+  const std::string station = MakeDataset("station", 6, 5);
+  const Dataset d = Dataset::Open(station);
+  const Eigen::Isometry3d truth(d.rig(0).T_camera_radar);
+  Decalibration dec;
+  dec.angles = {2.0, -3.0, 1.0};
+  const Eigen::Isometry3d current = Decalibrate(dec, truth);
+  CalibrateOptions options;
+  options.current = &current;
+  options.threads = 1;
+  options.trust_margin_deg = 180;
+  const Calibration plain = Calibrate({station}, model, options, [](const std::string&) {});
+  options.refine = true;
+  options.refine_options.background_frames = 5;
+  options.refine_frames = 4;
+  const Calibration c = Calibrate({station}, model, options, [](const std::string&) {});
+  EXPECT_FALSE(plain.refined);
+  ASSERT_TRUE(c.refined);
+  EXPECT_EQ(c.refine_frames, 4);
+  EXPECT_EQ(c.frames_used, plain.frames_used);
+  // Refinement applied on top of the cascade's averaged correction.
+  EXPECT_LT((c.T_camera_radar.linear() -
+             RotationFromTiltPanRoll(c.refinement) * plain.T_camera_radar.linear())
+                .cwiseAbs()
+                .maxCoeff(),
+            1e-9);
+  EXPECT_LT((c.T_camera_radar.linear() - RotationFromTiltPanRoll(c.correction) * current.linear())
+                .cwiseAbs()
+                .maxCoeff(),
+            1e-9);
+  EXPECT_LE(c.refine_final_rms_px, c.refine_initial_rms_px);
+  const fs::path out = dir_ / "refined.yaml";
+  WriteCalibration(c, out.string());
+  const std::string yaml = ReadWholeFile(out.string());
+  EXPECT_NE(yaml.find("refinement_tilt_pan_roll_deg: ["), std::string::npos) << yaml;
+  EXPECT_NE(yaml.find("refine_frames: 4"), std::string::npos) << yaml;
+  WriteCalibration(plain, out.string());
+  EXPECT_EQ(ReadWholeFile(out.string()).find("refine"), std::string::npos);
+
+  options.refine_frames = 0;
+  EXPECT_THROW(Calibrate({station}, model, options, [](const std::string&) {}), Error);
+}
+
 TEST_F(EvalTest, CalibrateAveragesTheCorrectionsOfAStation) {
   const std::string model = TinyModel();
   const std::string station = MakeDataset("station", 6, 5);

@@ -176,6 +176,12 @@ struct CalibrateOptions {
   double trust_margin_deg = 2.0;               // see train::CascadeModel::trust_margin_deg
   int restart_pairs = 0;   // per frame, see train::CascadeModel::set_restart_pairs; 0: one pass
   std::uint64_t seed = 1;  // the restarts' draws
+  // After averaging, refine the corrected extrinsic over up to refine_frames of the station's
+  // frames at once (spread over the recording) against the lower edges of its moving vehicles
+  // (refine/; EvalOptions::refine does it per sample).
+  bool refine = false;
+  refine::RefineOptions refine_options;
+  int refine_frames = 400;
 };
 struct Calibration {
   Eigen::Isometry3d T_camera_radar = Eigen::Isometry3d::Identity();
@@ -200,6 +206,13 @@ struct Calibration {
   // What produced it, written with it (kRadcam form): the model folder and the restart pairs.
   std::string model;
   int restart_pairs = 0;
+  // CalibrateOptions::refine: what the refinement turned after the cascade's correction (camera
+  // side, degrees; `correction` is the whole of it), over how many frames, and the RMS distance
+  // of the detections to the lower edges before and after, pixels.
+  bool refined = false;
+  TiltPanRoll refinement;
+  long refine_frames = 0;
+  double refine_initial_rms_px = 0, refine_final_rms_px = 0;
 };
 Calibration Calibrate(const std::vector<std::string>& data, const std::string& model,
                       const CalibrateOptions& options,
