@@ -207,7 +207,7 @@ train::CascadeModel::Input InputOf(const Frame& f, const Eigen::Isometry3d& H_in
 // lower edges of what moves in it, against its station's median background (up to
 // background_frames of the station's frames, spread over them). Empty when it is off.
 std::vector<refine::LowerEdgeDistance> LowerEdgesOf(const std::vector<Frame>& frames,
-                                                    const EvalOptions& o) {
+                                                    const EvalOptions& o, const std::string& data) {
   std::vector<refine::LowerEdgeDistance> edges;
   if (!o.refine) return edges;
   std::string why;
@@ -223,6 +223,10 @@ std::vector<refine::LowerEdgeDistance> LowerEdgesOf(const std::vector<Frame>& fr
   }
   edges.reserve(frames.size());
   for (const Frame& f : frames) edges.emplace_back(f.image, background[f.rig], o.refine_options);
+  std::map<int, std::vector<const refine::LowerEdgeDistance*>> of_rig;
+  for (std::size_t i = 0; i < frames.size(); ++i) of_rig[frames[i].rig].push_back(&edges[i]);
+  for (const auto& [rig, e] : of_rig)
+    refine::CheckFixedCamera(e, o.refine_options, data + ", rig " + std::to_string(rig));
   return edges;
 }
 
@@ -501,7 +505,7 @@ Report Evaluate(const std::vector<std::string>& data, const std::string& model_d
   rep.restart_pairs = model.restart_pairs();
   rep.refined = o.refine;
   rep.refine_options = o.refine_options;
-  const std::vector<refine::LowerEdgeDistance> edges = LowerEdgesOf(frames, o);
+  const std::vector<refine::LowerEdgeDistance> edges = LowerEdgesOf(frames, o, data.front());
   if (o.protocol == Protocol::kRandom) {
     RunRandom(model, frames, edges, o, &rep);
     SummariseStations(d, &rep);
@@ -941,8 +945,8 @@ namespace {
 
 // CalibrateOptions::refine: the corrected extrinsic refined over frames spread over the
 // recording, all at once.
-void RefineCalibration(const Dataset& d, const CalibrateOptions& o, Calibration* c,
-                       const std::function<void(const std::string&)>& log) {
+void RefineCalibration(const Dataset& d, const std::string& what, const CalibrateOptions& o,
+                       Calibration* c, const std::function<void(const std::string&)>& log) {
   std::string why;
   if (!o.refine_options.IsValid(&why)) throw Error(why);
   if (o.refine_frames < 1)
@@ -967,6 +971,9 @@ void RefineCalibration(const Dataset& d, const CalibrateOptions& o, Calibration*
     points.emplace_back();
     for (const RadarRecord& r : d.ReadRadar(*e)) points.back().push_back(r.position_m);
   }
+  std::vector<const refine::LowerEdgeDistance*> checked;
+  for (const refine::LowerEdgeDistance& e : edges) checked.push_back(&e);
+  refine::CheckFixedCamera(checked, o.refine_options, what);
   std::vector<refine::RefineFrame> frames;
   for (std::size_t i = 0; i < used.size(); ++i) frames.push_back({&edges[i], &points[i]});
   refine::RefineSummary summary;
@@ -1067,7 +1074,7 @@ Calibration Calibrate(const std::vector<std::string>& data, const std::string& m
   Eigen::Isometry3d correction = Eigen::Isometry3d::Identity();
   correction.linear() = avg.toRotationMatrix();
   c.T_camera_radar = correction * c.initial;
-  if (o.refine) RefineCalibration(d, o, &c, log);
+  if (o.refine) RefineCalibration(d, data.front(), o, &c, log);
   const DecalibrationOptions& range = model.sample().decalibration;
   const TiltPanRoll implied = ImpliedDecalibration(avg.toRotationMatrix());
   auto range_text = [&] {

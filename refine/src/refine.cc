@@ -35,6 +35,7 @@ void RefineOptions::Validate(const Validator& v) const {
   v.InRange("wide_truncation_factor", wide_truncation_factor, 1, 100, "");
   v.Positive("last_step_deg", last_step_deg, "degrees");
   v.InRange("first_step_deg", first_step_deg, last_step_deg, 10, "degrees");
+  v.InRange("max_foreground_share", max_foreground_share, 0, 1, "");
 }
 
 cv::Mat MedianBackground(const std::vector<cv::Mat>& images) {
@@ -87,6 +88,26 @@ LowerEdgeDistance::LowerEdgeDistance(const cv::Mat& image, const cv::Mat& backgr
     }
   }
   cv::distanceTransform(not_edge, distance_, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+}
+
+double LowerEdgeDistance::foreground_share() const {
+  return foreground_.empty()
+             ? 0.0
+             : cv::countNonZero(foreground_) / static_cast<double>(foreground_.total());
+}
+
+void CheckFixedCamera(const std::vector<const LowerEdgeDistance*>& frames,
+                      const RefineOptions& options, const std::string& what) {
+  if (frames.empty()) return;
+  double share = 0;
+  for (const LowerEdgeDistance* f : frames) share += f->foreground_share() / frames.size();
+  if (share > options.max_foreground_share) {
+    throw Error(what + ": its frames differ from their median background in " +
+                std::to_string(static_cast<int>(std::lround(100 * share))) +
+                " % of the pixels on average (refine.max_foreground_share: " +
+                std::to_string(static_cast<int>(std::lround(100 * options.max_foreground_share))) +
+                " %); the refinement needs a fixed camera over moving traffic");
+  }
 }
 
 double LowerEdgeDistance::At(double u, double v) const {

@@ -201,7 +201,7 @@ TEST_F(EvalTest, RestartsKeepTheSamplesAndAreReported) {
 // does to the error is refine/'s test and bench/refine's figures.)
 TEST_F(EvalTest, RefinementAddsAStageBesideTheCascade) {
   const std::string model = TinyModel({}, 1, 0);
-  const std::string test = MakeDataset("test", 6, 3);
+  const std::string test = test::MakeTinyDataset(dir_ / "fixed", 6, 40, 3, 0, true);
   EvalOptions o;
   o.threads = 1;
   const Report plain = Evaluate({test}, model, o, [](const std::string&) {});
@@ -238,6 +238,15 @@ TEST_F(EvalTest, RefinementAddsAStageBesideTheCascade) {
   const Report static_refined = Evaluate({test}, model, o, [](const std::string&) {});
   EXPECT_EQ(static_refined.stages[EvalStage::kRefined].count, 2);  // one per decalibration
 
+  // Frames that are not their median background: no fixed camera, no refinement.
+  const std::string moving = MakeDataset("moving", 6, 3);
+  try {
+    Evaluate({moving}, model, o, [](const std::string&) {});
+    ADD_FAILURE() << "a camera that moves was refined";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find(moving + ", rig 0: its frames differ"), std::string::npos)
+        << e.what();
+  }
   o.refine_options.truncation_px = -1;
   try {
     Evaluate({test}, model, o, [](const std::string&) {});
@@ -457,7 +466,7 @@ TEST_F(EvalTest, StaticAndTemporalProtocolsAverageOverSamples) {
 // turned. (Its accuracy: refine/'s test, bench/refine.)
 TEST_F(EvalTest, CalibrateRefinesAfterTheCascadeAndSaysByHowMuch) {
   const std::string model = TinyModel();
-  const std::string station = MakeDataset("station", 6, 5);
+  const std::string station = test::MakeTinyDataset(dir_ / "fixed", 6, 40, 5, 0, true);
   const Dataset d = Dataset::Open(station);
   const Eigen::Isometry3d truth(d.rig(0).T_camera_radar);
   Decalibration dec;

@@ -155,6 +155,29 @@ GTEST_TEST(RefineRotation, TurnsADecalibratedExtrinsicBackOntoTheLowerEdges) {
   EXPECT_GT(RotationErrorDeg(unlowered.linear(), TrueExtrinsic().linear()).tilt_deg, 0.15);
 }
 
+GTEST_TEST(CheckFixedCamera, RefusesFramesThatAreNotTheirBackground) {
+  const std::vector<Scene> scenes = Traffic();
+  std::vector<cv::Mat> images;
+  for (const Scene& s : scenes) images.push_back(s.image);
+  const cv::Mat background = MedianBackground(images);
+  const LowerEdgeDistance traffic(scenes[0].image, background, RefineOptions{});
+  EXPECT_GT(traffic.foreground_share(), 0.01);
+  EXPECT_LT(traffic.foreground_share(), 0.3);
+  EXPECT_NO_THROW(CheckFixedCamera({&traffic}, RefineOptions{}, "station"));
+  // A camera that turned: most of the frame differs from the background.
+  cv::Mat other(150, 240, CV_8UC3, cv::Scalar(200, 30, 30));
+  const LowerEdgeDistance moved(other, background, RefineOptions{});
+  EXPECT_GT(moved.foreground_share(), 0.9);
+  try {
+    CheckFixedCamera({&traffic, &moved}, RefineOptions{}, "data/T9");
+    ADD_FAILURE() << "a moving camera passed";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("data/T9: its frames differ from their median background"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 GTEST_TEST(RefineOptions, IsValidNamesTheFieldAndValue) {
   std::string why;
   EXPECT_TRUE(RefineOptions{}.IsValid(&why)) << why;

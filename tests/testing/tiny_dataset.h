@@ -14,8 +14,11 @@
 
 namespace radcam::test {
 
+// fixed_view: every frame the same noise image, a camera that does not move over a scene where
+// nothing moves (what the refinement's fixed-camera check accepts).
 inline std::string MakeTinyDataset(const std::filesystem::path& out, int frames, int points,
-                                   std::uint64_t seed, int points_step = 0) {
+                                   std::uint64_t seed, int points_step = 0,
+                                   bool fixed_view = false) {
   std::filesystem::remove_all(out);
   DatasetInfo info;
   info.fingerprint = out.filename().string();
@@ -31,6 +34,7 @@ inline std::string MakeTinyDataset(const std::filesystem::path& out, int frames,
   cv::RNG noise(seed);
   for (int f = 0; f < frames; ++f) {
     cv::Mat image(60, 96, CV_8UC3);
+    if (fixed_view) noise = cv::RNG(seed);
     noise.fill(image, cv::RNG::UNIFORM, 0, 255);
     std::vector<RadarRecord> radar(points + f * points_step);
     for (auto& r : radar)

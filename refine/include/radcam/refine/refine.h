@@ -9,6 +9,7 @@
 // estimate, which puts them within a few pixels. It needs no labels, no vehicle detector and no
 // training, only frames of a camera that does not move.
 
+#include <string>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -45,6 +46,10 @@ struct RefineOptions {
   // twice as long (a degree of roll moves a detection far less than one of tilt or pan).
   double first_step_deg = 0.8;
   double last_step_deg = 0.025;
+  // A station whose frames differ from its median background in more than this share of their
+  // pixels, on average, is not a fixed camera (or its traffic stands still): CheckFixedCamera
+  // refuses it. Moving traffic covers 3-11 % on the built-in stations.
+  double max_foreground_share = 0.3;
 
   void Validate(const Validator& v) const;
   bool IsValid(std::string* why) const;  // messages name "refine.KEY" and the value
@@ -64,10 +69,17 @@ class LowerEdgeDistance {
   double At(double u, double v) const;
   const cv::Mat& foreground() const { return foreground_; }  // CV_8U, 255 on moving objects
   const cv::Mat& distance() const { return distance_; }      // CV_32F
+  double foreground_share() const;                           // of the pixels, 0-1
 
  private:
   cv::Mat foreground_, distance_;
 };
+
+// Throws radcam::Error naming `what` (the station) when its frames' mean foreground share is
+// above options.max_foreground_share: the median is then no background, and the lower edges
+// mean nothing.
+void CheckFixedCamera(const std::vector<const LowerEdgeDistance*>& frames,
+                      const RefineOptions& options, const std::string& what);
 
 // One frame's share of the refinement: its edges and its radar detections (radar frame, metres,
 // as reported: the refinement lowers them).
