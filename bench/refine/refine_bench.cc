@@ -1,15 +1,21 @@
-// What the geometric refinement (refine/) does from starts near the truth, with no model: per
-// station the median background, then each frame refined alone from the true extrinsic and from
-// it decalibrated by U(+-spread) of tilt and pan and U(+-roll_spread) of roll. Prints the mean
-// absolute error and bias per axis.
+// What the geometric refinement (refine/) does with no model. Per station the median
+// background, then
+// - per frame (the random protocol's view): each frame refined alone from the true extrinsic
+//   and from it decalibrated by U(+-spread) of tilt and pan and U(+-roll_spread) of roll;
+// - `station` (calibrate's view): 400 frames spread over the station refined at once, from
+//   `decalibrations` decalibrations drawn from the paper's range (U(+-10) tilt and pan, U(+-5)
+//   roll).
+// Prints the mean absolute error and bias per axis.
 //
 //   radcam_bench_refine DATASET [frames=400] [spread_deg=1] [roll_spread_deg=5]
 //                       [foreground_threshold] [truncation_px]
+//   radcam_bench_refine DATASET station [decalibrations=10]
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <map>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "radcam/core/dataset.h"
@@ -41,6 +47,58 @@ TiltPanRoll ErrorOf(const Eigen::Isometry3d& H, const Eigen::Isometry3d& truth) 
   return TiltPanRollFromRotation(H.linear() * truth.linear().transpose());
 }
 
+cv::Mat BackgroundOf(const Dataset& d, const std::vector<const FrameEntry*>& frames,
+                     const refine::RefineOptions& o) {
+  std::vector<cv::Mat> images;
+  const std::size_t n = std::min<std::size_t>(o.background_frames, frames.size());
+  for (std::size_t k = 0; k < n; ++k) images.push_back(d.ReadImage(*frames[k * frames.size() / n]));
+  return refine::MedianBackground(images);
+}
+
+int Station(const Dataset& d, const std::map<int, std::vector<const FrameEntry*>>& by_rig,
+            int decalibrations) {
+  const refine::RefineOptions o;
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1, 1);
+  Tally start, refined;
+  for (const auto& [id, rig_frames] : by_rig) {
+    const RigRecord& rig = d.rig(id);
+    const Eigen::Isometry3d H = ToRigidTransform(rig.T_camera_radar, "T_camera_radar");
+    const cv::Mat background = BackgroundOf(d, rig_frames, o);
+    std::vector<refine::LowerEdgeDistance> edges;
+    std::vector<std::vector<Eigen::Vector3d>> points;
+    const std::size_t n = std::min<std::size_t>(400, rig_frames.size());
+    edges.reserve(n);
+    for (std::size_t k = 0; k < n; ++k) {
+      const FrameEntry& f = *rig_frames[k * rig_frames.size() / n];
+      edges.emplace_back(d.ReadImage(f), background, o);
+      points.emplace_back();
+      for (const RadarRecord& r : d.ReadRadar(f)) points.back().push_back(r.position_m);
+    }
+    std::vector<refine::RefineFrame> frames;
+    for (std::size_t k = 0; k < n; ++k) frames.push_back({&edges[k], &points[k]});
+    for (int k = 0; k < decalibrations; ++k) {
+      Decalibration dec;
+      dec.angles = {10 * u(rng), 10 * u(rng), 5 * u(rng)};
+      const Eigen::Isometry3d H0 = Decalibrate(dec, H);
+      refine::RefineSummary summary;
+      const Eigen::Isometry3d R =
+          refine::RefineRotation(rig.camera.Model(), H0, frames, o, &summary);
+      const TiltPanRoll e = ErrorOf(R, H);
+      std::printf(
+          "rig %d, decalibration %+.2f %+.2f %+.2f: refined %+.3f %+.3f %+.3f deg, "
+          "%.2f -> %.2f px RMS, %d evaluations\n",
+          id, dec.angles.tilt_deg, dec.angles.pan_deg, dec.angles.roll_deg, e.tilt_deg, e.pan_deg,
+          e.roll_deg, summary.initial_rms_px, summary.final_rms_px, summary.evaluations);
+      start.Add(ErrorOf(H0, H));
+      refined.Add(e);
+    }
+  }
+  start.Print("start");
+  refined.Print("refined");
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -52,14 +110,16 @@ int main(int argc, char** argv) {
     return 2;
   }
   const Dataset d = Dataset::Open(argv[1]);
+  std::map<int, std::vector<const FrameEntry*>> by_rig;
+  for (const FrameEntry& f : d.frames()) by_rig[f.rig_id].push_back(&f);
+  if (argc > 2 && std::string(argv[2]) == "station")
+    return Station(d, by_rig, argc > 3 ? std::atoi(argv[3]) : 10);
   const int frames = argc > 2 ? std::atoi(argv[2]) : 400;
   const double spread = argc > 3 ? std::atof(argv[3]) : 1.0;
   const double roll_spread = argc > 4 ? std::atof(argv[4]) : 5.0;
   refine::RefineOptions o;
   if (argc > 5) o.foreground_threshold = std::atoi(argv[5]);
   if (argc > 6) o.truncation_px = std::atof(argv[6]);
-  std::map<int, std::vector<const FrameEntry*>> by_rig;
-  for (const FrameEntry& f : d.frames()) by_rig[f.rig_id].push_back(&f);
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> u(-1, 1);
   Tally start, from_truth, from_start;
@@ -67,11 +127,7 @@ int main(int argc, char** argv) {
     const RigRecord& rig = d.rig(id);
     const CameraModel camera = rig.camera.Model();
     const Eigen::Isometry3d H = ToRigidTransform(rig.T_camera_radar, "T_camera_radar");
-    std::vector<cv::Mat> images;
-    const int n = std::min<int>(o.background_frames, rig_frames.size());
-    for (int k = 0; k < n; ++k)
-      images.push_back(d.ReadImage(*rig_frames[k * rig_frames.size() / n]));
-    const cv::Mat background = refine::MedianBackground(images);
+    const cv::Mat background = BackgroundOf(d, rig_frames, o);
     const int per_rig = std::max<int>(1, frames / by_rig.size());
     for (int k = 0; k < per_rig && k < static_cast<int>(rig_frames.size()); ++k) {
       const FrameEntry& f = *rig_frames[k * rig_frames.size() / per_rig];
