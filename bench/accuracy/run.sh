@@ -26,7 +26,9 @@
 # refused by its fingerprint, so give each its own OUT). TRAIN_OPTIONS (training options for
 # `radcam train --set`, 'key=value' pairs separated by ';', e.g. 'camera_turn_deg=[3, 3, 2]').
 # RESTART_PAIRS (0: none; N > 0 adds each test set's random protocol with `--restart-pairs N`,
-# the cascade's estimate averaged with N opposite pairs of restarts, docs/training.md).
+# the cascade's estimate averaged with N opposite pairs of restarts, docs/training.md). REFINE
+# (0; 1 adds each test set's random protocol with `--refine`: the fine estimate refined against
+# the lower edges of the moving vehicles, docs/refine.md; its other stages are the plain row's).
 # T3 is a station of another kind than a9-gantry, which no training set contains: a 6-lane
 # motorway in an 800 m left-hand curve, a 16 mm lens on a lower gantry, a steeper view (9.5 deg).
 # The temporal protocol applies each decalibration to every test sample, so its stage numbers are
@@ -44,7 +46,7 @@ out="$(realpath -m "${2:-$default_out}")"
 FRAMES="${FRAMES:-$default_frames}" TEST_FRAMES="${TEST_FRAMES:-2600}" BUDGET_MIN="${BUDGET_MIN:-0}"
 EPOCHS="${EPOCHS:-100}" DECALS="${DECALS:-100}" THREADS="${THREADS:-0}" FREEZE="${FREEZE:-0}"
 FINE_STAGES="${FINE_STAGES:-1}"
-RESTART_PAIRS="${RESTART_PAIRS:-0}"
+RESTART_PAIRS="${RESTART_PAIRS:-0}" REFINE="${REFINE:-0}"
 last=fine  # the last stage's weights: the model is finished when they are there
 [ "$FINE_STAGES" -gt 1 ] && last="fine$FINE_STAGES"
 small=(--set sampling.image_width_px=240 --set sampling.image_height_px=150)
@@ -105,6 +107,7 @@ fi
 rows=()
 protocols=(random temporal)
 [ "$RESTART_PAIRS" -gt 0 ] && protocols+=(restarts)
+[ "$REFINE" -gt 0 ] && protocols+=(refined)
 for set in T1 T2 T3; do
   for protocol in "${protocols[@]}"; do
     report="$out/reports/$set-$protocol"
@@ -115,6 +118,10 @@ for set in T1 T2 T3; do
       report="$out/reports/$set-random-restarts$RESTART_PAIRS"
       label="$set random, restart pairs: $RESTART_PAIRS"
       protocol=random extra=(--restart-pairs "$RESTART_PAIRS")
+    elif [ "$protocol" = refined ]; then
+      report="$out/reports/$set-random-refined"
+      label="$set random, refined"
+      protocol=random extra=(--refine)
     fi
     rows+=(--report "$label=$report")
     # A report newer than the model is this model's: skip it when resuming (delete it to evaluate again).
@@ -132,6 +139,7 @@ done
   [ -n "${TRAIN_SET:-}" ] && printf ', with %s' "$TRAIN_SET"
   [ -n "${TRAIN_OPTIONS:-}" ] && printf '; training options %s' "$TRAIN_OPTIONS"
   [ "$RESTART_PAIRS" -gt 0 ] && printf '; restart pairs: %s in the rows that say so' "$RESTART_PAIRS"
+  [ "$REFINE" -gt 0 ] && printf '; the refined rows add the geometric refinement (--refine)'
   printf '. Training frames %s, test frames %s each, at most %s epochs and %s min ' \
     "$FRAMES" "$TEST_FRAMES" "$EPOCHS" "$BUDGET_MIN"
   printf '(0: no budget) per stage, %s fine stage(s), the RGB stream frozen after %s epochs of ' \

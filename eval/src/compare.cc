@@ -1,8 +1,10 @@
 #include "radcam/eval/compare.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -23,6 +25,7 @@ struct Digest {
   std::string protocol, dataset, model;
   long samples = 0;
   Axes initial, coarse, fine;
+  std::optional<Axes> refined;                   // radcam eval --refine
   std::vector<std::pair<int, double>> temporal;  // window -> fine total, degrees
 };
 
@@ -62,6 +65,8 @@ Digest Read(const fs::path& folder) {
   d.initial = ReadAxes(Field(stages, "initial", w + ": stages"), w + ": stages.initial");
   d.coarse = ReadAxes(Field(stages, "coarse", w + ": stages"), w + ": stages.coarse");
   d.fine = ReadAxes(Field(stages, "fine", w + ": stages"), w + ": stages.fine");
+  if (stages.contains("refined"))
+    d.refined = ReadAxes(stages.at("refined"), w + ": stages.refined");
   if (j.contains("temporal")) {
     for (const json& t : j.at("temporal")) {
       d.temporal.emplace_back(
@@ -99,14 +104,19 @@ std::string CompareReports(const std::vector<ReportRow>& rows, const CompareOpti
      << "Mean absolute error per sample (random protocol) or per decalibration (static, "
         "temporal), degrees, as tilt / pan / roll / **total**. \"fine / initial\" is the fine "
         "stage's total error as a share of the initial one.\n\n"
-     << "| report | protocol | samples | initial | coarse | fine | fine / initial |\n"
-     << "|---|---|---|---|---|---|---|\n";
+     << "| report | protocol | samples | initial | coarse | fine | fine / initial |";
+  const bool refined = std::any_of(digests.begin(), digests.end(),
+                                   [](const Digest& d) { return d.refined.has_value(); });
+  md << (refined ? " refined |\n|---|---|---|---|---|---|---|---|\n"
+                 : "\n|---|---|---|---|---|---|---|\n");
   for (std::size_t i = 0; i < rows.size(); ++i) {
     const Digest& d = digests[i];
     const double share = d.initial.total > 0 ? d.fine.total / d.initial.total : 0;
     md << "| [" << rows[i].label << "](" << link(rows[i].folder, "report.md") << ") | "
        << d.protocol << " | " << d.samples << " | " << Triple(d.initial) << " | "
-       << Triple(d.coarse) << " | " << Triple(d.fine) << " | " << Fixed(100 * share, 0) << " % |\n";
+       << Triple(d.coarse) << " | " << Triple(d.fine) << " | " << Fixed(100 * share, 0) << " % |";
+    if (refined) md << " " << (d.refined ? Triple(*d.refined) : std::string("—")) << " |";
+    md << "\n";
   }
   md << "\nThe paper (T1, random): initial 4.45 / 4.95 / 2.52 / 7.90, coarse 0.46 / 0.81 / 2.43 / "
         "2.78, fine 0.21 / 0.32 / 1.32 / 1.45; T2 (unseen gantry), fine 0.36 / 1.88 / 2.83; "

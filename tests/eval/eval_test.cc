@@ -231,6 +231,11 @@ TEST_F(EvalTest, RefinementAddsAStageBesideTheCascade) {
             std::string::npos);
   const fs::path plain_out = dir_ / "plain";
   WriteReport(plain, plain_out.string());
+  // The table over reports gets a refined column, "—" where a report has none.
+  const std::string table =
+      CompareReports({{"with", out.string()}, {"without", plain_out.string()}}, CompareOptions{});
+  EXPECT_NE(table.find("| fine / initial | refined |"), std::string::npos) << table;
+  EXPECT_NE(table.find("% | — |"), std::string::npos) << table;
   EXPECT_EQ(ReadWholeFile((plain_out / "samples.csv").string()).find("refined"), std::string::npos);
 
   o.protocol = Protocol::kStatic;
