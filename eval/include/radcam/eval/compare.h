@@ -22,8 +22,8 @@ struct CompareOptions {
 
 // Markdown: one row per report with its protocol, samples and the mean absolute errors of the
 // initial, coarse and fine stages in degrees, the fine stage's total as a share of the initial,
-// the refined stage where any report has one (radcam eval --refine), and links to each report. Throws radcam::Error naming the file when a report.json is missing,
-// unparsable or lacks a field.
+// the refined stage where any report has one (radcam eval --refine), and links to each report.
+// Throws radcam::Error naming the file when a report.json is missing, unparsable or lacks a field.
 std::string CompareReports(const std::vector<ReportRow>& rows, const CompareOptions& options);
 
 }  // namespace radcam::eval
