@@ -242,16 +242,22 @@ void ParallelFor(std::size_t n, int threads, const std::function<void(std::size_
   for (std::thread& t : pool) t.join();
 }
 
-// The cascade's fine estimate of each sample (frame index, extrinsic), refined in its frame.
+// The cascade's fine estimate of each sample (frame index, extrinsic), refined in its frame;
+// *rms (if given) gets each one's final RMS distance to the lower edges, pixels.
 std::vector<Eigen::Isometry3d> Refine(
     const std::vector<Frame>& frames, const std::vector<refine::LowerEdgeDistance>& edges,
-    const std::vector<std::pair<std::size_t, Eigen::Isometry3d>>& fine, const EvalOptions& o) {
+    const std::vector<std::pair<std::size_t, Eigen::Isometry3d>>& fine, const EvalOptions& o,
+    std::vector<double>* rms = nullptr) {
   std::vector<Eigen::Isometry3d> out(fine.size());
+  std::vector<double> final_rms(fine.size());
   ParallelFor(fine.size(), o.threads, [&](std::size_t i) {
     const Frame& f = frames[fine[i].first];
+    refine::RefineSummary summary;
     out[i] = refine::RefineRotation(f.camera, fine[i].second, {{&edges[fine[i].first], &f.points}},
-                                    o.refine_options);
+                                    o.refine_options, &summary);
+    final_rms[i] = summary.final_rms_px;
   });
+  if (rms) *rms = std::move(final_rms);
   return out;
 }
 
@@ -279,7 +285,7 @@ void RunRandom(const train::CascadeModel& model, const std::vector<Frame>& frame
     std::vector<std::pair<std::size_t, Eigen::Isometry3d>> fine;
     for (std::size_t i = 0; i < used.size(); ++i)
       fine.emplace_back(used[i] - frames.data(), estimates[i].H_fine);
-    refined = Refine(frames, edges, fine, o);
+    refined = Refine(frames, edges, fine, o, &rep->sample_refine_rms_px);
   }
   auto record = [&](EvalStage stage, const Eigen::Matrix3d& est, const Eigen::Matrix3d& truth) {
     rep->errors[stage].push_back(RotationErrorDeg(est, truth));
@@ -872,7 +878,8 @@ void WriteTables(const Report& rep, const fs::path& dir) {
         "frame,rig,detections,initial_tilt_deg,initial_pan_deg,initial_roll_deg,coarse_tilt_deg,"
         "coarse_pan_deg,coarse_roll_deg,fine_tilt_deg,fine_pan_deg,fine_roll_deg,"
         "fine_total_deg,trusted";
-    csv += rep.refined ? ",refined_tilt_deg,refined_pan_deg,refined_roll_deg\n" : "\n";
+    csv +=
+        rep.refined ? ",refined_tilt_deg,refined_pan_deg,refined_roll_deg,refined_rms_px\n" : "\n";
     for (std::size_t i = 0; i < rep.sample_frames.size(); ++i) {
       csv += rep.sample_frames[i] + "," + std::to_string(rep.sample_rigs[i]) + "," +
              std::to_string(rep.sample_detections[i]);
@@ -887,7 +894,8 @@ void WriteTables(const Report& rep, const fs::path& dir) {
       csv += line;
       if (rep.refined) {
         const TiltPanRoll& e = rep.signed_errors[S::kRefined][i];
-        std::snprintf(line, sizeof(line), ",%.4f,%.4f,%.4f", e.tilt_deg, e.pan_deg, e.roll_deg);
+        std::snprintf(line, sizeof(line), ",%.4f,%.4f,%.4f,%.3f", e.tilt_deg, e.pan_deg, e.roll_deg,
+                      rep.sample_refine_rms_px[i]);
         csv += line;
       }
       csv += "\n";

@@ -127,6 +127,9 @@ struct Report {
   // Random protocol: the detections in the image at each sample's initial extrinsic (what the
   // network's radar input holds), aligned with `errors`.
   std::vector<int> sample_detections;
+  // Random protocol with the refinement: each sample's RMS distance of its detections to the
+  // lower edges after it, pixels (near refine_options.truncation_px: it found no edges).
+  std::vector<double> sample_refine_rms_px;
   // Random protocol, 25 samples or more: the fine errors of each fifth of the samples by
   // detections (fewest first; samples of one count share a bin), and the least-squares line of
   // the fine signed error on the count (degrees per detection; Pearson's r). A model whose
