@@ -110,8 +110,9 @@ std::string CalibrationLines(const std::string& path) {
   if (!in) throw Error(path + ": cannot read the calibration just written");
   std::string line, out;
   while (std::getline(in, line)) {
-    for (const char* key : {"correction_", "frames_used", "spread_", "standard_error_",
-                            "frames_outside_", "trusted", "# not trusted", "error_"}) {
+    for (const char* key :
+         {"correction_", "frames_used", "spread_", "standard_error_", "frames_outside_", "trusted",
+          "# not trusted", "refinement_", "refine_", "error_"}) {
       if (line.rfind(key, 0) == 0) {
         out += line + "\n";
         break;
@@ -216,6 +217,12 @@ void AddCalibrateStep(const Layout& l, std::vector<Step>* steps) {
                       fs::create_directories(out / "calibrate");
                       WriteDecalibratedExtrinsic(t1, initial);
                     }});
+  // The same, with the geometric refinement after the cascade (docs/refine.md).
+  steps->push_back(
+      {"calibrate T1's station again, refined against the moving vehicles",
+       {"calibrate", "--data", t1, "--model", l.model, "--extrinsic", initial, "--refine", "--out",
+        (l.out / "calibrate" / "T1-refined.yaml").string(), "--threads", l.threads, "--force"},
+       nullptr});
 }
 
 // Runs the steps in order, each in a child process; their wall times, seconds.
@@ -248,6 +255,11 @@ std::string Index(const Plan& p, const Layout& l, const std::vector<eval::Report
           "estimates and whether calibrate trusts the result: "
           "[calibrate/T1-corrected.yaml](calibrate/T1-corrected.yaml):\n\n```\n"
        << CalibrationLines((l.out / "calibrate" / "T1-corrected.yaml").string()) << "```\n"
+       << "\nThe same with `--refine`: the cascade's correction refined over the station's "
+          "frames against the lower edges of its moving vehicles (`docs/refine.md` in the "
+          "source tree): "
+          "[calibrate/T1-refined.yaml](calibrate/T1-refined.yaml):\n\n```\n"
+       << CalibrationLines((l.out / "calibrate" / "T1-refined.yaml").string()) << "```\n"
        << "\n## Training\n\n[Learning curves](model/learning_curves.png), "
           "[training config](model/train.yaml), logs per stage in `model/coarse/log.csv` and "
           "`model/fine/log.csv`.\n\n![Learning curves](model/learning_curves.png)\n"

@@ -31,6 +31,9 @@ done
 grep -qE '^error_corrected_deg: \{tilt: [0-9.e+-]+, pan: ' "$dir/demo/calibrate/T1-corrected.yaml" ||
   fail "the calibration has no error against the truth"
 grep -qE '^trusted: (true|false)' "$index" || fail "the index does not say whether calibrate trusts its result"
+grep -qE '^refinement_tilt_pan_roll_deg: \[' "$dir/demo/calibrate/T1-refined.yaml" ||
+  fail "the refined calibration does not say what the refinement turned"
+grep -qE '^refine_rms_px: \[' "$index" || fail "the index does not show the refined calibration"
 grep -qE '^\| train the cascade' "$index" || fail "the first run's index lists no training step"
 grep -q '^\[demo 1/' "$dir/log1" || fail "no step progress printed"
 
