@@ -242,18 +242,22 @@ void ParallelFor(std::size_t n, int threads, const std::function<void(std::size_
   for (std::thread& t : pool) t.join();
 }
 
-// The cascade's fine estimate of each sample (frame index, extrinsic), refined in its frame;
-// *rms (if given) gets each one's final RMS distance to the lower edges, pixels.
-std::vector<Eigen::Isometry3d> Refine(
-    const std::vector<Frame>& frames, const std::vector<refine::LowerEdgeDistance>& edges,
-    const std::vector<std::pair<std::size_t, Eigen::Isometry3d>>& fine, const EvalOptions& o,
-    std::vector<double>* rms = nullptr) {
-  std::vector<Eigen::Isometry3d> out(fine.size());
-  std::vector<double> final_rms(fine.size());
-  ParallelFor(fine.size(), o.threads, [&](std::size_t i) {
-    const Frame& f = frames[fine[i].first];
+// The cascade's fine estimate of each sample (`used`: the samples' frames, elements of
+// `frames`), refined in its frame; empty when the refinement is off (no edges). *rms (if given)
+// gets each one's final RMS distance to the lower edges, pixels.
+std::vector<Eigen::Isometry3d> Refine(const std::vector<Frame>& frames,
+                                      const std::vector<refine::LowerEdgeDistance>& edges,
+                                      const std::vector<const Frame*>& used,
+                                      const std::vector<train::CascadeModel::Estimate>& estimates,
+                                      const EvalOptions& o, std::vector<double>* rms = nullptr) {
+  if (edges.empty()) return {};
+  std::vector<Eigen::Isometry3d> out(used.size());
+  std::vector<double> final_rms(used.size());
+  ParallelFor(used.size(), o.threads, [&](std::size_t i) {
+    const Frame& f = *used[i];
     refine::RefineSummary summary;
-    out[i] = refine::RefineRotation(f.camera, fine[i].second, {{&edges[fine[i].first], &f.points}},
+    out[i] = refine::RefineRotation(f.camera, estimates[i].H_fine,
+                                    {{&edges[used[i] - frames.data()], &f.points}},
                                     o.refine_options, &summary);
     final_rms[i] = summary.final_rms_px;
   });
@@ -280,13 +284,8 @@ void RunRandom(const train::CascadeModel& model, const std::vector<Frame>& frame
     inputs.push_back(InputOf(f, Decalibrate(s->decalibration, f.H), seed));
   }
   const auto estimates = model.RunBatch(inputs);
-  std::vector<Eigen::Isometry3d> refined;
-  if (!edges.empty()) {
-    std::vector<std::pair<std::size_t, Eigen::Isometry3d>> fine;
-    for (std::size_t i = 0; i < used.size(); ++i)
-      fine.emplace_back(used[i] - frames.data(), estimates[i].H_fine);
-    refined = Refine(frames, edges, fine, o, &rep->sample_refine_rms_px);
-  }
+  const std::vector<Eigen::Isometry3d> refined =
+      Refine(frames, edges, used, estimates, o, &rep->sample_refine_rms_px);
   auto record = [&](EvalStage stage, const Eigen::Matrix3d& est, const Eigen::Matrix3d& truth) {
     rep->errors[stage].push_back(RotationErrorDeg(est, truth));
     rep->signed_errors[stage].push_back(Signed(est, truth));
@@ -356,13 +355,7 @@ void RunStatic(const train::CascadeModel& model, const std::vector<Frame>& frame
       inputs.push_back(InputOf(f, H_init, Rng::DeriveSeed(restart_seeds, i)));
     }
     const auto estimates = model.RunBatch(inputs);
-    std::vector<Eigen::Isometry3d> refined;
-    if (!edges.empty()) {
-      std::vector<std::pair<std::size_t, Eigen::Isometry3d>> fine;
-      for (std::size_t i = 0; i < used.size(); ++i)
-        fine.emplace_back(used[i] - frames.data(), estimates[i].H_fine);
-      refined = Refine(frames, edges, fine, o);
-    }
+    const std::vector<Eigen::Isometry3d> refined = Refine(frames, edges, used, estimates, o);
     for (std::size_t i = 0; i < used.size(); ++i) {
       const Frame& f = *used[i];
       const Eigen::Isometry3d& H_init = inputs[i].H_init;
