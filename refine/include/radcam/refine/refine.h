@@ -97,8 +97,9 @@ struct RefineSummary {
   int evaluations = 0;  // of the cost
 };
 
-// Turns H (T_camera_radar; its translation is kept) on the camera side to minimise the summed
-// squared truncated distances of the lowered detections of all `frames` to their lower edges.
+// Turns H (T_camera_radar) on the camera side, as the cascade's corrections and the paper's
+// decalibrations do (R H: its translation turns with it), to minimise the summed squared
+// truncated distances of the lowered detections of all `frames` to their lower edges.
 // `camera` describes the frames' images as stored. Throws radcam::Error for invalid options.
 Eigen::Isometry3d RefineRotation(const CameraModel& camera, const Eigen::Isometry3d& H,
                                  const std::vector<RefineFrame>& frames,
