@@ -212,21 +212,23 @@ std::vector<refine::LowerEdgeDistance> LowerEdgesOf(const std::vector<Frame>& fr
   if (!o.refine) return edges;
   std::string why;
   if (!o.refine_options.IsValid(&why)) throw Error(why);
-  std::map<int, std::vector<const Frame*>> by_rig;
-  for (const Frame& f : frames) by_rig[f.rig].push_back(&f);
+  std::map<int, std::vector<std::size_t>> by_rig;  // frame indices
+  for (std::size_t i = 0; i < frames.size(); ++i) by_rig[frames[i].rig].push_back(i);
   std::map<int, cv::Mat> background;
   for (const auto& [rig, of_rig] : by_rig) {
     const std::size_t n = std::min<std::size_t>(o.refine_options.background_frames, of_rig.size());
     std::vector<cv::Mat> images;
-    for (std::size_t k = 0; k < n; ++k) images.push_back(of_rig[k * of_rig.size() / n]->image);
+    for (std::size_t k = 0; k < n; ++k)
+      images.push_back(frames[of_rig[k * of_rig.size() / n]].image);
     background[rig] = refine::MedianBackground(images);
   }
   edges.reserve(frames.size());
   for (const Frame& f : frames) edges.emplace_back(f.image, background[f.rig], o.refine_options);
-  std::map<int, std::vector<const refine::LowerEdgeDistance*>> of_rig;
-  for (std::size_t i = 0; i < frames.size(); ++i) of_rig[frames[i].rig].push_back(&edges[i]);
-  for (const auto& [rig, e] : of_rig)
+  for (const auto& [rig, of_rig] : by_rig) {
+    std::vector<const refine::LowerEdgeDistance*> e;
+    for (std::size_t i : of_rig) e.push_back(&edges[i]);
     refine::CheckFixedCamera(e, o.refine_options, data + ", rig " + std::to_string(rig));
+  }
   return edges;
 }
 
