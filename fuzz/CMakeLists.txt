@@ -43,3 +43,10 @@ foreach(name ${RADCAM_FUZZERS})
       ${PROJECT_SOURCE_DIR}/train/src/options.cc)
   endif()
 endforeach()
+
+# The planted-bug target of the script's own test (selftest_fuzzer.cc); no radcam code.
+if(RADCAM_FUZZ)
+  add_executable(radcam_fuzz_selftest selftest_fuzzer.cc)
+  target_compile_options(radcam_fuzz_selftest PRIVATE -fsanitize=fuzzer)
+  target_link_options(radcam_fuzz_selftest PRIVATE -fsanitize=fuzzer)
+endif()

@@ -530,81 +530,177 @@ Eigen::Isometry3d Pose(const nlohmann::json& r, const std::string& table) {
 
 }  // namespace
 
-std::vector<RadarRecord> ParseNuscenesRadarPcd(const std::string& bytes, const std::string& name,
-                                               bool devkit_filters) {
-  std::istringstream header(bytes);
-  std::string line;
+namespace {
+
+// One field of a PCD header: where it sits in a point's row and how to read it.
+struct PcdField {
+  std::size_t offset = 0;
+  int size = 0;   // bytes: 1, 2, 4 or 8
+  char type = 0;  // 'F' float, 'I' signed, 'U' unsigned
+};
+
+// The header's lines up to DATA, every count and size checked before the data is touched: a
+// crafted header must give an error, never an offset outside the file.
+struct PcdHeader {
   std::vector<std::string> fields;
-  std::vector<int> sizes;
-  std::vector<char> types;
-  long points = -1;
-  std::size_t data_at = 0;
-  while (std::getline(header, line)) {
+  std::map<std::string, PcdField> at;
+  std::size_t row_bytes = 0;
+  std::size_t points = 0;
+  std::size_t data_at = 0;  // byte offset of the first point
+};
+
+long long PcdInteger(const std::string& token, const std::string& name, const std::string& key,
+                     long long lo, long long hi) {
+  long long v = 0;
+  std::size_t used = 0;
+  try {
+    v = std::stoll(token, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != token.size() || v < lo || v > hi) {
+    throw Error(name + ": header field " + key + " has the value '" + token +
+                "' (expected a whole number in [" + std::to_string(lo) + ", " + std::to_string(hi) +
+                "])");
+  }
+  return v;
+}
+
+PcdHeader ParsePcdHeader(const std::string& bytes, const std::string& name) {
+  // Far above any radar sweep; it keeps every product below within size_t.
+  constexpr long long kMaxFields = 256, kMaxPoints = 100'000'000;
+  std::vector<std::string> fields, types;
+  std::vector<long long> sizes, counts;
+  long long points = -1, width = -1, height = -1;
+  std::size_t pos = 0;
+  bool data = false;
+  while (pos < bytes.size() && !data) {
+    std::size_t end = bytes.find('\n', pos);
+    const std::size_t next = end == std::string::npos ? bytes.size() : end + 1;
+    if (end == std::string::npos) end = bytes.size();
+    std::string line = bytes.substr(pos, end - pos);
+    pos = next;
     if (!line.empty() && line.back() == '\r') line.pop_back();
     std::istringstream in(line);
     std::string key;
     in >> key;
+    std::vector<std::string> values;
+    for (std::string v; in >> v;) values.push_back(v);
+    if (key.empty() || key[0] == '#') continue;
+    if (static_cast<long long>(values.size()) > kMaxFields)
+      throw Error(name + ": header field " + key + " has " + std::to_string(values.size()) +
+                  " values (at most " + std::to_string(kMaxFields) + ")");
     if (key == "FIELDS") {
-      for (std::string f; in >> f;) fields.push_back(f);
+      fields = values;
     } else if (key == "SIZE") {
-      for (int s; in >> s;) sizes.push_back(s);
+      sizes.clear();
+      for (const std::string& v : values) sizes.push_back(PcdInteger(v, name, key, 1, 8));
     } else if (key == "TYPE") {
-      for (char c; in >> c;) types.push_back(c);
-    } else if (key == "POINTS") {
-      in >> points;
+      types = values;
+    } else if (key == "COUNT") {
+      counts.clear();
+      for (const std::string& v : values) counts.push_back(PcdInteger(v, name, key, 1, 1));
+    } else if (key == "POINTS" || key == "WIDTH" || key == "HEIGHT") {
+      if (values.size() != 1)
+        throw Error(name + ": header field " + key + " needs one value, has " +
+                    std::to_string(values.size()));
+      (key == "POINTS"  ? points
+       : key == "WIDTH" ? width
+                        : height) = PcdInteger(values[0], name, key, 0, kMaxPoints);
     } else if (key == "DATA") {
-      std::string kind;
-      in >> kind;
-      if (kind != "binary") throw Error(name + ": DATA " + kind + " (expected binary)");
-      data_at = static_cast<std::size_t>(header.tellg());
-      break;
+      if (values.size() != 1 || values[0] != "binary")
+        throw Error(name + ": header field DATA is '" + (values.empty() ? "" : values[0]) +
+                    "' (expected binary)");
+      data = true;
     }
   }
-  if (data_at == 0 || points < 0 || fields.empty() || fields.size() != sizes.size() ||
-      fields.size() != types.size()) {
+  if (!data || points < 0 || fields.empty()) {
     throw Error(name + ": not a PCD v0.7 file with FIELDS, SIZE, TYPE, POINTS and DATA binary");
   }
-  std::size_t row = 0;
-  std::map<std::string, std::pair<std::size_t, int>> at;  // field -> (offset, size)
-  for (std::size_t i = 0; i < fields.size(); ++i) {
-    if (sizes[i] != 1 && sizes[i] != 2 && sizes[i] != 4)
-      throw Error(name + ": field " + fields[i] + " has size " + std::to_string(sizes[i]));
-    at[fields[i]] = {row, sizes[i] * (types[i] == 'F' ? 1 : -1)};
-    row += sizes[i];
+  if (sizes.size() != fields.size() || types.size() != fields.size() ||
+      (!counts.empty() && counts.size() != fields.size())) {
+    throw Error(name + ": header fields FIELDS, SIZE, TYPE" + (counts.empty() ? "" : ", COUNT") +
+                " have " + std::to_string(fields.size()) + ", " + std::to_string(sizes.size()) +
+                ", " + std::to_string(types.size()) +
+                (counts.empty() ? "" : ", " + std::to_string(counts.size())) +
+                " values (they must agree)");
   }
+  if (width >= 0 && height >= 0 && width * height != points) {
+    throw Error(name + ": header fields WIDTH x HEIGHT = " + std::to_string(width) + " x " +
+                std::to_string(height) + " disagree with POINTS " + std::to_string(points));
+  }
+  PcdHeader h;
+  h.fields = fields;
+  for (std::size_t i = 0; i < fields.size(); ++i) {
+    const std::string& t = types[i];
+    const long long s = sizes[i];
+    const bool ok = (t == "F" && (s == 4 || s == 8)) ||
+                    ((t == "I" || t == "U") && (s == 1 || s == 2 || s == 4 || s == 8));
+    if (!ok) {
+      throw Error(name + ": field " + fields[i] + " has TYPE '" + t + "' and SIZE " +
+                  std::to_string(s) + " (expected F 4/8, I or U 1/2/4/8)");
+    }
+    if (!h.at.emplace(fields[i], PcdField{h.row_bytes, static_cast<int>(s), t[0]}).second)
+      throw Error(name + ": header field FIELDS names " + fields[i] + " twice");
+    h.row_bytes += static_cast<std::size_t>(s);
+  }
+  h.points = static_cast<std::size_t>(points);
+  h.data_at = pos;
+  const std::size_t have = bytes.size() - h.data_at;
+  if (h.points > have / h.row_bytes) {
+    throw Error(name + ": header field POINTS " + std::to_string(points) + " needs " +
+                std::to_string(h.points) + " x " + std::to_string(h.row_bytes) +
+                " bytes of data, the file has " + std::to_string(have));
+  }
+  return h;
+}
+
+double PcdValue(const std::string& bytes, const PcdHeader& h, std::size_t point,
+                const PcdField& f) {
+  const char* src = bytes.data() + h.data_at + point * h.row_bytes + f.offset;
+  auto read = [src](auto v) {
+    std::memcpy(&v, src, sizeof(v));
+    return static_cast<double>(v);
+  };
+  if (f.type == 'F') return f.size == 4 ? read(float{}) : read(double{});
+  if (f.type == 'I') {
+    switch (f.size) {
+      case 1:
+        return read(std::int8_t{});
+      case 2:
+        return read(std::int16_t{});
+      case 4:
+        return read(std::int32_t{});
+      default:
+        return read(std::int64_t{});
+    }
+  }
+  switch (f.size) {
+    case 1:
+      return read(std::uint8_t{});
+    case 2:
+      return read(std::uint16_t{});
+    case 4:
+      return read(std::uint32_t{});
+    default:
+      return read(std::uint64_t{});
+  }
+}
+
+}  // namespace
+
+std::vector<RadarRecord> ParseNuscenesRadarPcd(const std::string& bytes, const std::string& name,
+                                               bool devkit_filters) {
+  const PcdHeader h = ParsePcdHeader(bytes, name);
   for (const char* f :
        {"x", "y", "z", "rcs", "vx_comp", "vy_comp", "dyn_prop", "ambig_state", "invalid_state"}) {
-    if (!at.count(f)) throw Error(name + ": no field " + f + " (not a nuScenes radar PCD)");
+    if (!h.at.count(f)) throw Error(name + ": no field " + f + " (not a nuScenes radar PCD)");
   }
-  if (bytes.size() < data_at + row * points) {
-    throw Error(name + ": " + std::to_string(points) + " points need " +
-                std::to_string(row * points) + " bytes of data, the file has " +
-                std::to_string(bytes.size() - data_at));
-  }
-  auto value = [&](std::size_t p, const std::string& f) -> double {
-    const auto [offset, size] = at.at(f);
-    const char* src = bytes.data() + data_at + p * row + offset;
-    if (size == 4) {
-      float v;
-      std::memcpy(&v, src, 4);
-      return v;
-    }
-    if (size == -4) {
-      std::int32_t v;
-      std::memcpy(&v, src, 4);
-      return v;
-    }
-    if (size == -2) {
-      std::int16_t v;
-      std::memcpy(&v, src, 2);
-      return v;
-    }
-    return static_cast<std::int8_t>(*src);
-  };
+  auto value = [&](std::size_t p, const char* f) { return PcdValue(bytes, h, p, h.at.at(f)); };
   std::vector<RadarRecord> out;
   // The devkit's convention: a NaN in the first point marks an empty sweep.
-  if (points > 0 && std::isnan(value(0, "x"))) return out;
-  for (long p = 0; p < points; ++p) {
+  if (h.points > 0 && std::isnan(value(0, "x"))) return out;
+  for (std::size_t p = 0; p < h.points; ++p) {
     if (devkit_filters) {
       const double invalid = value(p, "invalid_state"), dyn = value(p, "dyn_prop"),
                    ambig = value(p, "ambig_state");

@@ -177,5 +177,61 @@ TEST_F(NuscenesImportTest, FiltersScenesAndErrorsAreNamed) {
   EXPECT_THROW(ParseNuscenesRadarPcd("VERSION 0.7\nDATA ascii\n", "x.pcd", true), Error);
 }
 
+// A header of the nine fields the reader needs, one byte each, then `data`.
+std::string TinyPcd(const std::string& sizes, const std::string& types, const std::string& points,
+                    const std::string& extra, const std::string& data_line, std::size_t bytes) {
+  return "VERSION 0.7\nFIELDS x y z rcs vx_comp vy_comp dyn_prop ambig_state invalid_state\nSIZE " +
+         sizes + "\nTYPE " + types + "\n" + extra + "POINTS " + points + "\n" + data_line +
+         std::string(bytes, '\0');
+}
+
+// Each crafted header of fuzz/corpus/nuscenes_pcd/regress-*: the old reader formed a pointer
+// outside the file (DATA at the end of the file: offset -1; POINTS x row wrapping around) or read
+// fields at the wrong offsets; each must now be an error naming the file and the field.
+GTEST_TEST(NuscenesPcd, CraftedHeadersAreNamedErrors) {
+  const std::string ones = "1 1 1 1 1 1 1 1 1", ints = "I I I I I I I I I";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {TinyPcd(ones, ints, "1", "", "DATA binary", 0), "POINTS 1 needs"},
+      {TinyPcd(ones, ints, "2049638230412172401", "", "DATA binary\n", 32), "POINTS"},
+      {TinyPcd(ones, ints, "4", "", "DATA binary\n", 35), "POINTS 4 needs 4 x 9 bytes"},
+      {TinyPcd("2 1 1 1 1 1 1 1 1", "F I I I I I I I I", "1", "", "DATA binary\n", 10),
+       "field x has TYPE 'F' and SIZE 2"},
+      {TinyPcd(ones, ints, "1", "COUNT 2 1 1 1 1 1 1 1 1\n", "DATA binary\n", 10), "COUNT"},
+      {TinyPcd(ones, ints, "1", "WIDTH 3\nHEIGHT 1\n", "DATA binary\n", 27), "WIDTH x HEIGHT"},
+      {TinyPcd(ones, ints, "-1", "", "DATA binary\n", 9), "POINTS has the value '-1'"},
+      {TinyPcd("1 1 1 1 1 1 1 1 16", ints, "1", "", "DATA binary\n", 9), "SIZE has the value '16'"},
+      {TinyPcd(ones, ints, "1x", "", "DATA binary\n", 9), "POINTS has the value '1x'"},
+      {TinyPcd(ones, "I I I I I I I I Q", "1", "", "DATA binary\n", 9),
+       "field invalid_state has TYPE 'Q'"},
+  };
+  for (const auto& [bytes, expected] : cases) {
+    try {
+      ParseNuscenesRadarPcd(bytes, "crafted.pcd", false);
+      ADD_FAILURE() << "accepted a header wanting '" << expected << "'";
+    } catch (const Error& e) {
+      const std::string what = e.what();
+      EXPECT_EQ(what.rfind("crafted.pcd: ", 0), 0u) << what;
+      EXPECT_NE(what.find(expected), std::string::npos) << what;
+    }
+  }
+  // A well-formed header with the same fields reads exactly its points, unsigned and wider types
+  // at their own offsets.
+  std::string ok = TinyPcd("4 1 1 2 1 1 1 1 1", "F I I U I I I I I", "2", "", "DATA binary\n", 0);
+  for (int p = 0; p < 2; ++p) {
+    char row[13] = {};  // x 0-3, y 4, z 5, rcs 6-7, vx/vy_comp 8-9, dyn 10, ambig 11, inv 12
+    const float x = 10.0f + p;
+    std::memcpy(row, &x, 4);
+    row[4] = static_cast<char>(-3);
+    const std::uint16_t rcs = 40000;
+    std::memcpy(row + 6, &rcs, 2);
+    row[11] = 3;  // ambig_state
+    ok.append(row, 13);
+  }
+  const std::vector<RadarRecord> points = ParseNuscenesRadarPcd(ok, "ok.pcd", true);
+  ASSERT_EQ(points.size(), 2u);
+  EXPECT_EQ(points[1].position_m, Eigen::Vector3d(11, -3, 0));
+  EXPECT_EQ(points[1].rcs_dbsm, 40000);
+}
+
 }  // namespace
 }  // namespace radcam
