@@ -59,9 +59,13 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 if(NOT (train IN_LIST RADCAM_SKIP_ROOMS AND eval IN_LIST RADCAM_SKIP_ROOMS))
   find_package(Torch REQUIRED)
 endif()
-# The rooms, in dependency order (../shared/design/architecture.md). A room joins the build when
-# its CMakeLists.txt exists.
-foreach(room core radar_model refine render scenarios sim synth train eval)
+# The rooms, in dependency order (docs/architecture.md), and every folder of radcam's own code:
+# the one list that the build and every guardrail (clang-format, the function-size ratchet,
+# clang-tidy, Style.EveryCodeFolderIsListed) read. A room joins the build when its CMakeLists.txt
+# exists.
+set(RADCAM_ROOMS core radar_model refine render scenarios sim synth train eval)
+set(RADCAM_CODE_FOLDERS ${RADCAM_ROOMS} apps bench fuzz tests)
+foreach(room ${RADCAM_ROOMS})
   if(NOT room IN_LIST RADCAM_SKIP_ROOMS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${room}/CMakeLists.txt)
     add_subdirectory(${room})
   endif()

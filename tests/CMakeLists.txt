@@ -54,24 +54,23 @@ add_test(NAME Deps.BlasAlternativeIsOpenBlas
   COMMAND bash -c "blas=$(readlink -f \"$(ldconfig -p | awk '/libblas.so.3 /{print $NF; exit}')\"); echo \"libblas.so.3 -> $blas\"; [[ $blas == *openblas* ]]")
 
 # The code stays clang-formatted (.clang-format at the root).
-file(GLOB_RECURSE RADCAM_SOURCES CONFIGURE_DEPENDS
-  ${PROJECT_SOURCE_DIR}/core/*.cc ${PROJECT_SOURCE_DIR}/core/*.h
-  ${PROJECT_SOURCE_DIR}/radar_model/*.cc ${PROJECT_SOURCE_DIR}/radar_model/*.h
-  ${PROJECT_SOURCE_DIR}/render/*.cc ${PROJECT_SOURCE_DIR}/render/*.h
-  ${PROJECT_SOURCE_DIR}/sim/*.cc ${PROJECT_SOURCE_DIR}/sim/*.h
-  ${PROJECT_SOURCE_DIR}/scenarios/*.cc ${PROJECT_SOURCE_DIR}/scenarios/*.h
-  ${PROJECT_SOURCE_DIR}/synth/*.cc ${PROJECT_SOURCE_DIR}/synth/*.h
-  ${PROJECT_SOURCE_DIR}/train/*.cc ${PROJECT_SOURCE_DIR}/train/*.h
-  ${PROJECT_SOURCE_DIR}/eval/*.cc ${PROJECT_SOURCE_DIR}/eval/*.h
-  ${PROJECT_SOURCE_DIR}/apps/*.cc ${PROJECT_SOURCE_DIR}/apps/*.h
-  ${PROJECT_SOURCE_DIR}/bench/*.cc ${PROJECT_SOURCE_DIR}/tests/*.cc
-  ${PROJECT_SOURCE_DIR}/fuzz/*.cc ${PROJECT_SOURCE_DIR}/fuzz/*.h)
+set(RADCAM_SOURCE_GLOBS)
+foreach(folder ${RADCAM_CODE_FOLDERS})
+  list(APPEND RADCAM_SOURCE_GLOBS ${PROJECT_SOURCE_DIR}/${folder}/*.cc
+    ${PROJECT_SOURCE_DIR}/${folder}/*.h)
+endforeach()
+file(GLOB_RECURSE RADCAM_SOURCES CONFIGURE_DEPENDS ${RADCAM_SOURCE_GLOBS})
 # The function-size ratchet (tests/function_size.py): at most 150 lines and 7 parameters, except
 # the functions of tests/function_size_allowlist.txt, which may shrink but not grow.
 find_package(Python3 COMPONENTS Interpreter)
 if(Python3_Interpreter_FOUND)
   add_test(NAME Style.FunctionSize
-    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/function_size.py ${PROJECT_SOURCE_DIR})
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/function_size.py ${PROJECT_SOURCE_DIR}
+      --folders "${RADCAM_CODE_FOLDERS}")
+  # A folder of C++ sources that no list names would escape every guardrail.
+  add_test(NAME Style.EveryCodeFolderIsListed
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/code_folders_test.py
+      ${PROJECT_SOURCE_DIR} "${RADCAM_CODE_FOLDERS}")
   add_test(NAME Style.FunctionSizeFindsEveryKindOfDefinition
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/function_size_test.py
       ${CMAKE_CURRENT_SOURCE_DIR})
@@ -84,7 +83,7 @@ find_program(CLANG_TIDY clang-tidy)
 if(RADCAM_CLANG_TIDY AND Python3_Interpreter_FOUND AND CLANG_TIDY AND CMAKE_EXPORT_COMPILE_COMMANDS)
   add_test(NAME Style.ClangTidy
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/clang_tidy.py ${PROJECT_SOURCE_DIR}
-      ${PROJECT_BINARY_DIR} ${CLANG_TIDY})
+      ${PROJECT_BINARY_DIR} ${CLANG_TIDY} "${RADCAM_CODE_FOLDERS}")
   set_tests_properties(Style.ClangTidy PROPERTIES TIMEOUT 900 COST 25)
 endif()
 find_program(CLANG_FORMAT clang-format)
@@ -116,6 +115,16 @@ if(TARGET radcam)
   # tests started last would finish alone on one core. TIMEOUT guards a hang: on a fresh clone's
   # ctest the demo took 224 s beside the other tests, and more on a busier machine.
   set_tests_properties(Demo.QuickPlanWritesTheIndexAndResumes PROPERTIES TIMEOUT 600 COST 120)
+endif()
+
+# ./run fuzz itself (tests/fuzz/run_fuzz_test.sh): findings make it fail. Builds the planted-bug
+# target with clang in a scratch tree; skipped (77) without clang and libFuzzer (./run deps
+# --fuzz). Not in the sanitizer tree: it builds its own instrumented one.
+if(NOT RADCAM_SANITIZE)
+  add_test(NAME Fuzz.ScriptFailsOnFindings
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzz_test.sh ${PROJECT_SOURCE_DIR})
+  set_tests_properties(Fuzz.ScriptFailsOnFindings PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77
+    COST 30)
 endif()
 
 # Slurm for real (tests/deploy/slurm_test.sh): a single-node cluster on this machine runs

@@ -3,7 +3,7 @@
 in the rooms that do not parse libtorch's headers, two files at a time, and fails naming every
 warning with its file and line.
 
-  clang_tidy.py ROOT BUILD_DIR [CLANG_TIDY]
+  clang_tidy.py ROOT BUILD_DIR CLANG_TIDY "core;sim;..."   (the folders: RADCAM_CODE_FOLDERS)
 
 The compile commands are BUILD_DIR/compile_commands.json without GCC's precompiled-header flags
 (clang cannot read a GCC .gch). train/ and eval/, and the tests, are left out: parsing libtorch
@@ -17,12 +17,13 @@ import subprocess
 import sys
 import tempfile
 
-ROOMS = ["core", "sim", "render", "radar_model", "scenarios", "synth", "apps", "bench", "fuzz"]
 
 
 def main():
     root, build = os.path.realpath(sys.argv[1]), os.path.realpath(sys.argv[2])
     tidy = sys.argv[3] if len(sys.argv) > 3 else "clang-tidy"
+    # tests/ stays out: it parses gtest and, in train/ and eval/'s tests, libtorch.
+    rooms = [r for r in sys.argv[4].split(";") if r != "tests"] if len(sys.argv) > 4 else []
     with open(os.path.join(build, "compile_commands.json")) as f:
         db = json.load(f)
     files = []
@@ -31,7 +32,7 @@ def main():
         rel = os.path.relpath(entry["file"], root)
         room = rel.split(os.sep)[0]
         # A file compiled with libtorch's include paths may parse its headers (through train/'s).
-        if room in ROOMS and rel.endswith(".cc") and "torch" not in entry["command"]:
+        if room in rooms and rel.endswith(".cc") and "torch" not in entry["command"]:
             files.append(entry["file"])
     with tempfile.TemporaryDirectory() as tmp:
         with open(os.path.join(tmp, "compile_commands.json"), "w") as f:

@@ -3,7 +3,10 @@
 7 parameters, except the ones listed in function_size_allowlist.txt, which may shrink but not
 grow. Fails naming each offender with its file, line, length and parameters.
 
-  function_size.py ROOT [--write]      (--write rewrites the allowlist to today's offenders)
+  function_size.py ROOT [--folders "core;sim;..."] [--write]
+      --folders: the code folders to read (CMake passes RADCAM_CODE_FOLDERS, the one list of
+                 rooms every guardrail uses); without it every top-level folder but build*/out
+      --write:   rewrites the allowlist to today's offenders
 
 Reads clang-formatted code (Google style), .cc and .h files alike: a free definition starts at
 column 0 and its body ends at the next line that is exactly "}"; a member function defined in a
@@ -17,8 +20,6 @@ import sys
 
 MAX_LINES = 150
 MAX_PARAMS = 7
-ROOMS = ["core", "sim", "render", "radar_model", "scenarios", "synth", "train", "eval", "apps",
-         "bench", "fuzz"]
 NOT_FUNCTIONS = re.compile(r"^(namespace|class|struct|enum|union|extern|using|typedef|#|//)")
 
 
@@ -103,6 +104,11 @@ def functions(path):
 
 def main():
     root = sys.argv[1]
+    if "--folders" in sys.argv:
+        rooms = sys.argv[sys.argv.index("--folders") + 1].split(";")
+    else:
+        rooms = sorted(d for d in os.listdir(root) if os.path.isdir(os.path.join(root, d)) and
+                       not d.startswith((".", "build", "out")))
     allow_path = os.path.join(root, "tests", "function_size_allowlist.txt")
     allowed = {}
     if os.path.exists(allow_path):
@@ -111,7 +117,7 @@ def main():
             if len(entry) == 3:
                 allowed[entry[0]] = (int(entry[1]), int(entry[2]))
     offenders, problems = [], []
-    for room in ROOMS:
+    for room in rooms:
         for folder, _, files in os.walk(os.path.join(root, room)):
             for f in sorted(files):
                 if not f.endswith((".cc", ".h")):
