@@ -87,21 +87,31 @@ double Detection::AzimuthDeg() const {
 
 RadarModel::RadarModel(const RadarOptions& options, const Eigen::Isometry3d& T_world_radar,
                        std::vector<Segment2d> static_segments_world)
-    : options_(options) {
+    : options_(options), static_segments_world_(std::move(static_segments_world)) {
   std::string why;
   if (!options_.IsValid(&why)) throw Error(why);
-  // Checked and re-orthonormalised, so that rounding in a configured pose does not drift.
-  T_world_radar_ = ToRigidTransform(T_world_radar.matrix(), "T_world_radar");
-  T_radar_world_ = T_world_radar_.inverse(Eigen::Isometry);
   snr_offset_db_ = options_.detection_noise_sigma_db * NormalQuantile(options_.pd_at_max_range);
-
-  // Static segments, cut into pieces of at most 1 m; the pieces in view carry the clutter.
-  double total = 0;
-  for (std::size_t i = 0; i < static_segments_world.size(); ++i) {
-    const auto& [a, b] = static_segments_world[i];
+  for (std::size_t i = 0; i < static_segments_world_.size(); ++i) {
+    const auto& [a, b] = static_segments_world_[i];
     if (!a.allFinite() || !b.allFinite()) {
       throw Error("radar static segment " + std::to_string(i) + " is not finite");
     }
+  }
+  SetPose(T_world_radar);
+}
+
+void RadarModel::SetPose(const Eigen::Isometry3d& T_world_radar,
+                         const Eigen::Vector3d& velocity_world_mps) {
+  // Checked and re-orthonormalised, so that rounding in a configured pose does not drift.
+  T_world_radar_ = ToRigidTransform(T_world_radar.matrix(), "T_world_radar");
+  T_radar_world_ = T_world_radar_.inverse(Eigen::Isometry);
+  if (!velocity_world_mps.allFinite()) throw Error("radar velocity is not finite");
+  velocity_world_mps_ = velocity_world_mps;
+
+  // Static segments, cut into pieces of at most 1 m; the pieces in view carry the clutter.
+  static_pieces_.clear();
+  double total = 0;
+  for (const auto& [a, b] : static_segments_world_) {
     const int pieces = std::max(1, static_cast<int>(std::ceil((b - a).norm() / 1.0)));
     for (int k = 0; k < pieces; ++k) {
       const Eigen::Vector2d p = a + (b - a) * (static_cast<double>(k) / pieces);
@@ -152,6 +162,9 @@ double RadarModel::PlaneElevation(double range_m, double azimuth_rad, bool* reac
 
 Eigen::Vector3d RadarModel::PointFromPolar(double range_m, double azimuth_rad,
                                            double elevation_rad) const {
+  if (!options_.output_3d && options_.zero_z) {
+    return {range_m * std::cos(azimuth_rad), range_m * std::sin(azimuth_rad), 0.0};
+  }
   const double el = options_.output_3d ? elevation_rad : PlaneElevation(range_m, azimuth_rad);
   return range_m * Eigen::Vector3d(std::cos(el) * std::cos(azimuth_rad),
                                    std::cos(el) * std::sin(azimuth_rad), std::sin(el));
@@ -230,9 +243,13 @@ Detection RadarModel::MakeClutter(Rng& rng) const {
         r * Eigen::Vector3d(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
   }
   d.rcs_dbsm = rng.Normal(options_.clutter_rcs_mean_dbsm, options_.clutter_rcs_sigma_db);
-  d.radial_velocity_mps = rng.Normal(0.0, options_.clutter_radial_velocity_sigma_mps);
+  // Clutter is static (or slowly moving) in the world: a moving radar sees minus its own
+  // velocity along the line of sight, and its motion-compensated velocity only the noise.
+  const double own = rng.Normal(0.0, options_.clutter_radial_velocity_sigma_mps);
   const Eigen::Vector2d direction = d.position_m.head<2>().normalized();
-  d.velocity_mps = d.radial_velocity_mps * direction;
+  d.velocity_mps = own * direction;
+  const Eigen::Vector3d v_radar = T_radar_world_.linear() * velocity_world_mps_;
+  d.radial_velocity_mps = own - v_radar.dot(d.position_m.normalized());
   return d;
 }
 
@@ -241,11 +258,12 @@ namespace {
 // Where the radar is, as every phase of a scan uses it.
 struct ScanGeometry {
   Eigen::Isometry3d T_radar_world;
-  Eigen::Vector3d radar_world;   // the radar's position, world frame
-  Eigen::Vector2d radar_ground;  // its foot on the road plane
-  double radar_height = 0;       // metres above the road plane
-  double half_fov = 0;           // radians
-  double max_ground = 0;         // ground distance of the maximum range at reflection height
+  Eigen::Vector3d radar_world;                               // the radar's position, world frame
+  Eigen::Vector3d radar_velocity = Eigen::Vector3d::Zero();  // world frame, m/s
+  Eigen::Vector2d radar_ground;                              // its foot on the road plane
+  double radar_height = 0;                                   // metres above the road plane
+  double half_fov = 0;                                       // radians
+  double max_ground = 0;  // ground distance of the maximum range at reflection height
 };
 
 // Phase 1: the vehicles that can matter (their nearest point within the maximum range), with the
@@ -414,7 +432,9 @@ std::vector<Return> DrawReturns(const RadarModel& model, const ScanGeometry& g,
       if (range < o.min_range_m || range > o.max_range_m) continue;
       const double azimuth = std::atan2(p.y(), p.x());
       if (std::abs(azimuth) > g.half_fov) continue;
-      const double radial = velocity_world.dot((p_world - g.radar_world) / range);
+      // The range rate a moving radar measures: the target's velocity relative to its own.
+      const double radial =
+          (velocity_world - g.radar_velocity).dot((p_world - g.radar_world) / range);
       if (std::abs(radial) < o.min_radial_speed_mps) continue;
       const double rcs_dbsm = vehicle_rcs_dbsm + rng.Normal(0.0, o.rcs_fluctuation_sigma_db);
       const double rcs_m2 = std::pow(10.0, rcs_dbsm / 10.0);
@@ -481,6 +501,7 @@ std::vector<Detection> RadarModel::Scan(const WorldState& world, Rng& rng) const
   ScanGeometry g;
   g.T_radar_world = T_radar_world_;
   g.radar_world = T_world_radar_.translation();
+  g.radar_velocity = velocity_world_mps_;
   g.radar_ground = g.radar_world.head<2>();
   g.radar_height = g.radar_world.z();
   g.half_fov = 0.5 * o.azimuth_fov_deg * kDegToRad;

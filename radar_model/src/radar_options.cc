@@ -35,6 +35,10 @@ void RadarOptions::Validate(const Validator& v) const {
     return check(true, name, "finite", x, unit);
   };
 
+  if (output_3d && zero_z) {
+    v.Fail("zero_z", " is for a 2D radar: output_3d is true (measure the elevation, or drop it)");
+    return;
+  }
   if (!non_negative("min_range_m", min_range_m, "metres") ||
       !positive("max_range_m", max_range_m, "metres")) {
     return;

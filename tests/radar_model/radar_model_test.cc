@@ -496,6 +496,98 @@ GTEST_TEST(RadarModel, DetectionsCarryVelocityAndClassRcs) {
   }
 }
 
+// --- A radar on a moving vehicle -------------------------------------------------------------
+
+// A radar 0.5 m up on a car driving north-east at 20 m/s, yawed 10 degrees left of its heading:
+// a parked car (speed 0) anywhere in view has a range rate of minus the radar's velocity along
+// the line of sight, computed here from the reported position alone; its motion-compensated
+// velocity is zero. A car driving along with the radar at the same speed has range rate zero
+// and reports its own velocity. Static clutter, too, moves at minus the radar's speed.
+GTEST_TEST(RadarModel, MovingRadarSeesStaticThingsAtMinusItsOwnSpeed) {
+  RadarOptions o = FixedRcsOptions();
+  o.min_radial_speed_mps = 0;  // a car's radar reports static things
+  o.range_sigma_m = o.azimuth_sigma_deg = o.velocity_sigma_mps = o.radial_velocity_sigma_mps = 0;
+  o.azimuth_fov_deg = 100;
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.translation() = Eigen::Vector3d(100, 50, 0.5);
+  const double heading = 45 * kDeg;
+  T.linear() = Eigen::AngleAxisd(heading + 10 * kDeg, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const Eigen::Vector3d v_radar = 20 * Eigen::Vector3d(std::cos(heading), std::sin(heading), 0);
+  RadarModel model(o, LevelRadar());
+  model.SetPose(T, v_radar);
+  const Eigen::Matrix3d R_radar_world = T.linear().transpose();
+  Rng rng(3);
+  int parked = 0, along = 0;
+  for (int i = 0; i < 200; ++i) {
+    WorldState world;
+    const double r = 15 + 0.3 * i, az = (-40 + 0.4 * i) * kDeg + heading + 10 * kDeg;
+    Vehicle still = PointTarget(1, 100 + r * std::cos(az), 50 + r * std::sin(az));
+    still.speed_mps = 0;
+    Vehicle with =
+        PointTarget(2, 100 + (r + 3) * std::cos(az + 0.1), 50 + (r + 3) * std::sin(az + 0.1));
+    with.heading_deg = 45;
+    with.speed_mps = 20;
+    world.vehicles = {still, with};
+    for (const Detection& d : model.Scan(world, rng)) {
+      const Eigen::Vector3d los = d.position_m.normalized();  // radar frame
+      const double expected = -(R_radar_world * v_radar).dot(los);
+      if (d.vehicle_id == 1) {
+        ++parked;
+        EXPECT_NEAR(d.radial_velocity_mps, expected, 1e-6) << i;
+        EXPECT_NEAR(d.velocity_mps.norm(), 0.0, 1e-9) << i;
+      } else if (d.vehicle_id == 2) {
+        ++along;
+        EXPECT_NEAR(d.radial_velocity_mps, 0.0, 1e-6) << i;
+        EXPECT_NEAR(d.velocity_mps.norm(), 20.0, 1e-6) << i;
+      }
+    }
+  }
+  EXPECT_GT(parked, 150);
+  EXPECT_GT(along, 150);
+
+  o.clutter_mean_per_scan = 5;
+  o.clutter_radial_velocity_sigma_mps = 0;
+  RadarModel cluttered(o, T);
+  cluttered.SetPose(T, v_radar);
+  int clutter = 0;
+  for (int i = 0; i < 50; ++i) {
+    for (const Detection& d : cluttered.Scan(WorldState{}, rng)) {
+      ++clutter;
+      EXPECT_NEAR(d.radial_velocity_mps, -(R_radar_world * v_radar).dot(d.position_m.normalized()),
+                  1e-6);
+    }
+  }
+  EXPECT_GT(clutter, 150);
+}
+
+// nuScenes' radar stores no elevation: with zero_z every detection has z = 0 in the radar frame
+// and x, y from its range and azimuth; zero_z with a 3D radar is refused, naming the key.
+GTEST_TEST(RadarModel, ZeroZReportsTheDetectionsFlatInTheRadarFrame) {
+  RadarOptions o = FixedRcsOptions();
+  o.zero_z = true;
+  o.range_sigma_m = o.azimuth_sigma_deg = 0;
+  const RadarModel model(o, GantryRadar());
+  Rng rng(5);
+  const WorldState world = Highway(9, 40);
+  int n = 0;
+  for (const Detection& d : model.Scan(world, rng)) {
+    ++n;
+    EXPECT_EQ(d.position_m.z(), 0.0);
+    // The slant range of the reflection, kept as the distance in the plane.
+    const Vehicle* v = nullptr;
+    for (const Vehicle& w : world.vehicles) v = w.id == d.vehicle_id ? &w : v;
+    ASSERT_NE(v, nullptr);
+    const Eigen::Vector3d centre =
+        GantryRadar().inverse() * (v->centre_m + Eigen::Vector3d(0, 0, 0.5));
+    EXPECT_NEAR(d.position_m.norm(), centre.norm(), 0.5 * v->length_m + 2.0);
+  }
+  EXPECT_GT(n, 20);
+  o.output_3d = true;
+  std::string why;
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_NE(why.find("radar.zero_z"), std::string::npos) << why;
+}
+
 // --- Clutter ---------------------------------------------------------------------------------
 
 // Empty road, Poisson clutter: the mean count over 4000 scans has a standard error of

@@ -57,6 +57,13 @@ class RadarModel {
   // Number of scattering centres (candidate detections) of a vehicle of this length.
   int ScatteringCentres(double length_m) const;
 
+  // Moves the radar (a rig on a vehicle): its pose and its velocity in the world, m/s. Range
+  // rates are then relative to it; the reported vx, vy stay the targets' own (motion
+  // compensated, as nuScenes' vx_comp, vy_comp). Throws radcam::Error for a pose that is not
+  // rigid or a non-finite velocity.
+  void SetPose(const Eigen::Isometry3d& T_world_radar,
+               const Eigen::Vector3d& velocity_world_mps = Eigen::Vector3d::Zero());
+
   const RadarOptions& options() const { return options_; }
   const Eigen::Isometry3d& T_world_radar() const { return T_world_radar_; }
 
@@ -75,6 +82,8 @@ class RadarModel {
   Detection MakeClutter(Rng& rng) const;
 
   RadarOptions options_;
+  std::vector<Segment2d> static_segments_world_;
+  Eigen::Vector3d velocity_world_mps_ = Eigen::Vector3d::Zero();
   Eigen::Isometry3d T_world_radar_;
   Eigen::Isometry3d T_radar_world_;
   std::vector<Piece> static_pieces_;

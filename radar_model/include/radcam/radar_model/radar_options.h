@@ -49,6 +49,9 @@ struct RadarOptions {
   // the measured range and azimuth lying reflection_height_m above the road (world z = 0).
   // true: the elevation is measured too, with elevation_sigma_deg noise.
   bool output_3d = false;
+  // 2D only: report z = 0 in the radar frame (as nuScenes stores its ARS408 detections: x, y
+  // from range and azimuth) instead of the reflection plane's height.
+  bool zero_z = false;
   double reflection_height_m = 0.5;  // height of the scattering centres above the road, metres
 
   // --- Measurement noise (applied in polar coordinates) ---
@@ -122,6 +125,7 @@ struct RadarOptions {
     a->Visit("max_range_m", &max_range_m);
     a->Visit("azimuth_fov_deg", &azimuth_fov_deg);
     a->Visit("output_3d", &output_3d);
+    a->Visit("zero_z", &zero_z);
     a->Visit("reflection_height_m", &reflection_height_m);
     a->Visit("range_sigma_m", &range_sigma_m);
     a->Visit("azimuth_sigma_deg", &azimuth_sigma_deg);
