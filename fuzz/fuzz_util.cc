@@ -116,8 +116,8 @@ void WriteDatasetFixture(const std::string& folder) {
   truth.vehicles = {v};
   truth.detection_vehicle = {1000001, 0};
   const cv::Mat image(30, 48, CV_8UC3, cv::Scalar(10, 20, 30));
-  writer.WriteFrame({"000000", 90.0, 3, "", "", "", ""}, image, {r, r}, &truth);
-  writer.WriteFrame({"000001", 91.0, 3, "", "", "", ""}, image, {r, r}, &truth);
+  writer.WriteFrame({"000000", 90.0, 3, "", "", "", "", {}, {}}, image, {r, r}, &truth);
+  writer.WriteFrame({"000001", 91.0, 3, "", "", "", "", {}, {}}, image, {r, r}, &truth);
 }
 
 void FuzzDatasetFile(const std::string& relative, const std::string& bytes) {

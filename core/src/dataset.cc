@@ -4,10 +4,14 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <limits>
 #include <map>
+#include <sstream>
 
 #include <opencv2/imgcodecs.hpp>
 
@@ -24,6 +28,44 @@ namespace fs = std::filesystem;
 
 const std::vector<std::string> kFrameColumns = {"frame", "time_s", "rig",
                                                 "image", "radar",  "truth"};
+// A moving rig's frames.csv has these after kFrameColumns: 16 numbers each, row-major, spaces.
+const std::vector<std::string> kMovingRigColumns = {"T_camera_radar", "T_world_camera"};
+
+std::string MatrixText(const Eigen::Matrix4d& m) {
+  std::string out;
+  char buffer[32];
+  for (int r = 0; r < 4; ++r) {
+    for (int c = 0; c < 4; ++c) {
+      std::snprintf(buffer, sizeof(buffer), "%.17g", m(r, c));
+      out += (out.empty() ? "" : " ") + std::string(buffer);
+    }
+  }
+  return out;
+}
+
+// 16 numbers of a rigid transform, or an error naming where and which column.
+Eigen::Matrix4d ParseMatrixText(const std::string& text, const std::string& where,
+                                const std::string& column) {
+  std::istringstream in(text);
+  Eigen::Matrix4d m;
+  int n = 0;
+  for (std::string token; in >> token; ++n) {
+    if (n >= 16) break;
+    char* end = nullptr;
+    const double v = std::strtod(token.c_str(), &end);
+    if (end != token.c_str() + token.size() || !std::isfinite(v)) {
+      throw Error(where + ": " + column + " value " + std::to_string(n + 1) + " is '" + token +
+                  "', not a finite number");
+    }
+    m(n / 4, n % 4) = v;
+  }
+  std::string extra;
+  if (n != 16 || (in >> extra)) {
+    throw Error(where + ": " + column + " must be 16 numbers (a 4x4 matrix, row-major)");
+  }
+  ToRigidTransform(m, where + ": " + column);  // refuses what is not rigid; the bits stay as read
+  return m;
+}
 const std::vector<std::string> kRadarColumns = {"x_m",    "y_m",      "z_m",   "vx_mps",
                                                 "vy_mps", "rcs_dbsm", "vr_mps"};
 const std::vector<std::string> kTruthColumns = {
@@ -172,8 +214,15 @@ Dataset Dataset::Open(const std::vector<std::string>& folders) {
     // An append that was interrupted leaves an unterminated last line: not a frame yet.
     if (!text.empty() && text.back() != '\n') text.erase(text.find_last_of('\n') + 1);
     const CsvTable table = CsvTable::Parse(text, manifest);
-    table.CheckColumns({"frame", "time_s", "rig", "image", "radar"}, kFrameColumns);
+    std::vector<std::string> known = kFrameColumns;
+    known.insert(known.end(), kMovingRigColumns.begin(), kMovingRigColumns.end());
+    std::vector<std::string> required = {"frame", "time_s", "rig", "image", "radar"};
+    if (info.moving_rig)
+      required.insert(required.end(), kMovingRigColumns.begin(), kMovingRigColumns.end());
+    table.CheckColumns(required, known);
     const int c_truth = table.Column("truth");
+    const int c_extrinsic = info.moving_rig ? table.Column("T_camera_radar") : -1;
+    const int c_camera = info.moving_rig ? table.Column("T_world_camera") : -1;
     for (std::size_t r = 0; r < table.rows(); ++r) {
       FrameEntry e;
       const std::string where = manifest + ":" + std::to_string(table.line(r));
@@ -191,6 +240,18 @@ Dataset Dataset::Open(const std::vector<std::string>& folders) {
       e.radar = table.Text(r, table.Column("radar"));
       e.truth = c_truth >= 0 ? table.Text(r, c_truth) : "";
       e.folder = folder;
+      if (c_extrinsic >= 0) {
+        e.T_camera_radar = ParseMatrixText(table.Text(r, c_extrinsic), where, "T_camera_radar");
+        e.T_world_camera = ParseMatrixText(table.Text(r, c_camera), where, "T_world_camera");
+        RigRecord own = *rigs_here.at(e.rig_id);
+        own.id = kFrameRigIdBase + static_cast<int>(d.info_.rigs.size());
+        own.T_camera_radar = *e.T_camera_radar;
+        own.T_world_camera = *e.T_world_camera;
+        own.T_world_radar = *e.T_world_camera * *e.T_camera_radar;
+        own.scenario_yaml.clear();  // the episode's rig keeps it
+        e.rig_id = own.id;
+        d.info_.rigs.push_back(std::move(own));
+      }
       for (const auto& [what, rel] : {std::pair{"image", e.image}, std::pair{"radar", e.radar},
                                       std::pair{"truth", e.truth}}) {
         if (rel.empty()) {
@@ -399,6 +460,9 @@ DatasetWriter::DatasetWriter(const std::string& folder, const DatasetInfo& info)
     std::string header;
     for (std::size_t i = 0; i < kFrameColumns.size(); ++i)
       header += (i ? "," : "") + kFrameColumns[i];
+    if (info_.moving_rig) {
+      for (const std::string& c : kMovingRigColumns) header += "," + c;
+    }
     WriteFileAtomically(manifest.string(), header + "\n");
   }
 }
@@ -429,6 +493,11 @@ void DatasetWriter::WriteFrame(const FrameEntry& frame, const cv::Mat& image,
   if (!IsSafeId(frame.id))
     throw Error("frame id '" + frame.id + "' must be 1-128 of A-Z a-z 0-9 _ - .");
   if (done_.count(frame.id)) throw Error(folder_ + ": frame '" + frame.id + "' is already written");
+  if (info_.moving_rig != (frame.T_camera_radar.has_value() && frame.T_world_camera.has_value())) {
+    throw Error(folder_ + ": frame '" + frame.id + "' " +
+                (info_.moving_rig ? "has no extrinsic of its own, and the rig moves"
+                                  : "has an extrinsic of its own, and the rig is fixed"));
+  }
   bool rig_known = false;
   for (const RigRecord& r : info_.rigs) rig_known = rig_known || r.id == frame.rig_id;
   if (!rig_known)
@@ -454,9 +523,12 @@ void DatasetWriter::WriteFrame(const FrameEntry& frame, const cv::Mat& image,
     WriteFileAtomically((base / truth_rel).string(), TruthCsv(*truth));
   }
   // One write() of one line: the manifest grows by whole frames.
-  const std::string line = frame.id + "," + Fixed(frame.time_s, 3) + "," +
-                           std::to_string(frame.rig_id) + "," + image_rel + "," + radar_rel + "," +
-                           truth_rel + "\n";
+  std::string line = frame.id + "," + Fixed(frame.time_s, 3) + "," + std::to_string(frame.rig_id) +
+                     "," + image_rel + "," + radar_rel + "," + truth_rel;
+  if (info_.moving_rig) {
+    line += "," + MatrixText(*frame.T_camera_radar) + "," + MatrixText(*frame.T_world_camera);
+  }
+  line += "\n";
   const std::string manifest = (base / "frames.csv").string();
   const int fd = ::open(manifest.c_str(), O_WRONLY | O_APPEND | O_CLOEXEC);
   if (fd < 0) throw Error(manifest + ": cannot open for appending: " + std::strerror(errno));

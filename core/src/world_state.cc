@@ -29,4 +29,13 @@ Eigen::Vector2d Vehicle::Left() const {
   return {-f.y(), f.x()};
 }
 
+WorldState WorldState::MovedOn(double dt_s) const {
+  WorldState w = *this;
+  w.time_s += dt_s;
+  auto move = [dt_s](Vehicle& v) { v.centre_m.head<2>() += v.Forward() * (v.speed_mps * dt_s); };
+  for (Vehicle& v : w.vehicles) move(v);
+  if (w.ego) move(*w.ego);
+  return w;
+}
+
 }  // namespace radcam

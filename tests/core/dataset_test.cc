@@ -61,8 +61,8 @@ class DatasetTest : public test::TempDirTest {
     v.visible_fraction = 0.75;
     truth.vehicles = {v};
     truth.detection_vehicle = {1000001, 0};
-    w.WriteFrame({"000000", 90.0, 3, "", "", "", ""}, Image(), {r, r}, &truth);
-    w.WriteFrame({"000001", 91.0, 3, "", "", "", ""}, Image(), {}, &truth);
+    w.WriteFrame({"000000", 90.0, 3, "", "", "", "", {}, {}}, Image(), {r, r}, &truth);
+    w.WriteFrame({"000001", 91.0, 3, "", "", "", "", {}, {}}, Image(), {}, &truth);
   }
   std::string ErrorOpening() {
     try {
@@ -113,7 +113,7 @@ TEST_F(DatasetTest, InterruptedAppendIsNotAFrameAndResumeContinues) {
   DatasetWriter resumed(dir_.string(), Info());
   EXPECT_EQ(resumed.frame_count(), 2u);
   EXPECT_TRUE(resumed.HasFrame("000001"));
-  resumed.WriteFrame({"000002", 92.0, 3, "", "", "", ""}, Image(), {}, nullptr);
+  resumed.WriteFrame({"000002", 92.0, 3, "", "", "", "", {}, {}}, Image(), {}, nullptr);
   EXPECT_EQ(Dataset::Open(dir_.string()).frames().size(), 3u);
 }
 
@@ -216,6 +216,64 @@ GTEST_TEST(Csv, StrictParsing) {
   EXPECT_THROW(CsvTable::Parse("a,a\n", "t.csv"), Error);
   EXPECT_THROW(CsvTable::Parse("a,b\n1,2,3\n", "t.csv"), Error);
   EXPECT_THROW(CsvTable::Parse("a\n1e999\n", "t.csv").Number(0, 0), Error);
+}
+
+// A moving rig: each frame's own extrinsic and camera pose go into frames.csv and come back as
+// that frame's own rig (the episode's camera, its transforms), bit for bit; a frame without them,
+// or with a transform that is not rigid, is named by file, line and column.
+TEST_F(DatasetTest, MovingRigFramesCarryTheirOwnExtrinsic) {
+  DatasetInfo info = Info();
+  info.moving_rig = true;
+  Eigen::Matrix4d H[2], C[2];
+  {
+    DatasetWriter w(dir_.string(), info);
+    w.PutRig(Rig());
+    for (int f = 0; f < 2; ++f) {
+      Eigen::Isometry3d h = Eigen::Isometry3d::Identity(), c = Eigen::Isometry3d::Identity();
+      h.linear() = Eigen::AngleAxisd(0.1 + f, Eigen::Vector3d(1, 2, 3).normalized()).matrix();
+      h.translation() = Eigen::Vector3d(0.1, 1.0 / 3, 1.7 + 0.05 * f);
+      c.translation() = Eigen::Vector3d(400 + 7 * f, 1181.25, 1.5);
+      H[f] = h.matrix(), C[f] = c.matrix();
+      FrameEntry e{"f" + std::to_string(f), 90.0 + f, 3, "", "", "", "", H[f], C[f]};
+      w.WriteFrame(e, Image(), {}, nullptr);
+    }
+    EXPECT_THROW(w.WriteFrame({"f2", 92.0, 3, "", "", "", "", {}, {}}, Image(), {}, nullptr),
+                 Error);
+  }
+  const Dataset d = Dataset::Open(dir_.string());
+  ASSERT_EQ(d.frames().size(), 2u);
+  EXPECT_TRUE(d.info().moving_rig);
+  for (int f = 0; f < 2; ++f) {
+    const FrameEntry& e = d.frames()[f];
+    EXPECT_GE(e.rig_id, kFrameRigIdBase);
+    const RigRecord& rig = d.rig(e.rig_id);
+    EXPECT_EQ(rig.T_camera_radar, H[f]) << f;
+    EXPECT_EQ(rig.T_world_camera, C[f]) << f;
+    EXPECT_TRUE(rig.T_world_radar.isApprox(C[f] * H[f], 1e-12));
+    EXPECT_EQ(rig.camera.width_px, Rig().camera.width_px);
+    EXPECT_EQ(rig.episode, 0);
+    ASSERT_TRUE(e.T_camera_radar.has_value());
+    EXPECT_EQ(*e.T_camera_radar, H[f]);
+  }
+  EXPECT_NE(d.frames()[0].rig_id, d.frames()[1].rig_id);
+
+  std::string text;
+  {
+    std::ifstream in(dir_ / "frames.csv");
+    text.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  const std::size_t at = text.find("0.10000000000000001");
+  ASSERT_NE(at, std::string::npos) << text;
+  Overwrite("frames.csv", text.substr(0, at) + "0.1x" + text.substr(at + 19));
+  EXPECT_EQ(ErrorOpening(), (dir_ / "frames.csv").string() +
+                                ":2: T_camera_radar value 4 is '0.1x', not a finite number");
+  // A rotation scaled by two is no rotation.
+  const std::size_t row = text.find('\n') + 1, column = text.find(",,", row) + 2;
+  const std::size_t first_end = text.find(' ', column);
+  const double r00 = std::stod(text.substr(column, first_end - column));
+  Overwrite("frames.csv",
+            text.substr(0, column) + std::to_string(2 * r00) + text.substr(first_end));
+  EXPECT_NE(ErrorOpening().find(":2: T_camera_radar"), std::string::npos) << ErrorOpening();
 }
 
 }  // namespace

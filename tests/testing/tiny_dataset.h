@@ -15,13 +15,15 @@
 namespace radcam::test {
 
 // fixed_view: every frame the same noise image, a camera that does not move over a scene where
-// nothing moves (what the refinement's fixed-camera check accepts).
+// nothing moves (what the refinement's fixed-camera check accepts). moving_rig: the rig's
+// extrinsic stored per frame, as an ego rig's (the same transform each frame).
 inline std::string MakeTinyDataset(const std::filesystem::path& out, int frames, int points,
-                                   std::uint64_t seed, int points_step = 0,
-                                   bool fixed_view = false) {
+                                   std::uint64_t seed, int points_step = 0, bool fixed_view = false,
+                                   bool moving_rig = false) {
   std::filesystem::remove_all(out);
   DatasetInfo info;
   info.fingerprint = out.filename().string();
+  info.moving_rig = moving_rig;
   DatasetWriter w(out.string(), info);
   RigRecord rig;
   rig.camera =
@@ -39,7 +41,9 @@ inline std::string MakeTinyDataset(const std::filesystem::path& out, int frames,
     std::vector<RadarRecord> radar(points + f * points_step);
     for (auto& r : radar)
       r.position_m = {rng.Uniform(60, 200), rng.Uniform(-6, 6), rng.Uniform(-2, 1)};
-    w.WriteFrame({"f" + std::to_string(f), 1.0 * f, 0, "", "", "", ""}, image, radar, nullptr);
+    FrameEntry e{"f" + std::to_string(f), 1.0 * f, 0, "", "", "", "", {}, {}};
+    if (moving_rig) e.T_camera_radar = rig.T_camera_radar, e.T_world_camera = rig.T_world_camera;
+    w.WriteFrame(e, image, radar, nullptr);
   }
   return out.string();
 }

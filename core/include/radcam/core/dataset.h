@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
@@ -90,6 +91,9 @@ struct DatasetInfo {
   std::uint64_t seed = 0;
   int shard_index = 0;
   int shard_count = 1;
+  // A rig that moves (sensors on a vehicle): every frame carries its own extrinsic and camera
+  // pose in frames.csv, and reading gives each frame a rig of its own (kFrameRigIdBase + k).
+  bool moving_rig = false;
   std::vector<RigRecord> rigs;
 
   template <class A>
@@ -106,6 +110,7 @@ struct DatasetInfo {
     a->Visit("seed", &seed);
     a->Visit("shard_index", &shard_index);
     a->Visit("shard_count", &shard_count);
+    a->Visit("moving_rig", &moving_rig);
     a->Required("rigs");
     a->Visit("rigs", &rigs);
   }
@@ -119,7 +124,15 @@ struct FrameEntry {
   std::string radar;
   std::string truth;   // empty for recorded data
   std::string folder;  // the dataset folder this frame belongs to (filled in on reading)
+  // Moving rigs: this frame's radar-to-camera transform (chaining the rig's poses at the radar's
+  // and at the camera's time, as nuScenes' sample_data do) and the camera's world pose. Written
+  // to frames.csv; on reading they become the frame's own rig and these stay set.
+  std::optional<Eigen::Matrix4d> T_camera_radar;
+  std::optional<Eigen::Matrix4d> T_world_camera;
 };
+
+// The first id of the rigs that reading gives the frames of a moving rig, one each.
+inline constexpr int kFrameRigIdBase = 1 << 30;
 
 inline constexpr double kNotMeasured = std::numeric_limits<double>::quiet_NaN();
 

@@ -48,6 +48,13 @@ struct Vehicle {
 struct WorldState {
   double time_s = 0.0;  // simulation time
   std::vector<Vehicle> vehicles;
+  // The vehicle that carries the sensors (ego rigs); not in `vehicles`, which the renderer and
+  // the radar see.
+  std::optional<Vehicle> ego;
+
+  // Every vehicle moved on by dt_s seconds at its speed along its heading (a sensor that samples
+  // a little later than the simulation step: the camera after the radar on a moving rig).
+  WorldState MovedOn(double dt_s) const;
 };
 
 }  // namespace radcam
