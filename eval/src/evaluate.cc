@@ -203,6 +203,16 @@ train::CascadeModel::Input InputOf(const Frame& f, const Eigen::Isometry3d& H_in
   return train::CascadeModel::Input{&f.image, &f.camera, H_init, &f.points, seed};
 }
 
+// The refinement needs a fixed station: its background is the median of the station's frames.
+void RefuseMovingRig(const Dataset& d, const std::string& data) {
+  if (d.info().moving_rig) {
+    throw Error(data +
+                ": --refine needs a fixed station (it compares each frame with the "
+                "station's median background), and this dataset's rig moves (dataset.yaml "
+                "moving_rig: true, sensors on a vehicle); leave --refine out");
+  }
+}
+
 // The refinement's view of a test set (EvalOptions::refine): per frame, the distance to the
 // lower edges of what moves in it, against its station's median background (up to
 // background_frames of the station's frames, spread over them). Empty when it is off.
@@ -495,6 +505,7 @@ Report Evaluate(const std::vector<std::string>& data, const std::string& model_d
   model.set_restart_pairs(o.restart_pairs);
   const Dataset d = Dataset::Open(data);
   if (d.frames().empty()) throw Error(data.front() + ": no frames to evaluate");
+  if (o.refine) RefuseMovingRig(d, data.front());
   const std::vector<Frame> frames = LoadFrames(d);
   Report rep;
   rep.protocol = o.protocol;
@@ -1007,6 +1018,7 @@ Calibration Calibrate(const std::vector<std::string>& data, const std::string& m
   model.set_restart_pairs(o.restart_pairs);
   const Dataset d = Dataset::Open(data);
   if (d.frames().empty()) throw Error(data.front() + ": no frames to calibrate with");
+  if (o.refine) RefuseMovingRig(d, data.front());
   if (d.info().rigs.size() != 1) {
     throw Error(data.front() + ": calibrate needs the frames of one station (one rig), found " +
                 std::to_string(d.info().rigs.size()));

@@ -1,5 +1,6 @@
 #include "radcam/scenarios/scenario.h"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 
@@ -76,6 +77,63 @@ void CheckPose(const Validator& c, const std::string& key, const SensorPose& p) 
   c.InRange(key + ".pitch_deg", p.pitch_deg, -60, 89, "degrees");
   c.InRange(key + ".roll_deg", p.roll_deg, -45, 45, "degrees");
   c.InRange(key + ".along_m", p.along_m, -50, 50, "metres");
+}
+
+// A sensor on the ego must sit on its hull (a box grown by half a metre for mirrors, roof racks
+// and bumpers), and look no further round than a rear-facing radar does.
+void CheckMount(const Validator& c, const std::string& key, const MountPose& m,
+                const EgoSpec& ego) {
+  constexpr double kMargin = 0.5;
+  const double x0 = -ego.rear_axle_m - kMargin, x1 = ego.length_m - ego.rear_axle_m + kMargin;
+  const double y1 = ego.width_m / 2 + kMargin, z1 = ego.height_m + kMargin;
+  auto outside = [&](const char* axis, double v, double lo, double hi) {
+    if (!(v >= lo && v <= hi)) {
+      c.Fail(key + "." + axis, " is " + FormatNumber(v) +
+                                   ", outside the ego's hull grown by 0.5 m (" + FormatNumber(lo) +
+                                   " to " + FormatNumber(hi) + " metres in the body frame)");
+    }
+  };
+  outside("x_m", m.x_m, x0, x1);
+  outside("y_m", m.y_m, -y1, y1);
+  outside("z_m", m.z_m, 0.1, z1);
+  c.InRange(key + ".yaw_deg", m.yaw_deg, -180, 180, "degrees");
+  c.InRange(key + ".pitch_deg", m.pitch_deg, -60, 89, "degrees");
+  c.InRange(key + ".roll_deg", m.roll_deg, -45, 45, "degrees");
+}
+
+void ValidateEgo(const Validator& c, const Scenario& s, double road_length_m) {
+  const EgoSpec& e = s.ego;
+  c.InRange("length_m", e.length_m, 2, 20, "metres");
+  c.InRange("width_m", e.width_m, 1, 3, "metres");
+  c.InRange("height_m", e.height_m, 1, 4.5, "metres");
+  c.InRange("rear_axle_m", e.rear_axle_m, 0, e.length_m, "metres (within the ego's length)");
+  c.InRange("desired_speed_kmh", e.desired_speed_kmh, 5, 250, "km/h");
+  c.InRange("depart_lane", e.depart_lane, 0, s.road.lanes_per_direction - 1,
+            "(a lane of the forward carriageway, 0 the outermost)");
+  c.InRange("camera_delay_s", e.camera_delay_s, -0.5, 0.5, "seconds");
+  if (!c.ok()) return;
+  CheckMount(c, "camera_mount", e.camera_mount, e);
+  CheckMount(c, "radar_mount", e.radar_mount, e);
+  if (!s.sumo_net_file.empty()) {
+    if (s.traffic.forward_route.empty()) {
+      c.Fail("enabled",
+             ": with sumo_net_file the ego drives traffic.forward_route, which is empty");
+    }
+    return;
+  }
+  c.InRange("depart_m", e.depart_m, 0, road_length_m - 10, "metres (on the road)");
+  // Where it would be at the last frame if it drove its desired speed throughout: it must not
+  // run off the end of the road (SUMO would take it out of the simulation).
+  const double travel =
+      s.sampling.frames_per_episode * s.sampling.frame_interval_s * e.desired_speed_kmh / 3.6;
+  if (e.depart_m + travel + e.length_m > road_length_m) {
+    c.Fail("desired_speed_kmh",
+           " (" + FormatNumber(e.desired_speed_kmh) + ") over sampling.frames_per_episode x " +
+               "sampling.frame_interval_s drives the ego up to " +
+               FormatNumber(std::round(travel)) + " m from ego.depart_m " +
+               FormatNumber(e.depart_m) + ", beyond the road's end at " +
+               FormatNumber(road_length_m) + " m: lengthen road.length_m or shorten the episode");
+  }
 }
 
 // NOLINTNEXTLINE(readability-function-size): allowlisted
@@ -248,6 +306,8 @@ void Scenario::Validate(const Validator& c) const {
     c.InRange(std::string(key) + ".lateral_m", pose.lateral_m, -half, half, "metres");
   }
 
+  if (ego.enabled) ValidateEgo(c.Scope("ego"), *this, geometry.length_m());
+
   const EnvironmentSpec& env = environment;
   c.InRange("environment.time_of_day_h", env.time_of_day_h, 0, 23.999, "hours");
   if (env.fog_visibility_m != -1.0) {
@@ -284,7 +344,24 @@ Eigen::Isometry3d ViewFrame(const Scenario& s, const SensorPose& pose) {
 
 }  // namespace
 
+namespace {
+
+// An ego rig at rest where it departs: the body frame on the forward carriageway's reference
+// line at ego.depart_m, along the traffic.
+Eigen::Isometry3d NominalEgo(const Scenario& s) {
+  const RoadGeometry road(s.road);
+  const double at = std::clamp(s.ego.depart_m, 0.0, road.length_m());
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = Rz(road.TravelHeadingDeg(Carriageway::kForward, at));
+  const Eigen::Vector2d p = road.PointAt(at);
+  T.translation() = Eigen::Vector3d(p.x(), p.y(), 0.0);
+  return T;
+}
+
+}  // namespace
+
 Eigen::Isometry3d Scenario::T_world_camera() const {
+  if (ego.enabled) return NominalEgo(*this) * T_ego_camera();
   const SensorPose& pose = station.camera.pose;
   Eigen::Isometry3d T = ViewFrame(*this, pose);
   // Camera axes (x right, y down, z forward) in the viewing frame (x forward, y left, z up).
@@ -298,6 +375,7 @@ Eigen::Isometry3d Scenario::T_world_camera() const {
 }
 
 Eigen::Isometry3d Scenario::T_world_radar() const {
+  if (ego.enabled) return NominalEgo(*this) * T_ego_radar();
   const SensorPose& pose = station.radar.pose;
   Eigen::Isometry3d T = ViewFrame(*this, pose);
   // Radar axes (x boresight, y left, z up) start on the viewing frame's; looking down is a
@@ -308,6 +386,45 @@ Eigen::Isometry3d Scenario::T_world_radar() const {
 
 Eigen::Isometry3d Scenario::T_camera_radar() const {
   return T_world_camera().inverse() * T_world_radar();
+}
+
+namespace {
+
+Eigen::Isometry3d MountFrame(const MountPose& m) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.translation() = Eigen::Vector3d(m.x_m, m.y_m, m.z_m);
+  return T;
+}
+
+}  // namespace
+
+Eigen::Isometry3d Scenario::T_ego_camera() const {
+  const MountPose& m = ego.camera_mount;
+  Eigen::Isometry3d T = MountFrame(m);
+  Eigen::Matrix3d base;  // as T_world_camera: camera x right, y down, z forward
+  base << 0, 0, 1,       //
+      -1, 0, 0,          //
+      0, -1, 0;
+  T.linear() = Rz(m.yaw_deg) * base * Rx(-m.pitch_deg) * Rz(m.roll_deg);
+  return T;
+}
+
+Eigen::Isometry3d Scenario::T_ego_radar() const {
+  const MountPose& m = ego.radar_mount;
+  Eigen::Isometry3d T = MountFrame(m);
+  T.linear() = Rz(m.yaw_deg) * Ry(m.pitch_deg) * Rx(m.roll_deg);
+  return T;
+}
+
+Eigen::Isometry3d Scenario::T_world_ego(const Vehicle& v, double dt_s) const {
+  const Eigen::Vector2d forward = v.Forward();
+  // The simulation reports the footprint's centre; the body frame sits below the rear axle.
+  const Eigen::Vector2d origin =
+      v.centre_m.head<2>() + (ego.rear_axle_m - v.length_m / 2 + v.speed_mps * dt_s) * forward;
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = Rz(v.heading_deg);
+  T.translation() = Eigen::Vector3d(origin.x(), origin.y(), v.centre_m.z());
+  return T;
 }
 
 ScenarioFile ScenarioFile::Open(const std::string& name_or_path) {

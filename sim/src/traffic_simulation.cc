@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstdlib>
@@ -245,10 +246,50 @@ SumoInputs WriteSumoInputs(const Scenario& scenario, const std::string& dir, std
              << "\" departLane=\"random\" departSpeed=\"desired\"/>\n";
     }
   }
+  // The ego (ego rigs): one vehicle of its own type on the forward route, inserted when the
+  // warm-up ends so that it starts in traffic that has filled the road.
+  if (scenario.ego.enabled) {
+    const EgoSpec& e = scenario.ego;
+    routes << "  <vType id=\"" << kEgoVehicleId << "\" vClass=\"passenger\" length=\""
+           << FormatNumber(e.length_m) << "\" width=\"" << FormatNumber(e.width_m) << "\" height=\""
+           << FormatNumber(e.height_m) << "\" maxSpeed=\""
+           << FormatNumber(e.desired_speed_kmh / 3.6) << "\" speedFactor=\"1\"/>\n";
+    routes << "  <route id=\"r_ego\" edges=\"" << edges_of(traffic.forward_route, kForwardEdgeId)
+           << "\"/>\n";
+    routes << "  <vehicle id=\"" << kEgoVehicleId << "\" type=\"" << kEgoVehicleId
+           << "\" route=\"r_ego\" depart=\"" << FormatNumber(traffic.warmup_s) << "\" departPos=\""
+           << FormatNumber(e.depart_m + e.length_m) << "\" departLane=\"" << e.depart_lane
+           << "\" departSpeed=\"max\"/>\n";
+  }
   routes << "</routes>\n";
   const std::string route_file = (folder / "traffic.rou.xml").string();
   WriteFile(route_file, routes.str());
   return {net, route_file};
+}
+
+namespace {
+
+// Size, speed and pose of a SUMO vehicle (call inside Sumo()).
+void ReadKinematics(const std::string& sumo_id, Vehicle* v) {
+  v->length_m = libsumo::Vehicle::getLength(sumo_id);
+  v->width_m = libsumo::Vehicle::getWidth(sumo_id);
+  v->height_m = libsumo::Vehicle::getHeight(sumo_id);
+  v->speed_mps = libsumo::Vehicle::getSpeed(sumo_id);
+  // SUMO reports the front bumper and a compass heading (0 = north, clockwise).
+  const libsumo::TraCIPosition front = libsumo::Vehicle::getPosition3D(sumo_id);
+  const double compass = libsumo::Vehicle::getAngle(sumo_id) * M_PI / 180;
+  v->centre_m = Eigen::Vector3d(front.x - v->length_m / 2 * std::sin(compass),
+                                front.y - v->length_m / 2 * std::cos(compass), front.z);
+  v->heading_deg = std::remainder(90.0 - compass * 180 / M_PI, 360.0);
+}
+
+}  // namespace
+
+Vehicle TrafficSimulation::ReadEgo() const {
+  Vehicle v;
+  v.id = kEgoId;
+  ReadKinematics(kEgoVehicleId, &v);
+  return v;
 }
 
 TrafficSimulation::TrafficSimulation(const Scenario& scenario)
@@ -285,6 +326,7 @@ TrafficSimulation::TrafficSimulation(const Scenario& scenario)
                                            (fs::path(work_dir_) / "sumo-errors.log").string()};
     Sumo("loading the network", [&] { libsumo::Simulation::load(args); });
     Sumo("warming up", [&] { libsumo::Simulation::step(scenario_.traffic.warmup_s); });
+    if (scenario_.ego.enabled) WaitForEgo();
   } catch (...) {
     if (libsumo::Simulation::isLoaded()) libsumo::Simulation::close();
     if (!work_dir_.empty() && !std::getenv("RADCAM_KEEP_SUMO_FILES")) {
@@ -311,6 +353,21 @@ TrafficSimulation::~TrafficSimulation() {
 
 double TrafficSimulation::time_s() const { return libsumo::Simulation::getTime(); }
 
+// SUMO inserts a vehicle only where there is room: where traffic blocks the ego's departure
+// point, it waits (at most a minute of simulated time, then the scenario is at fault).
+void TrafficSimulation::WaitForEgo() {
+  const double step = scenario_.traffic.step_length_s;
+  for (double waited = 0; waited <= 60.0; waited += step) {
+    const std::vector<std::string> ids =
+        Sumo("reading the vehicles", [] { return libsumo::Vehicle::getIDList(); });
+    if (std::find(ids.begin(), ids.end(), kEgoVehicleId) != ids.end()) return;
+    Sumo("waiting for the ego", [&] { libsumo::Simulation::step(time_s() + step); });
+  }
+  throw Error(scenario_.name + ": SUMO could not insert the ego vehicle at ego.depart_m " +
+              FormatNumber(scenario_.ego.depart_m) + " on lane ego.depart_lane " +
+              std::to_string(scenario_.ego.depart_lane) + " within 60 s of the warm-up's end");
+}
+
 WorldState TrafficSimulation::Advance(double dt_s) {
   if (!(dt_s >= 0)) throw Error("TrafficSimulation::Advance: dt must be >= 0 seconds");
   const double step = scenario_.traffic.step_length_s;
@@ -327,6 +384,10 @@ WorldState TrafficSimulation::Current() const {
     world.vehicles.reserve(ids.size());
     for (const std::string& sumo_id : ids) {
       Vehicle v;
+      if (sumo_id == kEgoVehicleId) {
+        world.ego = ReadEgo();
+        continue;
+      }
       const std::size_t dot = sumo_id.find('.');
       if (sumo_id.size() < 2 || sumo_id[0] != 'f' || dot == std::string::npos) {
         throw Error("unexpected vehicle id '" + sumo_id + "' (radcam names its flows f<k>)");
@@ -341,21 +402,16 @@ WorldState TrafficSimulation::Current() const {
         it = class_of_type_.emplace(type, *cls).first;
       }
       v.vehicle_class = it->second;
-      v.length_m = libsumo::Vehicle::getLength(sumo_id);
-      v.width_m = libsumo::Vehicle::getWidth(sumo_id);
-      v.height_m = libsumo::Vehicle::getHeight(sumo_id);
-      v.speed_mps = libsumo::Vehicle::getSpeed(sumo_id);
-      // SUMO reports the front bumper and a compass heading (0 = north, clockwise).
-      const libsumo::TraCIPosition front = libsumo::Vehicle::getPosition3D(sumo_id);
-      const double compass = libsumo::Vehicle::getAngle(sumo_id) * M_PI / 180;
-      v.centre_m = Eigen::Vector3d(front.x - v.length_m / 2 * std::sin(compass),
-                                   front.y - v.length_m / 2 * std::cos(compass), front.z);
-      v.heading_deg = std::remainder(90.0 - compass * 180 / M_PI, 360.0);
+      ReadKinematics(sumo_id, &v);
       // Appearance from the vehicle's own id, not from when it was first seen.
       Rng look(Rng::DeriveSeed(seed_, HashText(sumo_id)));
       v.colour_rgb = HexToLinear(PickColour(scenario_.traffic.classes.Of(v.vehicle_class), look));
       v.body_variant = static_cast<std::uint32_t>(look.NextU64() >> 33);
       world.vehicles.push_back(v);
+    }
+    if (scenario_.ego.enabled && !world.ego) {
+      throw Error(scenario_.name + ": the ego vehicle left the simulation at t = " +
+                  FormatNumber(world.time_s) + " s (the end of its route?)");
     }
     return world;
   });

@@ -169,15 +169,35 @@ SynthFrame EpisodeGenerator::Make() {
   Impl& m = *impl_;
   const std::uint64_t frame_seed =
       Rng::DeriveSeed(m.episode_seed, static_cast<std::uint64_t>(m.frame));
+  // A moving rig: the radar scans at the frame's time from the ego's pose then; the camera
+  // exposes camera_delay_s later, when the ego and the traffic have moved on.
+  const WorldState* camera_world = &m.world;
+  WorldState moved;
+  Eigen::Isometry3d T_camera_world = m.T_camera_world, T_world_radar = m.radar.T_world_radar();
+  const EgoSpec& ego = m.scenario.ego;
+  if (ego.enabled) {
+    const Vehicle& body = *m.world.ego;
+    T_world_radar = m.scenario.T_world_ego(body) * m.scenario.T_ego_radar();
+    const Eigen::Vector2d v = body.Forward() * body.speed_mps;
+    m.radar.SetPose(T_world_radar, Eigen::Vector3d(v.x(), v.y(), 0.0));
+    moved = m.world.MovedOn(ego.camera_delay_s);
+    camera_world = &moved;
+    T_camera_world =
+        (m.scenario.T_world_ego(body, ego.camera_delay_s) * m.scenario.T_ego_camera()).inverse();
+  }
   auto t0 = Clock::now();
   Rng radar_rng(DeriveSeed(frame_seed, Stream::kRadarScan, 0));
   const std::vector<radar::Detection> detections = m.radar.Scan(m.world, radar_rng);
   times_.radar_s += Since(t0);
   t0 = Clock::now();
-  render::RenderResult image = m.renderer.Render(m.world, m.camera, m.T_camera_world,
+  render::RenderResult image = m.renderer.Render(*camera_world, m.camera, T_camera_world,
                                                  DeriveSeed(frame_seed, Stream::kRender, 0));
   times_.render_s += Since(t0);
   SynthFrame out;
+  if (ego.enabled) {
+    out.entry.T_camera_radar = (T_camera_world * T_world_radar).matrix();
+    out.entry.T_world_camera = T_camera_world.inverse().matrix();
+  }
   out.entry.id = FrameId(m.scenario.episode, m.frame);
   out.entry.time_s = m.world.time_s;
   out.entry.rig_id = m.scenario.episode;

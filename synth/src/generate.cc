@@ -125,6 +125,7 @@ GenerateSummary Generate(const ScenarioFile& file, const std::string& out, const
   info.shard_count = o.shard.count;
   info.generator_version = kGeneratorVersion;
   info.generator = o.generator;
+  info.moving_rig = first.ego.enabled;
   // The job's identity: the resolved first episode (which holds the seed and every override),
   // the shard, the image format and what the generator makes of them.
   info.fingerprint = Hex(HashText(ToYaml(first) + "|" + std::to_string(o.shard.index) + "/" +

@@ -266,6 +266,35 @@ TEST_F(EvalTest, RefinementAddsAStageBesideTheCascade) {
 
 // A test set of several stations gets a row per station, and the drawn values their bias
 // follows: Pearson's r recomputed here from stations.csv, numbers only, constants left out.
+// A rig that moves has no station background: --refine stops with the reason before any number
+// is computed, in eval and in calibrate; without --refine the same data evaluates.
+TEST_F(EvalTest, RefinementRefusesARigThatMoves) {
+  const std::string model = TinyModel({}, 1, 0);
+  const std::string moving = test::MakeTinyDataset(dir_ / "moving", 6, 40, 3, 0, true, true);
+  EvalOptions o;
+  o.threads = 1;
+  EXPECT_GT(Evaluate({moving}, model, o, [](const std::string&) {}).samples, 0);
+  o.refine = true;
+  for (int calibrate = 0; calibrate < 2; ++calibrate) {
+    try {
+      if (calibrate) {
+        CalibrateOptions c;
+        c.threads = 1;
+        c.refine = true;
+        Calibrate({moving}, model, c, [](const std::string&) {});
+      } else {
+        Evaluate({moving}, model, o, [](const std::string&) {});
+      }
+      ADD_FAILURE() << "--refine ran on a moving rig (calibrate " << calibrate << ")";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find(moving + ": --refine needs a fixed station"),
+                std::string::npos)
+          << e.what();
+      EXPECT_NE(std::string(e.what()).find("moving_rig: true"), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST_F(EvalTest, StationsOfATestSetGetTheirBiasAndWhatItFollows) {
   const std::string model = TinyModel();
   const fs::path data = dir_ / "stations";
@@ -294,8 +323,8 @@ TEST_F(EvalTest, StationsOfATestSetGetTheirBiasAndWhatItFollows) {
         for (auto& r : radar)
           r.position_m = {rng.Uniform(60, 200), rng.Uniform(-6, 6), rng.Uniform(-2, 1)};
         w.WriteFrame(
-            {"s" + std::to_string(k) + "-" + std::to_string(f), 1.0 * f, k, "", "", "", ""}, image,
-            radar, nullptr);
+            {"s" + std::to_string(k) + "-" + std::to_string(f), 1.0 * f, k, "", "", "", "", {}, {}},
+            image, radar, nullptr);
       }
     }
   }

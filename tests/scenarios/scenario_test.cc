@@ -214,6 +214,38 @@ TEST_F(ScenarioFileTest, OutOfRangeValuesAndBadOverridesAreNamed) {
   EXPECT_THROW(ScenarioFile::Open("no-such-scenario"), Error);
 }
 
+// An ego rig's mistakes, each named by the file's line and the field: a sensor off the car, a
+// lane the road does not have, a drive longer than the road, a user network without a route for
+// the ego.
+TEST_F(ScenarioFileTest, BadEgoRigsNameFileLineAndField) {
+  const std::string head =
+      "name: x\nsampling: {seed: 1, frame_interval_s: 0.5, frames_per_episode: 20}\n";
+  EXPECT_EQ(ErrorOf(head + "ego:\n  enabled: true\n  camera_mount: {x_m: 9, z_m: 1.5}\n"),
+            "FILE:5: ego.camera_mount.x_m is 9, outside the ego's hull grown by 0.5 m (-1.5 to 4.4 "
+            "metres in the body frame)");
+  EXPECT_EQ(
+      ErrorOf(head + "ego:\n  enabled: true\n  radar_mount:\n    z_m: -0.3\n"),
+      "FILE:6: ego.radar_mount.z_m is -0.3, outside the ego's hull grown by 0.5 m (0.1 to 2.1 "
+      "metres in the body frame)");
+  EXPECT_EQ(ErrorOf(head + "ego:\n  enabled: true\n  depart_lane: 4\n"),
+            "FILE:5: ego.depart_lane must be in [0, 3] (a lane of the forward carriageway, 0 the "
+            "outermost), got 4");
+  EXPECT_EQ(
+      ErrorOf("name: x\nsampling: {seed: 1}\nego:\n  enabled: true\n  desired_speed_kmh: 120\n"),
+      "FILE:5: ego.desired_speed_kmh (120) over sampling.frames_per_episode x "
+      "sampling.frame_interval_s drives the ego up to 3333 m from ego.depart_m 50, beyond "
+      "the road's end at 1200 m: lengthen road.length_m or shorten the episode");
+  const std::string net = (dir_ / "user.net.xml").string();
+  std::ofstream(net) << "<net/>\n";
+  EXPECT_EQ(ErrorOf(head + "sumo_net_file: " + net +
+                    "\ntraffic: {flow_forward_veh_h: 0, forward_route: [], "
+                    "backward_route: [a]}\nego:\n  enabled: true\n"),
+            "FILE:6: ego.enabled: with sumo_net_file the ego drives traffic.forward_route, which "
+            "is empty");
+  // Disabled, the same keys are not checked against a car: stations stay as they were.
+  EXPECT_EQ(ErrorOf(head + "ego:\n  camera_mount: {x_m: 9}\n"), "no error");
+}
+
 // The environment's camera effects and the camera's distortion list are the renderer's and the
 // dataset's own: same ranges, same messages, same 4-or-5 coefficient lists.
 TEST_F(ScenarioFileTest, SharesTheRenderersAndTheDatasetsVocabulary) {

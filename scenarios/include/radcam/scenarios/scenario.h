@@ -199,6 +199,66 @@ struct StationSpec {
   }
 };
 
+// Where a sensor sits on the ego vehicle, in the ego's body frame: x forward, y left, z up, the
+// origin on the road below the middle of the rear axle (the ego frame of nuScenes and aiMotive's
+// calibration files). Turned like a station's sensor: first looking along x, then yaw (left
+// positive), pitch (down positive), roll about the viewing axis.
+struct MountPose {
+  double x_m = 0.0;
+  double y_m = 0.0;
+  double z_m = 1.0;
+  double yaw_deg = 0.0;
+  double pitch_deg = 0.0;
+  double roll_deg = 0.0;
+
+  template <class A>
+  void Serialize(A* a) {
+    a->Visit("x_m", &x_m);
+    a->Visit("y_m", &y_m);
+    a->Visit("z_m", &z_m);
+    a->Visit("yaw_deg", &yaw_deg);
+    a->Visit("pitch_deg", &pitch_deg);
+    a->Visit("roll_deg", &roll_deg);
+  }
+};
+
+// Sensors on a vehicle that SUMO drives through the traffic (docs/scenario.md "Ego rigs"). With
+// `enabled` the station's camera and radar keep their intrinsics and radar model but are mounted
+// here instead of on the gantry, and each frame's extrinsic chains the ego's poses at the
+// radar's and at the camera's time, as nuScenes' sample_data do.
+struct EgoSpec {
+  bool enabled = false;
+  // The ego's hull (a box, metres) and where its body frame's origin is: rear_axle_m ahead of
+  // the rear bumper.
+  double length_m = 4.9;
+  double width_m = 1.9;
+  double height_m = 1.6;
+  double rear_axle_m = 1.0;
+  double desired_speed_kmh = 100.0;  // SUMO drives it at most this fast, in its traffic
+  double depart_m = 50.0;            // where it enters its route, metres from the route's start
+  int depart_lane = 0;               // 0: the outermost lane
+  MountPose camera_mount = {1.7, 0.0, 1.5, 0.0, 0.0, 0.0};
+  MountPose radar_mount = {3.4, 0.0, 0.5, 0.0, 0.0, 0.0};
+  // The camera's exposure minus the radar scan's time (nuScenes CAM_FRONT vs RADAR_FRONT: 40-52
+  // ms). Frames are at the radar's time; the world is moved on to the camera's for the image.
+  double camera_delay_s = 0.045;
+
+  template <class A>
+  void Serialize(A* a) {
+    a->Visit("enabled", &enabled);
+    a->Visit("length_m", &length_m);
+    a->Visit("width_m", &width_m);
+    a->Visit("height_m", &height_m);
+    a->Visit("rear_axle_m", &rear_axle_m);
+    a->Visit("desired_speed_kmh", &desired_speed_kmh);
+    a->Visit("depart_m", &depart_m);
+    a->Visit("depart_lane", &depart_lane);
+    a->Visit("camera_mount", &camera_mount);
+    a->Visit("radar_mount", &radar_mount);
+    a->Visit("camera_delay_s", &camera_delay_s);
+  }
+};
+
 enum class Weather { kClear, kOvercast, kHaze, kFog, kRain };
 const std::vector<std::pair<Weather, std::string_view>>& EnumNames(Weather);
 
@@ -258,6 +318,7 @@ struct Scenario {
   std::string sumo_net_file;
   TrafficSpec traffic;
   StationSpec station;
+  EgoSpec ego;
   EnvironmentSpec environment;
   SamplingSpec sampling;
 
@@ -274,6 +335,7 @@ struct Scenario {
     a->Visit("sumo_net_file", &sumo_net_file);
     a->Visit("traffic", &traffic);
     a->Visit("station", &station);
+    a->Visit("ego", &ego);
     a->Visit("environment", &environment);
     a->Visit("sampling", &sampling);
   }
@@ -283,10 +345,18 @@ struct Scenario {
   // The checks behind IsValid, with keys relative to this struct (core/validator.h).
   void Validate(const Validator& v) const;
 
-  // Sensor poses in the world frame (x east, y north, z up), and the true extrinsic H.
+  // Sensor poses in the world frame (x east, y north, z up), and the true extrinsic H. For an ego
+  // rig: the poses at the ego's departure point and H of a rig at rest (T_ego_camera^-1
+  // T_ego_radar); each frame's own come from EgoBody().
   Eigen::Isometry3d T_world_camera() const;
   Eigen::Isometry3d T_world_radar() const;
   Eigen::Isometry3d T_camera_radar() const;
+  // The sensors in the ego's body frame (ego rigs).
+  Eigen::Isometry3d T_ego_camera() const;
+  Eigen::Isometry3d T_ego_radar() const;
+  // The ego's body frame in the world, from the ego vehicle as the simulation reports it, moved
+  // on by dt_s seconds at its speed along its heading (the camera's time after the radar's).
+  Eigen::Isometry3d T_world_ego(const Vehicle& ego, double dt_s = 0.0) const;
 };
 
 // A scenario file with its command-line overrides, from which episodes are drawn.

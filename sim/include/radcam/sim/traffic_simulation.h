@@ -16,6 +16,9 @@ namespace radcam {
 // The SUMO edge ids of the two carriageways (lane i of edge E is "E_i", 0 the outermost).
 inline constexpr const char* kForwardEdgeId = "forward";
 inline constexpr const char* kBackwardEdgeId = "backward";
+// The ego vehicle of an ego rig (its SUMO id and vType) and its radcam id, outside every flow's.
+inline constexpr const char* kEgoVehicleId = "ego";
+inline constexpr std::uint32_t kEgoId = 0xFFFFFFFFu;
 
 // The seed of an episode's traffic, from the scenario's seed and the episode index.
 std::uint64_t TrafficSeed(const Scenario& scenario);
@@ -42,7 +45,8 @@ class TrafficSimulation {
 
   // Simulates dt_s more seconds (rounded to whole SUMO steps) and returns the world then.
   WorldState Advance(double dt_s);
-  // The world at the current time.
+  // The world at the current time; with an ego rig, WorldState::ego is its vehicle (throws
+  // radcam::Error once it has left the simulation).
   WorldState Current() const;
 
   double time_s() const;
@@ -50,6 +54,9 @@ class TrafficSimulation {
   const std::string& work_dir() const { return work_dir_; }
 
  private:
+  void WaitForEgo();
+  Vehicle ReadEgo() const;
+
   Scenario scenario_;
   RoadGeometry road_;
   std::uint64_t seed_;
