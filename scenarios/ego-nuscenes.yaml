@@ -22,15 +22,22 @@ road:
   median_width_m: 2.0
   median_barrier: true
   hard_shoulder_width_m: 0.5
-  verge_width_m: 2.0
-  outer_barriers: true
+  verge_width_m: 3.5         # parking along the kerb, inside the barrier
+  outer_barriers: true       # the kerb-side barriers (and the static returns on them)
 
 traffic:
   flow_forward_veh_h: 1400
   flow_backward_veh_h: 1400
-  speed_limit_kmh: 60
+  speed_limit_kmh: 50
   step_length_s: 0.05
   warmup_s: 120
+  parked_per_km: 60          # per side: a car's radar sees mostly static things
+  classes:                   # urban speeds, not the motorway's defaults
+    car: {desired_speed_kmh: 50, desired_speed_sd_kmh: 8, max_speed_kmh: 120}
+    van: {desired_speed_kmh: 48, desired_speed_sd_kmh: 7, max_speed_kmh: 110}
+    truck: {desired_speed_kmh: 45, desired_speed_sd_kmh: 5, max_speed_kmh: 90}
+    truck_trailer: {desired_speed_kmh: 45, desired_speed_sd_kmh: 5, max_speed_kmh: 90}
+    bus: {desired_speed_kmh: 40, desired_speed_sd_kmh: 5, max_speed_kmh: 90}
 
 station:
   camera:
@@ -42,12 +49,24 @@ station:
     cy_px: 491.50706579294757
   radar:
     model:
-      # ARS408-21's far scan reaches 250 m within +-9 deg and its near scan 70 m within +-60 deg
-      # (Continental's data sheet); one field of view stands for both here.
-      max_range_m: 250
+      # ARS408-21 (Continental's data sheet): far scan 250 m within +-9 deg, near scan 70 m
+      # within +-45 deg (+-60 deg to 20 m); range resolution 0.39 m near, azimuth resolution
+      # 3.2 deg near. One field of view stands for both scans: 100 deg wide, Pd 0.5 for 10 m^2
+      # at 110 m, which puts the detections' ranges where scene-0061's are (bench/realism).
+      max_range_m: 110
       azimuth_fov_deg: 100
+      range_resolution_m: 0.39
+      azimuth_resolution_deg: 3.2
       min_radial_speed_mps: 0   # a car's radar reports static things too
       zero_z: true
+      # At car height a car is a large, near target: several reflections along its body.
+      single_detection_length_m: 2.0
+      multi_detection_spacing_m: 1.2
+      max_detections_per_vehicle: 8
+      # Kerbs, poles, posts and the median barrier: static returns (radcam draws no buildings).
+      clutter_mean_per_scan: 40
+      clutter_static_fraction: 0.9
+      clutter_rcs_mean_dbsm: 5
 
 ego:
   enabled: true

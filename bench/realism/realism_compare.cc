@@ -21,7 +21,7 @@ namespace {
 using namespace radcam;
 
 struct Stats {
-  std::vector<double> per_frame, in_image, range, azimuth, rcs, speed;
+  std::vector<double> per_frame, in_image, range, azimuth, rcs, speed, moving_speed;
   long static_count = 0, with_velocity = 0;
 };
 
@@ -44,6 +44,7 @@ Stats Measure(const std::string& folder) {
         s.speed.push_back(v);
         ++s.with_velocity;
         if (v < 1.0) ++s.static_count;  // nuScenes' dyn_prop "stationary" is about this
+        if (v >= 1.0) s.moving_speed.push_back(v);
       }
     }
     s.per_frame.push_back(static_cast<double>(radar.size()));
@@ -122,8 +123,8 @@ int main(int argc, char** argv) {
     Row("azimuth 10 %, deg", Quantile(real.azimuth, 0.1), Quantile(synth.azimuth, 0.1), 0.20);
     Row("azimuth 90 %, deg", Quantile(real.azimuth, 0.9), Quantile(synth.azimuth, 0.9), 0.20);
     Row("RCS median, dBsm", Quantile(real.rcs, 0.5), Quantile(synth.rcs, 0.5), 0.20);
-    Row("compensated speed median, m/s", Quantile(real.speed, 0.5), Quantile(synth.speed, 0.5),
-        0.20);
+    Row("moving (>= 1 m/s): speed median, m/s", Quantile(real.moving_speed, 0.5),
+        Quantile(synth.moving_speed, 0.5), 0.20);
     auto share = [](const Stats& s) {
       return s.with_velocity ? 100.0 * s.static_count / s.with_velocity : NAN;
     };

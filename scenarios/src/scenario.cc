@@ -255,6 +255,12 @@ void Scenario::Validate(const Validator& c) const {
   DefaultOr(c, "traffic.sigma", t.sigma, 0, 1, "");
   DefaultOr(c, "traffic.accel_mps2", t.accel_mps2, 0.1, 20, "m/s^2");
   DefaultOr(c, "traffic.decel_mps2", t.decel_mps2, 0.1, 20, "m/s^2");
+  c.InRange("traffic.parked_per_km", t.parked_per_km, 0, 200, "cars per km and side");
+  if (t.parked_per_km > 0 && road.verge_width_m < t.classes.car.width_m + 0.3) {
+    c.Fail("traffic.parked_per_km",
+           " (" + FormatNumber(t.parked_per_km) + ") needs a verge wider than a car: road." +
+               "verge_width_m is " + FormatNumber(road.verge_width_m) + " m");
+  }
 
   if (!sumo_net_file.empty()) {
     if (!std::filesystem::is_regular_file(sumo_net_file)) {

@@ -292,8 +292,44 @@ Vehicle TrafficSimulation::ReadEgo() const {
   return v;
 }
 
+std::vector<Vehicle> ParkedCars(const Scenario& scenario, std::uint64_t seed) {
+  std::vector<Vehicle> parked;
+  const double per_km = scenario.traffic.parked_per_km;
+  if (per_km <= 0) return parked;
+  const RoadGeometry road(scenario.road);
+  const VehicleClassSpec& car = scenario.traffic.classes.car;
+  Rng rng(Rng::DeriveSeed(seed, 0x7061726b));  // "park"
+  const double mean_gap_m = 1000.0 / per_km;
+  auto gap = [&] { return -mean_gap_m * std::log(1.0 - rng.Uniform01()); };
+  for (const Carriageway c : {Carriageway::kForward, Carriageway::kBackward}) {
+    const double edge = road.ShoulderOuterEdgeOffset(c);
+    const double outward = edge < 0 ? -1.0 : 1.0;
+    // Poisson along the kerb, but never two cars in one space.
+    for (double s = gap(); s < road.length_m(); s += std::max(6.5, gap())) {
+      Vehicle v;
+      v.id = kParkedIdBase + static_cast<std::uint32_t>(parked.size());
+      v.vehicle_class = VehicleClass::kCar;
+      v.length_m = TruncatedNormal(rng, car.length_m, car.length_sd_m);
+      v.width_m = TruncatedNormal(rng, car.width_m, car.width_sd_m);
+      v.height_m = TruncatedNormal(rng, car.height_m, car.height_sd_m);
+      const double lateral = edge + outward * (0.3 + v.width_m / 2 + rng.Uniform(0, 0.2));
+      const Eigen::Vector2d p = road.PointAt(s, lateral);
+      v.centre_m = Eigen::Vector3d(p.x(), p.y(), 0.0);
+      v.heading_deg = road.TravelHeadingDeg(c, s);
+      v.speed_mps = 0;
+      v.colour_rgb = HexToLinear(PickColour(car, rng));
+      v.body_variant = static_cast<std::uint32_t>(rng.NextU64() >> 33);
+      parked.push_back(v);
+    }
+  }
+  return parked;
+}
+
 TrafficSimulation::TrafficSimulation(const Scenario& scenario)
-    : scenario_(scenario), road_(scenario.road), seed_(TrafficSeed(scenario)) {
+    : scenario_(scenario),
+      road_(scenario.road),
+      seed_(TrafficSeed(scenario)),
+      parked_(ParkedCars(scenario, seed_)) {
   if (g_simulation_alive.exchange(true)) {
     throw Error("a SUMO simulation is already running in this process (libsumo allows one)");
   }
@@ -409,6 +445,7 @@ WorldState TrafficSimulation::Current() const {
       v.body_variant = static_cast<std::uint32_t>(look.NextU64() >> 33);
       world.vehicles.push_back(v);
     }
+    world.vehicles.insert(world.vehicles.end(), parked_.begin(), parked_.end());
     if (scenario_.ego.enabled && !world.ego) {
       throw Error(scenario_.name + ": the ego vehicle left the simulation at t = " +
                   FormatNumber(world.time_s) + " s (the end of its route?)");

@@ -98,6 +98,10 @@ struct TrafficSpec {
   double sigma = -1.0;           // driver imperfection, 0..1
   double accel_mps2 = -1.0;
   double decel_mps2 = -1.0;
+  // Parked cars (speed 0, sizes and colours of classes.car) along the outer edge of each
+  // carriageway's shoulder, per km of road and side: what a car's radar sees most. They stand
+  // in the verge, so the road should have one wide enough (and no outer barrier in the way).
+  double parked_per_km = 0.0;
 
   template <class A>
   void Serialize(A* a) {
@@ -115,6 +119,7 @@ struct TrafficSpec {
     a->Visit("sigma", &sigma);
     a->Visit("accel_mps2", &accel_mps2);
     a->Visit("decel_mps2", &decel_mps2);
+    a->Visit("parked_per_km", &parked_per_km);
   }
 };
 

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <map>
 #include <string>
+#include <vector>
 
 #include "radcam/core/road.h"
 #include "radcam/core/world_state.h"
@@ -19,6 +20,11 @@ inline constexpr const char* kBackwardEdgeId = "backward";
 // The ego vehicle of an ego rig (its SUMO id and vType) and its radcam id, outside every flow's.
 inline constexpr const char* kEgoVehicleId = "ego";
 inline constexpr std::uint32_t kEgoId = 0xFFFFFFFFu;
+// Parked cars (traffic.parked_per_km) are kParkedIdBase + k, outside every flow's ids too.
+inline constexpr std::uint32_t kParkedIdBase = 0xF0000000u;
+
+// The parked cars of an episode: drawn once from the scenario's seed, the same every frame.
+std::vector<Vehicle> ParkedCars(const Scenario& scenario, std::uint64_t seed);
 
 // The seed of an episode's traffic, from the scenario's seed and the episode index.
 std::uint64_t TrafficSeed(const Scenario& scenario);
@@ -60,6 +66,7 @@ class TrafficSimulation {
   Scenario scenario_;
   RoadGeometry road_;
   std::uint64_t seed_;
+  std::vector<Vehicle> parked_;
   std::string work_dir_;
   mutable std::map<std::string, VehicleClass> class_of_type_;  // SUMO vType id -> class
 };
