@@ -1,0 +1,54 @@
+#!/usr/bin/env bash
+# bench/ego: what radcam's ego-rig data is worth on the real recording of the same rig (ego-rig
+# issue, part 7 (c)): a cascade trained only on the built-in ego-nuscenes scenario, evaluated on
+# the whole imported nuScenes scene-0061 (38 keyframes) with the random protocol and the paper's
+# decalibration ranges, beside its own synthetic test set.
+#   data:  train EPISODES x FRAMES (seed 161), val 8 x 50 (seed 162), test 4 x 50 (seed 163)
+#   model: OUT/model, the paper's regime, at most EPOCHS per stage with early stopping
+#
+#   bench/ego/run.sh [RADCAM] [OUT]       (./run bench ego; hours on 2 cores)
+#
+# Environment: RECORDED (../shared/recorded), EPISODES (40), FRAMES (100), EPOCHS (15),
+# THREADS (2). Every step resumes: run it again after an interruption and it continues.
+set -euo pipefail
+source "$(dirname "$0")/../lib.sh"
+step() { bench_step ego "$@"; }
+radcam="$(realpath "${1:-build/radcam}")"
+out="$(realpath -m "${2:-out/bench/ego}")"
+root="$(cd "$(dirname "$0")/../.." && pwd)"
+RECORDED="$(realpath "${RECORDED:-$root/../shared/recorded}")"
+EPISODES="${EPISODES:-40}" FRAMES="${FRAMES:-100}" EPOCHS="${EPOCHS:-15}" THREADS="${THREADS:-2}"
+mkdir -p "$out/data"
+gen() {  # gen NAME SEED EPISODES FRAMES
+  step "generate $1 ($3 x $4 frames, seed $2)"
+  "$radcam" generate --scenario ego-nuscenes --out "$out/data/$1" --seed "$2" \
+    --set "sampling.episodes=$3" --set "sampling.frames_per_episode=$4" >&2
+}
+gen train 161 "$EPISODES" "$FRAMES"
+gen val 162 8 50
+gen test 163 4 50
+real="$out/data/nuscenes"
+if [ ! -f "$real/frames.csv" ]; then
+  step "import nuScenes scene-0061"
+  "$radcam" import --from nuscenes "$RECORDED/nuscenes-scene-0061" --out "$real"
+fi
+if [ ! -f "$out/model/fine.pt" ]; then
+  resume=()
+  [ -f "$out/model/coarse/state.yaml" ] && resume=(--resume)
+  step "train (at most $EPOCHS epochs per stage)"
+  "$radcam" train --data "$out/data/train" --val "$out/data/val" --out "$out/model" \
+    --epochs "$EPOCHS" --threads "$THREADS" "${resume[@]}"
+fi
+rows=()
+for set in nuscenes test; do
+  data="$out/data/$set"
+  [ "$set" = nuscenes ] || data="$out/data/test"
+  report="$out/reports/$set-random"
+  rows+=(--report "$set, ego-nuscenes model, random=$report")
+  [ -f "$report/report.json" ] && [ "$report/report.json" -nt "$out/model/fine.pt" ] && continue
+  step "eval $set (random protocol)"
+  "$radcam" eval --data "$data" --model "$out/model" --protocol random --seed 2 --out "$report" \
+    --threads "$THREADS"
+done
+"$radcam" compare "${rows[@]}" --out "$out/index.md" --title "bench/ego ($(date -u +%F))"
+step "wrote $out/index.md"
