@@ -36,6 +36,7 @@ void AddCalibrateCommand(CLI::App& app) {
     int restart_pairs = 0;
     bool force = false;
     bool refine = false;
+    std::string refine_from = "cascade";
     std::string format = "radcam";
   };
   auto args = std::make_shared<Args>();
@@ -61,6 +62,11 @@ void AddCalibrateCommand(CLI::App& app) {
   cmd->add_flag("--refine", args->refine,
                 "after the cascade, refine the extrinsic over the station's frames against the "
                 "lower edges of its moving vehicles (a fixed camera)");
+  cmd->add_option("--refine-from", args->refine_from,
+                  "with --refine: start from the cascade's averaged correction (cascade) or from "
+                  "the given extrinsic (given: the refinement alone)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"cascade", "given"}));
   cmd->add_flag("--force", args->force, "write the correction even when it is not trusted");
   cmd->add_option("--format", args->format,
                   "radcam (the corrected extrinsic with its confidence and provenance), opencv "
@@ -89,6 +95,8 @@ void AddCalibrateCommand(CLI::App& app) {
     options.trust_margin_deg = args->trust_margin_deg;
     options.restart_pairs = args->restart_pairs;
     options.refine = args->refine;
+    options.refine_from_given = args->refine_from == "given";
+    if (options.refine_from_given && !options.refine) throw Error("--refine-from needs --refine");
     const eval::Calibration c = eval::Calibrate(
         args->data, args->model, options, [](const std::string& l) { std::cerr << l << "\n"; });
     std::printf(

@@ -1,5 +1,6 @@
 // radcam eval --data DIR[,DIR...] --model MODEL --protocol random|static|temporal --out REPORT
-//             [--decalibrations 100] [--window N]... [--seed S] [--restart-pairs N] [--refine]
+//             [--decalibrations 100] [--window N]... [--seed S] [--restart-pairs N] [--refine
+//             [--refine-from initial]]
 //             [--check thresholds.yaml]
 
 #include <cstdint>
@@ -23,6 +24,7 @@ void AddEvalCommand(CLI::App& app, int* exit_code) {
     std::vector<int> windows;
     std::optional<std::uint64_t> seed;
     std::string protocol = "random";
+    std::string refine_from = "fine";
   };
   auto args = std::make_shared<Args>();
   CLI::App* cmd =
@@ -55,6 +57,11 @@ void AddEvalCommand(CLI::App& app, int* exit_code) {
   cmd->add_flag("--refine", args->options.refine,
                 "also refine each fine estimate against the lower edges of the moving vehicles "
                 "in its frame (a fixed camera; reported as the stage \"refined\")");
+  cmd->add_option("--refine-from", args->refine_from,
+                  "with --refine: start from the cascade's fine estimate (fine) or from each "
+                  "sample's decalibrated extrinsic (initial: the refinement alone)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"fine", "initial"}));
   cmd->add_option("--check", args->check,
                   "thresholds YAML: exit 1 listing every metric that is worse");
   cmd->callback([args, exit_code] {
@@ -68,6 +75,8 @@ void AddEvalCommand(CLI::App& app, int* exit_code) {
     }
     const FolderLock lock(args->out, "radcam eval");
     eval::EvalOptions o = args->options;
+    o.refine_from_initial = args->refine_from == "initial";
+    if (o.refine_from_initial && !o.refine) throw Error("--refine-from needs --refine");
     o.protocol = EnumFromName<eval::Protocol>(args->protocol);
     if (!args->windows.empty()) o.windows = args->windows;
     if (args->seed) o.seed = *args->seed;

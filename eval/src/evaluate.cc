@@ -260,6 +260,7 @@ void ParallelFor(std::size_t n, int threads, const std::function<void(std::size_
 std::vector<Eigen::Isometry3d> Refine(const std::vector<Frame>& frames,
                                       const std::vector<refine::LowerEdgeDistance>& edges,
                                       const std::vector<const Frame*>& used,
+                                      const std::vector<train::CascadeModel::Input>& inputs,
                                       const std::vector<train::CascadeModel::Estimate>& estimates,
                                       const EvalOptions& o, std::vector<double>* rms = nullptr) {
   if (edges.empty()) return {};
@@ -268,8 +269,8 @@ std::vector<Eigen::Isometry3d> Refine(const std::vector<Frame>& frames,
   ParallelFor(used.size(), o.threads, [&](std::size_t i) {
     const Frame& f = *used[i];
     refine::RefineSummary summary;
-    out[i] = refine::RefineRotation(f.camera, estimates[i].H_fine,
-                                    {{&edges[used[i] - frames.data()], &f.points}},
+    const Eigen::Isometry3d& start = o.refine_from_initial ? inputs[i].H_init : estimates[i].H_fine;
+    out[i] = refine::RefineRotation(f.camera, start, {{&edges[used[i] - frames.data()], &f.points}},
                                     o.refine_options, &summary);
     final_rms[i] = summary.final_rms_px;
   });
@@ -297,7 +298,7 @@ void RunRandom(const train::CascadeModel& model, const std::vector<Frame>& frame
   }
   const auto estimates = model.RunBatch(inputs);
   const std::vector<Eigen::Isometry3d> refined =
-      Refine(frames, edges, used, estimates, o, &rep->sample_refine_rms_px);
+      Refine(frames, edges, used, inputs, estimates, o, &rep->sample_refine_rms_px);
   auto record = [&](EvalStage stage, const Eigen::Matrix3d& est, const Eigen::Matrix3d& truth) {
     rep->errors[stage].push_back(RotationErrorDeg(est, truth));
     rep->signed_errors[stage].push_back(Signed(est, truth));
@@ -367,7 +368,8 @@ void RunStatic(const train::CascadeModel& model, const std::vector<Frame>& frame
       inputs.push_back(InputOf(f, H_init, Rng::DeriveSeed(restart_seeds, i)));
     }
     const auto estimates = model.RunBatch(inputs);
-    const std::vector<Eigen::Isometry3d> refined = Refine(frames, edges, used, estimates, o);
+    const std::vector<Eigen::Isometry3d> refined =
+        Refine(frames, edges, used, inputs, estimates, o);
     for (std::size_t i = 0; i < used.size(); ++i) {
       const Frame& f = *used[i];
       const Eigen::Isometry3d& H_init = inputs[i].H_init;
@@ -517,6 +519,7 @@ Report Evaluate(const std::vector<std::string>& data, const std::string& model_d
   rep.restart_pairs = model.restart_pairs();
   rep.refined = o.refine;
   rep.refine_options = o.refine_options;
+  rep.refined_from_initial = o.refine && o.refine_from_initial;
   const std::vector<refine::LowerEdgeDistance> edges = LowerEdgesOf(frames, o, data.front());
   if (o.protocol == Protocol::kRandom) {
     RunRandom(model, frames, edges, o, &rep);
@@ -689,7 +692,8 @@ nlohmann::json ReportJson(const Report& rep) {
                    {"wide_steps", r.wide_steps},
                    {"wide_truncation_factor", r.wide_truncation_factor},
                    {"first_step_deg", r.first_step_deg},
-                   {"last_step_deg", r.last_step_deg}};
+                   {"last_step_deg", r.last_step_deg},
+                   {"from", rep.refined_from_initial ? "initial" : "fine"}};
   }
   for (EvalStage stage : kEvalStages) {
     const Summary& s = rep.stages[stage];
@@ -743,9 +747,14 @@ std::string ReportMarkdown(const Report& rep) {
                    std::to_string(rep.restart_pairs) +
                    " opposite pairs of restarts around the first estimate"
              : "")
-     << (rep.refined ? "; \"refined\" is the fine estimate refined in its frame against the "
-                       "lower edges of the moving vehicles (radcam eval --refine)"
-                     : "")
+     << (!rep.refined               ? ""
+         : rep.refined_from_initial ? "; \"refined\" is the refinement alone, from each sample's "
+                                      "decalibrated extrinsic, against the lower edges of the "
+                                      "moving vehicles in its frame (radcam eval --refine "
+                                      "--refine-from initial)"
+                                    : "; \"refined\" is the fine estimate refined in its frame "
+                                      "against the lower edges of the moving vehicles (radcam "
+                                      "eval --refine)")
      << ".\n\nMean absolute error, degrees:\n\n| stage | tilt | pan | roll | total "
         "|\n|---|---|---|---|---|\n";
   for (EvalStage stage : kEvalStages) {
@@ -1089,7 +1098,10 @@ Calibration Calibrate(const std::vector<std::string>& data, const std::string& m
   Eigen::Isometry3d correction = Eigen::Isometry3d::Identity();
   correction.linear() = avg.toRotationMatrix();
   c.T_camera_radar = correction * c.initial;
-  if (o.refine) RefineCalibration(d, data.front(), o, &c, log);
+  if (o.refine) {
+    if (o.refine_from_given) c.T_camera_radar = c.initial;
+    RefineCalibration(d, data.front(), o, &c, log);
+  }
   const DecalibrationOptions& range = model.sample().decalibration;
   const TiltPanRoll implied = ImpliedDecalibration(avg.toRotationMatrix());
   auto range_text = [&] {

@@ -17,6 +17,8 @@
 #include "radcam/core/rotation.h"
 #include "radcam/eval/compare.h"
 #include "radcam/eval/evaluate.h"
+#include "radcam/scenarios/scenario.h"
+#include "radcam/synth/generate.h"
 #include "radcam/train/trainer.h"
 
 namespace radcam::eval {
@@ -293,6 +295,83 @@ TEST_F(EvalTest, RefinementRefusesARigThatMoves) {
       EXPECT_NE(std::string(e.what()).find("moving_rig: true"), std::string::npos) << e.what();
     }
   }
+}
+
+// A real station: 40 frames of a9-gantry (SUMO, OSMesa, the radar model) at 240x150, generated
+// once for the refinement tests below.
+std::string RealStation(const fs::path& dir) {
+  const fs::path out = dir / "a9-station";
+  if (!fs::exists(out / "frames.csv")) {
+    ScenarioFile file = ScenarioFile::Open("a9-gantry");
+    for (const char* set : {"sampling.seed=9", "sampling.frames_per_episode=40",
+                            "sampling.image_width_px=240", "sampling.image_height_px=150"}) {
+      file.Set(set);
+    }
+    synth::Generate(file, out.string(), {}, {});
+  }
+  return out.string();
+}
+
+// The tests of the stage "refined" above run on frames of one image, where the refinement has
+// nothing to turn. Here it runs on a real station's frames from each sample's decalibrated
+// extrinsic (within 0.8 deg): it must take most of the tilt and pan error away, so an eval that
+// dropped or ignored the refinement fails. The cascade (an untrained model) is reported beside
+// it, unchanged.
+TEST_F(EvalTest, RefinementAloneCorrectsTheSamplesOfARealStation) {
+  DecalibrationOptions small;
+  small.tilt_min_deg = small.pan_min_deg = small.roll_min_deg = -0.8;
+  small.tilt_max_deg = small.pan_max_deg = small.roll_max_deg = 0.8;
+  small.translation_m = 0;
+  const std::string model = TinyModel(small);
+  const std::string station = RealStation(dir_);
+  EvalOptions o;
+  o.threads = 2;
+  o.seed = 2;
+  const Report plain = Evaluate({station}, model, o, [](const std::string&) {});
+  o.refine = true;
+  o.refine_from_initial = true;
+  const Report r = Evaluate({station}, model, o, [](const std::string&) {});
+  ASSERT_GT(r.samples, 30);
+  EXPECT_TRUE(r.refined_from_initial);
+  const Summary& initial = r.stages[EvalStage::kInitial];
+  const Summary& refined = r.stages[EvalStage::kRefined];
+  EXPECT_EQ(initial.mean.total_deg, plain.stages[EvalStage::kInitial].mean.total_deg);
+  EXPECT_EQ(r.stages[EvalStage::kFine].mean.total_deg,
+            plain.stages[EvalStage::kFine].mean.total_deg);
+  EXPECT_LT(refined.mean.tilt_deg, 0.4 * initial.mean.tilt_deg);
+  EXPECT_LT(refined.mean.pan_deg, 0.6 * initial.mean.pan_deg);
+  EXPECT_LT(refined.mean.total_deg, initial.mean.total_deg);
+  WriteReport(r, (dir_ / "alone").string());
+  EXPECT_NE(ReadWholeFile((dir_ / "alone/report.md").string())
+                .find("\"refined\" is the refinement alone, from each sample's decalibrated"),
+            std::string::npos);
+
+  // calibrate over the station from a known decalibration: the refinement from the given
+  // extrinsic must take tilt and pan well below it, and the file must say what it turned.
+  const Dataset d = Dataset::Open(station);
+  const Eigen::Isometry3d truth(d.rig(0).T_camera_radar);
+  Decalibration dec;
+  dec.angles = {0.6, -0.5, 0.3};
+  const Eigen::Isometry3d current = Decalibrate(dec, truth);
+  CalibrateOptions c;
+  c.current = &current;
+  c.threads = 2;
+  c.refine = true;
+  c.refine_from_given = true;
+  c.refine_options.background_frames = 40;
+  const Calibration cal = Calibrate({station}, model, c, [](const std::string&) {});
+  ASSERT_TRUE(cal.refined);
+  const RotationError before = RotationErrorDeg(current.linear(), truth.linear());
+  const RotationError after = RotationErrorDeg(cal.T_camera_radar.linear(), truth.linear());
+  EXPECT_LT(after.tilt_deg, 0.3 * before.tilt_deg) << before.tilt_deg << " -> " << after.tilt_deg;
+  EXPECT_LT(after.pan_deg, 0.5 * before.pan_deg) << before.pan_deg << " -> " << after.pan_deg;
+  EXPECT_LT(cal.refine_final_rms_px, cal.refine_initial_rms_px);
+  // The whole correction is the refinement's: the cascade's average was not applied.
+  EXPECT_LT(
+      (cal.T_camera_radar.linear() - RotationFromTiltPanRoll(cal.refinement) * current.linear())
+          .cwiseAbs()
+          .maxCoeff(),
+      1e-9);
 }
 
 TEST_F(EvalTest, StationsOfATestSetGetTheirBiasAndWhatItFollows) {

@@ -46,6 +46,9 @@ struct EvalOptions {
   // cascade's as without it.
   bool refine = false;
   refine::RefineOptions refine_options;
+  // The refinement alone: start it from each sample's decalibrated extrinsic instead of the
+  // cascade's fine estimate (the stage "refined" is then the geometry without the network).
+  bool refine_from_initial = false;
 };
 
 // Mean, median and 95th percentile of absolute errors, per axis and total, degrees.
@@ -160,6 +163,7 @@ struct Report {
   int restart_pairs = 0;  // per sample (EvalOptions::restart_pairs)
   bool refined = false;   // EvalOptions::refine: the stage "refined" was evaluated, with
   refine::RefineOptions refine_options;  // these
+  bool refined_from_initial = false;     // EvalOptions::refine_from_initial
 };
 
 Report Evaluate(const std::vector<std::string>& data, const std::string& model,
@@ -185,6 +189,9 @@ struct CalibrateOptions {
   bool refine = false;
   refine::RefineOptions refine_options;
   int refine_frames = 400;
+  // Refine from the given extrinsic (`current`, or the dataset's) instead of the cascade's
+  // averaged correction: the refinement alone, the cascade still run and reported.
+  bool refine_from_given = false;
 };
 struct Calibration {
   Eigen::Isometry3d T_camera_radar = Eigen::Isometry3d::Identity();
