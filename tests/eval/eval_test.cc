@@ -19,6 +19,7 @@
 #include "radcam/eval/evaluate.h"
 #include "radcam/scenarios/scenario.h"
 #include "radcam/synth/generate.h"
+#include "radcam/train/model.h"
 #include "radcam/train/trainer.h"
 
 namespace radcam::eval {
@@ -655,9 +656,39 @@ TEST_F(EvalTest, CalibrateAveragesTheCorrectionsOfAStation) {
   EXPECT_NE(yaml.find("standard_error_deg: {tilt: "), std::string::npos) << yaml;
   EXPECT_NE(yaml.find("model: \"" + model + "\""), std::string::npos) << yaml;
   EXPECT_NE(yaml.find("restart_pairs: 0"), std::string::npos) << yaml;
-  // The standard error is the per-frame spread over sqrt(frames): below the mean spread here.
-  EXPECT_GT(c.standard_error_deg.pan_deg, 0);
-  EXPECT_LT(c.standard_error_deg.pan_deg, c.spread_max_deg);
+  // The per-frame corrections computed here, frame by frame through the model, averaged as the
+  // chordal mean (the rotation nearest to the sum of their matrices, by SVD): the calibration's
+  // correction; the standard error per axis is their RMS deviation from it over sqrt(6).
+  const train::CascadeModel cascade = train::CascadeModel::Load(model, 1);
+  const CameraModel camera = d.rig(0).camera.Model();
+  Eigen::Matrix3d sum = Eigen::Matrix3d::Zero();
+  std::vector<Eigen::Matrix3d> per_frame;
+  for (const FrameEntry& e : d.frames()) {
+    const cv::Mat image = d.ReadImage(e);
+    std::vector<Eigen::Vector3d> points;
+    for (const RadarRecord& r : d.ReadRadar(e)) points.push_back(r.position_m);
+    const auto est = cascade.RunBatch({{&image, &camera, current, &points, 0}});
+    per_frame.push_back(est[0].H_fine.linear() * current.linear().transpose());
+    sum += per_frame.back();
+  }
+  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(sum, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::Matrix3d mean = svd.matrixU() * svd.matrixV().transpose();
+  if (mean.determinant() < 0) {
+    Eigen::Matrix3d flip = Eigen::Matrix3d::Identity();
+    flip(2, 2) = -1;
+    mean = svd.matrixU() * flip * svd.matrixV().transpose();
+  }
+  EXPECT_LT((RotationFromTiltPanRoll(c.correction) - mean).cwiseAbs().maxCoeff(), 1e-6);
+  double sq[3] = {0, 0, 0};
+  for (const Eigen::Matrix3d& R : per_frame) {
+    const TiltPanRoll a = TiltPanRollFromRotation(R * mean.transpose());
+    sq[0] += a.tilt_deg * a.tilt_deg, sq[1] += a.pan_deg * a.pan_deg,
+        sq[2] += a.roll_deg * a.roll_deg;
+  }
+  EXPECT_NEAR(c.standard_error_deg.tilt_deg, std::sqrt(sq[0] / 6) / std::sqrt(6.0), 1e-4);
+  EXPECT_NEAR(c.standard_error_deg.pan_deg, std::sqrt(sq[1] / 6) / std::sqrt(6.0), 1e-4);
+  EXPECT_NEAR(c.standard_error_deg.roll_deg, std::sqrt(sq[2] / 6) / std::sqrt(6.0), 1e-4);
+  EXPECT_GT(c.standard_error_deg.pan_deg, 0.01);
   // The same calibration as OpenCV reads it.
   const fs::path cv_out = dir_ / "corrected-opencv.yaml";
   WriteCalibration(c, cv_out.string(), false, ExtrinsicFormat::kOpenCv);
