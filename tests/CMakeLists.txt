@@ -103,7 +103,7 @@ if(TARGET radcam)
     OPENLABEL_VALIDATOR="${CMAKE_CURRENT_SOURCE_DIR}/apps/validate_openlabel.py"
     OPENLABEL_SCHEMA="${CMAKE_CURRENT_SOURCE_DIR}/data/openlabel_json_schema-v1.0.0.json")
   target_link_libraries(radcam_apps_tests PRIVATE radcam::scenarios radcam::core ${OpenCV_LIBS}
-    opencv_imgcodecs nlohmann_json::nlohmann_json GTest::gtest_main radcam_warnings
+    opencv_imgcodecs opencv_calib3d nlohmann_json::nlohmann_json GTest::gtest_main radcam_warnings
     radcam_test_code)
   target_precompile_headers(radcam_apps_tests PRIVATE <gtest/gtest.h> <opencv2/core.hpp>
     <nlohmann/json.hpp>)

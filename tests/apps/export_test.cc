@@ -13,6 +13,8 @@
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#include <opencv2/calib3d.hpp>
+#include <opencv2/core.hpp>
 
 #include "../testing/eigen.h"
 #include "../testing/process.h"
@@ -98,6 +100,36 @@ class ExportTest : public test::TempDirTest {
     EXPECT_EQ(k, j["detections"].size());
     EXPECT_GT(compared, 5);
   }
+  // The exported images (as the importer reads them back) against the source's, undistorted
+  // here by OpenCV's cv::undistort alone: a pinhole camera's are the source's; a distorted one's
+  // are the undistorted source, nearer to it than to the distorted one by half a grey level on
+  // average (an exporter that copied the images unchanged fails: the other way round). Mean
+  // absolute differences in grey levels over the whole image.
+  static void ExpectImagesUndistorted(const Dataset& a, const Dataset& b, bool distorted,
+                                      double tolerance) {
+    for (std::size_t i = 0; i < a.frames().size(); ++i) {
+      const cv::Mat src = a.ReadImage(a.frames()[i]), out = b.ReadImage(b.frames()[i]);
+      ASSERT_EQ(src.size(), out.size());
+      const CameraModel m = a.rig(a.frames()[i].rig_id).camera.Model();
+      const cv::Mat K = (cv::Mat_<double>(3, 3) << m.fx, 0, m.cx, 0, m.fy, m.cy, 0, 0, 1);
+      const Distortion& d = m.distortion;
+      const cv::Mat D = (cv::Mat_<double>(1, 5) << d.k1, d.k2, d.p1, d.p2, d.k3);
+      cv::Mat expected;
+      if (distorted) {
+        cv::undistort(src, expected, K, D);
+      } else {
+        expected = src;
+      }
+      auto mean_abs = [&](const cv::Mat& x, const cv::Mat& y) {
+        return cv::norm(x, y, cv::NORM_L1) / (x.total() * 3.0);
+      };
+      const double to_expected = mean_abs(out, expected), to_source = mean_abs(out, src);
+      EXPECT_LT(to_expected, tolerance) << "frame " << i;
+      if (distorted) {
+        EXPECT_LT(to_expected, to_source - 0.5) << "frame " << i << ": still distorted?";
+      }
+    }
+  }
   fs::path Generate(const std::string& name, const std::string& extra = "") {
     const fs::path out = dir_ / name;
     EXPECT_EQ(
@@ -142,6 +174,7 @@ TEST_F(ExportTest, KittiRadarRoundTripsDetectionsAndProjections) {
       EXPECT_EQ(index.Text(i, 1), a.frames()[i].id);
       EXPECT_EQ(index.Text(i, 0), b.frames()[i].id);  // the importer names frames by KITTI index
     }
+    ExpectImagesUndistorted(a, b, !distortion.empty(), 1.0);
     // Datasets store 0.1 mm; float32 resolves that below 512 m, so nothing is lost.
     const long compared = ExpectSameDetectionsAndProjections(a, b, 0.0);
     EXPECT_GT(compared, 20);
@@ -197,6 +230,7 @@ TEST_F(ExportTest, NuscenesRoundTripsDetectionsAndProjections) {
       ASSERT_EQ(ra.size(), rb.size());
       for (std::size_t k = 0; k < ra.size(); ++k) EXPECT_NEAR(rb[k].rcs_dbsm, ra[k].rcs_dbsm, 1e-4);
     }
+    ExpectImagesUndistorted(a, b, !distortion.empty(), 3.0);               // nuScenes stores JPEG
     const long compared = ExpectSameDetectionsAndProjections(a, b, 1e-4);  // float32 in the PCD
     EXPECT_GT(compared, 20);
   }
