@@ -101,5 +101,19 @@ TEST_F(DistributedTrainTest, ARankThatDiesMakesTheOthersFail) {
       << r0->Output();
 }
 
+// The replica check fires: a rank whose optimiser takes other steps (another learning rate,
+// as a rank started with another config would) drifts from rank 0 after the averaged gradients,
+// and both stop after the first epoch naming the ranks' differing weights; no model is written.
+// Run with the same config, the same two ranks pass the check every epoch (the test above).
+TEST_F(DistributedTrainTest, RanksWhoseWeightsDifferStopAfterTheEpoch) {
+  auto r0 = Rank(0, 2, "--epochs 2"), r1 = Rank(1, 2, "--epochs 2 --set learning_rate=0.01");
+  EXPECT_EQ(r1->Wait(240), 1) << r1->Output();
+  EXPECT_EQ(r0->Wait(60), 1) << r0->Output();
+  EXPECT_NE(r0->Output().find("distributed training: the ranks' weights differ after epoch 1"),
+            std::string::npos)
+      << r0->Output();
+  EXPECT_FALSE(fs::exists(dir_ / "model" / "fine.pt"));
+}
+
 }  // namespace
 }  // namespace radcam
