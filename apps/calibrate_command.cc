@@ -9,23 +9,12 @@
 #include "radcam/core/config.h"
 #include "radcam/core/error.h"
 #include "radcam/core/extrinsic_file.h"
+#include "radcam/core/file.h"
 #include "radcam/core/folder_lock.h"
 #include "radcam/core/rigid.h"
 #include "radcam/eval/evaluate.h"
 
 namespace radcam::apps {
-namespace {
-
-struct ExtrinsicFile {
-  Eigen::Matrix4d T_camera_radar = Eigen::Matrix4d::Zero();
-  template <class A>
-  void Serialize(A* a) {
-    a->Required("T_camera_radar");
-    a->Visit("T_camera_radar", &T_camera_radar);
-  }
-};
-
-}  // namespace
 
 void AddCalibrateCommand(CLI::App& app) {
   struct Args {
@@ -79,14 +68,7 @@ void AddCalibrateCommand(CLI::App& app) {
     Eigen::Isometry3d current;
     const Eigen::Isometry3d* given = nullptr;
     if (!args->extrinsic.empty()) {
-      const ConfigDocument doc = ConfigDocument::FromFile(args->extrinsic);
-      ExtrinsicFile f;
-      doc.Read(&f);
-      try {
-        current = ToRigidTransform(f.T_camera_radar, "T_camera_radar");
-      } catch (const Error& e) {
-        throw Error(doc.OriginOf("T_camera_radar") + ": " + e.what());
-      }
+      current = ParseExtrinsicFile(ReadWholeFile(args->extrinsic), args->extrinsic);
       given = &current;
     }
     eval::CalibrateOptions options;

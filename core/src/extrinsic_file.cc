@@ -6,7 +6,9 @@
 #include <opencv2/core.hpp>
 #include <opencv2/core/eigen.hpp>
 
+#include "radcam/core/config.h"
 #include "radcam/core/error.h"
+#include "radcam/core/rigid.h"
 
 namespace radcam {
 namespace {
@@ -85,6 +87,30 @@ std::string FormatExtrinsic(const Eigen::Isometry3d& T, ExtrinsicFormat format,
     }
   }
   return out.str();
+}
+
+namespace {
+
+struct ExtrinsicYaml {
+  Eigen::Matrix4d T_camera_radar = Eigen::Matrix4d::Zero();
+  template <class A>
+  void Serialize(A* a) {
+    a->Required("T_camera_radar");
+    a->Visit("T_camera_radar", &T_camera_radar);
+  }
+};
+
+}  // namespace
+
+Eigen::Isometry3d ParseExtrinsicFile(const std::string& yaml, const std::string& name) {
+  const ConfigDocument doc = ConfigDocument::FromString(yaml, name);
+  ExtrinsicYaml f;
+  doc.Read(&f);
+  try {
+    return ToRigidTransform(f.T_camera_radar, "T_camera_radar");
+  } catch (const Error& e) {
+    throw Error(doc.OriginOf("T_camera_radar") + ": " + e.what());
+  }
 }
 
 }  // namespace radcam

@@ -80,5 +80,28 @@ GTEST_TEST(ExtrinsicFile, RadcamFormHoldsTheMatrix) {
   EXPECT_NE(text.find("\n  - [0, 0, 0, 1]\n"), std::string::npos) << text;
 }
 
+// What calibrate writes in radcam's form, calibrate --extrinsic reads back to the same transform
+// (17 digits); a matrix that is not rigid, a missing key and an unknown one are named by file,
+// line and key.
+GTEST_TEST(ExtrinsicFile, RadcamFormReadsBackAndItsErrorsAreNamed) {
+  const Eigen::Isometry3d T = SomeExtrinsic();
+  const Eigen::Isometry3d back =
+      ParseExtrinsicFile(FormatExtrinsic(T, ExtrinsicFormat::kRadcam), "x.yaml");
+  EXPECT_LT((back.matrix() - T.matrix()).cwiseAbs().maxCoeff(), 1e-12);
+  auto error = [](const std::string& yaml) {
+    try {
+      ParseExtrinsicFile(yaml, "x.yaml");
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(error("T_camera_radar: [[2, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]]\n")
+                .rfind("x.yaml:1: T_camera_radar", 0),
+            0u);
+  EXPECT_EQ(error("other: 1\n").rfind("x.yaml", 0), 0u) << error("other: 1\n");
+  EXPECT_NE(error("other: 1\n").find("T_camera_radar"), std::string::npos) << error("other: 1\n");
+}
+
 }  // namespace
 }  // namespace radcam

@@ -185,7 +185,7 @@ std::string TinyPcd(const std::string& sizes, const std::string& types, const st
          std::string(bytes, '\0');
 }
 
-// Each crafted header of fuzz/corpus/nuscenes_pcd/regress-*: the old reader formed a pointer
+// Each crafted header of fuzz/corpus/nuscenes_pcd/finding-*: the old reader formed a pointer
 // outside the file (DATA at the end of the file: offset -1; POINTS x row wrapping around) or read
 // fields at the wrong offsets; each must now be an error naming the file and the field.
 GTEST_TEST(NuscenesPcd, CraftedHeadersAreNamedErrors) {

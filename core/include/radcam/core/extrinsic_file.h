@@ -29,4 +29,10 @@ const std::vector<std::pair<ExtrinsicFormat, std::string_view>>& EnumNames(Extri
 std::string FormatExtrinsic(const Eigen::Isometry3d& T_camera_radar, ExtrinsicFormat format,
                             const CameraModel* camera = nullptr);
 
+// Reads radcam's form back (what `calibrate --extrinsic` takes: a YAML whose T_camera_radar is 4
+// rows of 4 numbers; strict, as every radcam config: other keys are refused). `name` is the file
+// the text came from. Throws radcam::Error naming name:line and the key for a missing or
+// malformed matrix and for one that is not a rigid transform.
+Eigen::Isometry3d ParseExtrinsicFile(const std::string& yaml, const std::string& name);
+
 }  // namespace radcam
