@@ -54,6 +54,31 @@ GTEST_TEST(Scenario, BuiltinsLoadAndValidate) {
   }
 }
 
+// The built-in ego rigs at rest are the recorded rigs: their radar-to-camera transform equals
+// the one their calibration files chain, written out here from those files (nuScenes scene-0061
+// calibrated_sensor.json: CAM_FRONT^-1 RADAR_FRONT; aiMotive calibration.json:
+// RT_sensor_from_body(F_MIDLONGRANGECAM_CL) RT_body_from_sensor(F_LRR_C)), to the mounts'
+// rounding (1e-4).
+GTEST_TEST(Scenario, EgoRigsAtRestAreTheRecordedCalibrations) {
+  const std::pair<const char*, Eigen::Matrix<double, 3, 4>> rigs[] = {
+      {"ego-nuscenes",
+       (Eigen::Matrix<double, 3, 4>() << 0.002194, -0.999997, 0.000805, 0.024859, -0.005640,
+        -0.000817, -0.999984, 1.001309, 0.999982, 0.002190, -0.005641, 1.716767)
+           .finished()},
+      {"ego-aimotive",
+       (Eigen::Matrix<double, 3, 4>() << -0.009917, -0.999937, -0.005234, 0.074136, 0.023475,
+        0.005000, -0.999712, 0.898793, 0.999675, -0.010037, 0.023424, 1.875839)
+           .finished()},
+  };
+  for (const auto& [name, recorded] : rigs) {
+    const Scenario s = ScenarioFile::Open(name).Episode(0);
+    ASSERT_TRUE(s.ego.enabled) << name;
+    const Eigen::Matrix4d H = (s.T_ego_camera().inverse() * s.T_ego_radar()).matrix();
+    EXPECT_TRUE(test::MatricesNear(H.topRows<3>(), recorded, 1e-4)) << name;
+    EXPECT_TRUE(test::MatricesNear(H, s.T_camera_radar().matrix(), 1e-12)) << name;
+  }
+}
+
 GTEST_TEST(Scenario, DefaultStationLooksAlongTheRoadAtTheTraffic) {
   const Scenario s = ScenarioFile::Open("a9-gantry").Episode(0);
   const CameraModel camera = s.station.camera.Model();
