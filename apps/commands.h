@@ -52,6 +52,7 @@ void AddCalibrateCommand(CLI::App& app);
 void AddCompareCommand(CLI::App& app);
 void AddDemoCommand(CLI::App& app);
 void AddExportCommand(CLI::App& app);
+void AddModelsCommand(CLI::App& app);
 // Sets *exit_code (e.g. 130 when interrupted) after running.
 void AddGenerateCommand(CLI::App& app, int* exit_code);
 

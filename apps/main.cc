@@ -37,6 +37,7 @@ int main(int argc, char** argv) {
   radcam::apps::AddCompareCommand(app);
   radcam::apps::AddDemoCommand(app);
   radcam::apps::AddExportCommand(app);
+  radcam::apps::AddModelsCommand(app);
 
   try {
     app.parse(argc, argv);

@@ -1,9 +1,18 @@
 # Training: samples (no torch), the libtorch network, trainer and cascade.
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 add_library(radcam_train src/batch_norm_relu6.cc src/cascade.cc src/compute.cc src/options.cc src/model.cc
+  src/model_card.cc
   src/feature_cache.cc src/network.cc src/process_group.cc src/sample.cc src/trainer.cc src/world.cc)
 add_library(radcam::train ALIAS radcam_train)
 target_include_directories(radcam_train PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+# The shipped models (models/, docs/models.md); $RADCAM_MODELS overrides it at run time. A
+# generated header, not a definition: the tests reuse this target's precompiled torch header,
+# which a definition of its own would make unusable for them.
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/generated/radcam_model_dir.h.tmp
+  "#pragma once\n#define RADCAM_MODEL_DIR \"${PROJECT_SOURCE_DIR}/models\"\n")
+configure_file(${CMAKE_CURRENT_BINARY_DIR}/generated/radcam_model_dir.h.tmp
+  ${CMAKE_CURRENT_BINARY_DIR}/generated/radcam_model_dir.h COPYONLY)
+target_include_directories(radcam_train PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 # Torch is in the public headers of train/ (network.h), so it is PUBLIC here, and only here and
 # in eval/.
 target_link_libraries(radcam_train PUBLIC radcam::core ${TORCH_LIBRARIES} PRIVATE opencv_imgproc opencv_imgcodecs

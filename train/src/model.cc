@@ -1,5 +1,7 @@
 #include "radcam/train/model.h"
 
+#include <algorithm>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <thread>
@@ -12,6 +14,7 @@
 #include "radcam/train/cascade.h"
 #include "radcam/train/network.h"
 #include "radcam/train/trainer.h"
+#include "radcam_model_dir.h"
 #include "tensors.h"
 
 namespace radcam::train {
@@ -30,12 +33,85 @@ CascadeModel::~CascadeModel() = default;
 CascadeModel::CascadeModel(CascadeModel&&) noexcept = default;
 CascadeModel& CascadeModel::operator=(CascadeModel&&) noexcept = default;
 
-CascadeModel CascadeModel::Load(const std::string& folder, int threads,
+std::string ShippedModelDir() {
+  const char* env = std::getenv("RADCAM_MODELS");
+  return env && *env ? env : RADCAM_MODEL_DIR;
+}
+
+std::vector<std::string> ShippedModelNames() {
+  std::vector<std::string> names;
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(ShippedModelDir(), ec)) {
+    if (entry.is_directory() && fs::exists(entry.path() / "card.yaml"))
+      names.push_back(entry.path().filename().string());
+  }
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+std::string ResolveModel(const std::string& name_or_folder) {
+  if (fs::is_directory(name_or_folder)) return name_or_folder;
+  const fs::path shipped = fs::path(ShippedModelDir()) / name_or_folder;
+  if (name_or_folder.find('/') == std::string::npos && fs::is_directory(shipped))
+    return shipped.string();
+  std::string list;
+  for (const std::string& n : ShippedModelNames()) list += (list.empty() ? "" : ", ") + n;
+  throw Error("no model folder '" + name_or_folder + "' and no shipped model of that name (" +
+              (list.empty() ? "none shipped in " + ShippedModelDir() : "shipped: " + list) +
+              "; radcam models lists them)");
+}
+
+namespace {
+
+// A stage's weights: STAGE.pt (a trained folder) or STAGE.f16.pt (a shipped one); empty if none.
+fs::path StageFile(const fs::path& dir, const std::string& stage) {
+  for (const char* ext : {".pt", ".f16.pt"}) {
+    if (fs::exists(dir / (stage + ext))) return dir / (stage + ext);
+  }
+  return {};
+}
+
+void LoadStage(CalibNet& net, const fs::path& p) {
+  if (p.string().size() > 7 && p.string().substr(p.string().size() - 7) == ".f16.pt") {
+    LoadHalfPrecision(net, p.string());
+  } else {
+    LoadCheckpoint(net, p.string());
+  }
+}
+
+}  // namespace
+
+std::uintmax_t PackModel(const std::string& folder, const std::string& out) {
+  const fs::path dir(ResolveModel(folder)), to(out);
+  const TrainOptions options = LoadTrainOptions((dir / "train.yaml").string());
+  fs::create_directories(to);
+  std::uintmax_t bytes = 0;
+  for (const char* f : {"train.yaml", "normalisation.yaml"}) {
+    fs::copy_file(dir / f, to / f, fs::copy_options::overwrite_existing);
+    bytes += fs::file_size(to / f);
+  }
+  for (int k = 0; k <= options.fine_stages; ++k) {
+    const std::string stage = k == 0 ? "coarse" : StageName(k);
+    const fs::path from = StageFile(dir, stage);
+    if (from.empty()) throw Error(folder + ": no " + stage + ".pt to pack (an unfinished model?)");
+    CalibNet net(options.Network());
+    LoadStage(net, from);
+    const fs::path file = to / (stage + ".f16.pt");
+    SaveHalfPrecision(net, file.string());
+    bytes += fs::file_size(file);
+  }
+  return bytes;
+}
+
+CascadeModel CascadeModel::Load(const std::string& name_or_folder, int threads,
                                 const ComputeOptions& compute) {
+  const std::string folder = ResolveModel(name_or_folder);
   const fs::path dir(folder);
-  for (const char* f : {"train.yaml", "normalisation.yaml", "coarse.pt"}) {
+  for (const char* f : {"train.yaml", "normalisation.yaml"}) {
     if (!fs::exists(dir / f)) throw Error(folder + ": not a radcam model folder (no " + f + ")");
   }
+  if (StageFile(dir, "coarse").empty())
+    throw Error(folder + ": not a radcam model folder (no coarse.pt or coarse.f16.pt)");
   KeepFreedMemoryForReuse();
   auto impl = std::make_unique<Impl>();
   impl->options = LoadTrainOptions((dir / "train.yaml").string());
@@ -44,22 +120,22 @@ CascadeModel CascadeModel::Load(const std::string& folder, int threads,
   const NetworkOptions no = impl->options.Network();
   auto load = [&](const fs::path& p) {
     CalibNet net(no);
-    LoadCheckpoint(net, p.string());
+    LoadStage(net, p);
     net->eval();
     net->SetCompute(compute);
     net->FoldBatchNorm();
     return net;
   };
-  impl->coarse = load(dir / "coarse.pt");
+  impl->coarse = load(StageFile(dir, "coarse"));
   // A folder whose fine stage has not finished yet serves as a coarse-only model; one whose
   // later fine stages are missing must not pass for the cascade its train.yaml describes.
-  if (fs::exists(dir / "fine.pt")) {
+  if (!StageFile(dir, "fine").empty()) {
     for (int k = 1; k <= impl->options.fine_stages; ++k) {
-      const fs::path p = dir / (StageName(k) + ".pt");
-      if (!fs::exists(p))
+      const fs::path p = StageFile(dir, StageName(k));
+      if (p.empty())
         throw Error(folder +
                     ": train.yaml has fine_stages: " + std::to_string(impl->options.fine_stages) +
-                    " but there is no " + p.filename().string() +
+                    " but there is no " + StageName(k) + ".pt" +
                     " (its training has not finished: radcam train " + "--resume continues it)");
       impl->fine.push_back(load(p));
     }

@@ -2,6 +2,7 @@
 
 #include <malloc.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include <ATen/autocast_mode.h>
@@ -340,6 +341,64 @@ void LoadBackbone(CalibNet& net, const std::string& path) {
     net->backbone->load(archive);
   } catch (const c10::Error& e) {
     throw Error(path + ": not a radcam backbone file: " + e.what_without_backtrace());
+  }
+}
+
+namespace {
+
+// Parameters and buffers by their full names, '.' written as '/' (an archive's attribute names
+// cannot hold dots): "backbone/conv1/weight".
+std::vector<std::pair<std::string, torch::Tensor>> NamedTensors(CalibNet& net) {
+  std::vector<std::pair<std::string, torch::Tensor>> out;
+  auto add = [&](std::string name, const torch::Tensor& t) {
+    std::replace(name.begin(), name.end(), '.', '/');
+    out.emplace_back(std::move(name), t);
+  };
+  for (const auto& p : net->named_parameters()) add(p.key(), p.value());
+  for (const auto& b : net->named_buffers()) add(b.key(), b.value());
+  return out;
+}
+
+std::string ShapeText(const torch::Tensor& t) {
+  std::string s = "[";
+  for (std::int64_t i = 0; i < t.dim(); ++i) s += (i ? ", " : "") + std::to_string(t.size(i));
+  return s + "]";
+}
+
+}  // namespace
+
+void SaveHalfPrecision(CalibNet& net, const std::string& path) {
+  try {
+    torch::NoGradGuard no_grad;
+    torch::serialize::OutputArchive archive;
+    for (const auto& [name, t] : NamedTensors(net)) {
+      archive.write(name, t.is_floating_point() ? t.to(torch::kHalf) : t, /*is_buffer=*/true);
+    }
+    archive.save_to(path);
+  } catch (const c10::Error& e) {
+    throw Error(path + ": cannot save the weights: " + e.what_without_backtrace());
+  }
+}
+
+void LoadHalfPrecision(CalibNet& net, const std::string& path) {
+  torch::serialize::InputArchive archive;
+  try {
+    archive.load_from(path);
+  } catch (const c10::Error& e) {
+    ThrowCheckpointError(path, e);
+  }
+  torch::NoGradGuard no_grad;
+  for (auto& [name, t] : NamedTensors(net)) {
+    torch::Tensor stored;
+    if (!archive.try_read(name, stored, /*is_buffer=*/true)) {
+      throw Error(path + ": no tensor " + name +
+                  " (the weights are of another network than train.yaml describes)");
+    }
+    if (stored.sizes() != t.sizes()) {
+      throw Error(path + ": tensor " + name + " has shape " + ShapeText(stored) +
+                  ", the network of train.yaml wants " + ShapeText(t));
+    }
+    t.copy_(stored.to(t.dtype()));
   }
 }
 

@@ -44,9 +44,24 @@ struct Normalisation {
   }
 };
 
+// Shipped models (models/NAME, docs/models.md): trained cascades stored in half precision
+// (coarse.f16.pt, fine.f16.pt, ...) with a card (card.yaml) saying what they were trained on and
+// measured at. Wherever a model folder is taken, the name of a shipped model is too.
+//   ShippedModelDir: $RADCAM_MODELS when set, else the source tree's models/.
+std::string ShippedModelDir();
+std::vector<std::string> ShippedModelNames();
+// A model folder as it is, or a shipped model's folder; throws radcam::Error naming the shipped
+// models when `name_or_folder` is neither.
+std::string ResolveModel(const std::string& name_or_folder);
+// Writes `folder`'s cascade to `out` as a shipped model: its weights in half precision, its
+// train.yaml and normalisation.yaml (the card is written by hand). Returns the bytes written.
+std::uintmax_t PackModel(const std::string& folder, const std::string& out);
+
 class CascadeModel {
  public:
-  // Throws radcam::Error naming the file that is missing or corrupt. `compute` picks the paths
+  // `folder`: a model folder or a shipped model's name (ResolveModel); stage weights as STAGE.pt
+  // or, shipped, STAGE.f16.pt. Throws radcam::Error naming the file that is missing or corrupt.
+  // `compute` picks the paths
   // the networks run on, whatever the model was trained with: the fast fp32 paths by default
   // (bf16 is no faster at batch 1, bench/train, and moves estimates by ~0.02 deg).
   static CascadeModel Load(const std::string& folder, int threads = 0,

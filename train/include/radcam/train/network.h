@@ -126,4 +126,11 @@ void LoadCheckpoint(T& object, const std::string& path) {
 }
 void LoadBackbone(CalibNet& net, const std::string& path);
 
+// Half-precision weights, how shipped models are stored (models/, docs/models.md): every
+// floating-point parameter and buffer of `net` as float16, integer buffers as they are, by name.
+// Loading converts them back to float32; a tensor missing from the file or of another shape
+// than the network that train.yaml describes is an error naming the file and the tensor.
+void SaveHalfPrecision(CalibNet& net, const std::string& path);
+void LoadHalfPrecision(CalibNet& net, const std::string& path);
+
 }  // namespace radcam::train
