@@ -20,6 +20,7 @@
 #include "radcam/scenarios/scenario.h"
 #include "radcam/synth/generate.h"
 #include "radcam/train/model.h"
+#include "radcam/train/model_card.h"
 #include "radcam/train/trainer.h"
 
 namespace radcam::eval {
@@ -373,6 +374,41 @@ TEST_F(EvalTest, RefinementAloneCorrectsTheSamplesOfARealStation) {
           .cwiseAbs()
           .maxCoeff(),
       1e-9);
+}
+
+// Every shipped model's card promises figures a user can check: each of its `checks` is
+// regenerated here (the same scenario and seed give the same data) and evaluated, and the mean
+// total error of the named stage must be the card's within its tolerance. A generator, network
+// or evaluation change that moves a shipped model's figures fails this test. Skipped when
+// nothing is shipped.
+TEST_F(EvalTest, ShippedModelsReproduceTheirCards) {
+  const std::vector<std::string> names = train::ShippedModelNames();
+  if (names.empty()) GTEST_SKIP() << "no shipped models in " << train::ShippedModelDir();
+  int checked = 0;
+  for (const std::string& name : names) {
+    const train::ModelCard card = train::ReadModelCard(train::ResolveModel(name));
+    for (std::size_t k = 0; k < card.checks.size(); ++k) {
+      const train::CardCheck& c = card.checks[k];
+      SCOPED_TRACE(name + " check " + std::to_string(k) + " on " + c.scenario);
+      const fs::path data = dir_ / (name + "-" + std::to_string(k));
+      ScenarioFile file = ScenarioFile::Open(c.scenario);
+      file.Set("sampling.seed=" + std::to_string(c.seed));
+      file.Set("sampling.episodes=" + std::to_string(c.episodes));
+      file.Set("sampling.frames_per_episode=" + std::to_string(c.frames));
+      synth::Generate(file, data.string(), {}, {});
+      EvalOptions o;
+      o.threads = 2;
+      o.seed = c.eval_seed;
+      o.protocol = c.protocol == "static" ? Protocol::kStatic : Protocol::kRandom;
+      const Report r = Evaluate({data.string()}, name, o, [](const std::string&) {});
+      const EvalStage stage = c.stage == "coarse"    ? EvalStage::kCoarse
+                              : c.stage == "initial" ? EvalStage::kInitial
+                                                     : EvalStage::kFine;
+      EXPECT_NEAR(r.stages[stage].mean.total_deg, c.total_deg, c.tolerance_deg);
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 0) << "shipped models without a check on their card";
 }
 
 TEST_F(EvalTest, StationsOfATestSetGetTheirBiasAndWhatItFollows) {

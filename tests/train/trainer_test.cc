@@ -625,6 +625,10 @@ TEST_F(TrainerTest, InitFromStartsFromAnotherModel) {
   EXPECT_GT(std::abs(control[0].best_val_loss - first[0].best_val_loss), 0.02);
   TrainRequest c = b;
   c.init_from = (dir_ / "no-such-model").string();
+  EXPECT_NE(ErrorOf(c).find("--init-from: no model folder '" + c.init_from + "'"), std::string::npos)
+      << ErrorOf(c);
+  fs::create_directories(dir_ / "empty-model");
+  c.init_from = (dir_ / "empty-model").string();
   EXPECT_NE(ErrorOf(c).find("no coarse.pt in that model folder"), std::string::npos) << ErrorOf(c);
 }
 

@@ -61,23 +61,21 @@ std::string ResolveModel(const std::string& name_or_folder) {
               "; radcam models lists them)");
 }
 
-namespace {
-
-// A stage's weights: STAGE.pt (a trained folder) or STAGE.f16.pt (a shipped one); empty if none.
-fs::path StageFile(const fs::path& dir, const std::string& stage) {
+std::string StageWeightsFile(const std::string& folder, const std::string& stage) {
+  const fs::path dir(folder);
   for (const char* ext : {".pt", ".f16.pt"}) {
-    if (fs::exists(dir / (stage + ext))) return dir / (stage + ext);
+    if (fs::exists(dir / (stage + ext))) return (dir / (stage + ext)).string();
   }
   return {};
 }
 
-void LoadStage(CalibNet& net, const fs::path& p) {
-  if (p.string().size() > 7 && p.string().substr(p.string().size() - 7) == ".f16.pt") {
-    LoadHalfPrecision(net, p.string());
-  } else {
-    LoadCheckpoint(net, p.string());
-  }
+namespace {
+
+fs::path StageFile(const fs::path& dir, const std::string& stage) {
+  return fs::path(StageWeightsFile(dir.string(), stage));
 }
+
+void LoadStage(CalibNet& net, const fs::path& p) { LoadWeights(net, p.string()); }
 
 }  // namespace
 

@@ -402,4 +402,13 @@ void LoadHalfPrecision(CalibNet& net, const std::string& path) {
   }
 }
 
+void LoadWeights(CalibNet& net, const std::string& path) {
+  const std::string ext = ".f16.pt";
+  if (path.size() > ext.size() && path.compare(path.size() - ext.size(), ext.size(), ext) == 0) {
+    LoadHalfPrecision(net, path);
+  } else {
+    LoadCheckpoint(net, path);
+  }
+}
+
 }  // namespace radcam::train

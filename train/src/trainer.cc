@@ -1032,7 +1032,7 @@ class StageTrainer {
   void Start(const std::string& init_weights, bool resume) {
     if (context_.writer()) fs::create_directories(dir_);
     net_->Initialise(DeriveSeed(o_.seed, Stream::kInitialisation, index_));
-    if (!init_weights.empty()) LoadCheckpoint(net_, init_weights);
+    if (!init_weights.empty()) LoadWeights(net_, init_weights);
     net_->to(context_.device);
     net_->SetCompute(o_.compute);
     adam_ = std::make_unique<torch::optim::Adam>(net_->parameters(),
@@ -1398,8 +1398,18 @@ Normalisation StartingNormalisation(const TrainRequest& req, const fs::path& nor
 
 }  // namespace
 
-std::vector<StageSummary> Train(const TrainRequest& req,
+std::vector<StageSummary> Train(const TrainRequest& request,
                                 const std::function<void(const std::string&)>& rank_log) {
+  // --init-from takes a shipped model's name too.
+  TrainRequest resolved = request;
+  if (!resolved.init_from.empty()) {
+    try {
+      resolved.init_from = ResolveModel(request.init_from);
+    } catch (const Error& e) {
+      throw Error("--init-from: " + std::string(e.what()));
+    }
+  }
+  const TrainRequest& req = resolved;
   const TrainOptions& o = req.options;
   // Distributed, rank 0 alone logs and writes; the others fail loudly or stay quiet.
   const bool writer = req.world.rank == 0;
@@ -1468,10 +1478,10 @@ std::vector<StageSummary> Train(const TrainRequest& req,
   std::vector<StageSummary> summaries;
   auto init = [&](const char* stage) {
     if (req.init_from.empty()) return std::string();
-    const fs::path p = fs::path(req.init_from) / (std::string(stage) + ".pt");
-    if (!fs::exists(p))
+    const std::string p = StageWeightsFile(req.init_from, stage);
+    if (p.empty())
       throw Error("--init-from " + req.init_from + ": no " + stage + ".pt in that model folder");
-    return p.string();
+    return p;
   };
   // Redrawn samples: epoch e of each stage draws from its own seed, so a resumed run sees the
   // same samples as an uninterrupted one.
@@ -1514,8 +1524,7 @@ std::vector<StageSummary> Train(const TrainRequest& req,
         redraw = [&, k](int epoch) { return residuals(draw(k, epoch), false); };
       // --init-from a model with fewer fine stages starts the new ones as below.
       std::string start;
-      if (!req.init_from.empty() &&
-          (k == 1 || fs::exists(fs::path(req.init_from) / (name + ".pt"))))
+      if (!req.init_from.empty() && (k == 1 || !StageWeightsFile(req.init_from, name).empty()))
         start = init(name.c_str());
       if (start.empty() && o.fine_starts_from_coarse)
         start = (model / (StageName(k - 1) + ".pt")).string();

@@ -53,6 +53,8 @@ std::vector<std::string> ShippedModelNames();
 // A model folder as it is, or a shipped model's folder; throws radcam::Error naming the shipped
 // models when `name_or_folder` is neither.
 std::string ResolveModel(const std::string& name_or_folder);
+// A stage's weights in a model folder: STAGE.pt (trained) or STAGE.f16.pt (shipped); "" if none.
+std::string StageWeightsFile(const std::string& folder, const std::string& stage);
 // Writes `folder`'s cascade to `out` as a shipped model: its weights in half precision, its
 // train.yaml and normalisation.yaml (the card is written by hand). Returns the bytes written.
 std::uintmax_t PackModel(const std::string& folder, const std::string& out);

@@ -132,5 +132,7 @@ void LoadBackbone(CalibNet& net, const std::string& path);
 // than the network that train.yaml describes is an error naming the file and the tensor.
 void SaveHalfPrecision(CalibNet& net, const std::string& path);
 void LoadHalfPrecision(CalibNet& net, const std::string& path);
+// A stage's weights either way: LoadHalfPrecision for a .f16.pt file, else LoadCheckpoint.
+void LoadWeights(CalibNet& net, const std::string& path);
 
 }  // namespace radcam::train
