@@ -224,6 +224,44 @@ TEST_F(TrainerTest, ADivergedEpochGoesBackToTheBestWeights) {
   EXPECT_EQ(why, "train.divergence_factor must be 0 (off) or > 1, got 0.5");
 }
 
+// A stage that starts from existing weights and diverges in its first epoch (the perspectives
+// fine stage of 2026-12-21: 93.97 deg after epoch 1, from a coarse stage at 3.36 deg) goes back
+// to the weights it started from: before this, the guard had no reference until an epoch
+// improved, and the diverged weights became the stage's "best". Here every epoch diverges (a
+// learning rate of 0.5), so the stage ends with its starting weights, bit for bit.
+TEST_F(TrainerTest, AStageThatDivergesFromItsStartingWeightsGoesBackToThem) {
+  TrainRequest a = Request(2);
+  a.stage = Stage::kCoarse;
+  Train(a, [](const std::string&) {});
+  TrainRequest b = a;
+  b.out = (dir_ / "tuned").string();
+  b.init_from = a.out;
+  b.options.epochs = 2;
+  b.options.learning_rate = 0.5;
+  b.options.divergence_factor = 1.0000001;
+  b.options.training_divergence_factor = 0;
+  const std::vector<std::string> lines = TrainLines(b);
+  bool reference = false, back = false, kept = false;
+  for (const auto& l : lines) {
+    reference = reference || l.rfind("coarse: starting weights (", 0) == 0;
+    back = back || (l.rfind("coarse: epoch 1 diverged (validation loss ", 0) == 0 &&
+                    l.find("that of the weights it started from") != std::string::npos &&
+                    l.find("back to the stage's starting weights") != std::string::npos);
+    kept = kept || l == "coarse: no epoch improved on its starting weights; keeping them";
+  }
+  EXPECT_TRUE(reference);
+  EXPECT_TRUE(back);
+  EXPECT_TRUE(kept);
+  CalibNet start(b.options.Network()), end(b.options.Network());
+  LoadCheckpoint(start, (fs::path(a.out) / "coarse.pt").string());
+  LoadCheckpoint(end, (fs::path(b.out) / "coarse.pt").string());
+  for (std::size_t i = 0; i < start->parameters().size(); ++i)
+    EXPECT_TRUE(torch::equal(start->parameters()[i], end->parameters()[i])) << i;
+  // The learning rate was cut at each divergence.
+  EXPECT_EQ(Column(fs::path(b.out) / "coarse" / "log.csv", "lr"),
+            (std::vector<std::string>{"0.1", "0.02"}));
+}
+
 // The training-loss guard: an epoch whose training loss rose above the lowest before it while the
 // validation loss did not improve goes back too, with the validation guard off; earlier epochs,
 // including any whose training loss rose while the validation improved, are left alone; a
@@ -625,7 +663,8 @@ TEST_F(TrainerTest, InitFromStartsFromAnotherModel) {
   EXPECT_GT(std::abs(control[0].best_val_loss - first[0].best_val_loss), 0.02);
   TrainRequest c = b;
   c.init_from = (dir_ / "no-such-model").string();
-  EXPECT_NE(ErrorOf(c).find("--init-from: no model folder '" + c.init_from + "'"), std::string::npos)
+  EXPECT_NE(ErrorOf(c).find("--init-from: no model folder '" + c.init_from + "'"),
+            std::string::npos)
       << ErrorOf(c);
   fs::create_directories(dir_ / "empty-model");
   c.init_from = (dir_ / "empty-model").string();

@@ -343,6 +343,10 @@ struct EpochState {
   // Whether the divergence guard took the last epoch back, so that a resumed run does not take
   // it back (and cut the learning rate) a second time.
   bool last_epoch_taken_back = false;
+  // A stage that starts from existing weights (--init-from, a fine stage from the coarse one):
+  // their validation loss before epoch 1 (start.pt), the divergence guard's reference until an
+  // epoch improves; 1e300 for a stage from fresh weights. Not part of the schedule.
+  double start_val_loss = 1e300;
   // The lowest training loss of the epochs before the last one; not saved: a resumed run derives
   // it from the log, which older model folders have too.
   double lowest_train_loss = 1e300;
@@ -355,6 +359,7 @@ struct EpochState {
     a->Visit("bad_for_stop", &bad_for_stop);
     a->Visit("lr", &lr);
     a->Visit("last_epoch_taken_back", &last_epoch_taken_back);
+    a->Visit("start_val_loss", &start_val_loss);
   }
 };
 
@@ -885,8 +890,19 @@ struct EpochResult {
 // improved the validation is never taken back.
 std::string Divergence(const TrainOptions& o, const EpochState& s, double val_loss,
                        double train_loss) {
-  if (s.best_epoch == 0) return "";
   char why[160];
+  if (s.best_epoch == 0) {
+    // Nothing better than the start yet: only a stage that started from existing weights has a
+    // reference, their own validation loss (a fine stage diverging in its first epoch).
+    if (o.divergence_factor > 0 && s.start_val_loss < 1e300 &&
+        val_loss > o.divergence_factor * s.start_val_loss) {
+      std::snprintf(why, sizeof(why),
+                    "validation loss %.4f > %g x that of the weights it started from, %.4f",
+                    val_loss, o.divergence_factor, s.start_val_loss);
+      return why;
+    }
+    return "";
+  }
   if (o.divergence_factor > 0 && val_loss > o.divergence_factor * s.best_val_loss) {
     std::snprintf(why, sizeof(why), "validation loss %.4f > %g x the best, %.4f at epoch %d",
                   val_loss, o.divergence_factor, s.best_val_loss, s.best_epoch);
@@ -908,10 +924,12 @@ std::string Divergence(const TrainOptions& o, const EpochState& s, double val_lo
 // log line.
 std::string RollBack(CalibNet& net, torch::optim::Adam& adam, const fs::path& dir,
                      const StageContext& c, const std::string& why, EpochState* state) {
-  LoadCheckpoint(net, (dir / "best.pt").string());
+  // Before any improvement, back to the weights the stage started from.
+  const bool to_start = state->best_epoch == 0;
+  LoadCheckpoint(net, (dir / (to_start ? "start.pt" : "best.pt")).string());
   net->to(c.device);
   net->SetCompute(c.o.compute);
-  const bool have_optimizer = fs::exists(dir / "best_optimizer.pt");
+  const bool have_optimizer = !to_start && fs::exists(dir / "best_optimizer.pt");
   if (have_optimizer) {
     LoadCheckpoint(adam, (dir / "best_optimizer.pt").string());
   } else {
@@ -922,8 +940,10 @@ std::string RollBack(CalibNet& net, torch::optim::Adam& adam, const fs::path& di
   SetLearningRate(adam, state->lr);
   char line[400];
   std::snprintf(line, sizeof(line),
-                "epoch %d diverged (%s): back to epoch %d's weights and %s, learning rate %.2g",
-                state->epoch, why.c_str(), state->best_epoch,
+                "epoch %d diverged (%s): back to %s weights and %s, learning rate %.2g",
+                state->epoch, why.c_str(),
+                to_start ? "the stage's starting"
+                         : ("epoch " + std::to_string(state->best_epoch) + "'s").c_str(),
                 have_optimizer ? "optimiser state" : "a fresh optimiser", state->lr);
   return line;
 }
@@ -1046,6 +1066,13 @@ class StageTrainer {
     CheckResumeAgrees(context_, state_file, state_.epoch);
     SyncFromRankZero(net_, context_, true);
     SetLearningRate(*adam_, state_.lr);
+    if (!init_weights.empty() && state_.epoch == 0 && o_.divergence_factor > 0) {
+      // The divergence guard's reference for the first epochs: what the start already does.
+      state_.start_val_loss = Evaluate(net_, val_rgb_, data_.val_items, context_).loss;
+      if (context_.writer()) SaveAtomically(net_, dir_ / "start.pt");
+      log_(name_ + ": starting weights (" + init_weights + ") at validation loss " +
+           FormatNumber(state_.start_val_loss));
+    }
     summary_.stage = name_;
     summary_.train_samples = static_cast<std::int64_t>(data_.train_items.size());
     summary_.val_samples = static_cast<std::int64_t>(data_.val_items.size());
@@ -1159,10 +1186,14 @@ class StageTrainer {
   }
 
   StageSummary Finish() {
-    if (state_.best_epoch == 0)
+    // Every epoch taken back to the weights it started from: the stage keeps those.
+    const bool kept_start =
+        state_.best_epoch == 0 && state_.epoch > 0 && fs::exists(dir_ / "start.pt");
+    if (state_.best_epoch == 0 && !kept_start)
       throw Error(name_ + ": no epoch was trained (epochs = " + std::to_string(o_.epochs) + ")");
+    if (kept_start) log_(name_ + ": no epoch improved on its starting weights; keeping them");
     if (context_.writer()) {
-      fs::copy_file(dir_ / "best.pt", model_ / (name_ + ".pt"),
+      fs::copy_file(dir_ / (kept_start ? "start.pt" : "best.pt"), model_ / (name_ + ".pt"),
                     fs::copy_options::overwrite_existing);
     }
     // The next stage (on every rank) reads what rank 0 has just written.
