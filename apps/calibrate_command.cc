@@ -26,6 +26,7 @@ void AddCalibrateCommand(CLI::App& app) {
     bool force = false;
     bool refine = false;
     std::string refine_from = "cascade";
+    std::vector<double> decalibrate;
     std::string format = "radcam";
   };
   auto args = std::make_shared<Args>();
@@ -51,6 +52,12 @@ void AddCalibrateCommand(CLI::App& app) {
   cmd->add_flag("--refine", args->refine,
                 "after the cascade, refine the extrinsic over the station's frames against the "
                 "lower edges of its moving vehicles (a fixed camera)");
+  cmd->add_option("--decalibrate", args->decalibrate,
+                  "a drive (frames with extrinsics of their own, e.g. an ego rig or an imported "
+                  "nuScenes scene): calibrate from every frame's extrinsic turned by TILT,PAN,ROLL "
+                  "degrees on the camera side, as a car's camera mount drifts")
+      ->expected(3)
+      ->delimiter(',');
   cmd->add_option("--refine-from", args->refine_from,
                   "with --refine: start from the cascade's averaged correction (cascade) or from "
                   "the given extrinsic (given: the refinement alone)")
@@ -78,6 +85,11 @@ void AddCalibrateCommand(CLI::App& app) {
     options.restart_pairs = args->restart_pairs;
     options.refine = args->refine;
     options.refine_from_given = args->refine_from == "given";
+    TiltPanRoll decalibration;
+    if (!args->decalibrate.empty()) {
+      decalibration = {args->decalibrate[0], args->decalibrate[1], args->decalibrate[2]};
+      options.drive_decalibration = &decalibration;
+    }
     if (options.refine_from_given && !options.refine) throw Error("--refine-from needs --refine");
     const eval::Calibration c = eval::Calibrate(
         args->data, args->model, options, [](const std::string& l) { std::cerr << l << "\n"; });

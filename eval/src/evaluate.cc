@@ -1028,18 +1028,50 @@ Calibration Calibrate(const std::vector<std::string>& data, const std::string& m
   const Dataset d = Dataset::Open(data);
   if (d.frames().empty()) throw Error(data.front() + ": no frames to calibrate with");
   if (o.refine) RefuseMovingRig(d, data.front());
-  if (d.info().rigs.size() != 1) {
-    throw Error(data.front() + ": calibrate needs the frames of one station (one rig), found " +
-                std::to_string(d.info().rigs.size()));
+  // One station (one rig), or a drive: a rig of its own per frame (the same camera throughout).
+  const bool drive = d.info().rigs.size() > 1 || d.info().moving_rig;
+  if (drive) {
+    if (o.current) {
+      throw Error(data.front() + ": a drive (" + std::to_string(d.frames().size()) +
+                  " frames with extrinsics of their own) has no one extrinsic to correct: give "
+                  "the decalibration to apply to every frame's (--decalibrate), not --extrinsic");
+    }
+    for (const RigRecord& r : d.info().rigs) {
+      if (r.camera.width_px != d.info().rigs.front().camera.width_px ||
+          r.camera.fx_px != d.info().rigs.front().camera.fx_px) {
+        throw Error(data.front() + ": calibrate needs the frames of one camera, rig " +
+                    std::to_string(r.id) + " has another");
+      }
+    }
+  } else if (o.drive_decalibration) {
+    throw Error(data.front() +
+                ": --decalibrate is for a drive; a station's current extrinsic is "
+                "given with --extrinsic");
   }
-  const RigRecord& rig = d.info().rigs.front();
+  if (drive && o.refine) {
+    throw Error(data.front() +
+                ": --refine needs a fixed station (it compares each frame with the "
+                "station's median background), and this is a drive; leave "
+                "--refine out");
+  }
+  Decalibration drive_dec;
+  if (o.drive_decalibration) drive_dec.angles = *o.drive_decalibration;
+  // The extrinsic to correct of each frame: the station's current one, or the frame's own turned
+  // by the drive's decalibration.
+  auto current_of = [&](const FrameEntry& e) {
+    const Eigen::Isometry3d own =
+        ToRigidTransform(d.rig(e.rig_id).T_camera_radar, "T_camera_radar");
+    return drive ? Decalibrate(drive_dec, own) : (o.current ? *o.current : own);
+  };
+  const RigRecord& rig = d.rig(d.frames().front().rig_id);
   Calibration c;
-  c.has_truth = d.info().source == DatasetSource::kSynthetic;
+  c.drive = drive;
+  c.has_truth = d.info().source == DatasetSource::kSynthetic || o.drive_decalibration != nullptr;
   c.trust_margin_deg = o.trust_margin_deg;
   c.model = model_dir;
   c.restart_pairs = model.restart_pairs();
   const Eigen::Isometry3d truth = ToRigidTransform(rig.T_camera_radar, "T_camera_radar");
-  c.initial = o.current ? *o.current : truth;
+  c.initial = current_of(d.frames().front());  // a drive: its first frame's
   const CameraModel camera = rig.camera.Model();
   c.camera = camera;
   const CameraModel net = camera.Rescaled(model.sample().width_px, model.sample().height_px);
@@ -1049,26 +1081,31 @@ Calibration Calibrate(const std::vector<std::string>& data, const std::string& m
   constexpr std::size_t kChunk = 64;
   std::vector<cv::Mat> images;
   std::vector<std::vector<Eigen::Vector3d>> points;
+  std::vector<Eigen::Isometry3d> currents;
   auto flush = [&] {
     std::vector<train::CascadeModel::Input> inputs;
     for (std::size_t i = 0; i < images.size(); ++i) {
-      inputs.push_back({&images[i], &camera, c.initial, &points[i],
+      inputs.push_back({&images[i], &camera, currents[i], &points[i],
                         DeriveSeed(o.seed, Stream::kRestarts, seeds++)});
     }
-    for (const auto& est : model.RunBatch(inputs)) {
-      (est.within_trained_range ? trusted : untrusted)
-          .emplace_back(est.H_fine.linear() * c.initial.linear().transpose());
+    const auto estimates = model.RunBatch(inputs);
+    for (std::size_t i = 0; i < estimates.size(); ++i) {
+      (estimates[i].within_trained_range ? trusted : untrusted)
+          .emplace_back(estimates[i].H_fine.linear() * currents[i].linear().transpose());
     }
     images.clear();
     points.clear();
+    currents.clear();
   };
   for (const FrameEntry& e : d.frames()) {
     std::vector<Eigen::Vector3d> p;
     for (const RadarRecord& r : d.ReadRadar(e)) p.push_back(r.position_m);
+    const Eigen::Isometry3d current = current_of(e);
     // The network was trained on frames with at least this many.
-    if (train::ProjectedDetections(net, c.initial, p) < model.sample().min_projected) continue;
+    if (train::ProjectedDetections(net, current, p) < model.sample().min_projected) continue;
     images.push_back(d.ReadImage(e));
     points.push_back(std::move(p));
+    currents.push_back(current);
     if (images.size() == kChunk) flush();
   }
   flush();
@@ -1186,6 +1223,13 @@ void WriteCalibration(const Calibration& c, const std::string& path, bool force,
           FormatNumber(c.trust_margin_deg) + " deg), left out of the average\n";
   text += "frames_outside_trained_range: " + std::to_string(c.frames_outside_trained_range) + "\n";
   text += std::string("trusted: ") + (c.trusted ? "true" : "false") + "\n";
+  if (c.drive) {
+    text +=
+        "# a drive: every frame has its own extrinsic; T_camera_radar and initial above are the "
+        "first frame's, and the correction (camera side) applies to the camera mount, so to "
+        "every frame's\n";
+    text += "drive: true\n";
+  }
   if (c.refined) {
     text +=
         "# after the cascade, refined against the lower edges of the moving vehicles "

@@ -741,6 +741,66 @@ TEST_F(EvalTest, CalibrateAveragesTheCorrectionsOfAStation) {
 // A model trained on no decalibration at all (every range [0, 0]) has never seen any: with no
 // margin each of its estimates implies one it was not trained on, so calibrate must refuse the
 // result (unless forced) and the eval report must count every sample; a wide margin trusts all.
+// A drive: every frame has its own extrinsic. Calibrating it from a known camera-side
+// decalibration corrects each frame's decalibrated extrinsic; the correction is the chordal mean
+// of the per-frame corrections computed here frame by frame, and the error after it is that of
+// the correction applied to the decalibration (the same on every frame). A station's
+// --extrinsic is refused for a drive, --decalibrate for a station.
+TEST_F(EvalTest, CalibrateADriveFromAKnownDecalibration) {
+  const std::string model = TinyModel();
+  const std::string drive = test::MakeTinyDataset(dir_ / "drive", 6, 40, 5, 0, false, true);
+  const Dataset d = Dataset::Open(drive);
+  ASSERT_EQ(d.info().rigs.size(), 7u);  // the episode's and one per frame
+  const TiltPanRoll angles{2.0, -3.0, 1.0};
+  CalibrateOptions o;
+  o.threads = 1;
+  o.trust_margin_deg = 180;
+  o.drive_decalibration = &angles;
+  const Calibration c = Calibrate({drive}, model, o, [](const std::string&) {});
+  EXPECT_TRUE(c.drive);
+  EXPECT_TRUE(c.has_truth);
+  EXPECT_EQ(c.frames_used, 6);
+  const train::CascadeModel cascade = train::CascadeModel::Load(model, 1);
+  const CameraModel camera = d.rig(d.frames()[0].rig_id).camera.Model();
+  Decalibration dec;
+  dec.angles = angles;
+  Eigen::Matrix3d sum = Eigen::Matrix3d::Zero();
+  for (const FrameEntry& e : d.frames()) {
+    const Eigen::Isometry3d truth(d.rig(e.rig_id).T_camera_radar);
+    const Eigen::Isometry3d current = Decalibrate(dec, truth);
+    const cv::Mat image = d.ReadImage(e);
+    std::vector<Eigen::Vector3d> points;
+    for (const RadarRecord& r : d.ReadRadar(e)) points.push_back(r.position_m);
+    const auto est = cascade.RunBatch({{&image, &camera, current, &points, 0}});
+    sum += est[0].H_fine.linear() * current.linear().transpose();
+  }
+  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(sum, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  const Eigen::Matrix3d mean = svd.matrixU() * svd.matrixV().transpose();
+  EXPECT_LT((RotationFromTiltPanRoll(c.correction) - mean).cwiseAbs().maxCoeff(), 1e-6);
+  const Eigen::Isometry3d first(d.rig(d.frames()[0].rig_id).T_camera_radar);
+  const RotationError before = RotationErrorDeg(Decalibrate(dec, first).linear(), first.linear());
+  EXPECT_NEAR(before.tilt_deg, 2.0, 1e-9);
+  EXPECT_NEAR(c.initial_error.total_deg, before.total_deg, 1e-9);
+  const RotationError after =
+      RotationErrorDeg(mean * Decalibrate(dec, first).linear(), first.linear());
+  EXPECT_NEAR(c.corrected_error.total_deg, after.total_deg, 1e-4);
+  WriteCalibration(c, (dir_ / "drive.yaml").string());
+  EXPECT_NE(ReadWholeFile((dir_ / "drive.yaml").string()).find("\ndrive: true\n"),
+            std::string::npos);
+
+  const Eigen::Isometry3d current = first;
+  CalibrateOptions station = o;
+  station.drive_decalibration = nullptr;
+  station.current = &current;
+  EXPECT_THROW(Calibrate({drive}, model, station, [](const std::string&) {}), Error);
+  o.refine = true;
+  EXPECT_THROW(Calibrate({drive}, model, o, [](const std::string&) {}), Error);
+  CalibrateOptions fixed = o;
+  fixed.refine = false;
+  EXPECT_THROW(Calibrate({MakeDataset("station", 4, 5)}, model, fixed, [](const std::string&) {}),
+               Error);
+}
+
 TEST_F(EvalTest, CorrectionsOutsideTheTrainedRangeAreFlaggedAndNotWritten) {
   DecalibrationOptions none;
   none.tilt_min_deg = none.tilt_max_deg = none.pan_min_deg = none.pan_max_deg = 0;

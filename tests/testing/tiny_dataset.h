@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <string>
 
+#include <Eigen/Geometry>
 #include <opencv2/core.hpp>
 
 #include "radcam/core/dataset.h"
@@ -16,7 +17,7 @@ namespace radcam::test {
 
 // fixed_view: every frame the same noise image, a camera that does not move over a scene where
 // nothing moves (what the refinement's fixed-camera check accepts). moving_rig: the rig's
-// extrinsic stored per frame, as an ego rig's (the same transform each frame).
+// extrinsic stored per frame, as an ego rig's (the radar turning by 0.3 deg a frame).
 inline std::string MakeTinyDataset(const std::filesystem::path& out, int frames, int points,
                                    std::uint64_t seed, int points_step = 0, bool fixed_view = false,
                                    bool moving_rig = false) {
@@ -42,7 +43,14 @@ inline std::string MakeTinyDataset(const std::filesystem::path& out, int frames,
     for (auto& r : radar)
       r.position_m = {rng.Uniform(60, 200), rng.Uniform(-6, 6), rng.Uniform(-2, 1)};
     FrameEntry e{"f" + std::to_string(f), 1.0 * f, 0, "", "", "", "", {}, {}};
-    if (moving_rig) e.T_camera_radar = rig.T_camera_radar, e.T_world_camera = rig.T_world_camera;
+    if (moving_rig) {
+      // Each frame its own extrinsic, as a rig on a turning car's: the radar yawed f x 0.3 deg.
+      Eigen::Matrix4d H = rig.T_camera_radar;
+      H.topLeftCorner<3, 3>() *=
+          Eigen::AngleAxisd(0.3 * f * M_PI / 180, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+      e.T_camera_radar = H;
+      e.T_world_camera = rig.T_world_camera;
+    }
     w.WriteFrame(e, image, radar, nullptr);
   }
   return out.string();

@@ -179,8 +179,13 @@ void WriteReport(const Report& report, const std::string& folder);
 // the result can be trusted.
 struct CalibrateOptions {
   const Eigen::Isometry3d* current = nullptr;  // the extrinsic to correct; null: the dataset's
-  int threads = 0;                             // torch threads, 0: all cores
-  double trust_margin_deg = 2.0;               // see train::CascadeModel::trust_margin_deg
+  // A drive (a dataset whose frames have rigs of their own: an ego rig, an imported nuScenes
+  // scene): every frame's extrinsic is its own, so the one to correct is each frame's turned by
+  // this decalibration (camera side, degrees, as the paper draws them); null: the frames' own.
+  // The averaged correction then applies to every frame, as to a car's camera mount.
+  const TiltPanRoll* drive_decalibration = nullptr;
+  int threads = 0;                // torch threads, 0: all cores
+  double trust_margin_deg = 2.0;  // see train::CascadeModel::trust_margin_deg
   int restart_pairs = 0;   // per frame, see train::CascadeModel::set_restart_pairs; 0: one pass
   std::uint64_t seed = 1;  // the restarts' draws
   // After averaging, refine the corrected extrinsic over up to refine_frames of the station's
@@ -194,6 +199,9 @@ struct CalibrateOptions {
   bool refine_from_given = false;
 };
 struct Calibration {
+  // A drive (CalibrateOptions::drive_decalibration): T_camera_radar and initial are its first
+  // frame's; the correction (camera side) applies to every frame's.
+  bool drive = false;
   Eigen::Isometry3d T_camera_radar = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d initial = Eigen::Isometry3d::Identity();
   TiltPanRoll correction;  // applied on the camera side, degrees
