@@ -2,7 +2,8 @@
 # bench/ego: what radcam's ego-rig data is worth on the real recording of the same rig (ego-rig
 # issue, part 7 (c)): a cascade trained only on the built-in ego-nuscenes scenario, evaluated on
 # the whole imported nuScenes scene-0061 (38 keyframes) with the random protocol and the paper's
-# decalibration ranges, beside its own synthetic test set.
+# decalibration ranges, beside its own synthetic test set; then each drive calibrated from a
+# known decalibration (corrections averaged over the drive).
 #   data:  train EPISODES x FRAMES (seed 161), val 8 x 50 (seed 162), test 4 x 50 (seed 163)
 #   model: OUT/model, the paper's regime, at most EPOCHS per stage with early stopping
 #
@@ -51,4 +52,21 @@ for set in nuscenes test; do
     --threads "$THREADS"
 done
 "$radcam" compare "${rows[@]}" --out "$out/index.md" --title "bench/ego ($(date -u +%F))"
+# A user calibrating a car: the corrections averaged over the whole drive, from a known
+# decalibration of the camera mount (3 / -4 / 2 deg, 5.39 deg in all), on the real scene and on
+# the synthetic test set.
+for set in nuscenes test; do
+  calib="$out/reports/calibrate-$set.txt"
+  [ -f "$calib" ] && [ "$calib" -nt "$out/model/fine.pt" ] && continue
+  step "calibrate the $set drive from a 3 / -4 / 2 deg decalibration"
+  "$radcam" calibrate --data "$out/data/$set" --model "$out/model" --decalibrate 3,-4,2 \
+    --out "$out/reports/calibrate-$set.yaml" --force --threads "$THREADS" >"$calib.tmp"
+  mv "$calib.tmp" "$calib"
+done
+{
+  echo
+  echo "Calibrating the drive from a 3 / -4 / 2 deg decalibration (radcam calibrate --decalibrate):"
+  echo
+  for set in nuscenes test; do echo "- $set: $(grep '^error against' "$out/reports/calibrate-$set.txt")"; done
+} >>"$out/index.md"
 step "wrote $out/index.md"
