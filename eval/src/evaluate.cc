@@ -1019,6 +1019,36 @@ void RefineCalibration(const Dataset& d, const std::string& what, const Calibrat
 
 }  // namespace
 
+// One station (one rig), or a drive: a rig of its own per frame (the same camera throughout).
+// Returns whether `d` is a drive; throws radcam::Error for options that do not fit it.
+bool CheckStationOrDrive(const Dataset& d, const std::string& data, const CalibrateOptions& o) {
+  const bool drive = d.info().rigs.size() > 1 || d.info().moving_rig;
+  if (drive) {
+    if (o.current) {
+      throw Error(data + ": a drive (" + std::to_string(d.frames().size()) +
+                  " frames with extrinsics of their own) has no one extrinsic to correct: give "
+                  "the decalibration to apply to every frame's (--decalibrate), not --extrinsic");
+    }
+    for (const RigRecord& r : d.info().rigs) {
+      if (r.camera.width_px != d.info().rigs.front().camera.width_px ||
+          r.camera.fx_px != d.info().rigs.front().camera.fx_px) {
+        throw Error(data + ": calibrate needs the frames of one camera, rig " +
+                    std::to_string(r.id) + " has another");
+      }
+    }
+    if (o.refine) {
+      throw Error(data +
+                  ": --refine needs a fixed station (it compares each frame with the "
+                  "station's median background), and this is a drive; leave --refine out");
+    }
+  } else if (o.drive_decalibration) {
+    throw Error(data +
+                ": --decalibrate is for a drive; a station's current extrinsic is given "
+                "with --extrinsic");
+  }
+  return drive;
+}
+
 Calibration Calibrate(const std::vector<std::string>& data, const std::string& model_dir,
                       const CalibrateOptions& o,
                       const std::function<void(const std::string&)>& log) {
@@ -1028,32 +1058,7 @@ Calibration Calibrate(const std::vector<std::string>& data, const std::string& m
   const Dataset d = Dataset::Open(data);
   if (d.frames().empty()) throw Error(data.front() + ": no frames to calibrate with");
   if (o.refine) RefuseMovingRig(d, data.front());
-  // One station (one rig), or a drive: a rig of its own per frame (the same camera throughout).
-  const bool drive = d.info().rigs.size() > 1 || d.info().moving_rig;
-  if (drive) {
-    if (o.current) {
-      throw Error(data.front() + ": a drive (" + std::to_string(d.frames().size()) +
-                  " frames with extrinsics of their own) has no one extrinsic to correct: give "
-                  "the decalibration to apply to every frame's (--decalibrate), not --extrinsic");
-    }
-    for (const RigRecord& r : d.info().rigs) {
-      if (r.camera.width_px != d.info().rigs.front().camera.width_px ||
-          r.camera.fx_px != d.info().rigs.front().camera.fx_px) {
-        throw Error(data.front() + ": calibrate needs the frames of one camera, rig " +
-                    std::to_string(r.id) + " has another");
-      }
-    }
-  } else if (o.drive_decalibration) {
-    throw Error(data.front() +
-                ": --decalibrate is for a drive; a station's current extrinsic is "
-                "given with --extrinsic");
-  }
-  if (drive && o.refine) {
-    throw Error(data.front() +
-                ": --refine needs a fixed station (it compares each frame with the "
-                "station's median background), and this is a drive; leave "
-                "--refine out");
-  }
+  const bool drive = CheckStationOrDrive(d, data.front(), o);
   Decalibration drive_dec;
   if (o.drive_decalibration) drive_dec.angles = *o.drive_decalibration;
   // The extrinsic to correct of each frame: the station's current one, or the frame's own turned
