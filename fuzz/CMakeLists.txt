@@ -5,7 +5,7 @@
 find_package(OpenCV REQUIRED COMPONENTS core imgcodecs)
 
 set(RADCAM_FUZZERS dataset_yaml frames_csv radar_csv truth_csv import_pjlab import_kitti
-  nuscenes_pcd aimotive_radar extrinsic_yaml
+  nuscenes_pcd aimotive_radar extrinsic_yaml model_card
   train_config)
 if(TARGET radcam_scenarios)
   list(APPEND RADCAM_FUZZERS scenario)
@@ -36,6 +36,10 @@ foreach(name ${RADCAM_FUZZERS})
   target_link_libraries(${exe} PRIVATE radcam_fuzz_util radcam_warnings)
   if(name STREQUAL "scenario")
     target_link_libraries(${exe} PRIVATE radcam::scenarios)
+  elseif(name STREQUAL "model_card")
+    # The torch-free card reader only.
+    target_include_directories(${exe} PRIVATE ${PROJECT_SOURCE_DIR}/train/include)
+    target_sources(${exe} PRIVATE ${PROJECT_SOURCE_DIR}/train/src/model_card.cc)
   elseif(name STREQUAL "train_config")
     # The torch-free header only (trainer.cc needs torch; see train_config_fuzzer.cc).
     target_include_directories(${exe} PRIVATE ${PROJECT_SOURCE_DIR}/train/include)
