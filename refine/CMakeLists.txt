@@ -2,5 +2,5 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc)
 add_library(radcam_refine src/refine.cc)
 add_library(radcam::refine ALIAS radcam_refine)
 target_include_directories(radcam_refine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-# core only, and OpenCV's image processing: no torch, no GL (../shared/design/architecture.md).
+# core only, and OpenCV's image processing: no torch, no GL (docs/architecture.md).
 target_link_libraries(radcam_refine PUBLIC radcam::core PRIVATE opencv_imgproc radcam_warnings)

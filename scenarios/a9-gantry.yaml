@@ -1,7 +1,7 @@
 # The default station, modelled on the paper's (Providentia, A9 near Munich): an 8-lane
 # Autobahn (RQ 43.5), sensors on a gantry about 9 m above the road looking along the traffic,
 # a 25 mm lens on a 1920x1200 Basler acA1920-50gc, a traffic radar beside the camera.
-# Sources and assumptions: ../shared/design/sensors.md; every key: docs/scenario.md.
+# Sources and assumptions: docs/sensors.md; every key: docs/scenario.md.
 name: a9-gantry
 description: A9-like 8-lane Autobahn, straight, camera and radar on a gantry looking north-bound traffic.
 

@@ -29,7 +29,7 @@ awk -F, -v freeze="$freeze" -v names="${stages[*]}" '
     half = 450; W = half * panels; H = 340; P = 45; top = 5
     split("tilt pan roll total", name, " ")
     split("#1f77b4 #ff7f0e #2ca02c #000000", colour, " ")
-    # The paper T1 figures per stage (method.md): coarse 0.46 / 0.81 / 2.43 / 2.78, fine 0.21 / 0.32 / 1.32 / 1.45.
+    # The paper T1 figures per stage (docs/method.md): coarse 0.46 / 0.81 / 2.43 / 2.78, fine 0.21 / 0.32 / 1.32 / 1.45.
     split("0.46 0.81 2.43 2.78", paper1, " "); split("0.21 0.32 1.32 1.45", paper2, " ")
     printf "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%d\" height=\"%d\" font-family=\"sans-serif\" font-size=\"12\">\n", W, H
     printf "<rect width=\"100%%\" height=\"100%%\" fill=\"white\"/>\n"

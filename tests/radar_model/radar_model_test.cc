@@ -46,7 +46,7 @@ Vehicle Oncoming(std::uint32_t id, double x_m, double y_m, VehicleClass c = Vehi
   v.centre_m = Eigen::Vector3d(x_m, y_m, 0);
   v.heading_deg = 180;
   v.speed_mps = 25;
-  switch (c) {  // SUMO's default sizes (sensors.md)
+  switch (c) {  // SUMO's default sizes (docs/sensors.md)
     case VehicleClass::kCar:
       v.length_m = 5.0, v.width_m = 1.8, v.height_m = 1.5;
       break;

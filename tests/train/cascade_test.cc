@@ -39,7 +39,7 @@ GTEST_TEST(Cascade, ResidualLabelCompletesTheCorrection) {
   }
 }
 
-// Inference composes as method.md writes it: H_gt_hat = Phi'_hat^-1 Phi_hat^-1 H_init.
+// Inference composes as docs/method.md writes it: H_gt_hat = Phi'_hat^-1 Phi_hat^-1 H_init.
 GTEST_TEST(Cascade, InferenceCompositionIsTheFormula) {
   const Eigen::Isometry3d H_init = TrueExtrinsic();
   const Eigen::Quaterniond qc(RotationFromTiltPanRoll({3, -2, 1}));

@@ -877,7 +877,7 @@ TEST_F(TrainerTest, TrainedModelRunsTheCascadeOnAFrame) {
   const CameraModel camera = d.rig(0).camera.Model();
   const Eigen::Isometry3d H(d.rig(0).T_camera_radar);
   const auto e = model.Run(d.ReadImage(f), camera, H, points);
-  // The estimate is the cascade formula of method.md with the two predicted corrections.
+  // The estimate is the cascade formula of docs/method.md with the two predicted corrections.
   EXPECT_TRUE(test::MatricesNear(e.H_fine.matrix(),
                                  CascadeEstimate(e.q_coarse, e.q_fine, H).matrix(), 1e-12));
   EXPECT_NEAR(e.q_coarse.norm(), 1.0, 1e-12);

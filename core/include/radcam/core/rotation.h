@@ -1,6 +1,6 @@
 #pragma once
 
-// Rotation conventions of ../shared/design/method.md: quaternions are (w, x, y, z) with the
+// Rotation conventions of docs/method.md: quaternions are (w, x, y, z) with the
 // canonical sign w >= 0; tilt, pan and roll are rotations about the camera's x, y and z axes
 // (OpenCV camera frame: x right, y down, z along the optical axis), composed as
 //   R = R_z(roll) * R_x(tilt) * R_y(pan).

@@ -1,6 +1,6 @@
 #pragma once
 
-// The paper's evaluation protocols (method.md, "Evaluation protocols") on radcam datasets,
+// The paper's evaluation protocols (docs/method.md, "Evaluation protocols") on radcam datasets,
 // synthetic or recorded alike, and the report folder they write.
 
 #include <array>

@@ -1,8 +1,8 @@
 #pragma once
 
 // Every parameter of the statistical traffic radar (docs/radar-model.md), with its unit and its
-// default; where a default comes from is said in that document (sensors.md of the design notes,
-// or an assumption). Per-class arrays are indexed by radcam::VehicleClass
+// default; where a default comes from is said in that document (docs/sensors.md, or an
+// assumption). Per-class arrays are indexed by radcam::VehicleClass
 // (car, van, truck, truck_trailer, bus).
 
 #include <array>

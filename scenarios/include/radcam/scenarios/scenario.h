@@ -63,7 +63,7 @@ struct VehicleClasses {
 
   const VehicleClassSpec& Of(VehicleClass c) const;
 
-  // Defaults: A9 near Munich, ~7.4 % heavy vehicles (design/sensors.md); sizes after SUMO's
+  // Defaults: A9 near Munich, ~7.4 % heavy vehicles (docs/sensors.md); sizes after SUMO's
   // defaults and EU limits (width 2.55 m, height 4 m, articulated 16.5 m).
   static VehicleClassSpec DefaultCar();
   static VehicleClassSpec DefaultVan();

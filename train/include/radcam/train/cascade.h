@@ -1,7 +1,7 @@
 #pragma once
 
-// The cascade's algebra (method.md, "Cascade"), on rotations only: a correction is the rotation
-// part of Phi^-1 and acts on the camera side with zero translation.
+// The cascade's algebra (docs/method.md, "Cascade"), on rotations only: a correction is the
+// rotation part of Phi^-1 and acts on the camera side with zero translation.
 
 #include <Eigen/Geometry>
 

@@ -1,7 +1,7 @@
 #pragma once
 
 // A trained model folder (coarse.pt, fine.pt, normalisation.yaml, train.yaml) for inference:
-// the cascade of method.md on one frame. No torch in this header.
+// the cascade of docs/method.md on one frame. No torch in this header.
 
 #include <algorithm>
 #include <cstdint>

@@ -1,6 +1,6 @@
 #pragma once
 
-// The paper's two-stream network (method.md, "Network"); coarse and fine stages are identical.
+// The paper's two-stream network (docs/method.md, "Network"); coarse and fine stages are identical.
 // Torch headers stay in train/ and eval/.
 
 #include <cstdint>

@@ -1,6 +1,6 @@
 #pragma once
 
-// One training or test sample (../shared/design/method.md, "Samples"): a camera image, the radar
+// One training or test sample (docs/method.md, "Samples"): a camera image, the radar
 // detections of the same instant projected through a freshly decalibrated extrinsic
 // H_init = Phi_dec H_gt at the network's resolution, and the label Phi_dec^-1. No torch here: the
 // torch dataset wraps these buffers.

@@ -1,6 +1,6 @@
 #pragma once
 
-// Training of one stage or the whole cascade (method.md): samples from radcam datasets, Adam,
+// Training of one stage or the whole cascade (docs/method.md): samples from radcam datasets, Adam,
 // reduce-on-plateau, early stopping, checkpoints every epoch, CSV logs and learning curves.
 
 #include <cstdint>
