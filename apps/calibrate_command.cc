@@ -53,9 +53,9 @@ void AddCalibrateCommand(CLI::App& app) {
                 "after the cascade, refine the extrinsic over the station's frames against the "
                 "lower edges of its moving vehicles (a fixed camera)");
   cmd->add_option("--decalibrate", args->decalibrate,
-                  "a drive (frames with extrinsics of their own, e.g. an ego rig or an imported "
-                  "nuScenes scene): calibrate from every frame's extrinsic turned by TILT,PAN,ROLL "
-                  "degrees on the camera side, as a car's camera mount drifts")
+                  "calibrate from the dataset's own extrinsic (every frame's, for a drive: an ego "
+                  "rig or an imported nuScenes scene) turned by TILT,PAN,ROLL degrees on the "
+                  "camera side, a known decalibration (instead of --extrinsic)")
       ->expected(3)
       ->delimiter(',');
   cmd->add_option("--refine-from", args->refine_from,

@@ -1041,10 +1041,11 @@ bool CheckStationOrDrive(const Dataset& d, const std::string& data, const Calibr
                   ": --refine needs a fixed station (it compares each frame with the "
                   "station's median background), and this is a drive; leave --refine out");
     }
-  } else if (o.drive_decalibration) {
+  }
+  if (o.current && o.drive_decalibration) {
     throw Error(data +
-                ": --decalibrate is for a drive; a station's current extrinsic is given "
-                "with --extrinsic");
+                ": give the extrinsic to correct (--extrinsic) or the decalibration of the "
+                "dataset's own (--decalibrate), not both");
   }
   return drive;
 }
@@ -1066,7 +1067,7 @@ Calibration Calibrate(const std::vector<std::string>& data, const std::string& m
   auto current_of = [&](const FrameEntry& e) {
     const Eigen::Isometry3d own =
         ToRigidTransform(d.rig(e.rig_id).T_camera_radar, "T_camera_radar");
-    return drive ? Decalibrate(drive_dec, own) : (o.current ? *o.current : own);
+    return o.current ? *o.current : o.drive_decalibration ? Decalibrate(drive_dec, own) : own;
   };
   const RigRecord& rig = d.rig(d.frames().front().rig_id);
   Calibration c;

@@ -745,7 +745,7 @@ TEST_F(EvalTest, CalibrateAveragesTheCorrectionsOfAStation) {
 // decalibration corrects each frame's decalibrated extrinsic; the correction is the chordal mean
 // of the per-frame corrections computed here frame by frame, and the error after it is that of
 // the correction applied to the decalibration (the same on every frame). A station's
-// --extrinsic is refused for a drive, --decalibrate for a station.
+// --extrinsic is refused for a drive; a station takes --decalibrate as it takes --extrinsic.
 TEST_F(EvalTest, CalibrateADriveFromAKnownDecalibration) {
   const std::string model = TinyModel();
   const std::string drive = test::MakeTinyDataset(dir_ / "drive", 6, 40, 5, 0, false, true);
@@ -795,10 +795,22 @@ TEST_F(EvalTest, CalibrateADriveFromAKnownDecalibration) {
   EXPECT_THROW(Calibrate({drive}, model, station, [](const std::string&) {}), Error);
   o.refine = true;
   EXPECT_THROW(Calibrate({drive}, model, o, [](const std::string&) {}), Error);
+  // A station from a known decalibration of its own extrinsic: the same as --extrinsic with it.
   CalibrateOptions fixed = o;
   fixed.refine = false;
-  EXPECT_THROW(Calibrate({MakeDataset("station", 4, 5)}, model, fixed, [](const std::string&) {}),
-               Error);
+  const std::string fixed_data = MakeDataset("station", 4, 5);
+  const Calibration known = Calibrate({fixed_data}, model, fixed, [](const std::string&) {});
+  const Eigen::Isometry3d given =
+      Decalibrate(dec, Eigen::Isometry3d(Dataset::Open(fixed_data).rig(0).T_camera_radar));
+  CalibrateOptions as_file = fixed;
+  as_file.drive_decalibration = nullptr;
+  as_file.current = &given;
+  const Calibration same = Calibrate({fixed_data}, model, as_file, [](const std::string&) {});
+  EXPECT_FALSE(known.drive);
+  EXPECT_TRUE(known.T_camera_radar.isApprox(same.T_camera_radar, 1e-12));
+  EXPECT_NEAR(known.initial_error.total_deg, before.total_deg, 1e-9);
+  fixed.current = &given;  // both
+  EXPECT_THROW(Calibrate({fixed_data}, model, fixed, [](const std::string&) {}), Error);
 }
 
 TEST_F(EvalTest, CorrectionsOutsideTheTrainedRangeAreFlaggedAndNotWritten) {

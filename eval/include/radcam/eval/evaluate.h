@@ -179,10 +179,11 @@ void WriteReport(const Report& report, const std::string& folder);
 // the result can be trusted.
 struct CalibrateOptions {
   const Eigen::Isometry3d* current = nullptr;  // the extrinsic to correct; null: the dataset's
-  // A drive (a dataset whose frames have rigs of their own: an ego rig, an imported nuScenes
-  // scene): every frame's extrinsic is its own, so the one to correct is each frame's turned by
-  // this decalibration (camera side, degrees, as the paper draws them); null: the frames' own.
-  // The averaged correction then applies to every frame, as to a car's camera mount.
+  // Instead of `current`: correct the dataset's own extrinsic turned by this decalibration
+  // (camera side, degrees, as the paper draws them), a known decalibration to measure against.
+  // The only way for a drive (a dataset whose frames have rigs of their own: an ego rig, an
+  // imported nuScenes scene), where every frame's extrinsic is its own and the averaged
+  // correction applies to every frame, as to a car's camera mount.
   const TiltPanRoll* drive_decalibration = nullptr;
   int threads = 0;                // torch threads, 0: all cores
   double trust_margin_deg = 2.0;  // see train::CascadeModel::trust_margin_deg
