@@ -223,6 +223,50 @@ GTEST_TEST(TrafficSimulation, RunsOnAUserSuppliedNetwork) {
   std::filesystem::remove_all(dir);
 }
 
+// An ego rig on a user's network: the ego drives its route and is reported apart from the
+// traffic; one that drives off the end of its route stops the episode with the time; a route
+// through an edge the network does not have is SUMO's error, named as such.
+GTEST_TEST(TrafficSimulation, AnEgoOnAUserNetworkIsReportedUntilItLeaves) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("radcam_ego_net_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const SumoInputs inputs = WriteSumoInputs(TestScenario(), dir.string(), 7);
+  const std::string head =
+      "name: ego-net\nroad: {length_m: 800, lanes_per_direction: 3, lane_width_m: 3.5}\n"
+      "sumo_net_file: " +
+      inputs.net_file +
+      "\ntraffic: {flow_forward_veh_h: 1500, flow_backward_veh_h: 0, warmup_s: 20, "
+      "forward_route: ";
+  const std::string ego =
+      "}\nego: {enabled: true, desired_speed_kmh: 120, depart_m: 50}\n"
+      "sampling: {seed: 3, frame_interval_s: 0.5, frames_per_episode: 10}\n";
+  {
+    TrafficSimulation sim(ScenarioFile::FromString(head + "[forward]" + ego, "e.yaml").Episode(0));
+    const WorldState w = sim.Advance(5.0);
+    ASSERT_TRUE(w.ego.has_value());
+    EXPECT_EQ(w.ego->id, kEgoId);
+    EXPECT_GT(w.ego->speed_mps, 5.0);
+    for (const Vehicle& v : w.vehicles) EXPECT_NE(v.id, kEgoId);
+    try {
+      sim.Advance(120.0);  // 800 m at up to 33 m/s: gone long before
+      FAIL() << "the ego drove on past the end of its route";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("ego-net: the ego vehicle left the simulation at t = "),
+                std::string::npos)
+          << e.what();
+    }
+  }
+  try {
+    TrafficSimulation sim(ScenarioFile::FromString(head + "[nowhere]" + ego, "e.yaml").Episode(0));
+    FAIL() << "a route through a missing edge was accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("SUMO failed while loading the network"),
+              std::string::npos)
+        << e.what();
+  }
+  std::filesystem::remove_all(dir);
+}
+
 GTEST_TEST(TrafficSimulation, SumoErrorsBecomeRadcamErrorsWithContext) {
   const Scenario s = TestScenario("");
   Scenario bad = s;
