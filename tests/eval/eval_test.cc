@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <functional>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -72,6 +73,36 @@ GTEST_TEST(Temporal, AveragingConvergesWithTheWindow) {
     previous = mean;
   }
   EXPECT_LT(previous, 0.5);
+}
+
+// Each frame's correction run here through the model one frame at a time, from the extrinsic
+// `current_of(frame)`: R_fine R_current^T, what calibrate averages.
+std::vector<Eigen::Matrix3d> PerFrameCorrections(
+    const std::string& model, const Dataset& d,
+    const std::function<Eigen::Isometry3d(const FrameEntry&)>& current_of) {
+  const train::CascadeModel cascade = train::CascadeModel::Load(model, 1);
+  std::vector<Eigen::Matrix3d> out;
+  for (const FrameEntry& e : d.frames()) {
+    const CameraModel camera = d.rig(e.rig_id).camera.Model();
+    const Eigen::Isometry3d current = current_of(e);
+    const cv::Mat image = d.ReadImage(e);
+    std::vector<Eigen::Vector3d> points;
+    for (const RadarRecord& r : d.ReadRadar(e)) points.push_back(r.position_m);
+    const auto est = cascade.RunBatch({{&image, &camera, current, &points, 0}});
+    out.push_back(est[0].H_fine.linear() * current.linear().transpose());
+  }
+  return out;
+}
+
+// The chordal mean: the rotation nearest to the sum of the matrices (by SVD), computed here
+// independently of radcam's quaternion averaging.
+Eigen::Matrix3d ChordalMean(const std::vector<Eigen::Matrix3d>& rotations) {
+  Eigen::Matrix3d sum = Eigen::Matrix3d::Zero();
+  for (const Eigen::Matrix3d& R : rotations) sum += R;
+  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(sum, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::Matrix3d flip = Eigen::Matrix3d::Identity();
+  if ((svd.matrixU() * svd.matrixV().transpose()).determinant() < 0) flip(2, 2) = -1;
+  return svd.matrixU() * flip * svd.matrixV().transpose();
 }
 
 class EvalTest : public test::TempDirTest {
@@ -695,25 +726,9 @@ TEST_F(EvalTest, CalibrateAveragesTheCorrectionsOfAStation) {
   // The per-frame corrections computed here, frame by frame through the model, averaged as the
   // chordal mean (the rotation nearest to the sum of their matrices, by SVD): the calibration's
   // correction; the standard error per axis is their RMS deviation from it over sqrt(6).
-  const train::CascadeModel cascade = train::CascadeModel::Load(model, 1);
-  const CameraModel camera = d.rig(0).camera.Model();
-  Eigen::Matrix3d sum = Eigen::Matrix3d::Zero();
-  std::vector<Eigen::Matrix3d> per_frame;
-  for (const FrameEntry& e : d.frames()) {
-    const cv::Mat image = d.ReadImage(e);
-    std::vector<Eigen::Vector3d> points;
-    for (const RadarRecord& r : d.ReadRadar(e)) points.push_back(r.position_m);
-    const auto est = cascade.RunBatch({{&image, &camera, current, &points, 0}});
-    per_frame.push_back(est[0].H_fine.linear() * current.linear().transpose());
-    sum += per_frame.back();
-  }
-  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(sum, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  Eigen::Matrix3d mean = svd.matrixU() * svd.matrixV().transpose();
-  if (mean.determinant() < 0) {
-    Eigen::Matrix3d flip = Eigen::Matrix3d::Identity();
-    flip(2, 2) = -1;
-    mean = svd.matrixU() * flip * svd.matrixV().transpose();
-  }
+  const std::vector<Eigen::Matrix3d> per_frame =
+      PerFrameCorrections(model, d, [&](const FrameEntry&) { return current; });
+  const Eigen::Matrix3d mean = ChordalMean(per_frame);
   EXPECT_LT((RotationFromTiltPanRoll(c.correction) - mean).cwiseAbs().maxCoeff(), 1e-6);
   double sq[3] = {0, 0, 0};
   for (const Eigen::Matrix3d& R : per_frame) {
@@ -760,22 +775,11 @@ TEST_F(EvalTest, CalibrateADriveFromAKnownDecalibration) {
   EXPECT_TRUE(c.drive);
   EXPECT_TRUE(c.has_truth);
   EXPECT_EQ(c.frames_used, 6);
-  const train::CascadeModel cascade = train::CascadeModel::Load(model, 1);
-  const CameraModel camera = d.rig(d.frames()[0].rig_id).camera.Model();
   Decalibration dec;
   dec.angles = angles;
-  Eigen::Matrix3d sum = Eigen::Matrix3d::Zero();
-  for (const FrameEntry& e : d.frames()) {
-    const Eigen::Isometry3d truth(d.rig(e.rig_id).T_camera_radar);
-    const Eigen::Isometry3d current = Decalibrate(dec, truth);
-    const cv::Mat image = d.ReadImage(e);
-    std::vector<Eigen::Vector3d> points;
-    for (const RadarRecord& r : d.ReadRadar(e)) points.push_back(r.position_m);
-    const auto est = cascade.RunBatch({{&image, &camera, current, &points, 0}});
-    sum += est[0].H_fine.linear() * current.linear().transpose();
-  }
-  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(sum, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  const Eigen::Matrix3d mean = svd.matrixU() * svd.matrixV().transpose();
+  const Eigen::Matrix3d mean = ChordalMean(PerFrameCorrections(model, d, [&](const FrameEntry& e) {
+    return Decalibrate(dec, Eigen::Isometry3d(d.rig(e.rig_id).T_camera_radar));
+  }));
   EXPECT_LT((RotationFromTiltPanRoll(c.correction) - mean).cwiseAbs().maxCoeff(), 1e-6);
   const Eigen::Isometry3d first(d.rig(d.frames()[0].rig_id).T_camera_radar);
   const RotationError before = RotationErrorDeg(Decalibrate(dec, first).linear(), first.linear());
