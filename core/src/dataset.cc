@@ -195,6 +195,7 @@ Dataset Dataset::Open(const std::vector<std::string>& folders) {
                   " dataset cannot be read together with " + folders[0]);
     }
     std::map<int, const RigRecord*> rigs_here;
+    std::map<int, RigRecord> frame_rig_base;  // moving rigs: rig id -> its copy without the yaml
     for (const RigRecord& rig : info.rigs) {
       for (const RigRecord& other : d.info_.rigs) {
         if (other.id == rig.id && (other.T_camera_radar != rig.T_camera_radar ||
@@ -243,12 +244,18 @@ Dataset Dataset::Open(const std::vector<std::string>& folders) {
       if (c_extrinsic >= 0) {
         e.T_camera_radar = ParseMatrixText(table.Text(r, c_extrinsic), where, "T_camera_radar");
         e.T_world_camera = ParseMatrixText(table.Text(r, c_camera), where, "T_world_camera");
-        RigRecord own = *rigs_here.at(e.rig_id);
+        // The episode's rig without its resolved scenario (which it keeps): copied per frame.
+        auto base = frame_rig_base.find(e.rig_id);
+        if (base == frame_rig_base.end()) {
+          RigRecord stripped = *rigs_here.at(e.rig_id);
+          stripped.scenario_yaml.clear();
+          base = frame_rig_base.emplace(e.rig_id, std::move(stripped)).first;
+        }
+        RigRecord own = base->second;
         own.id = kFrameRigIdBase + static_cast<int>(d.info_.rigs.size());
         own.T_camera_radar = *e.T_camera_radar;
         own.T_world_camera = *e.T_world_camera;
         own.T_world_radar = *e.T_world_camera * *e.T_camera_radar;
-        own.scenario_yaml.clear();  // the episode's rig keeps it
         e.rig_id = own.id;
         d.info_.rigs.push_back(std::move(own));
       }

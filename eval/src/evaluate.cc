@@ -1037,6 +1037,7 @@ bool CheckStationOrDrive(const Dataset& d, const std::string& data, const Calibr
       }
     }
     if (o.refine) {
+      RefuseMovingRig(d, data);  // the sharper message where the rig itself moves
       throw Error(data +
                   ": --refine needs a fixed station (it compares each frame with the "
                   "station's median background), and this is a drive; leave --refine out");
@@ -1058,7 +1059,6 @@ Calibration Calibrate(const std::vector<std::string>& data, const std::string& m
   model.set_restart_pairs(o.restart_pairs);
   const Dataset d = Dataset::Open(data);
   if (d.frames().empty()) throw Error(data.front() + ": no frames to calibrate with");
-  if (o.refine) RefuseMovingRig(d, data.front());
   const bool drive = CheckStationOrDrive(d, data.front(), o);
   Decalibration drive_dec;
   if (o.drive_decalibration) drive_dec.angles = *o.drive_decalibration;

@@ -69,16 +69,6 @@ std::string StageWeightsFile(const std::string& folder, const std::string& stage
   return {};
 }
 
-namespace {
-
-fs::path StageFile(const fs::path& dir, const std::string& stage) {
-  return fs::path(StageWeightsFile(dir.string(), stage));
-}
-
-void LoadStage(CalibNet& net, const fs::path& p) { LoadWeights(net, p.string()); }
-
-}  // namespace
-
 std::uintmax_t PackModel(const std::string& folder, const std::string& out) {
   const fs::path dir(ResolveModel(folder)), to(out);
   const TrainOptions options = LoadTrainOptions((dir / "train.yaml").string());
@@ -90,10 +80,10 @@ std::uintmax_t PackModel(const std::string& folder, const std::string& out) {
   }
   for (int k = 0; k <= options.fine_stages; ++k) {
     const std::string stage = k == 0 ? "coarse" : StageName(k);
-    const fs::path from = StageFile(dir, stage);
+    const std::string from = StageWeightsFile(dir.string(), stage);
     if (from.empty()) throw Error(folder + ": no " + stage + ".pt to pack (an unfinished model?)");
     CalibNet net(options.Network());
-    LoadStage(net, from);
+    LoadWeights(net, from);
     const fs::path file = to / (stage + ".f16.pt");
     SaveHalfPrecision(net, file.string());
     bytes += fs::file_size(file);
@@ -108,7 +98,7 @@ CascadeModel CascadeModel::Load(const std::string& name_or_folder, int threads,
   for (const char* f : {"train.yaml", "normalisation.yaml"}) {
     if (!fs::exists(dir / f)) throw Error(folder + ": not a radcam model folder (no " + f + ")");
   }
-  if (StageFile(dir, "coarse").empty())
+  if (StageWeightsFile(folder, "coarse").empty())
     throw Error(folder + ": not a radcam model folder (no coarse.pt or coarse.f16.pt)");
   KeepFreedMemoryForReuse();
   auto impl = std::make_unique<Impl>();
@@ -116,20 +106,20 @@ CascadeModel CascadeModel::Load(const std::string& name_or_folder, int threads,
   ConfigDocument::FromFile((dir / "normalisation.yaml").string()).Read(&impl->norm);
   torch::set_num_threads(threads > 0 ? threads : IdleCores());
   const NetworkOptions no = impl->options.Network();
-  auto load = [&](const fs::path& p) {
+  auto load = [&](const std::string& p) {
     CalibNet net(no);
-    LoadStage(net, p);
+    LoadWeights(net, p);
     net->eval();
     net->SetCompute(compute);
     net->FoldBatchNorm();
     return net;
   };
-  impl->coarse = load(StageFile(dir, "coarse"));
+  impl->coarse = load(StageWeightsFile(folder, "coarse"));
   // A folder whose fine stage has not finished yet serves as a coarse-only model; one whose
   // later fine stages are missing must not pass for the cascade its train.yaml describes.
-  if (!StageFile(dir, "fine").empty()) {
+  if (!StageWeightsFile(folder, "fine").empty()) {
     for (int k = 1; k <= impl->options.fine_stages; ++k) {
-      const fs::path p = StageFile(dir, StageName(k));
+      const std::string p = StageWeightsFile(folder, StageName(k));
       if (p.empty())
         throw Error(folder +
                     ": train.yaml has fine_stages: " + std::to_string(impl->options.fine_stages) +
