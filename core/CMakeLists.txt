@@ -21,6 +21,7 @@ add_library(radcam_core
   src/random.cc
   src/rigid.cc
   src/road.cc
+  src/roadside.cc
   src/rotation.cc
   src/validator.cc
   src/world_state.cc

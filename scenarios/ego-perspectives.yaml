@@ -1,9 +1,10 @@
 # A family of car rigs for generalist models (docs/scenario.md "Ego rigs"): every episode draws
 # its own road (arterial to motorway, straight or curved), traffic and parked cars, the camera's
 # lens, mounting height and angles, the radar's mounting, range, field of view and 2D flavour
-# (z = 0 as nuScenes stores it, or on the reflection plane), the timing between the two, and the
-# light. The two built-in rigs (ego-nuscenes, ego-aimotive) lie inside its ranges. Not drawn yet:
-# 4D radars (output_3d cannot be drawn with zero_z), lens distortion, night.
+# (z = 0 as nuScenes stores it, or on the reflection plane), the timing between the two, the
+# light, and the street lights, signs and buildings beside the road. The two built-in rigs
+# (ego-nuscenes, ego-aimotive) lie inside its ranges. Not drawn yet: 4D radars (output_3d cannot
+# be drawn with zero_z), lens distortion, night.
 name: ego-perspectives
 description: Randomised camera and radar rigs on a car in arterial and motorway traffic.
 
@@ -26,6 +27,19 @@ traffic:
   step_length_s: 0.05
   warmup_s: 120
   parked_per_km: {choice: [0, 20, 60]}
+
+# From an open motorway to a street lined with buildings: what stands beside the road is where
+# most of a car radar's static returns come from.
+roadside:
+  pole_spacing_m: {choice: [0, 30, 50]}
+  signs_per_km: {uniform: [0, 15]}
+  building_frontage: {choice: [0, 0.3, 0.6, 0.8]}
+  building_setback_min_m: 1
+  building_setback_max_m: {uniform: [4, 20]}
+  building_height_max_m: {uniform: [10, 40]}
+  pole_rcs_dbsm: {uniform: [0, 8]}
+  sign_rcs_dbsm: {uniform: [3, 12]}
+  building_rcs_dbsm: {uniform: [0, 12]}
 
 station:
   camera:

@@ -19,6 +19,7 @@ add_executable(radcam_core_tests
   core/random_test.cc
   core/rigid_test.cc
   core/road_test.cc
+  core/roadside_test.cc
   core/rotation_test.cc
   core/validator_test.cc
   core/world_state_test.cc

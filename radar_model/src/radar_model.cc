@@ -58,6 +58,10 @@ double Sign(double x) { return x < 0 ? -1.0 : 1.0; }
 // A vehicle as the scan sees it: footprint, visible outline, azimuth extent, occlusion.
 struct Target {
   const Vehicle* vehicle = nullptr;
+  // Its RCS per scattering centre, mean and spread over objects (dBsm, dB), and the id its
+  // detections report (0 for roadside structures: they are not vehicles of the ground truth).
+  double rcs_mean_dbsm = 0, rcs_sigma_db = 0;
+  std::uint32_t reported_id = 0;
   Eigen::Vector2d centre, forward, left, to_radar;  // world x y
   double half_length = 0, half_width = 0;
   // The footprint edges facing the radar as a polyline (1 to 3 points).
@@ -98,6 +102,32 @@ RadarModel::RadarModel(const RadarOptions& options, const Eigen::Isometry3d& T_w
     }
   }
   SetPose(T_world_radar);
+}
+
+void RadarModel::SetRoadside(const std::vector<RoadsideObject>& objects) {
+  roadside_.clear();
+  roadside_.reserve(objects.size());
+  for (std::size_t i = 0; i < objects.size(); ++i) {
+    const RoadsideObject& o = objects[i];
+    if (!o.centre_m.allFinite() || !(o.length_m > 0) || !(o.width_m > 0) || !(o.height_m > 0) ||
+        !std::isfinite(o.heading_deg) || !std::isfinite(o.rcs_dbsm)) {
+      throw Error("radar roadside object " + std::to_string(i) + " (" +
+                  std::string(ToString(o.kind)) + ") has a non-finite or empty box");
+    }
+    RoadsideTarget t;
+    t.box.id = 0xE0000000u + static_cast<std::uint32_t>(i);
+    // Its scatter along the outline: a facade spreads like a truck's side, a post like a car.
+    t.box.vehicle_class =
+        o.kind == RoadsideKind::kBuilding ? VehicleClass::kTruck : VehicleClass::kCar;
+    t.box.centre_m = Eigen::Vector3d(o.centre_m.x(), o.centre_m.y(), 0.0);
+    t.box.heading_deg = o.heading_deg;
+    t.box.length_m = o.length_m;
+    t.box.width_m = o.width_m;
+    t.box.height_m = o.height_m;
+    t.box.speed_mps = 0;
+    t.rcs_dbsm = o.rcs_dbsm;
+    roadside_.push_back(t);
+  }
 }
 
 void RadarModel::SetPose(const Eigen::Isometry3d& T_world_radar,
@@ -268,16 +298,33 @@ struct ScanGeometry {
 
 // Phase 1: the vehicles that can matter (their nearest point within the maximum range), with the
 // footprint outline that faces the radar and their azimuth extent.
-std::vector<Target> FindTargets(const WorldState& world, const ScanGeometry& g) {
+std::vector<Target> FindTargets(const RadarOptions& o, const WorldState& world,
+                                const std::vector<RoadsideTarget>& roadside,
+                                const ScanGeometry& g) {
   std::vector<Target> targets;
-  targets.reserve(world.vehicles.size());
-  for (const Vehicle& v : world.vehicles) {
-    if (v.id == 0) {
-      throw Error("radar scan: vehicle id 0 is reserved for clutter (vehicle " +
-                  std::to_string(&v - world.vehicles.data()) + " of the world state)");
-    }
+  targets.reserve(world.vehicles.size() + roadside.size());
+  const std::size_t n_vehicles = world.vehicles.size();
+  for (std::size_t i = 0; i < n_vehicles + roadside.size(); ++i) {
     Target t;
-    t.vehicle = &v;
+    if (i < n_vehicles) {
+      const Vehicle& v = world.vehicles[i];
+      if (v.id == 0) {
+        throw Error("radar scan: vehicle id 0 is reserved for clutter (vehicle " +
+                    std::to_string(i) + " of the world state)");
+      }
+      const RcsDistribution& rcs = o.rcs_by_class[static_cast<int>(v.vehicle_class)];
+      t.vehicle = &v;
+      t.rcs_mean_dbsm = rcs.mean_dbsm;
+      t.rcs_sigma_db = rcs.sigma_dbsm;
+      t.reported_id = v.id;
+    } else {
+      const RoadsideTarget& r = roadside[i - n_vehicles];
+      t.vehicle = &r.box;
+      t.rcs_mean_dbsm = r.rcs_dbsm;  // the object's own draw already
+      t.rcs_sigma_db = 0;
+      t.reported_id = 0;
+    }
+    const Vehicle& v = *t.vehicle;
     t.centre = v.centre_m.head<2>();
     t.forward = v.Forward();
     t.left = v.Left();
@@ -389,8 +436,7 @@ std::vector<Return> DrawReturns(const RadarModel& model, const ScanGeometry& g,
     const int cls = static_cast<int>(v.vehicle_class);
     const double sigma_scatter = o.scatter_sigma_m[cls];
     const double vehicle_rcs_dbsm =
-        o.rcs_by_class[cls].mean_dbsm +
-        o.rcs_by_class[cls].sigma_dbsm * HashedNormal(o.vehicle_rcs_seed, v.id);
+        t.rcs_mean_dbsm + t.rcs_sigma_db * HashedNormal(o.vehicle_rcs_seed, v.id);
     const Eigen::Vector3d velocity_world(v.speed_mps * t.forward.x(), v.speed_mps * t.forward.y(),
                                          0.0);
     const int centres = model.ScatteringCentres(v.length_m);
@@ -441,7 +487,7 @@ std::vector<Return> DrawReturns(const RadarModel& model, const ScanGeometry& g,
       const double pd = model.DetectionProbability(range, rcs_m2) * (1.0 - t.occluded_fraction);
       if (!(rng.Uniform01() < pd)) continue;
       returns.push_back({range, azimuth, std::asin(std::clamp(p.z() / range, -1.0, 1.0)), rcs_m2,
-                         R_radar_world * velocity_world, radial, v.id});
+                         R_radar_world * velocity_world, radial, t.reported_id});
     }
   }
   return returns;
@@ -508,7 +554,7 @@ std::vector<Detection> RadarModel::Scan(const WorldState& world, Rng& rng) const
   const double height_drop = std::abs(o.reflection_height_m - g.radar_height);
   g.max_ground =
       std::sqrt(std::max(0.0, o.max_range_m * o.max_range_m - height_drop * height_drop));
-  std::vector<Target> targets = FindTargets(world, g);
+  std::vector<Target> targets = FindTargets(o, world, roadside_, g);
   Occlude(o, g.radar_height, &targets);
   const std::vector<Return> merged = MergeReturns(o, DrawReturns(*this, g, targets, rng));
   const double half_fov = g.half_fov;

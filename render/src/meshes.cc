@@ -413,6 +413,50 @@ void Tree(Builder& b, float height, float crown_radius, const Vector3f& leaf) {
   }
 }
 
+// A street light, a sign post or a building, in its own frame (x along its heading, y left).
+void Roadside(const RoadsideObject& o, Mesh* mesh) {
+  const Eigen::Vector2d& c = o.centre_m;
+  Builder b(mesh, Yaw(o.heading_deg),
+            Vector3f(static_cast<float>(c.x()), static_cast<float>(c.y()), 0.0f), 0);
+  const float hl = static_cast<float>(0.5 * o.length_m), hw = static_cast<float>(0.5 * o.width_m);
+  const float h = static_cast<float>(o.height_m), side = static_cast<float>(o.road_side);
+  const Vector3f colour = o.colour_rgb;
+  switch (o.kind) {
+    case RoadsideKind::kPole: {
+      b.Box({-hl, -hw, 0}, {hl, hw, h}, colour, Material::kConcrete);
+      // The arm reaches over the verge towards the road, the lamp at its end.
+      const float y0 = std::min(0.0f, side * 1.8f), y1 = std::max(0.0f, side * 1.8f);
+      b.Box({-0.06f, y0, h - 0.12f}, {0.06f, y1, h}, colour, Material::kConcrete, true);
+      const float ly = side * 1.8f;
+      b.Box({-0.25f, ly - 0.15f, h - 0.22f}, {0.25f, ly + 0.15f, h - 0.1f}, {0.9f, 0.88f, 0.8f},
+            Material::kLamp, true);
+      return;
+    }
+    case RoadsideKind::kSign: {
+      b.Box({-0.04f, -0.04f, 0}, {0.04f, 0.04f, h - 0.3f}, {0.4f, 0.4f, 0.42f},
+            Material::kConcrete);
+      b.Box({-hl, -hw, h - 0.9f}, {hl, hw, h}, colour, Material::kMatte, true);
+      return;
+    }
+    case RoadsideKind::kBuilding: {
+      b.Box({-hl, -hw, 0}, {hl, hw, h}, colour, Material::kMatte);
+      // Windows on the facade that faces the road, one storey every 3 m.
+      const float y = side * (hw + 0.02f);
+      const Vector3f glass(0.05f, 0.06f, 0.08f);
+      const int columns = std::max(1, static_cast<int>((2 * hl - 1.0f) / 3.0f));
+      const float pitch = 2 * hl / static_cast<float>(columns);
+      for (float z = 1.0f; z + 1.6f < h - 0.5f; z += 3.0f) {
+        for (int k = 0; k < columns; ++k) {
+          const float x0 = -hl + pitch * (static_cast<float>(k) + 0.5f) - 0.7f;
+          b.Quad({x0, y, z}, {x0 + 1.4f, y, z}, {x0 + 1.4f, y, z + 1.6f}, {x0, y, z + 1.6f},
+                 {0, side, 0}, glass, Material::kGlass);
+        }
+      }
+      return;
+    }
+  }
+}
+
 // Sorts the triangles of `part` into stretches of batch_length_m (by the station of their
 // centroid) and appends them to the scene as batches.
 void AppendBatches(const RoadGeometry& road, const Mesh& part, double batch_length_m,
@@ -470,7 +514,7 @@ CrossSection CrossSectionOf(const RoadGeometry& road) {
 }
 
 StaticScene BuildStaticScene(const RoadGeometry& road, const RenderOptions& options,
-                             double batch_length_m) {
+                             const std::vector<RoadsideObject>& roadside, double batch_length_m) {
   Mesh mesh, terrain, rails, posts, casters;
   Builder world(&mesh, Eigen::Matrix3f::Identity(), Vector3f::Zero(), 0);
   Builder ground(&terrain, Eigen::Matrix3f::Identity(), Vector3f::Zero(), 0);
@@ -569,6 +613,7 @@ StaticScene BuildStaticScene(const RoadGeometry& road, const RenderOptions& opti
       }
     }
   }
+  for (const RoadsideObject& o : roadside) Roadside(o, &casters);
   StaticScene scene;
   AppendBatches(road, mesh, batch_length_m, 0.0f, false, Material::kRoad, &scene);
   AppendBatches(road, terrain, 1e12, 0.0f, false, Material::kTerrain, &scene);

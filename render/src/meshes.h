@@ -9,6 +9,7 @@
 #include <Eigen/Core>
 
 #include "radcam/core/road.h"
+#include "radcam/core/roadside.h"
 #include "radcam/core/world_state.h"
 #include "radcam/render/render_options.h"
 
@@ -68,9 +69,10 @@ struct StaticScene {
   std::vector<StaticBatch> batches;
 };
 
-// Road surface ribbon (verge to verge), terrain, guardrails, gantries and trees, in batches of
-// about batch_length_m of road.
+// Road surface ribbon (verge to verge), terrain, guardrails, gantries, trees and the roadside
+// objects, in batches of about batch_length_m of road.
 StaticScene BuildStaticScene(const RoadGeometry& road, const RenderOptions& options,
+                             const std::vector<RoadsideObject>& roadside = {},
                              double batch_length_m = 100.0);
 
 // Appends vehicle `v` (its id on every vertex). Every vertex lies inside the vehicle's box:

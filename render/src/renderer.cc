@@ -201,6 +201,7 @@ void PinLlvmpipeThreads() {
 struct Renderer::Impl {
   RenderOptions options;
   RoadGeometry road;
+  std::vector<RoadsideObject> roadside;
   CrossSection cross_section;
   std::optional<GlContext> context;
   GLuint object_program = 0, road_program = 0, terrain_program = 0, shadow_program = 0;
@@ -223,7 +224,8 @@ struct Renderer::Impl {
   std::optional<CameraModel> map_camera;
   DistortionMap distortion_map;
 
-  Impl(const RoadGeometry& r, const RenderOptions& o) : options(o), road(r) {}
+  Impl(const RoadGeometry& r, const RenderOptions& o, std::vector<RoadsideObject> side)
+      : options(o), road(r), roadside(std::move(side)) {}
 
   ~Impl() {
     if (!context) return;
@@ -331,7 +333,7 @@ struct Renderer::Impl {
     sky_program =
         BuildProgram(shaders::kSkyVertex, header + shaders::kCommon + shaders::kSkyFragmentMain);
     id_program = BuildProgram(shaders::kSceneVertex, shaders::kIdFragment);
-    const StaticScene static_scene = BuildStaticScene(road, options);
+    const StaticScene static_scene = BuildStaticScene(road, options, roadside);
     const Mesh& scene = static_scene.mesh;
     batches = static_scene.batches;
     static_count = static_cast<GLsizei>(scene.size());
@@ -403,8 +405,9 @@ struct Renderer::Impl {
   RenderResult Output(const Frame& f, std::uint64_t seed);
 };
 
-Renderer::Renderer(const RoadGeometry& road, const RenderOptions& options)
-    : impl_(std::make_unique<Impl>(road, options)) {
+Renderer::Renderer(const RoadGeometry& road, const RenderOptions& options,
+                   std::vector<RoadsideObject> roadside)
+    : impl_(std::make_unique<Impl>(road, options, std::move(roadside))) {
   impl_->Init();
 }
 

@@ -281,6 +281,8 @@ void Scenario::Validate(const Validator& c) const {
     c.Fail("traffic.forward_route", ": routes are only for a user network (sumo_net_file)");
   }
 
+  roadside.Validate(c.Scope("roadside"));
+
   const StationSpec& s = station;
   c.InRange("station.station_m", s.station_m, 0, geometry.length_m(), "metres (the road's length)");
   c.InRange("station.gantry_height_m", s.gantry_height_m, 1, 50, "metres");

@@ -124,10 +124,14 @@ struct EpisodeGenerator::Impl {
         camera(s.station.camera.Model().Rescaled(s.sampling.image_width_px,
                                                  s.sampling.image_height_px)),
         T_camera_world(s.T_world_camera().inverse()),
+        roadside(PlaceRoadside(road, s.roadside,
+                               DeriveSeed(s.sampling.seed, Stream::kRoadside, s.episode))),
         radar(RadarOptionsFor(s), s.T_world_radar(), radar::BarrierSegments(road)),
-        renderer(road, RenderOptionsFor(s)),
+        renderer(road, RenderOptionsFor(s), roadside),
         sim(s),
-        episode_seed(DeriveSeed(s.sampling.seed, Stream::kEpisodeFrames, s.episode)) {}
+        episode_seed(DeriveSeed(s.sampling.seed, Stream::kEpisodeFrames, s.episode)) {
+    radar.SetRoadside(roadside);
+  }
   static radar::RadarOptions RadarOptionsFor(const Scenario& s) {
     radar::RadarOptions o = s.station.radar.model;
     if (o.vehicle_rcs_seed == 0) {
@@ -139,6 +143,7 @@ struct EpisodeGenerator::Impl {
   RoadGeometry road;
   CameraModel camera;
   Eigen::Isometry3d T_camera_world;
+  std::vector<RoadsideObject> roadside;  // what the renderer draws and the radar reflects
   radar::RadarModel radar;
   render::Renderer renderer;
   TrafficSimulation sim;

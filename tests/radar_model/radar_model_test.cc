@@ -897,5 +897,82 @@ GTEST_TEST(RadarModel, GoldenScansOfDenseTraffic) {
   EXPECT_EQ(HashText(text), 13891883105273951058ull) << text.substr(0, 400);
 }
 
+// --- Roadside structures -----------------------------------------------------------------------
+
+// A radar 0.5 m up on a car at the origin driving east at 10 m/s. A street light at (30, -6)
+// reflects where it stands, as a static thing (range rate minus the car's speed along the line
+// of sight, no motion-compensated velocity), and reports no vehicle; a building across the road
+// ahead hides a car behind it, which is seen once the building is gone.
+GTEST_TEST(RadarModel, RoadsideObjectsReflectAndOccludeAsStaticStructures) {
+  RadarOptions o = FixedRcsOptions();
+  o.min_radial_speed_mps = 0;
+  o.range_sigma_m = o.azimuth_sigma_deg = o.velocity_sigma_mps = o.radial_velocity_sigma_mps = 0;
+  o.azimuth_fov_deg = 100;
+  o.zero_z = true;
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.translation() = Eigen::Vector3d(0, 0, 0.5);
+  const Eigen::Vector3d v_radar(10, 0, 0);
+  RadarModel model(o, T);
+  model.SetPose(T, v_radar);
+  RoadsideObject pole;
+  pole.kind = RoadsideKind::kPole;
+  pole.centre_m = Eigen::Vector2d(30, -6);
+  pole.length_m = pole.width_m = 0.25;
+  pole.rcs_dbsm = 15;  // well above the detection threshold at 30 m
+  RoadsideObject building;
+  building.kind = RoadsideKind::kBuilding;
+  building.centre_m = Eigen::Vector2d(60, 0);
+  building.heading_deg = 90;  // its length across the line of sight
+  building.length_m = 30;
+  building.width_m = 10;
+  building.height_m = 12;
+  building.rcs_dbsm = 15;
+  WorldState world;
+  Vehicle behind = PointTarget(7, 90, 0);
+  behind.length_m = 4.5, behind.width_m = 1.8;
+  world.vehicles = {behind};
+
+  auto count = [&](const RadarModel& m, int* at_pole, int* on_building, int* vehicle) {
+    Rng rng(11);
+    *at_pole = *on_building = *vehicle = 0;
+    for (int scan = 0; scan < 50; ++scan) {
+      for (const Detection& d : m.Scan(world, rng)) {
+        const Eigen::Vector3d w = T * d.position_m;
+        if (d.vehicle_id == 7) {
+          ++*vehicle;
+          continue;
+        }
+        EXPECT_EQ(d.vehicle_id, 0u);
+        if ((w.head<2>() - pole.centre_m).norm() < 0.5) {
+          ++*at_pole;
+          EXPECT_NEAR(d.radial_velocity_mps, -v_radar.dot(d.position_m.normalized()), 1e-6);
+          EXPECT_NEAR(d.velocity_mps.norm(), 0.0, 1e-9);
+        } else if (std::abs(w.x() - 55) < 0.5) {
+          ++*on_building;  // on its face towards the radar
+        }
+      }
+    }
+  };
+  int at_pole = 0, on_building = 0, vehicle = 0;
+  count(model, &at_pole, &on_building, &vehicle);
+  EXPECT_EQ(at_pole, 0);
+  EXPECT_GT(vehicle, 40);  // nothing in its way yet
+
+  model.SetRoadside({pole, building});
+  count(model, &at_pole, &on_building, &vehicle);
+  EXPECT_GT(at_pole, 45);
+  EXPECT_GT(on_building, 45);
+  EXPECT_EQ(vehicle, 0);
+
+  model.SetRoadside({pole});
+  count(model, &at_pole, &on_building, &vehicle);
+  EXPECT_GT(at_pole, 45);
+  EXPECT_EQ(on_building, 0);
+  EXPECT_GT(vehicle, 40);
+
+  pole.length_m = 0;
+  EXPECT_THROW(model.SetRoadside({pole}), Error);
+}
+
 }  // namespace
 }  // namespace radcam::radar

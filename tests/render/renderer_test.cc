@@ -232,6 +232,50 @@ GTEST_TEST(Renderer, VehicleBehindTruckIsAbsent) {
   EXPECT_EQ(r2.visibility[0].visible_fraction, 1.0);
 }
 
+// Roadside objects are part of the static scene: seen from a car on the forward carriageway, a
+// building beyond the verge fills the pixels where its facade projects (no vehicle id there),
+// hides a car standing behind it, and a street light in front of it shows where it stands.
+GTEST_TEST(Renderer, RoadsideObjectsAreDrawnAndHideWhatIsBehindThem) {
+  RenderOptions o = QuietOptions();
+  o.trees = false;
+  o.gantry_stations_m.clear();
+  RoadsideObject building;
+  building.kind = RoadsideKind::kBuilding;
+  building.centre_m = Eigen::Vector2d(360, -29.6);  // facade at y = -24.6, 3 m beyond the verge
+  building.length_m = 24;
+  building.width_m = 10;
+  building.height_m = 12;
+  building.road_side = 1;
+  building.colour_rgb = {0.5f, 0.42f, 0.3f};
+  RoadsideObject pole;
+  pole.centre_m = Eigen::Vector2d(330, -21.6);
+  pole.height_m = 8;
+  const Eigen::Isometry3d pose = LookAlong({300.0, -10.0, 1.5}, -20.0, 0.0);
+  const CameraModel camera = kNative.Rescaled(480, 300);
+  Renderer plain(Road(), o), town(Road(), o, {building, pole});
+  Vehicle hidden = MakeVehicle(3, VehicleClass::kCar, Carriageway::kForward, 0, 362.0);
+  hidden.centre_m = Eigen::Vector3d(362, -33, 0);  // behind the facade
+  WorldState w;
+  w.vehicles = {hidden};
+  const RenderResult a = plain.Render(w, camera, pose, 1), b = town.Render(w, camera, pose, 1);
+  auto pixel = [&](const RenderResult& r, const Eigen::Vector3d& p) {
+    const Projection q = ProjectPoint(camera, pose, p);
+    EXPECT_TRUE(q.in_image) << p.transpose();
+    return std::pair(r.bgr.at<cv::Vec3b>(PixelOf(q.uv)), r.instance_ids.at<int>(PixelOf(q.uv)));
+  };
+  for (const Eigen::Vector3d& p :
+       {Eigen::Vector3d(356, -24.6, 6.5), Eigen::Vector3d(330, -21.6, 5)}) {
+    const auto [before, id_before] = pixel(a, p);
+    const auto [after, id_after] = pixel(b, p);
+    EXPECT_GT(cv::norm(cv::Vec3d(before) - cv::Vec3d(after)), 30.0) << p.transpose();
+    EXPECT_EQ(id_after, 0);
+  }
+  EXPECT_GT(a.visibility[0].visible_pixels, 20) << "the car is in view without the building";
+  EXPECT_EQ(b.visibility[0].visible_pixels, 0);
+  EXPECT_EQ(b.visibility[0].unoccluded_pixels, a.visibility[0].unoccluded_pixels);
+  EXPECT_GT(town.StaticTriangleCount(), plain.StaticTriangleCount());
+}
+
 GTEST_TEST(Renderer, VisibleFractionOfPartlyHiddenVehicle) {
   const CameraModel camera = kNative.Rescaled(480, 300);
   WorldState w;

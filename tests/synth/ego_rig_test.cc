@@ -8,6 +8,8 @@
 
 #include "../testing/eigen.h"
 #include "radcam/core/projection.h"
+#include "radcam/core/random.h"
+#include "radcam/core/roadside.h"
 #include "radcam/scenarios/scenario.h"
 #include "radcam/sim/traffic_simulation.h"
 #include "radcam/synth/episode.h"
@@ -182,6 +184,43 @@ TEST_F(EgoRigTest, TheRadarIsFlatAndSeesTheStaticWorldMoveBy) {
   }
   EXPECT_GT(detections, 3 * kFrames);
   EXPECT_GT(statics, 0);
+}
+
+// ego-nuscenes lines its street with lights, signs and buildings (roadside:). The episode hands
+// the one list PlaceRoadside draws from the scenario's seed to the radar: many of its static
+// returns lie on those objects' boxes (within the radar's noise), which clutter alone would not
+// put there; and the image shows the same objects (Renderer.RoadsideObjectsAre... checks the
+// drawing).
+TEST_F(EgoRigTest, StaticReturnsComeFromTheRoadsideObjects) {
+  const RoadGeometry road(scenario_->road);
+  const std::vector<RoadsideObject> objects =
+      PlaceRoadside(road, scenario_->roadside,
+                    DeriveSeed(scenario_->sampling.seed, Stream::kRoadside, scenario_->episode));
+  ASSERT_GT(objects.size(), 100u);
+  auto distance_to_box = [](const RoadsideObject& o, const Eigen::Vector2d& p) {
+    const double h = o.heading_deg * kDeg;
+    const Eigen::Vector2d d = p - o.centre_m;
+    const double x = std::abs(d.dot(Eigen::Vector2d(std::cos(h), std::sin(h))));
+    const double y = std::abs(d.dot(Eigen::Vector2d(-std::sin(h), std::cos(h))));
+    return std::hypot(std::max(0.0, x - o.length_m / 2), std::max(0.0, y - o.width_m / 2));
+  };
+  int statics = 0, on_objects = 0;
+  for (int f = 0; f < kFrames; ++f) {
+    const SynthFrame& frame = (*frames_)[f];
+    const Eigen::Matrix4d world_radar = BodyInWorld((*egos_)[f], scenario_->ego.rear_axle_m, 0) *
+                                        RadarInBody(scenario_->ego.radar_mount);
+    for (std::size_t i = 0; i < frame.radar.size(); ++i) {
+      if (frame.truth.detection_vehicle[i] != 0) continue;
+      ++statics;
+      // The radar is flat (z = 0): the point is at the reflection's range in its plane.
+      const Eigen::Vector2d p = (world_radar * frame.radar[i].position_m.homogeneous()).head<2>();
+      double nearest = 1e9;
+      for (const RoadsideObject& o : objects) nearest = std::min(nearest, distance_to_box(o, p));
+      on_objects += nearest < 1.0;
+    }
+  }
+  EXPECT_GT(statics, 10 * kFrames);
+  EXPECT_GT(on_objects, statics / 3) << on_objects << " of " << statics;
 }
 
 }  // namespace

@@ -36,6 +36,8 @@ enum class Stream : std::uint64_t {
   kNetworkDropout = 17,  // the head's dropout masks (torch's generator)
   // inference, per input: the cascade's restarts (train::CascadeModel::set_restarts)
   kRestarts = 18,
+  // generate, per episode: street lights, signs and buildings (core/roadside.h)
+  kRoadside = 19,
 };
 
 // A seed for index `index` of stream `stream` under `seed`.

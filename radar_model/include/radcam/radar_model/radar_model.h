@@ -13,6 +13,7 @@
 #include <Eigen/Geometry>
 
 #include "radcam/core/random.h"
+#include "radcam/core/roadside.h"
 #include "radcam/core/world_state.h"
 #include "radcam/radar_model/radar_options.h"
 
@@ -31,6 +32,13 @@ struct Detection {
 
 // A static line segment in world coordinates (x, y, metres), e.g. a guardrail.
 using Segment2d = std::pair<Eigen::Vector2d, Eigen::Vector2d>;
+
+// A roadside structure as a scan sees it: a box that reflects, occludes and is occluded like a
+// parked vehicle of its size, with the object's own RCS per scattering centre.
+struct RoadsideTarget {
+  Vehicle box;  // speed 0; the id only numbers it, detections on it report vehicle_id 0
+  double rcs_dbsm = 0;
+};
 
 class RadarModel {
  public:
@@ -64,6 +72,11 @@ class RadarModel {
   void SetPose(const Eigen::Isometry3d& T_world_radar,
                const Eigen::Vector3d& velocity_world_mps = Eigen::Vector3d::Zero());
 
+  // The street lights, signs and buildings that reflect beside the vehicles of every scan
+  // (core/roadside.h): their detections report vehicle_id 0, like clutter, since they are not
+  // vehicles of the ground truth. Replaces any set before.
+  void SetRoadside(const std::vector<RoadsideObject>& objects);
+
   const RadarOptions& options() const { return options_; }
   const Eigen::Isometry3d& T_world_radar() const { return T_world_radar_; }
 
@@ -87,6 +100,7 @@ class RadarModel {
   Eigen::Isometry3d T_world_radar_;
   Eigen::Isometry3d T_radar_world_;
   std::vector<Piece> static_pieces_;
+  std::vector<RoadsideTarget> roadside_;
   double snr_offset_db_ = 0.0;
 };
 

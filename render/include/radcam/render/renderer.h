@@ -14,6 +14,7 @@
 
 #include "radcam/core/camera.h"
 #include "radcam/core/road.h"
+#include "radcam/core/roadside.h"
 #include "radcam/core/world_state.h"
 #include "radcam/render/render_options.h"
 
@@ -50,8 +51,10 @@ struct FrameTimings {
 class Renderer {
  public:
   // Creates the OSMesa context and the static scene (road, markings, barriers, terrain, gantries,
-  // trees). Throws radcam::Error when the options are invalid or no context can be created.
-  Renderer(const RoadGeometry& road, const RenderOptions& options);
+  // trees, and the roadside objects the radar model also reflects). Throws radcam::Error when the
+  // options are invalid or no context can be created.
+  Renderer(const RoadGeometry& road, const RenderOptions& options,
+           std::vector<RoadsideObject> roadside = {});
   ~Renderer();
   Renderer(const Renderer&) = delete;
   Renderer& operator=(const Renderer&) = delete;

@@ -13,6 +13,7 @@
 #include "radcam/core/camera_effects.h"
 #include "radcam/core/config.h"
 #include "radcam/core/road.h"
+#include "radcam/core/roadside.h"
 #include "radcam/core/validator.h"
 #include "radcam/core/world_state.h"
 #include "radcam/radar_model/radar_options.h"
@@ -322,6 +323,8 @@ struct Scenario {
   // frame the station is placed in, so the two should agree.
   std::string sumo_net_file;
   TrafficSpec traffic;
+  // Street lights, signs and buildings beside the road (core/roadside.h); none by default.
+  RoadsideSpec roadside;
   StationSpec station;
   EgoSpec ego;
   EnvironmentSpec environment;
@@ -339,6 +342,7 @@ struct Scenario {
     a->Visit("road", &road);
     a->Visit("sumo_net_file", &sumo_net_file);
     a->Visit("traffic", &traffic);
+    a->Visit("roadside", &roadside);
     a->Visit("station", &station);
     a->Visit("ego", &ego);
     a->Visit("environment", &environment);
