@@ -53,6 +53,7 @@ void AddCompareCommand(CLI::App& app);
 void AddDemoCommand(CLI::App& app);
 void AddExportCommand(CLI::App& app);
 void AddModelsCommand(CLI::App& app);
+void AddScoreCommand(CLI::App& app, int* exit_code);
 // Sets *exit_code (e.g. 130 when interrupted) after running.
 void AddGenerateCommand(CLI::App& app, int* exit_code);
 

@@ -38,6 +38,7 @@ int main(int argc, char** argv) {
   radcam::apps::AddDemoCommand(app);
   radcam::apps::AddExportCommand(app);
   radcam::apps::AddModelsCommand(app);
+  radcam::apps::AddScoreCommand(app, &exit_code);
 
   try {
     app.parse(argc, argv);

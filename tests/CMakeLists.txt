@@ -96,13 +96,14 @@ endif()
 if(TARGET radcam)
   find_package(nlohmann_json REQUIRED)
   add_executable(radcam_apps_tests apps/distributed_test.cc apps/export_test.cc apps/generate_test.cc
-    apps/import_test.cc apps/inspect_test.cc)
+    apps/import_test.cc apps/inspect_test.cc apps/score_test.cc)
   target_compile_definitions(radcam_apps_tests PRIVATE RADCAM_BINARY="$<TARGET_FILE:radcam>"
     KITTI_READER="${CMAKE_CURRENT_SOURCE_DIR}/apps/kitti_reader.py"
     NUSCENES_READER="${CMAKE_CURRENT_SOURCE_DIR}/apps/nuscenes_reader.py"
     OPENLABEL_READER="${CMAKE_CURRENT_SOURCE_DIR}/apps/openlabel_reader.py"
     OPENLABEL_VALIDATOR="${CMAKE_CURRENT_SOURCE_DIR}/apps/validate_openlabel.py"
-    OPENLABEL_SCHEMA="${CMAKE_CURRENT_SOURCE_DIR}/data/openlabel_json_schema-v1.0.0.json")
+    OPENLABEL_SCHEMA="${CMAKE_CURRENT_SOURCE_DIR}/data/openlabel_json_schema-v1.0.0.json"
+    JUNIT_SCHEMA="${CMAKE_CURRENT_SOURCE_DIR}/data/JUnit.xsd")
   target_link_libraries(radcam_apps_tests PRIVATE radcam::scenarios radcam::core ${OpenCV_LIBS}
     opencv_imgcodecs opencv_calib3d nlohmann_json::nlohmann_json GTest::gtest_main radcam_warnings
     radcam_test_code)

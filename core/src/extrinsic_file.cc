@@ -1,10 +1,12 @@
 #include "radcam/core/extrinsic_file.h"
 
+#include <cmath>
 #include <cstdio>
 #include <sstream>
 
 #include <opencv2/core.hpp>
 #include <opencv2/core/eigen.hpp>
+#include <yaml-cpp/yaml.h>
 
 #include "radcam/core/config.h"
 #include "radcam/core/error.h"
@@ -110,6 +112,149 @@ Eigen::Isometry3d ParseExtrinsicFile(const std::string& yaml, const std::string&
     return ToRigidTransform(f.T_camera_radar, "T_camera_radar");
   } catch (const Error& e) {
     throw Error(doc.OriginOf("T_camera_radar") + ": " + e.what());
+  }
+}
+
+namespace {
+
+Eigen::Isometry3d Rigid(const Eigen::Matrix3d& R, const Eigen::Vector3d& t,
+                        const std::string& what) {
+  Eigen::Matrix4d M = Eigen::Matrix4d::Identity();
+  M.topLeftCorner<3, 3>() = R;
+  M.topRightCorner<3, 1>() = t;
+  return ToRigidTransform(M, what);
+}
+
+double Finite(const YAML::Node& node, const std::string& what) {
+  if (!node || !node.IsScalar()) throw Error(what + " is missing or not a number");
+  double v = 0;
+  try {
+    v = node.as<double>();
+  } catch (const YAML::Exception&) {
+    throw Error(what + " is not a number: '" + node.Scalar() + "'");
+  }
+  if (!std::isfinite(v)) throw Error(what + " is not finite");
+  return v;
+}
+
+Eigen::Isometry3d FromKitti(const std::string& text, const std::string& name) {
+  std::istringstream lines(text);
+  std::string line;
+  while (std::getline(lines, line)) {
+    if (line.rfind("Tr_velo_to_cam:", 0) != 0) continue;
+    std::istringstream in(line.substr(15));
+    double v[12];
+    for (int i = 0; i < 12; ++i) {
+      std::string word;
+      if (!(in >> word)) {
+        throw Error(name + ": kitti form: Tr_velo_to_cam has " + std::to_string(i) +
+                    " numbers, not 12");
+      }
+      char* end = nullptr;
+      v[i] = std::strtod(word.c_str(), &end);
+      if (end == word.c_str() || *end != 0 || !std::isfinite(v[i])) {
+        throw Error(name + ": kitti form: Tr_velo_to_cam number " + std::to_string(i + 1) +
+                    " is not a finite number: '" + word + "'");
+      }
+    }
+    Eigen::Matrix3d R;
+    R << v[0], v[1], v[2], v[4], v[5], v[6], v[8], v[9], v[10];
+    return Rigid(R, Eigen::Vector3d(v[3], v[7], v[11]), name + ": kitti form: Tr_velo_to_cam");
+  }
+  throw Error(name + ": kitti form: no Tr_velo_to_cam line");
+}
+
+Eigen::Isometry3d FromYaml(const YAML::Node& root, const std::string& text, const std::string& name,
+                           ExtrinsicFormat* form) {
+  if (root["T_camera_radar"]) {
+    *form = ExtrinsicFormat::kRadcam;
+    const YAML::Node rows = root["T_camera_radar"];
+    if (!rows.IsSequence() || rows.size() != 4) {
+      throw Error(name + ": radcam form: T_camera_radar must be 4 rows of 4 numbers");
+    }
+    Eigen::Matrix4d M;
+    for (int r = 0; r < 4; ++r) {
+      if (!rows[r].IsSequence() || rows[r].size() != 4) {
+        throw Error(name + ": radcam form: T_camera_radar row " + std::to_string(r + 1) +
+                    " must be 4 numbers");
+      }
+      for (int c = 0; c < 4; ++c) {
+        M(r, c) = Finite(rows[r][c], name + ": radcam form: T_camera_radar[" + std::to_string(r) +
+                                         "][" + std::to_string(c) + "]");
+      }
+    }
+    return ToRigidTransform(M, name + ": radcam form: T_camera_radar");
+  }
+  if (root["transform"]) {
+    *form = ExtrinsicFormat::kRos;
+    const YAML::Node t = root["transform"]["translation"], q = root["transform"]["rotation"];
+    const std::string at = name + ": ros form: transform.";
+    const Eigen::Vector3d translation(Finite(t["x"], at + "translation.x"),
+                                      Finite(t["y"], at + "translation.y"),
+                                      Finite(t["z"], at + "translation.z"));
+    Eigen::Quaterniond rotation(
+        Finite(q["w"], at + "rotation.w"), Finite(q["x"], at + "rotation.x"),
+        Finite(q["y"], at + "rotation.y"), Finite(q["z"], at + "rotation.z"));
+    if (std::abs(rotation.norm() - 1.0) > 1e-3) {
+      throw Error(at + "rotation is not a unit quaternion (norm " + Num(rotation.norm()) + ")");
+    }
+    rotation.normalize();
+    return Rigid(rotation.toRotationMatrix(), translation, at + "rotation");
+  }
+  (void)text;
+  throw Error(name +
+              ": neither T_camera_radar (radcam), R and T (opencv), transform (ros) nor "
+              "Tr_velo_to_cam (kitti)");
+}
+
+}  // namespace
+
+Eigen::Isometry3d ParseExtrinsicAnyForm(const std::string& text, const std::string& name,
+                                        ExtrinsicFormat* form) {
+  ExtrinsicFormat unused;
+  if (!form) form = &unused;
+  if (text.find("Tr_velo_to_cam:") != std::string::npos) {
+    *form = ExtrinsicFormat::kKitti;
+    return FromKitti(text, name);
+  }
+  if (text.find("opencv-matrix") != std::string::npos) {
+    *form = ExtrinsicFormat::kOpenCv;
+    cv::Mat R, T;
+    try {
+      cv::FileStorage fs(text, cv::FileStorage::READ | cv::FileStorage::MEMORY);
+      fs["R"] >> R;
+      fs["T"] >> T;
+    } catch (const cv::Exception& e) {
+      throw Error(name + ": opencv form: " + e.msg);
+    }
+    if (R.rows != 3 || R.cols != 3 || T.total() != 3) {
+      throw Error(name + ": opencv form: needs R (3x3) and T (3x1)");
+    }
+    R.convertTo(R, CV_64F);
+    T.convertTo(T, CV_64F);
+    Eigen::Matrix3d Re;
+    Eigen::Vector3d te;
+    for (int i = 0; i < 3; ++i) {
+      te(i) = T.at<double>(i);
+      for (int j = 0; j < 3; ++j) Re(i, j) = R.at<double>(i, j);
+    }
+    if (!Re.allFinite() || !te.allFinite())
+      throw Error(name + ": opencv form: R or T is not finite");
+    return Rigid(Re, te, name + ": opencv form: R, T");
+  }
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw Error(name + ":" + std::to_string(e.mark.line + 1) + ": not YAML: " + e.msg);
+  }
+  if (!root.IsMap()) {
+    throw Error(name + ": not an extrinsic in any form radcam reads (radcam, opencv, kitti, ros)");
+  }
+  try {
+    return FromYaml(root, text, name, form);
+  } catch (const YAML::Exception& e) {
+    throw Error(name + ": " + e.msg);
   }
 }
 

@@ -18,6 +18,7 @@
 #include "radcam/core/rotation.h"
 #include "radcam/eval/compare.h"
 #include "radcam/eval/evaluate.h"
+#include "radcam/eval/score.h"
 #include "radcam/scenarios/scenario.h"
 #include "radcam/synth/generate.h"
 #include "radcam/train/model.h"
@@ -958,6 +959,50 @@ TEST_F(EvalTest, CompareNamesTheReportAndFieldThatIsMissing) {
   fs::create_directories(dir_ / "garbled");
   std::ofstream(dir_ / "garbled/report.json") << "{\"protocol\": ";
   EXPECT_THROW(CompareReports({{"garbled", (dir_ / "garbled").string()}}, CompareOptions{}), Error);
+}
+
+// radcam score's built-in cascade: each case's answer is what `calibrate` gives on the case's
+// own folder (its frames with the decalibrated extrinsic), scored against the truth the case
+// never saw; a whole station per case (frames_per_case 0).
+TEST_F(EvalTest, ScoreRunsRadcamsCascadeOnTheCaseFolders) {
+  const std::string model = TinyModel();
+  Suite suite;
+  suite.name = "tiny";
+  SuiteSet set;
+  set.name = "station";
+  set.dataset = MakeDataset("station", 5, 7);
+  suite.sets = {set};
+  suite.cases_per_set = 2;
+  suite.frames_per_case = 0;
+  ScoreOptions o;
+  o.calibrator = "builtin:radcam:" + model;
+  o.out = (dir_ / "score").string();
+  o.threads = 1;
+  const ScoreReport r = Score(
+      suite, o, [](const SuiteSet& s) { return s.dataset; }, [](const std::string&) {});
+  ASSERT_EQ(r.cases.size(), 2u);
+  const Dataset source = Dataset::Open(set.dataset);
+  const Eigen::Matrix3d truth =
+      source.rig(source.frames()[0].rig_id).T_camera_radar.topLeftCorner<3, 3>();
+  for (const CaseResult& c : r.cases) {
+    ASSERT_TRUE(c.ok) << c.id << ": " << c.failure;
+    EXPECT_EQ(c.frames, 5);
+    const std::string folder = o.out + "/cases/station/" + c.id;
+    const Calibration again =
+        Calibrate({folder + "/data"}, model, CalibrateOptions{}, [](const std::string&) {});
+    EXPECT_NEAR(c.error.total_deg, RotationErrorDeg(again.T_camera_radar.linear(), truth).total_deg,
+                1e-6);
+    EXPECT_GT(std::abs(c.error.total_deg - c.initial.total_deg), 1e-6) << "no correction";
+  }
+  EXPECT_THROW(Score(
+                   suite,
+                   [&] {
+                     ScoreOptions b = o;
+                     b.calibrator = "builtin:radcam:";
+                     return b;
+                   }(),
+                   [](const SuiteSet& s) { return s.dataset; }, [](const std::string&) {}),
+               Error);
 }
 
 }  // namespace

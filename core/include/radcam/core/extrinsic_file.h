@@ -35,4 +35,13 @@ std::string FormatExtrinsic(const Eigen::Isometry3d& T_camera_radar, ExtrinsicFo
 // malformed matrix and for one that is not a rigid transform.
 Eigen::Isometry3d ParseExtrinsicFile(const std::string& yaml, const std::string& name);
 
+// An extrinsic in any of the forms FormatExtrinsic and `calibrate --format` write, as another
+// tool's answer may come (radcam score): radcam's (T_camera_radar; other keys, such as the
+// confidence `calibrate` adds, are allowed), opencv (R, T), kitti (its Tr_velo_to_cam line) or ros
+// (transform.translation and a unit quaternion). The form is told by its keys; *form (if given)
+// says which. Throws radcam::Error naming `name`, the form and what is missing or malformed, and
+// for a matrix that is not a rigid transform (a quaternion is normalised only when within 1e-3).
+Eigen::Isometry3d ParseExtrinsicAnyForm(const std::string& text, const std::string& name,
+                                        ExtrinsicFormat* form = nullptr);
+
 }  // namespace radcam

@@ -1,0 +1,152 @@
+#pragma once
+
+// Scoring any radar-camera calibrator on radcam's data (docs/score.md): a suite names test sets,
+// how many cases each gives, how many frames a case holds and the decalibrations; every case is
+// a folder with those frames and a decalibrated initial extrinsic in the forms other tools read;
+// the calibrator (a command, or one of radcam's own) answers with a corrected extrinsic, which is
+// scored against the truth radcam kept back.
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "radcam/core/rotation.h"
+#include "radcam/core/validator.h"
+
+namespace radcam::eval {
+
+// One test set: a built-in scenario (or scenario file) generated with its seed, or a dataset on
+// disk (generated or imported).
+struct SuiteSet {
+  std::string name;      // required; names its cases and its JUnit test suite
+  std::string scenario;  // a built-in scenario's name or a scenario file
+  std::string dataset;   // or a dataset folder (relative paths: from the suite file's folder)
+  std::uint64_t seed = 1;
+  int episodes = 1;
+  int frames = 20;               // per episode
+  std::vector<std::string> set;  // scenario overrides, as `generate --set` takes them
+
+  template <class A>
+  void Serialize(A* a) {
+    a->Required("name");
+    a->Visit("name", &name);
+    a->Visit("scenario", &scenario);
+    a->Visit("dataset", &dataset);
+    a->Visit("seed", &seed);
+    a->Visit("episodes", &episodes);
+    a->Visit("frames", &frames);
+    a->Visit("set", &set);
+  }
+};
+
+// What a set must reach; a negative value is no threshold.
+struct SuiteThresholds {
+  double median_total_deg = -1;
+  double p95_total_deg = -1;
+  double max_failure_share = 0;  // of the cases, [0, 1]
+
+  template <class A>
+  void Serialize(A* a) {
+    a->Visit("median_total_deg", &median_total_deg);
+    a->Visit("p95_total_deg", &p95_total_deg);
+    a->Visit("max_failure_share", &max_failure_share);
+  }
+};
+
+struct Suite {
+  std::string name;  // required
+  std::string description;
+  std::vector<SuiteSet> sets;
+  int cases_per_set = 10;
+  // 1: one frame per case (the paper's single-frame protocol); N: N consecutive frames of one
+  // station; 0: all of a station's frames in the set.
+  int frames_per_case = 1;
+  // Each case's decalibration: tilt, pan and roll uniform within +-these (degrees, the paper's
+  // ranges by default) on the camera side, and a translation N(0, translation_m) per axis.
+  double tilt_deg = 10, pan_deg = 10, roll_deg = 5;
+  double translation_m = 0.1;
+  std::uint64_t seed = 1;     // the cases' frames and decalibrations
+  double time_limit_s = 300;  // per case, for an external calibrator
+  SuiteThresholds thresholds;
+  std::string folder;  // not in the file: where it was read from (relative dataset paths)
+
+  template <class A>
+  void Serialize(A* a) {
+    a->Required("name");
+    a->Visit("name", &name);
+    a->Visit("description", &description);
+    a->Required("sets");
+    a->Visit("sets", &sets);
+    a->Visit("cases_per_set", &cases_per_set);
+    a->Visit("frames_per_case", &frames_per_case);
+    a->Visit("tilt_deg", &tilt_deg);
+    a->Visit("pan_deg", &pan_deg);
+    a->Visit("roll_deg", &roll_deg);
+    a->Visit("translation_m", &translation_m);
+    a->Visit("seed", &seed);
+    a->Visit("time_limit_s", &time_limit_s);
+    a->Visit("thresholds", &thresholds);
+  }
+  void Validate(const Validator& v) const;
+};
+
+// A built-in suite's name (suites/NAME.yaml) or a suite file. Throws radcam::Error naming the
+// file, line and key of an unknown key, a wrong type or an invalid value.
+Suite LoadSuite(const std::string& name_or_path);
+// The built-in suites' names.
+std::vector<std::string> BuiltinSuites();
+
+struct ScoreOptions {
+  // "builtin:identity" (the initial extrinsic: the floor), "builtin:radcam:MODEL" (the cascade
+  // with a shipped model's name or a model folder, corrections averaged over the case's frames),
+  // "builtin:radcam-refine:MODEL" (the same, then refined: fixed stations), or a shell command run
+  // per case with {case} and {out} replaced by the case folder and the answer's path (appended as
+  // two arguments when it names neither).
+  std::string calibrator = "builtin:identity";
+  std::string out;  // the run's folder: cases/, report.json, report.md, junit.xml
+  int jobs = 1;     // external cases run at once
+  int threads = 0;  // torch threads for the built-in cascade
+};
+
+// One case's outcome.
+struct CaseResult {
+  std::string set, id;  // id: "SET-007"
+  int frames = 0;
+  TiltPanRoll decalibration;  // what was applied, degrees
+  bool ok = false;            // an answer was read and scored
+  std::string failure;        // why not: "crashed (exit 3)", "timed out after 5 s", ...
+  std::string stderr_tail;    // the calibrator's last lines on stderr
+  RotationError initial, error;
+  double translation_error_m = 0;
+  double seconds = 0;
+};
+
+struct SetScore {
+  std::string name;
+  long cases = 0, failures = 0;
+  // Over the scored cases, degrees: per axis and total.
+  RotationError median, mean, p95, initial_median;
+  double seconds_per_case = 0;
+  std::vector<std::string> threshold_failures;  // "median total 2.31 > 2.00 deg"
+};
+
+struct ScoreReport {
+  std::string suite, calibrator;
+  std::vector<SetScore> sets;
+  std::vector<CaseResult> cases;
+  bool passed = true;  // every set within its thresholds
+};
+
+// Runs every case of the suite (cases with a result from an earlier run are read back, not run
+// again). `dataset_for` gives the dataset folder of a set (generating a scenario set where
+// needed). Throws radcam::Error for a bad suite or calibrator name; a calibrator's failures are
+// results, not errors.
+ScoreReport Score(const Suite& suite, const ScoreOptions& options,
+                  const std::function<std::string(const SuiteSet&)>& dataset_for,
+                  const std::function<void(const std::string&)>& log);
+
+// report.json, report.md and junit.xml into `folder`.
+void WriteScoreReport(const ScoreReport& report, const std::string& folder);
+
+}  // namespace radcam::eval

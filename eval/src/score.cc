@@ -1,0 +1,634 @@
+#include "radcam/eval/score.h"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "radcam/core/config.h"
+#include "radcam/core/dataset.h"
+#include "radcam/core/decalibration.h"
+#include "radcam/core/error.h"
+#include "radcam/core/extrinsic_file.h"
+#include "radcam/core/file.h"
+#include "radcam/core/format.h"
+#include "radcam/core/random.h"
+#include "radcam/core/rigid.h"
+#include "radcam/eval/evaluate.h"
+
+namespace radcam::eval {
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+using nlohmann::json;
+
+bool IsName(const std::string& s) {
+  return !s.empty() && std::all_of(s.begin(), s.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.';
+  });
+}
+
+// What runs a case: radcam's own or a user's command.
+struct Calibrator {
+  enum Kind { kIdentity, kRadcam, kCommand } kind = kIdentity;
+  bool refine = false;
+  std::string model, command;
+};
+
+Calibrator ParseCalibrator(const std::string& spec) {
+  Calibrator c;
+  if (spec.rfind("builtin:", 0) != 0) {
+    if (spec.empty()) throw Error("--calibrator must not be empty");
+    c.kind = Calibrator::kCommand;
+    c.command = spec;
+    return c;
+  }
+  const std::string rest = spec.substr(8);
+  if (rest == "identity") return c;
+  for (const char* name : {"radcam-refine:", "radcam:"}) {
+    if (rest.rfind(name, 0) == 0 && rest.size() > std::string(name).size()) {
+      c.kind = Calibrator::kRadcam;
+      c.refine = std::string(name) == "radcam-refine:";
+      c.model = rest.substr(std::string(name).size());
+      return c;
+    }
+  }
+  throw Error("--calibrator '" + spec +
+              "': the built-in calibrators are builtin:identity, builtin:radcam:MODEL and "
+              "builtin:radcam-refine:MODEL (MODEL: a shipped model's name or a model folder)");
+}
+
+std::string Quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+std::string Replace(std::string s, const std::string& from, const std::string& to) {
+  for (std::size_t at = s.find(from); at != std::string::npos; at = s.find(from, at + to.size())) {
+    s.replace(at, from.size(), to);
+  }
+  return s;
+}
+
+std::string Fixed(double v, int digits = 2) {
+  char b[32];
+  std::snprintf(b, sizeof(b), "%.*f", digits, v);
+  return b;
+}
+
+// The last few lines of a file, for a failure's report.
+std::string Tail(const std::string& path, std::size_t max_chars = 1500) {
+  std::ifstream in(path, std::ios::binary);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (text.size() > max_chars) text = "..." + text.substr(text.size() - max_chars);
+  return text;
+}
+
+// Runs `command` through /bin/sh in its own process group, stdout and stderr into files; kills
+// the group after limit_s. Returns "" when it exited 0, else why not.
+std::string RunCommand(const std::string& command, const std::string& stdout_path,
+                       const std::string& stderr_path, double limit_s) {
+  const pid_t pid = fork();
+  if (pid < 0) return "could not start (fork failed)";
+  if (pid == 0) {
+    setpgid(0, 0);
+    const int out = open(stdout_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    const int err = open(stderr_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (out >= 0) dup2(out, 1);
+    if (err >= 0) dup2(err, 2);
+    const int null = open("/dev/null", O_RDONLY);
+    if (null >= 0) dup2(null, 0);
+    execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  setpgid(pid, pid);
+  const auto start = Clock::now();
+  int status = 0;
+  while (true) {
+    const pid_t done = waitpid(pid, &status, WNOHANG);
+    if (done == pid) break;
+    if (std::chrono::duration<double>(Clock::now() - start).count() > limit_s) {
+      kill(-pid, SIGKILL);
+      kill(pid, SIGKILL);
+      waitpid(pid, &status, 0);
+      return "timed out after " + FormatNumber(limit_s) + " s";
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  if (WIFEXITED(status)) {
+    const int code = WEXITSTATUS(status);
+    return code == 0 ? "" : "crashed (exit " + std::to_string(code) + ")";
+  }
+  if (WIFSIGNALED(status)) return "crashed (signal " + std::to_string(WTERMSIG(status)) + ")";
+  return "crashed";
+}
+
+json ErrorJson(const RotationError& e) {
+  return {{"tilt_deg", e.tilt_deg},
+          {"pan_deg", e.pan_deg},
+          {"roll_deg", e.roll_deg},
+          {"total_deg", e.total_deg}};
+}
+
+RotationError ErrorFromJson(const json& j) {
+  return {j.at("tilt_deg").get<double>(), j.at("pan_deg").get<double>(),
+          j.at("roll_deg").get<double>(), j.at("total_deg").get<double>()};
+}
+
+json CaseJson(const CaseResult& c) {
+  return {{"set", c.set},
+          {"id", c.id},
+          {"frames", c.frames},
+          {"decalibration_deg",
+           {c.decalibration.tilt_deg, c.decalibration.pan_deg, c.decalibration.roll_deg}},
+          {"ok", c.ok},
+          {"failure", c.failure},
+          {"stderr_tail", c.stderr_tail},
+          {"initial", ErrorJson(c.initial)},
+          {"error", ErrorJson(c.error)},
+          {"translation_error_m", c.translation_error_m},
+          {"seconds", c.seconds}};
+}
+
+CaseResult CaseFromJson(const json& j) {
+  CaseResult c;
+  c.set = j.at("set").get<std::string>();
+  c.id = j.at("id").get<std::string>();
+  c.frames = j.at("frames").get<int>();
+  const auto d = j.at("decalibration_deg").get<std::vector<double>>();
+  if (d.size() == 3) c.decalibration = {d[0], d[1], d[2]};
+  c.ok = j.at("ok").get<bool>();
+  c.failure = j.at("failure").get<std::string>();
+  c.stderr_tail = j.at("stderr_tail").get<std::string>();
+  c.initial = ErrorFromJson(j.at("initial"));
+  c.error = ErrorFromJson(j.at("error"));
+  c.translation_error_m = j.at("translation_error_m").get<double>();
+  c.seconds = j.at("seconds").get<double>();
+  return c;
+}
+
+// One case before it runs: its frames and decalibration.
+struct CasePlan {
+  CaseResult result;
+  std::vector<const FrameEntry*> frames;
+  Decalibration decalibration;
+  Eigen::Isometry3d truth, initial;
+  std::string folder;
+};
+
+// Cases spread evenly over the set's frames; a case's frames are consecutive frames of one rig.
+std::vector<CasePlan> PlanCases(const Suite& suite, std::size_t set_index, const Dataset& d,
+                                const std::string& out) {
+  const SuiteSet& set = suite.sets[set_index];
+  if (d.info().moving_rig) {
+    throw Error("suite set '" + set.name +
+                "': a moving rig (a drive) cannot be scored yet: its frames' extrinsics differ");
+  }
+  const std::vector<FrameEntry>& frames = d.frames();
+  if (frames.empty()) throw Error("suite set '" + set.name + "': the dataset has no frames");
+  DecalibrationOptions range;
+  range.tilt_min_deg = -suite.tilt_deg, range.tilt_max_deg = suite.tilt_deg;
+  range.pan_min_deg = -suite.pan_deg, range.pan_max_deg = suite.pan_deg;
+  range.roll_min_deg = -suite.roll_deg, range.roll_max_deg = suite.roll_deg;
+  range.translation_m = suite.translation_m;
+  DecalibrationSampler sampler(range, Rng::DeriveSeed(suite.seed, set_index));
+  std::vector<CasePlan> plans;
+  const std::size_t n = frames.size();
+  for (int k = 0; k < suite.cases_per_set; ++k) {
+    CasePlan p;
+    std::size_t start = static_cast<std::size_t>(k) * n / suite.cases_per_set;
+    const int rig = frames[start].rig_id;
+    std::size_t lo = start, hi = start;  // the rig's run of frames around start
+    while (lo > 0 && frames[lo - 1].rig_id == rig) --lo;
+    while (hi + 1 < n && frames[hi + 1].rig_id == rig) ++hi;
+    const std::size_t run = hi - lo + 1;
+    const std::size_t want =
+        suite.frames_per_case == 0 ? run : std::min<std::size_t>(run, suite.frames_per_case);
+    if (suite.frames_per_case == 0) start = lo;
+    start = std::min(start, hi + 1 - want);
+    for (std::size_t i = start; i < start + want; ++i) p.frames.push_back(&frames[i]);
+    p.decalibration = sampler.Sample();
+    p.truth = ToRigidTransform(d.rig(rig).T_camera_radar, "T_camera_radar");
+    p.initial = Decalibrate(p.decalibration, p.truth);
+    char id[64];
+    std::snprintf(id, sizeof(id), "%s-%03d", set.name.c_str(), k);
+    p.result.set = set.name;
+    p.result.id = id;
+    p.result.frames = static_cast<int>(want);
+    p.result.decalibration = p.decalibration.angles;
+    p.folder = (fs::path(out) / "cases" / set.name / id).string();
+    plans.push_back(std::move(p));
+  }
+  return plans;
+}
+
+// The case folder: data/ (the frames, its rig's extrinsic the decalibrated one), the initial
+// extrinsic in every form, and case.yaml saying what is where. Truth never enters it.
+void WriteCase(const CasePlan& p, const Dataset& d) {
+  const fs::path folder(p.folder);
+  fs::create_directories(folder);
+  const RigRecord& source = d.rig(p.frames.front()->rig_id);
+  RigRecord rig;
+  rig.id = 0;
+  rig.camera = source.camera;
+  rig.T_camera_radar = p.initial.matrix();
+  rig.T_world_camera = source.T_world_camera;
+  rig.T_world_radar = source.T_world_camera * p.initial.matrix();
+  DatasetInfo info;
+  info.source = DatasetSource::kRecorded;
+  info.name = p.result.id;
+  info.description = "radcam score case: the frames with a decalibrated extrinsic";
+  info.generator = "radcam score";
+  info.fingerprint = p.result.id;
+  DatasetWriter writer((folder / "data").string(), info);
+  writer.PutRig(rig);
+  for (const FrameEntry* e : p.frames) {
+    if (writer.HasFrame(e->id)) continue;
+    FrameEntry entry;
+    entry.id = e->id;
+    entry.time_s = e->time_s;
+    entry.rig_id = 0;
+    const std::string ext = fs::path(e->image).extension() == ".jpg" ? "jpg" : "png";
+    writer.WriteFrame(entry, d.ReadImage(*e), d.ReadRadar(*e), nullptr, ext);
+  }
+  const CameraModel camera = source.camera.Model();
+  WriteFileAtomically((folder / "initial.yaml").string(),
+                      FormatExtrinsic(p.initial, ExtrinsicFormat::kRadcam));
+  WriteFileAtomically((folder / "initial.opencv.yaml").string(),
+                      FormatExtrinsic(p.initial, ExtrinsicFormat::kOpenCv));
+  WriteFileAtomically((folder / "initial.kitti.txt").string(),
+                      FormatExtrinsic(p.initial, ExtrinsicFormat::kKitti, &camera));
+  WriteFileAtomically((folder / "initial.ros.yaml").string(),
+                      FormatExtrinsic(p.initial, ExtrinsicFormat::kRos));
+  std::ostringstream c;
+  c << "# A radcam score case (docs/score.md). Correct the initial extrinsic from the frames and\n"
+    << "# write T_camera_radar to the answer path in any form of initial.*: radcam, opencv,\n"
+    << "# kitti or ros.\n"
+    << "id: " << p.result.id << "\nframes: " << p.frames.size() << "\ndata: data\n"
+    << "initial: {radcam: initial.yaml, opencv: initial.opencv.yaml, kitti: initial.kitti.txt, "
+       "ros: initial.ros.yaml}\n"
+    << "camera: {width_px: " << camera.width << ", height_px: " << camera.height
+    << ", fx_px: " << FormatNumber(camera.K()(0, 0))
+    << ", fy_px: " << FormatNumber(camera.K()(1, 1))
+    << ", cx_px: " << FormatNumber(camera.K()(0, 2))
+    << ", cy_px: " << FormatNumber(camera.K()(1, 2)) << "}\n";
+  WriteFileAtomically((folder / "case.yaml").string(), c.str());
+}
+
+// Runs the calibrator on a written case and scores its answer.
+void RunCase(const Calibrator& calibrator, const ScoreOptions& o, double limit_s, CasePlan* p) {
+  const fs::path folder(p->folder);
+  const std::string answer = (folder / "answer.yaml").string();
+  fs::remove(answer);
+  const auto t0 = Clock::now();
+  CaseResult& r = p->result;
+  r.initial = RotationErrorDeg(p->initial.linear(), p->truth.linear());
+  Eigen::Isometry3d estimate = p->initial;
+  std::string failure;
+  try {
+    switch (calibrator.kind) {
+      case Calibrator::kIdentity:
+        WriteFileAtomically(answer, FormatExtrinsic(p->initial, ExtrinsicFormat::kRadcam));
+        break;
+      case Calibrator::kRadcam: {
+        CalibrateOptions co;
+        co.threads = o.threads;
+        co.refine = calibrator.refine;
+        const Calibration c = Calibrate({(folder / "data").string()}, calibrator.model, co,
+                                        [](const std::string&) {});
+        WriteCalibration(c, answer, /*force=*/true);
+        break;
+      }
+      case Calibrator::kCommand: {
+        std::string cmd = calibrator.command;
+        if (cmd.find("{case}") == std::string::npos && cmd.find("{out}") == std::string::npos) {
+          cmd += " {case} {out}";
+        }
+        cmd = Replace(Replace(cmd, "{case}", Quote(p->folder)), "{out}", Quote(answer));
+        failure = RunCommand(cmd, (folder / "stdout.txt").string(),
+                             (folder / "stderr.txt").string(), limit_s);
+        r.stderr_tail = Tail((folder / "stderr.txt").string());
+        break;
+      }
+    }
+    if (failure.empty()) {
+      if (!fs::is_regular_file(answer)) {
+        failure = "wrote no answer";
+      } else {
+        estimate = ParseExtrinsicAnyForm(ReadWholeFile(answer), answer);
+      }
+    }
+  } catch (const Error& e) {
+    failure = failure.empty() ? std::string("bad answer: ") + e.what() : failure;
+  }
+  r.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  r.ok = failure.empty();
+  r.failure = failure;
+  if (r.ok) {
+    r.error = RotationErrorDeg(estimate.linear(), p->truth.linear());
+    r.translation_error_m = (estimate.translation() - p->truth.translation()).norm();
+  }
+  WriteFileAtomically((folder / "result.json").string(), CaseJson(r).dump(1) + "\n");
+}
+
+SetScore ScoreSet(const Suite& suite, const std::string& name, const std::vector<CaseResult>& all) {
+  SetScore s;
+  s.name = name;
+  std::vector<RotationError> errors, initial;
+  double seconds = 0;
+  for (const CaseResult& c : all) {
+    if (c.set != name) continue;
+    ++s.cases;
+    seconds += c.seconds;
+    initial.push_back(c.initial);
+    if (c.ok) {
+      errors.push_back(c.error);
+    } else {
+      ++s.failures;
+    }
+  }
+  s.seconds_per_case = s.cases ? seconds / s.cases : 0;
+  const Summary e = Summarise(errors);
+  s.median = e.median, s.mean = e.mean, s.p95 = e.p95;
+  s.initial_median = Summarise(initial).median;
+  const SuiteThresholds& t = suite.thresholds;
+  auto fail = [&](const std::string& what, double value, double limit, const std::string& unit) {
+    s.threshold_failures.push_back(what + " " + Fixed(value) + " > " + Fixed(limit) + unit);
+  };
+  const double share = s.cases ? static_cast<double>(s.failures) / s.cases : 0;
+  if (share > t.max_failure_share) fail("failure share", share, t.max_failure_share, "");
+  if (!errors.empty() && t.median_total_deg >= 0 && s.median.total_deg > t.median_total_deg) {
+    fail("median total", s.median.total_deg, t.median_total_deg, " deg");
+  }
+  if (!errors.empty() && t.p95_total_deg >= 0 && s.p95.total_deg > t.p95_total_deg) {
+    fail("p95 total", s.p95.total_deg, t.p95_total_deg, " deg");
+  }
+  return s;
+}
+
+std::string Xml(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    switch (c) {
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:  // control characters other than tab and newline are not allowed in XML 1.0
+        if (static_cast<unsigned char>(c) < 0x20 && c != '\n' && c != '\t') {
+          out += '?';
+        } else {
+          out += c;
+        }
+    }
+  }
+  return out;
+}
+
+std::string Junit(const ScoreReport& r) {
+  std::time_t now = std::time(nullptr);
+  char stamp[32];
+  std::strftime(stamp, sizeof(stamp), "%Y-%m-%dT%H:%M:%S", std::gmtime(&now));
+  char host[256] = "localhost";
+  if (gethostname(host, sizeof(host) - 1) != 0 || host[0] == 0)
+    std::snprintf(host, 10, "localhost");
+  std::ostringstream x;
+  x << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites>\n";
+  int id = 0;
+  for (const SetScore& s : r.sets) {
+    double time = 0;
+    for (const CaseResult& c : r.cases) time += c.set == s.name ? c.seconds : 0;
+    const long failures = s.failures + (s.threshold_failures.empty() ? 0 : 1);
+    x << "  <testsuite package=\"radcam.score." << Xml(r.suite) << "\" id=\"" << id++
+      << "\" name=\"" << Xml(s.name) << "\" timestamp=\"" << stamp << "\" hostname=\"" << Xml(host)
+      << "\" tests=\"" << s.cases + 1 << "\" failures=\"" << failures << "\" errors=\"0\" time=\""
+      << Fixed(time, 3) << "\">\n"
+      << "    <properties>\n      <property name=\"calibrator\" value=\"" << Xml(r.calibrator)
+      << "\"/>\n    </properties>\n";
+    for (const CaseResult& c : r.cases) {
+      if (c.set != s.name) continue;
+      x << "    <testcase name=\"" << Xml(c.id) << "\" classname=\"" << Xml(r.suite + "." + s.name)
+        << "\" time=\"" << Fixed(c.seconds, 3) << "\"";
+      if (c.ok) {
+        x << "/>\n";
+      } else {
+        x << ">\n      <failure type=\"calibrator\" message=\"" << Xml(c.failure) << "\">"
+          << Xml(c.stderr_tail) << "</failure>\n    </testcase>\n";
+      }
+    }
+    x << "    <testcase name=\"thresholds\" classname=\"" << Xml(r.suite + "." + s.name)
+      << "\" time=\"0\"";
+    if (s.threshold_failures.empty()) {
+      x << "/>\n";
+    } else {
+      std::string all;
+      for (const std::string& f : s.threshold_failures) all += (all.empty() ? "" : "; ") + f;
+      x << ">\n      <failure type=\"threshold\" message=\"" << Xml(all)
+        << "\"/>\n    </testcase>\n";
+    }
+    x << "    <system-out>median total " << Fixed(s.median.total_deg) << " deg over "
+      << s.cases - s.failures << " scored cases</system-out>\n    <system-err></system-err>\n"
+      << "  </testsuite>\n";
+  }
+  x << "</testsuites>\n";
+  return x.str();
+}
+
+std::string Markdown(const ScoreReport& r) {
+  std::ostringstream m;
+  m << "# radcam score: " << r.suite << "\n\ncalibrator: `" << r.calibrator << "`; "
+    << (r.passed ? "**passed**" : "**failed**") << "\n\n"
+    << "| set | cases | failures | initial median | median tilt / pan / roll | median total | mean "
+       "total | p95 total | s per case | thresholds |\n|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const SetScore& s : r.sets) {
+    std::string t = "pass";
+    if (!s.threshold_failures.empty()) {
+      t = "**";
+      for (const std::string& f : s.threshold_failures) t += (t.size() > 2 ? "; " : "") + f;
+      t += "**";
+    }
+    m << "| " << s.name << " | " << s.cases << " | " << s.failures << " | "
+      << Fixed(s.initial_median.total_deg) << " | " << Fixed(s.median.tilt_deg) << " / "
+      << Fixed(s.median.pan_deg) << " / " << Fixed(s.median.roll_deg) << " | "
+      << Fixed(s.median.total_deg) << " | " << Fixed(s.mean.total_deg) << " | "
+      << Fixed(s.p95.total_deg) << " | " << Fixed(s.seconds_per_case, 1) << " | " << t << " |\n";
+  }
+  m << "\nErrors in degrees against the truth radcam kept back (the rotation of the answer "
+       "against the true extrinsic, split into tilt, pan and roll as docs/method.md does).\n";
+  bool any = false;
+  for (const CaseResult& c : r.cases) {
+    if (c.ok) continue;
+    if (!any) m << "\n## Failures\n\n";
+    any = true;
+    m << "- `" << c.id << "`: " << c.failure << "\n";
+  }
+  return m.str();
+}
+
+}  // namespace
+
+void Suite::Validate(const Validator& v) const {
+  if (name.empty()) v.Fail("name", " must not be empty");
+  if (sets.empty()) v.Fail("sets", " must name at least one test set");
+  std::set<std::string> names;
+  for (std::size_t i = 0; i < sets.size(); ++i) {
+    const SuiteSet& s = sets[i];
+    const Validator sv = v.Scope("sets." + std::to_string(i));
+    if (!IsName(s.name)) {
+      sv.Fail("name", " must be letters, digits, '-', '_' or '.', got '" + s.name + "'");
+    }
+    if (!names.insert(s.name).second) sv.Fail("name", " '" + s.name + "' is used twice");
+    if (s.scenario.empty() == s.dataset.empty()) {
+      sv.Fail(s.scenario.empty() ? "scenario" : "dataset",
+              ": give exactly one of scenario and dataset");
+    }
+    sv.InRange("episodes", s.episodes, 1, 10000, "");
+    sv.InRange("frames", s.frames, 1, 1000000, "frames per episode");
+  }
+  v.InRange("cases_per_set", cases_per_set, 1, 100000, "");
+  v.InRange("frames_per_case", frames_per_case, 0, 100000, "frames (0: a whole station)");
+  v.InRange("tilt_deg", tilt_deg, 0, 45, "degrees");
+  v.InRange("pan_deg", pan_deg, 0, 45, "degrees");
+  v.InRange("roll_deg", roll_deg, 0, 45, "degrees");
+  v.InRange("translation_m", translation_m, 0, 10, "metres");
+  v.InRange("time_limit_s", time_limit_s, 0.1, 86400, "seconds");
+  v.InRange("thresholds.max_failure_share", thresholds.max_failure_share, 0, 1, "");
+}
+
+std::vector<std::string> BuiltinSuites() {
+  std::vector<std::string> names;
+  for (const auto& entry : fs::directory_iterator(RADCAM_SUITE_DIR)) {
+    if (entry.path().extension() == ".yaml") names.push_back(entry.path().stem().string());
+  }
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+Suite LoadSuite(const std::string& name_or_path) {
+  std::string path = name_or_path;
+  if (!fs::exists(path)) {
+    const fs::path builtin = fs::path(RADCAM_SUITE_DIR) / (name_or_path + ".yaml");
+    if (IsName(name_or_path) && fs::exists(builtin)) {
+      path = builtin.string();
+    } else {
+      std::string list;
+      for (const std::string& n : BuiltinSuites()) list += (list.empty() ? "" : ", ") + n;
+      throw Error("suite '" + name_or_path + "' is neither a file nor a built-in suite (" + list +
+                  ")");
+    }
+  }
+  const ConfigDocument doc = ConfigDocument::FromFile(path);
+  Suite suite;
+  doc.Read(&suite);
+  const Validator v;
+  suite.Validate(v);
+  if (!v.ok()) doc.ThrowInvalid(v);
+  suite.folder = fs::absolute(path).parent_path().string();
+  return suite;
+}
+
+ScoreReport Score(const Suite& suite, const ScoreOptions& o,
+                  const std::function<std::string(const SuiteSet&)>& dataset_for,
+                  const std::function<void(const std::string&)>& log) {
+  const Calibrator calibrator = ParseCalibrator(o.calibrator);
+  if (o.jobs < 1) throw Error("--jobs must be >= 1, got " + std::to_string(o.jobs));
+  ScoreReport report;
+  report.suite = suite.name;
+  report.calibrator = o.calibrator;
+  for (std::size_t i = 0; i < suite.sets.size(); ++i) {
+    const SuiteSet& set = suite.sets[i];
+    const Dataset d = Dataset::Open(dataset_for(set));
+    std::vector<CasePlan> plans = PlanCases(suite, i, d, o.out);
+    std::vector<CasePlan*> todo;
+    for (CasePlan& p : plans) {
+      const fs::path result = fs::path(p.folder) / "result.json";
+      if (fs::exists(result)) {
+        try {
+          p.result = CaseFromJson(json::parse(ReadWholeFile(result.string())));
+          continue;
+        } catch (const std::exception&) {  // a half-written or foreign file: run it again
+        }
+      }
+      WriteCase(p, d);
+      todo.push_back(&p);
+    }
+    log("set " + set.name + ": " + std::to_string(plans.size()) + " cases (" +
+        std::to_string(plans.size() - todo.size()) + " done before)");
+    // External calibrators run `jobs` at once; radcam's own cascade uses the cores itself.
+    const int workers =
+        calibrator.kind == Calibrator::kCommand ? std::min<int>(o.jobs, todo.size()) : 1;
+    std::atomic<std::size_t> next{0}, finished{0};
+    std::mutex log_mutex;
+    auto work = [&] {
+      for (std::size_t k = next++; k < todo.size(); k = next++) {
+        RunCase(calibrator, o, suite.time_limit_s, todo[k]);
+        const CaseResult& r = todo[k]->result;
+        std::lock_guard<std::mutex> lock(log_mutex);
+        log("  " + r.id + " (" + std::to_string(++finished) + "/" + std::to_string(todo.size()) +
+            "): " +
+            (r.ok ? "total " + Fixed(r.error.total_deg) + " deg (initial " +
+                        Fixed(r.initial.total_deg) + ")"
+                  : r.failure) +
+            ", " + Fixed(r.seconds, 1) + " s");
+      }
+    };
+    std::vector<std::thread> threads;
+    for (int w = 1; w < workers; ++w) threads.emplace_back(work);
+    work();
+    for (std::thread& t : threads) t.join();
+    for (const CasePlan& p : plans) report.cases.push_back(p.result);
+    report.sets.push_back(ScoreSet(suite, set.name, report.cases));
+    report.passed = report.passed && report.sets.back().threshold_failures.empty();
+  }
+  return report;
+}
+
+void WriteScoreReport(const ScoreReport& r, const std::string& folder) {
+  fs::create_directories(folder);
+  json j;
+  j["suite"] = r.suite;
+  j["calibrator"] = r.calibrator;
+  j["passed"] = r.passed;
+  for (const SetScore& s : r.sets) {
+    j["sets"].push_back({{"name", s.name},
+                         {"cases", s.cases},
+                         {"failures", s.failures},
+                         {"initial_median", ErrorJson(s.initial_median)},
+                         {"median", ErrorJson(s.median)},
+                         {"mean", ErrorJson(s.mean)},
+                         {"p95", ErrorJson(s.p95)},
+                         {"seconds_per_case", s.seconds_per_case},
+                         {"threshold_failures", s.threshold_failures}});
+  }
+  for (const CaseResult& c : r.cases) j["cases"].push_back(CaseJson(c));
+  WriteFileAtomically((fs::path(folder) / "report.json").string(), j.dump(1) + "\n");
+  WriteFileAtomically((fs::path(folder) / "report.md").string(), Markdown(r));
+  WriteFileAtomically((fs::path(folder) / "junit.xml").string(), Junit(r));
+}
+
+}  // namespace radcam::eval

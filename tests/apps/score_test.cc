@@ -1,0 +1,182 @@
+// radcam score end to end (docs/score.md): the suite's cases written, real calibrator processes
+// run on them, their answers read in every form and scored against the truth, their failures
+// named, the run resumed, and the reports, the JUnit file (against an independent schema) and
+// the exit codes.
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "../testing/process.h"
+#include "../testing/temp_dir.h"
+#include "../testing/tiny_dataset.h"
+#include "radcam/core/dataset.h"
+#include "radcam/core/extrinsic_file.h"
+#include "radcam/core/file.h"
+#include "radcam/core/rigid.h"
+
+namespace radcam {
+namespace {
+
+namespace fs = std::filesystem;
+
+class ScoreTest : public test::TempDirTest {
+ protected:
+  void SetUp() override {
+    test::TempDirTest::SetUp();
+    test::MakeTinyDataset(dir_ / "station", 6, 40, 3);
+    const Dataset d = Dataset::Open((dir_ / "station").string());
+    truth_ = ToRigidTransform(d.rig(d.frames()[0].rig_id).T_camera_radar, "truth");
+    camera_ = d.rig(d.frames()[0].rig_id).camera.Model();
+  }
+  // A suite of one set (the tiny station, on disk), `cases` cases of one frame, `extra` YAML.
+  std::string WriteSuite(int cases, const std::string& extra = "") {
+    const std::string path = (dir_ / "suite.yaml").string();
+    std::ofstream(path) << "name: tiny\nsets:\n  - {name: station, dataset: station}\n"
+                        << "cases_per_set: " << cases << "\nframes_per_case: 1\n"
+                        << "time_limit_s: 2\n"
+                        << extra;
+    return path;
+  }
+  // A calibrator script: `body` runs with $1 the case folder and $2 the answer's path.
+  std::string Script(const std::string& name, const std::string& body) {
+    const std::string path = (dir_ / name).string();
+    std::ofstream(path) << "#!/bin/sh\nset -e\n" << body << "\n";
+    fs::permissions(path, fs::perms::owner_all);
+    return path;
+  }
+  int Score(const std::string& suite, const std::string& calibrator, const std::string& out,
+            std::string* output) {
+    return test::Shell(std::string(RADCAM_BINARY) + " score --suite '" + suite +
+                           "' --calibrator '" + calibrator + "' --out '" + out + "' --jobs 2",
+                       output);
+  }
+  nlohmann::json Report(const std::string& out) {
+    return nlohmann::json::parse(ReadWholeFile(out + "/report.json"));
+  }
+
+  Eigen::Isometry3d truth_;
+  CameraModel camera_;
+};
+
+// A calibrator that knows the answer (the truth, written here in all four forms, one per case)
+// scores zero in every form; the case folder holds the frames with the decalibrated extrinsic,
+// never the truth; identity scores exactly the initial error.
+TEST_F(ScoreTest, TheTruthInAnyFormScoresZeroAndIdentityTheInitialError) {
+  for (const auto& [form, file] : {std::pair{ExtrinsicFormat::kRadcam, "truth.yaml"},
+                                   {ExtrinsicFormat::kOpenCv, "truth.cv.yaml"},
+                                   {ExtrinsicFormat::kKitti, "truth.txt"},
+                                   {ExtrinsicFormat::kRos, "truth.ros.yaml"}}) {
+    WriteFileAtomically((dir_ / file).string(), FormatExtrinsic(truth_, form, &camera_));
+  }
+  // The case number picks the form: a-000 radcam, 001 opencv, 002 kitti, 003 ros.
+  const std::string oracle =
+      Script("oracle.sh",
+             "case $1 in *000) f=truth.yaml;; *001) f=truth.cv.yaml;; *002) f=truth.txt;; "
+             "*) f=truth.ros.yaml;; esac\ncp \"" +
+                 dir_.string() + "/$f\" \"$2\"");
+  const std::string suite = WriteSuite(4, "thresholds: {median_total_deg: 0.01}\n");
+  std::string output;
+  ASSERT_EQ(Score(suite, oracle, (dir_ / "oracle").string(), &output), 0) << output;
+  const nlohmann::json oracle_report = Report((dir_ / "oracle").string());
+  ASSERT_EQ(oracle_report["cases"].size(), 4u);
+  for (const auto& c : oracle_report["cases"]) {
+    EXPECT_TRUE(c["ok"].get<bool>()) << c.dump();
+    EXPECT_LT(c["error"]["total_deg"].get<double>(), 1e-5) << c.dump();
+    EXPECT_LT(c["translation_error_m"].get<double>(), 1e-5) << c.dump();
+    EXPECT_GT(c["initial"]["total_deg"].get<double>(), 0.5) << c.dump();
+  }
+  // The case's data carries the decalibrated extrinsic, as initial.yaml does.
+  const std::string case0 = (dir_ / "oracle/cases/station/station-000").string();
+  const Eigen::Isometry3d initial =
+      ParseExtrinsicFile(ReadWholeFile(case0 + "/initial.yaml"), "initial.yaml");
+  const Dataset data = Dataset::Open(case0 + "/data");
+  EXPECT_TRUE(data.rig(data.frames()[0].rig_id).T_camera_radar.isApprox(initial.matrix(), 1e-12));
+  EXPECT_FALSE(initial.matrix().isApprox(truth_.matrix(), 1e-3));
+  EXPECT_EQ(data.frames().size(), 1u);
+
+  ASSERT_EQ(Score(suite, "builtin:identity", (dir_ / "identity").string(), &output), 1) << output;
+  const nlohmann::json identity = Report((dir_ / "identity").string());
+  for (std::size_t i = 0; i < 4; ++i) {
+    EXPECT_NEAR(identity["cases"][i]["error"]["total_deg"].get<double>(),
+                identity["cases"][i]["initial"]["total_deg"].get<double>(), 1e-9);
+    // The same suite and seed: the same decalibrations as the oracle's run.
+    EXPECT_EQ(identity["cases"][i]["decalibration_deg"],
+              oracle_report["cases"][i]["decalibration_deg"]);
+  }
+  EXPECT_NE(output.find("THRESHOLD FAILED"), std::string::npos) << output;
+}
+
+// Calibrators that crash, hang past the limit, answer garbage, answer a matrix that is no
+// rotation or write nothing are each scored as failures, named, with their stderr kept; the run
+// goes on; the JUnit file passes the Apache Ant JUnit schema (tests/data/JUnit.xsd).
+TEST_F(ScoreTest, FailingCalibratorsAreNamedAndTheRunGoesOn) {
+  const std::string bad = Script(
+      "bad.sh",
+      "case $1 in\n"
+      "  *000) echo 'segfault in my solver' >&2; exit 3;;\n"
+      "  *001) sleep 30;;\n"
+      "  *002) echo 'hello' > \"$2\";;\n"
+      "  *003) printf 'T_camera_radar:\\n  - [2, 0, 0, 0]\\n  - [0, 2, 0, 0]\\n  - [0, 0, 2, 0]\\n"
+      "  - [0, 0, 0, 1]\\n' > \"$2\";;\n"
+      "  *004) true;;\n"
+      "  *) cp \"$1/initial.opencv.yaml\" \"$2\";;\n"
+      "esac");
+  const std::string suite = WriteSuite(6);
+  std::string output;
+  const std::string out = (dir_ / "bad").string();
+  EXPECT_EQ(Score(suite, bad, out, &output), 1) << output;
+  const nlohmann::json r = Report(out);
+  ASSERT_EQ(r["cases"].size(), 6u);
+  auto failure = [&](int i) { return r["cases"][i]["failure"].get<std::string>(); };
+  EXPECT_EQ(failure(0), "crashed (exit 3)");
+  EXPECT_NE(r["cases"][0]["stderr_tail"].get<std::string>().find("segfault in my solver"),
+            std::string::npos);
+  EXPECT_EQ(failure(1), "timed out after 2 s");
+  EXPECT_NE(failure(2).find("bad answer"), std::string::npos) << failure(2);
+  EXPECT_NE(failure(3).find("bad answer"), std::string::npos) << failure(3);
+  EXPECT_NE(failure(3).find("T_camera_radar"), std::string::npos) << failure(3);
+  EXPECT_EQ(failure(4), "wrote no answer");
+  EXPECT_TRUE(r["cases"][5]["ok"].get<bool>()) << r["cases"][5].dump();
+  EXPECT_EQ(r["sets"][0]["failures"].get<int>(), 5);
+  const std::string md = ReadWholeFile(out + "/report.md");
+  EXPECT_NE(md.find("`station-001`: timed out after 2 s"), std::string::npos) << md;
+
+  std::string xml;
+  const int valid = test::Shell(
+      "xmllint --noout --schema '" + std::string(JUNIT_SCHEMA) + "' '" + out + "/junit.xml'", &xml);
+  EXPECT_EQ(valid, 0) << xml;
+  const std::string junit = ReadWholeFile(out + "/junit.xml");
+  EXPECT_NE(junit.find("failures=\"6\""), std::string::npos) << junit;  // 5 cases + thresholds
+  EXPECT_NE(junit.find("segfault in my solver"), std::string::npos);
+}
+
+// A second run reads the finished cases back instead of running them again; a suite file with
+// an unknown key, or an unknown built-in calibrator, is refused naming the file, line and key.
+TEST_F(ScoreTest, ARunResumesAndBadInputIsNamed) {
+  const std::string count = (dir_ / "calls.txt").string();
+  const std::string once =
+      Script("once.sh", "echo x >> '" + count + "'\ncp \"$1/initial.yaml\" \"$2\"");
+  const std::string suite = WriteSuite(3);
+  std::string output;
+  const std::string out = (dir_ / "resume").string();
+  ASSERT_EQ(Score(suite, once, out, &output), 0) << output;  // no thresholds: passes
+  EXPECT_EQ(ReadWholeFile(count), "x\nx\nx\n");
+  fs::remove(out + "/cases/station/station-001/result.json");
+  Score(suite, once, out, &output);
+  EXPECT_EQ(ReadWholeFile(count), "x\nx\nx\nx\n") << output;
+
+  std::ofstream(dir_ / "typo.yaml") << "name: typo\nsets:\n  - {name: a, dataset: station}\n"
+                                    << "cases_per_sett: 3\n";
+  EXPECT_EQ(Score((dir_ / "typo.yaml").string(), "builtin:identity", out + "2", &output), 1);
+  EXPECT_NE(output.find("typo.yaml:4"), std::string::npos) << output;
+  EXPECT_NE(output.find("cases_per_sett"), std::string::npos) << output;
+  EXPECT_EQ(Score(suite, "builtin:magic", out + "3", &output), 1);
+  EXPECT_NE(output.find("builtin:identity, builtin:radcam:MODEL"), std::string::npos) << output;
+}
+
+}  // namespace
+}  // namespace radcam
