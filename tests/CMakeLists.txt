@@ -103,7 +103,8 @@ if(TARGET radcam)
     OPENLABEL_READER="${CMAKE_CURRENT_SOURCE_DIR}/apps/openlabel_reader.py"
     OPENLABEL_VALIDATOR="${CMAKE_CURRENT_SOURCE_DIR}/apps/validate_openlabel.py"
     OPENLABEL_SCHEMA="${CMAKE_CURRENT_SOURCE_DIR}/data/openlabel_json_schema-v1.0.0.json"
-    JUNIT_SCHEMA="${CMAKE_CURRENT_SOURCE_DIR}/data/JUnit.xsd")
+    JUNIT_SCHEMA="${CMAKE_CURRENT_SOURCE_DIR}/data/JUnit.xsd"
+    EXAMPLE_CALIBRATOR="${PROJECT_SOURCE_DIR}/examples/edge_calibrator.py")
   target_link_libraries(radcam_apps_tests PRIVATE radcam::scenarios radcam::core ${OpenCV_LIBS}
     opencv_imgcodecs opencv_calib3d nlohmann_json::nlohmann_json GTest::gtest_main radcam_warnings
     radcam_test_code)

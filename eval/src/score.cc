@@ -249,8 +249,10 @@ void WriteCase(const CasePlan& p, const Dataset& d) {
   rig.id = 0;
   rig.camera = source.camera;
   rig.T_camera_radar = p.initial.matrix();
-  rig.T_world_camera = source.T_world_camera;
-  rig.T_world_radar = source.T_world_camera * p.initial.matrix();
+  // The radar's pose as surveyed; the camera's as the decalibrated extrinsic puts it (what a
+  // station whose camera drifted believes), so that the poses do not give the truth away.
+  rig.T_world_radar = source.T_world_radar;
+  rig.T_world_camera = source.T_world_radar * p.initial.inverse().matrix();
   DatasetInfo info;
   info.source = DatasetSource::kRecorded;
   info.name = p.result.id;

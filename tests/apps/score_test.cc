@@ -178,5 +178,22 @@ TEST_F(ScoreTest, ARunResumesAndBadInputIsNamed) {
   EXPECT_NE(output.find("builtin:identity, builtin:radcam:MODEL"), std::string::npos) << output;
 }
 
+// The example calibrator of examples/ (Python, edge alignment, nothing of radcam's code) run
+// from the outside on the quick suite's real frames of the default station: every case
+// answered, each closer to the truth than half its initial error.
+TEST_F(ScoreTest, TheExampleCalibratorFromOutsideIsScored) {
+  const std::string out = (dir_ / "example").string();
+  std::string output;
+  ASSERT_EQ(Score("quick", std::string("/usr/bin/python3 ") + EXAMPLE_CALIBRATOR, out, &output), 0)
+      << output;
+  const nlohmann::json r = Report(out);
+  ASSERT_EQ(r["cases"].size(), 2u);
+  for (const auto& c : r["cases"]) {
+    ASSERT_TRUE(c["ok"].get<bool>()) << c.dump();
+    EXPECT_LT(c["error"]["total_deg"].get<double>(), 0.5 * c["initial"]["total_deg"].get<double>())
+        << c.dump();
+  }
+}
+
 }  // namespace
 }  // namespace radcam
