@@ -1,5 +1,6 @@
 // radcam compare --report LABEL=DIR ... --out index.md [--title TEXT]: one table over several
-// eval reports (the demo's index, a generalisation study, two models side by side).
+// eval reports (the demo's index, a generalisation study, two models side by side); with
+// --score LABEL=DIR ... a leaderboard of radcam score runs and its picture (OUT.png).
 
 #include <filesystem>
 #include <iostream>
@@ -9,28 +10,44 @@
 #include "radcam/core/csv.h"
 #include "radcam/core/error.h"
 #include "radcam/eval/compare.h"
+#include "radcam/eval/score.h"
 
 namespace radcam::apps {
 
 void AddCompareCommand(CLI::App& app) {
   struct Args {
-    std::vector<std::string> reports;
+    std::vector<std::string> reports, scores;
     std::string out, title = "radcam evaluation reports";
   };
   auto args = std::make_shared<Args>();
   CLI::App* cmd =
       app.add_subcommand("compare", "One markdown table over several eval report folders");
-  cmd->add_option("--report", args->reports, "LABEL=DIR (repeatable): a row and its report folder")
-      ->required();
+  cmd->add_option("--report", args->reports, "LABEL=DIR (repeatable): a row and its report folder");
+  cmd->add_option("--score", args->scores,
+                  "LABEL=DIR (repeatable): a calibrator's radcam score run, for a leaderboard");
   cmd->add_option("--out", args->out, "the markdown file to write")->required();
   cmd->add_option("--title", args->title, "the page's title");
   cmd->callback([args] {
+    if (args->reports.empty() == args->scores.empty()) {
+      throw Error("compare: give --report (eval reports) or --score (score runs), not both");
+    }
     std::vector<eval::ReportRow> rows;
-    for (const std::string& r : args->reports) {
+    for (const std::string& r : args->reports.empty() ? args->scores : args->reports) {
       const auto eq = r.find('=');
       if (eq == std::string::npos || eq == 0 || eq + 1 == r.size())
-        throw Error("--report '" + r + "': expected LABEL=DIR");
+        throw Error((args->reports.empty() ? "--score '" : "--report '") + r +
+                    "': expected LABEL=DIR");
       rows.push_back({r.substr(0, eq), r.substr(eq + 1)});
+    }
+    if (!args->scores.empty()) {
+      std::vector<std::pair<std::string, std::string>> runs;
+      for (const eval::ReportRow& r : rows) runs.emplace_back(r.label, r.folder);
+      const std::string picture =
+          std::filesystem::path(args->out).replace_extension(".png").string();
+      WriteFileAtomically(args->out, eval::Leaderboard(runs, args->title, picture));
+      std::printf("%zu score runs ranked in %s (picture %s)\n", runs.size(), args->out.c_str(),
+                  picture.c_str());
+      return;
     }
     eval::CompareOptions o;
     o.title = args->title;

@@ -19,6 +19,8 @@
 #include <thread>
 
 #include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "radcam/core/config.h"
 #include "radcam/core/dataset.h"
@@ -631,6 +633,131 @@ void WriteScoreReport(const ScoreReport& r, const std::string& folder) {
   WriteFileAtomically((fs::path(folder) / "report.json").string(), j.dump(1) + "\n");
   WriteFileAtomically((fs::path(folder) / "report.md").string(), Markdown(r));
   WriteFileAtomically((fs::path(folder) / "junit.xml").string(), Junit(r));
+}
+
+namespace {
+
+struct Run {
+  std::string label, suite;
+  std::vector<std::string> sets;
+  std::vector<double> median, p95, initial;
+  std::vector<long> cases, failures;
+  double mean_median = 0;
+};
+
+Run ReadRun(const std::string& label, const std::string& folder) {
+  const std::string path = (fs::path(folder) / "report.json").string();
+  Run run;
+  run.label = label;
+  try {
+    const json j = json::parse(ReadWholeFile(path));
+    run.suite = j.at("suite").get<std::string>();
+    for (const json& s : j.at("sets")) {
+      run.sets.push_back(s.at("name").get<std::string>());
+      run.median.push_back(s.at("median").at("total_deg").get<double>());
+      run.p95.push_back(s.at("p95").at("total_deg").get<double>());
+      run.initial.push_back(s.at("initial_median").at("total_deg").get<double>());
+      run.cases.push_back(s.at("cases").get<long>());
+      run.failures.push_back(s.at("failures").get<long>());
+      run.mean_median += run.median.back();
+    }
+  } catch (const json::exception& e) {
+    throw Error(path + ": not a radcam score report (" + e.what() + ")");
+  }
+  if (run.sets.empty()) throw Error(path + ": a score report without sets");
+  run.mean_median /= static_cast<double>(run.sets.size());
+  return run;
+}
+
+void DrawLeaderboard(const std::vector<Run>& runs, const std::string& path) {
+  const int sets = static_cast<int>(runs[0].sets.size()), n = static_cast<int>(runs.size());
+  const int bar = 22, group = n * bar + 30, left = 60, top = 40, height = 300;
+  cv::Mat img(top + height + 40, std::max(520, left + sets * group + 20 + 200), CV_8UC3,
+              cv::Scalar(255, 255, 255));
+  double vmax = 0.5;
+  for (const Run& r : runs) {
+    for (double v : r.median) vmax = std::max(vmax, v);
+  }
+  for (double v : runs[0].initial) vmax = std::max(vmax, v);
+  vmax *= 1.1;
+  auto y = [&](double v) { return top + height - static_cast<int>(height * v / vmax); };
+  const cv::Scalar colours[] = {{180, 119, 31},  {14, 127, 255}, {44, 160, 44},   {40, 39, 214},
+                                {189, 103, 148}, {75, 86, 140},  {194, 119, 227}, {127, 127, 127}};
+  const int font = cv::FONT_HERSHEY_SIMPLEX;
+  cv::line(img, {left, top}, {left, top + height}, cv::Scalar(0, 0, 0));
+  cv::line(img, {left, top + height}, {left + sets * group, top + height}, cv::Scalar(0, 0, 0));
+  for (int k = 0; k <= 4; ++k) {
+    const double v = vmax * k / 4;
+    cv::putText(img, Fixed(v, 1), {5, y(v) + 4}, font, 0.4, cv::Scalar(0, 0, 0));
+  }
+  cv::putText(img, "median total error, deg (dashed: initial)", {left, 20}, font, 0.5,
+              cv::Scalar(0, 0, 0));
+  for (int s = 0; s < sets; ++s) {
+    const int x0 = left + s * group + 15;
+    for (int r = 0; r < n; ++r) {
+      const double v = s < static_cast<int>(runs[r].median.size()) ? runs[r].median[s] : 0;
+      cv::rectangle(img, {x0 + r * bar, y(v)}, {x0 + (r + 1) * bar - 4, top + height},
+                    colours[r % 8], cv::FILLED);
+    }
+    for (int x = x0 - 5; x < x0 + n * bar; x += 8) {
+      cv::line(img, {x, y(runs[0].initial[s])}, {x + 4, y(runs[0].initial[s])},
+               cv::Scalar(0, 0, 0));
+    }
+    cv::putText(img, runs[0].sets[s], {x0, top + height + 20}, font, 0.5, cv::Scalar(0, 0, 0));
+  }
+  for (int r = 0; r < n; ++r) {
+    const int ly = top + 10 + 22 * r, lx = left + sets * group + 30;
+    cv::rectangle(img, {lx, ly}, {lx + 14, ly + 14}, colours[r % 8], cv::FILLED);
+    cv::putText(img, runs[r].label, {lx + 20, ly + 12}, font, 0.45, cv::Scalar(0, 0, 0));
+  }
+  fs::create_directories(fs::absolute(path).parent_path());
+  if (!cv::imwrite(path, img)) throw Error(path + ": cannot write the leaderboard picture");
+}
+
+}  // namespace
+
+std::string Leaderboard(const std::vector<std::pair<std::string, std::string>>& rows,
+                        const std::string& title, const std::string& picture_path) {
+  if (rows.empty()) throw Error("a leaderboard needs at least one score report");
+  std::vector<Run> runs;
+  for (const auto& [label, folder] : rows) {
+    runs.push_back(ReadRun(label, folder));
+    if (runs.back().suite != runs[0].suite || runs.back().sets != runs[0].sets) {
+      throw Error(folder + ": a run of suite '" + runs.back().suite + "', not of '" +
+                  runs[0].suite + "' with the same sets: runs of one suite only");
+    }
+  }
+  std::vector<std::size_t> order(runs.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return runs[a].mean_median < runs[b].mean_median;
+  });
+  std::ostringstream m;
+  m << "# " << title << "\n\nsuite `" << runs[0].suite << "`; median / p95 total error in degrees "
+    << "per set, failed cases in brackets; ranked by the mean of the medians.\n\n| rank | "
+       "calibrator |";
+  for (const std::string& s : runs[0].sets) m << " " << s << " |";
+  m << " mean of medians |\n|---|---|";
+  for (std::size_t s = 0; s < runs[0].sets.size(); ++s) m << "---|";
+  m << "---|\n| | *initial* |";
+  for (std::size_t s = 0; s < runs[0].sets.size(); ++s)
+    m << " " << Fixed(runs[0].initial[s]) << " |";
+  m << " |\n";
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    const Run& r = runs[order[k]];
+    m << "| " << k + 1 << " | " << r.label << " |";
+    for (std::size_t s = 0; s < r.sets.size(); ++s) {
+      m << " " << Fixed(r.median[s]) << " / " << Fixed(r.p95[s]);
+      if (r.failures[s] > 0) m << " (" << r.failures[s] << " of " << r.cases[s] << ")";
+      m << " |";
+    }
+    m << " **" << Fixed(r.mean_median) << "** |\n";
+  }
+  if (!picture_path.empty()) {
+    DrawLeaderboard(runs, picture_path);
+    m << "\n![leaderboard](" << fs::path(picture_path).filename().string() << ")\n";
+  }
+  return m.str();
 }
 
 }  // namespace radcam::eval

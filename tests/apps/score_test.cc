@@ -108,6 +108,19 @@ TEST_F(ScoreTest, TheTruthInAnyFormScoresZeroAndIdentityTheInitialError) {
               oracle_report["cases"][i]["decalibration_deg"]);
   }
   EXPECT_NE(output.find("THRESHOLD FAILED"), std::string::npos) << output;
+
+  // The leaderboard ranks them: the oracle first; its picture is written beside the table.
+  const std::string board = (dir_ / "board/leaderboard.md").string();
+  ASSERT_EQ(test::Shell(std::string(RADCAM_BINARY) + " compare --score identity='" +
+                            (dir_ / "identity").string() + "' --score oracle='" +
+                            (dir_ / "oracle").string() + "' --out '" + board + "'",
+                        &output),
+            0)
+      << output;
+  const std::string md = ReadWholeFile(board);
+  EXPECT_NE(md.find("| 1 | oracle | 0.00 / 0.00 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| 2 | identity |"), std::string::npos) << md;
+  EXPECT_TRUE(fs::file_size(dir_ / "board/leaderboard.png") > 1000);
 }
 
 // Calibrators that crash, hang past the limit, answer garbage, answer a matrix that is no

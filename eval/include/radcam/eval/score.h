@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "radcam/core/rotation.h"
@@ -148,5 +149,14 @@ ScoreReport Score(const Suite& suite, const ScoreOptions& options,
 
 // report.json, report.md and junit.xml into `folder`.
 void WriteScoreReport(const ScoreReport& report, const std::string& folder);
+
+// Several calibrators' score runs side by side (radcam compare on score folders): a leaderboard
+// in Markdown, one row per run and per set its median total, p95 total and failures, ranked by
+// the mean over the sets of the median total; and, when picture_path is not empty, a bar chart
+// of the median totals per set (PNG), linked from the table. `rows` are (label, run folder);
+// all runs must be of the same suite. Throws radcam::Error naming a folder whose report.json is
+// missing or not a score report.
+std::string Leaderboard(const std::vector<std::pair<std::string, std::string>>& rows,
+                        const std::string& title, const std::string& picture_path);
 
 }  // namespace radcam::eval
