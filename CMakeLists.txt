@@ -63,7 +63,7 @@ endif()
 # the one list that the build and every guardrail (clang-format, the function-size ratchet,
 # clang-tidy, Style.EveryCodeFolderIsListed) read. A room joins the build when its CMakeLists.txt
 # exists.
-set(RADCAM_ROOMS core radar_model refine render scenarios sim synth train eval)
+set(RADCAM_ROOMS core formats radar_model refine render scenarios sim synth train eval)
 set(RADCAM_CODE_FOLDERS ${RADCAM_ROOMS} apps bench fuzz tests)
 foreach(room ${RADCAM_ROOMS})
   if(NOT room IN_LIST RADCAM_SKIP_ROOMS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${room}/CMakeLists.txt)

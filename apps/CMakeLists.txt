@@ -13,7 +13,7 @@ target_include_directories(radcam PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
 target_precompile_headers(radcam PRIVATE <CLI/CLI.hpp> <Eigen/Core> <Eigen/Geometry>
   <opencv2/core.hpp> <nlohmann/json.hpp>)
 target_link_libraries(radcam PRIVATE radcam::eval radcam::train radcam::synth radcam::sim radcam::render radcam::radar_model radcam::scenarios
-  radcam::core CLI11::CLI11 Threads::Threads nlohmann_json::nlohmann_json opencv_imgproc opencv_imgcodecs
+  radcam::formats radcam::core CLI11::CLI11 Threads::Threads nlohmann_json::nlohmann_json opencv_imgproc opencv_imgcodecs
   radcam_warnings)
 # The README and ./run promise the CLI at build/radcam.
 set_target_properties(radcam PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

@@ -8,11 +8,11 @@
 #include "commands.h"
 #include "radcam/core/config.h"
 #include "radcam/core/error.h"
-#include "radcam/core/extrinsic_file.h"
 #include "radcam/core/file.h"
 #include "radcam/core/folder_lock.h"
 #include "radcam/core/rigid.h"
 #include "radcam/eval/evaluate.h"
+#include "radcam/formats/extrinsic_file.h"
 
 namespace radcam::apps {
 

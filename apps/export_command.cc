@@ -6,8 +6,8 @@
 
 #include "commands.h"
 #include "radcam/core/dataset.h"
-#include "radcam/core/export.h"
 #include "radcam/core/folder_lock.h"
+#include "radcam/formats/export.h"
 
 namespace radcam::apps {
 

@@ -1,12 +1,12 @@
 // radcam import --from FORMAT SRC --out DIR: recorded data into the dataset format. The importers
-// live in core (radcam/core/import.h), where the fuzzers (fuzz/) reach them too.
+// live in core (radcam/formats/import.h), where the fuzzers (fuzz/) reach them too.
 
 #include <iostream>
 #include <memory>
 
 #include "commands.h"
 #include "radcam/core/folder_lock.h"
-#include "radcam/core/import.h"
+#include "radcam/formats/import.h"
 #include "radcam_version.h"
 
 namespace radcam::apps {

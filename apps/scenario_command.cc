@@ -5,7 +5,7 @@
 #include <memory>
 
 #include "commands.h"
-#include "radcam/core/extrinsic_file.h"
+#include "radcam/formats/extrinsic_file.h"
 #include "radcam/scenarios/scenario.h"
 
 namespace radcam::apps {

@@ -1,7 +1,5 @@
 find_package(yaml-cpp REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgcodecs imgproc)
-# The importers (src/import.cc) read the PJLab calibration files; header-only.
-find_package(nlohmann_json REQUIRED)
 
 add_library(radcam_core
   src/camera.cc
@@ -9,14 +7,9 @@ add_library(radcam_core
   src/config.cc
   src/csv.cc
   src/dataset.cc
-  src/export.cc
-  src/export_nuscenes.cc
-  src/export_openlabel.cc
-  src/extrinsic_file.cc
   src/file.cc
   src/decalibration.cc
   src/folder_lock.cc
-  src/import.cc
   src/projection.cc
   src/random.cc
   src/rigid.cc
@@ -31,9 +24,9 @@ target_include_directories(radcam_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/includ
 # Eigen types are part of core's interface, so Eigen is PUBLIC (header-only, no link cost).
 # cv::Mat appears in the dataset API, so opencv_core is PUBLIC; image codecs stay PRIVATE.
 target_link_libraries(radcam_core PUBLIC Eigen3::Eigen opencv_core PRIVATE yaml-cpp opencv_imgcodecs opencv_imgproc
-  nlohmann_json::nlohmann_json radcam_warnings)
+  radcam_warnings)
 target_include_directories(radcam_core SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
-# Eigen, OpenCV's core, nlohmann/json and yaml-cpp take ~11 s to parse per translation unit on
-# this project's 2-core machines: parse them once.
+# Eigen, OpenCV's core and yaml-cpp take ~11 s to parse per translation unit on this project's
+# 2-core machines: parse them once.
 target_precompile_headers(radcam_core PRIVATE <Eigen/Core> <Eigen/Geometry> <opencv2/core.hpp>
-  <nlohmann/json.hpp> <yaml-cpp/yaml.h>)
+  <yaml-cpp/yaml.h>)

@@ -12,7 +12,7 @@ if(TARGET radcam_scenarios)
 endif()
 
 add_library(radcam_fuzz_util STATIC fuzz_util.cc)
-target_link_libraries(radcam_fuzz_util PUBLIC radcam::core opencv_core opencv_imgcodecs
+target_link_libraries(radcam_fuzz_util PUBLIC radcam::formats radcam::core opencv_core opencv_imgcodecs
   PRIVATE radcam_warnings)
 
 if(NOT RADCAM_FUZZ)

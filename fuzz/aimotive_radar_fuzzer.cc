@@ -1,12 +1,12 @@
-// The aiMotive radar target list of radcam import --from aimotive (core/src/import.cc): any input
-// is a radcam::Error naming the file, or detections with finite positions no farther than the
+// The aiMotive radar target list of radcam import --from aimotive (formats/src/import.cc): any
+// input is a radcam::Error naming the file, or detections with finite positions no farther than the
 // target's range.
 
 #include <cmath>
 
 #include "fuzz_util.h"
 #include "radcam/core/error.h"
-#include "radcam/core/import.h"
+#include "radcam/formats/import.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace radcam;

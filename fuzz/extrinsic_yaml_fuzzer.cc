@@ -6,7 +6,7 @@
 
 #include "fuzz_util.h"
 #include "radcam/core/error.h"
-#include "radcam/core/extrinsic_file.h"
+#include "radcam/formats/extrinsic_file.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace radcam;

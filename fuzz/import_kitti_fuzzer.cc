@@ -1,4 +1,4 @@
-// radcam import --from kitti-radar (core/src/import.cc). The first input byte picks the file the
+// radcam import --from kitti-radar (formats/src/import.cc). The first input byte picks the file the
 // rest of the input replaces in a valid one-frame recording (64x40 image): even calib/000000.txt,
 // odd velodyne/000000.bin. A successful import must be a dataset that opens and reads.
 
@@ -6,7 +6,7 @@
 
 #include "fuzz_util.h"
 #include "radcam/core/error.h"
-#include "radcam/core/import.h"
+#include "radcam/formats/import.h"
 
 namespace {
 

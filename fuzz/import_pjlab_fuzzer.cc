@@ -1,5 +1,5 @@
-// radcam import --from pjlab-ars408 (core/src/import.cc). The first input byte picks the file the
-// rest of the input replaces in a valid sample (64x40 image): 0 center_camera-intrinsic.json,
+// radcam import --from pjlab-ars408 (formats/src/import.cc). The first input byte picks the file
+// the rest of the input replaces in a valid sample (64x40 image): 0 center_camera-intrinsic.json,
 // 1 radar-to-center_camera-extrinsic.json, 2 front_radar.csv. A successful import must be a
 // dataset that opens and reads.
 
@@ -7,7 +7,7 @@
 
 #include "fuzz_util.h"
 #include "radcam/core/error.h"
-#include "radcam/core/import.h"
+#include "radcam/formats/import.h"
 
 namespace {
 

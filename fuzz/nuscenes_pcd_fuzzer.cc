@@ -1,4 +1,4 @@
-// The nuScenes radar PCD v0.7 reader of radcam import --from nuscenes (core/src/import.cc): any
+// The nuScenes radar PCD v0.7 reader of radcam import --from nuscenes (formats/src/import.cc): any
 // input is a radcam::Error or detections with finite positions, with and without the devkit's
 // filters (which may only ever drop points).
 
@@ -6,7 +6,7 @@
 
 #include "fuzz_util.h"
 #include "radcam/core/error.h"
-#include "radcam/core/import.h"
+#include "radcam/formats/import.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace radcam;

@@ -8,13 +8,8 @@ add_executable(radcam_core_tests
   core/config_test.cc
   core/dataset_test.cc
   core/decalibration_test.cc
-  core/export_nuscenes_test.cc
-  core/extrinsic_file_test.cc
   core/file_test.cc
   core/folder_lock_test.cc
-  core/aimotive_import_test.cc
-  core/import_test.cc
-  core/nuscenes_import_test.cc
   core/projection_test.cc
   core/random_test.cc
   core/rigid_test.cc
@@ -35,7 +30,7 @@ target_precompile_headers(radcam_core_tests PRIVATE <gtest/gtest.h> <Eigen/Core>
 gtest_discover_tests(radcam_core_tests DISCOVERY_TIMEOUT 60)
 
 # Each room's tests live in tests/ROOM/ with their own CMakeLists.txt and executable.
-foreach(room radar_model refine render scenarios sim synth train eval)
+foreach(room formats radar_model refine render scenarios sim synth train eval)
   if(NOT room IN_LIST RADCAM_SKIP_ROOMS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${room}/CMakeLists.txt)
     add_subdirectory(${room})
   endif()
@@ -105,7 +100,7 @@ if(TARGET radcam)
     OPENLABEL_SCHEMA="${CMAKE_CURRENT_SOURCE_DIR}/data/openlabel_json_schema-v1.0.0.json"
     JUNIT_SCHEMA="${CMAKE_CURRENT_SOURCE_DIR}/data/JUnit.xsd"
     EXAMPLE_CALIBRATOR="${PROJECT_SOURCE_DIR}/examples/edge_calibrator.py")
-  target_link_libraries(radcam_apps_tests PRIVATE radcam::scenarios radcam::core ${OpenCV_LIBS}
+  target_link_libraries(radcam_apps_tests PRIVATE radcam::scenarios radcam::formats radcam::core ${OpenCV_LIBS}
     opencv_imgcodecs opencv_calib3d nlohmann_json::nlohmann_json GTest::gtest_main radcam_warnings
     radcam_test_code)
   target_precompile_headers(radcam_apps_tests PRIVATE <gtest/gtest.h> <opencv2/core.hpp>

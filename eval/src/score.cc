@@ -26,12 +26,12 @@
 #include "radcam/core/dataset.h"
 #include "radcam/core/decalibration.h"
 #include "radcam/core/error.h"
-#include "radcam/core/extrinsic_file.h"
 #include "radcam/core/file.h"
 #include "radcam/core/format.h"
 #include "radcam/core/random.h"
 #include "radcam/core/rigid.h"
 #include "radcam/eval/evaluate.h"
+#include "radcam/formats/extrinsic_file.h"
 
 namespace radcam::eval {
 namespace {

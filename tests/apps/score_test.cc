@@ -14,9 +14,9 @@
 #include "../testing/temp_dir.h"
 #include "../testing/tiny_dataset.h"
 #include "radcam/core/dataset.h"
-#include "radcam/core/extrinsic_file.h"
 #include "radcam/core/file.h"
 #include "radcam/core/rigid.h"
+#include "radcam/formats/extrinsic_file.h"
 
 namespace radcam {
 namespace {

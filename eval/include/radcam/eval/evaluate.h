@@ -17,8 +17,8 @@
 
 #include "radcam/core/camera.h"
 #include "radcam/core/config.h"
-#include "radcam/core/extrinsic_file.h"
 #include "radcam/core/rotation.h"
+#include "radcam/formats/extrinsic_file.h"
 #include "radcam/refine/refine.h"
 
 namespace radcam::eval {
@@ -237,7 +237,7 @@ Calibration Calibrate(const std::vector<std::string>& data, const std::string& m
                       const CalibrateOptions& options,
                       const std::function<void(const std::string&)>& log);
 // Throws radcam::Error, writing nothing, when the calibration is not trusted and not forced.
-// kRadcam writes everything above; the other forms (core/extrinsic_file.h) the extrinsic only.
+// kRadcam writes everything above; the other forms (formats/extrinsic_file.h) the extrinsic only.
 void WriteCalibration(const Calibration& c, const std::string& path, bool force = false,
                       ExtrinsicFormat format = ExtrinsicFormat::kRadcam);
 

@@ -1,6 +1,6 @@
 #pragma once
 
-// What the exporters share (core/src/export*.cc).
+// What the exporters share (formats/src/export*.cc).
 
 #include <filesystem>
 #include <functional>
@@ -9,7 +9,7 @@
 #include <opencv2/core.hpp>
 
 #include "radcam/core/camera.h"
-#include "radcam/core/export.h"
+#include "radcam/formats/export.h"
 
 namespace radcam {
 

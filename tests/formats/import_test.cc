@@ -1,8 +1,8 @@
-// The importers' parsers (core/src/import.cc) on bad input, mostly inputs the fuzzers found
+// The importers' parsers (formats/src/import.cc) on bad input, mostly inputs the fuzzers found
 // (fuzz/corpus/import_*/finding-*): each must be a radcam::Error naming the file and the field.
 // The end-to-end imports are tested through the CLI (tests/apps/import_test.cc).
 
-#include "radcam/core/import.h"
+#include "radcam/formats/import.h"
 
 #include <string>
 

@@ -1,4 +1,4 @@
-#include "radcam/core/extrinsic_file.h"
+#include "radcam/formats/extrinsic_file.h"
 
 #include <cmath>
 #include <cstdio>

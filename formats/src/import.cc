@@ -1,4 +1,4 @@
-#include "radcam/core/import.h"
+#include "radcam/formats/import.h"
 
 #include <algorithm>
 #include <cctype>

@@ -17,9 +17,9 @@
 #include "export_internal.h"
 #include "radcam/core/csv.h"
 #include "radcam/core/error.h"
-#include "radcam/core/export.h"
 #include "radcam/core/format.h"
 #include "radcam/core/rigid.h"
+#include "radcam/formats/export.h"
 
 namespace radcam {
 namespace {

@@ -1,4 +1,4 @@
-#include "radcam/core/export.h"
+#include "radcam/formats/export.h"
 
 #include <algorithm>
 #include <cmath>
@@ -12,9 +12,9 @@
 #include "export_internal.h"
 #include "radcam/core/csv.h"
 #include "radcam/core/error.h"
-#include "radcam/core/extrinsic_file.h"
 #include "radcam/core/projection.h"
 #include "radcam/core/rigid.h"
+#include "radcam/formats/extrinsic_file.h"
 
 namespace radcam {
 

@@ -12,8 +12,8 @@
 #include "../testing/temp_dir.h"
 #include "radcam/core/dataset.h"
 #include "radcam/core/error.h"
-#include "radcam/core/import.h"
 #include "radcam/core/projection.h"
+#include "radcam/formats/import.h"
 
 namespace radcam {
 namespace {

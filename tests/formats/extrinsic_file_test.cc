@@ -1,4 +1,4 @@
-#include "radcam/core/extrinsic_file.h"
+#include "radcam/formats/extrinsic_file.h"
 
 #include <cstdio>
 
@@ -7,8 +7,8 @@
 
 #include "../testing/eigen.h"
 #include "radcam/core/error.h"
-#include "radcam/core/import.h"
 #include "radcam/core/rotation.h"
+#include "radcam/formats/import.h"
 
 namespace radcam {
 namespace {

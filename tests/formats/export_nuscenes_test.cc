@@ -8,8 +8,8 @@
 #include "../testing/temp_dir.h"
 #include "../testing/tiny_dataset.h"
 #include "radcam/core/error.h"
-#include "radcam/core/export.h"
-#include "radcam/core/import.h"
+#include "radcam/formats/export.h"
+#include "radcam/formats/import.h"
 
 namespace radcam {
 namespace {
