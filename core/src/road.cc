@@ -12,7 +12,10 @@ namespace {
 
 constexpr double kRadToDeg = 180.0 / M_PI;
 
-double Side(Carriageway c) { return c == Carriageway::kForward ? -1.0 : 1.0; }
+// +1 when the carriageway's offsets are positive (left of increasing s).
+double Side(Carriageway c, bool drive_left) {
+  return (c == Carriageway::kForward) == drive_left ? 1.0 : -1.0;
+}
 
 }  // namespace
 
@@ -167,23 +170,24 @@ double RoadGeometry::HeadingDegAt(double s) const {
 }
 
 double RoadGeometry::LanesInnerEdgeOffset(Carriageway c) const {
-  return Side(c) * (spec_.median_width_m / 2 + spec_.inner_edge_strip_m);
+  return Side(c, spec_.drive_left) * (spec_.median_width_m / 2 + spec_.inner_edge_strip_m);
 }
 
 double RoadGeometry::LanesOuterEdgeOffset(Carriageway c) const {
-  return LanesInnerEdgeOffset(c) + Side(c) * spec_.lanes_per_direction * spec_.lane_width_m;
+  return LanesInnerEdgeOffset(c) +
+         Side(c, spec_.drive_left) * spec_.lanes_per_direction * spec_.lane_width_m;
 }
 
 double RoadGeometry::LaneCentreOffset(Carriageway c, int lane) const {
-  return LanesOuterEdgeOffset(c) - Side(c) * (lane + 0.5) * spec_.lane_width_m;
+  return LanesOuterEdgeOffset(c) - Side(c, spec_.drive_left) * (lane + 0.5) * spec_.lane_width_m;
 }
 
 double RoadGeometry::ShoulderOuterEdgeOffset(Carriageway c) const {
-  return LanesOuterEdgeOffset(c) + Side(c) * spec_.hard_shoulder_width_m;
+  return LanesOuterEdgeOffset(c) + Side(c, spec_.drive_left) * spec_.hard_shoulder_width_m;
 }
 
 double RoadGeometry::VergeOuterEdgeOffset(Carriageway c) const {
-  return ShoulderOuterEdgeOffset(c) + Side(c) * spec_.verge_width_m;
+  return ShoulderOuterEdgeOffset(c) + Side(c, spec_.drive_left) * spec_.verge_width_m;
 }
 
 double RoadGeometry::TravelHeadingDeg(Carriageway c, double s) const {

@@ -358,8 +358,10 @@ void Gantry(const RoadGeometry& road, double station, Mesh* mesh) {
   const Eigen::Matrix3f rot = Yaw(road.HeadingDegAt(station));
   Builder b(mesh, rot, Vector3f(static_cast<float>(p.x()), static_cast<float>(p.y()), 0), 0);
   const Vector3f steel(0.5f, 0.52f, 0.55f);
-  const float yl = static_cast<float>(road.VergeOuterEdgeOffset(Carriageway::kBackward)) + 0.8f;
-  const float yr = static_cast<float>(road.VergeOuterEdgeOffset(Carriageway::kForward)) - 0.8f;
+  const double verge_f = road.VergeOuterEdgeOffset(Carriageway::kForward);
+  const double verge_b = road.VergeOuterEdgeOffset(Carriageway::kBackward);
+  const float yl = static_cast<float>(std::max(verge_f, verge_b)) + 0.8f;
+  const float yr = static_cast<float>(std::min(verge_f, verge_b)) - 0.8f;
   for (float y : {yl, yr}) {
     b.Box({-0.35f, y - 0.35f, 0}, {0.35f, y + 0.35f, 7.6f}, steel, Material::kConcrete);
   }
@@ -526,8 +528,7 @@ StaticScene BuildStaticScene(const RoadGeometry& road, const RenderOptions& opti
     lat.push_back(road.LanesOuterEdgeOffset(c));
     lat.push_back(road.LanesInnerEdgeOffset(c));
     for (int k = 1; k < road.spec().lanes_per_direction; ++k) {
-      lat.push_back(road.LaneCentreOffset(c, k) +
-                    (c == Carriageway::kForward ? 0.5 : -0.5) * road.spec().lane_width_m);
+      lat.push_back(0.5 * (road.LaneCentreOffset(c, k - 1) + road.LaneCentreOffset(c, k)));
     }
   }
   lat.push_back(-road.spec().median_width_m / 2);
@@ -578,8 +579,11 @@ StaticScene BuildStaticScene(const RoadGeometry& road, const RenderOptions& opti
   // Barriers.
   if (road.spec().median_barrier) Guardrail(road, 0.0, true, true, &rails, &posts);
   if (road.spec().outer_barriers) {
-    Guardrail(road, road.VergeOuterEdgeOffset(Carriageway::kForward), true, false, &rails, &posts);
-    Guardrail(road, road.VergeOuterEdgeOffset(Carriageway::kBackward), false, true, &rails, &posts);
+    // Rails on the side that faces the traffic: towards the reference line.
+    for (const Carriageway c : {Carriageway::kForward, Carriageway::kBackward}) {
+      const double verge = road.VergeOuterEdgeOffset(c);
+      Guardrail(road, verge, verge<0, verge> 0, &rails, &posts);
+    }
   }
   for (double st : options.gantry_stations_m) {
     if (st >= 0 && st <= road.length_m()) Gantry(road, st, &casters);

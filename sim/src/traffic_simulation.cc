@@ -173,7 +173,8 @@ SumoInputs WriteSumoInputs(const Scenario& scenario, const std::string& dir, std
         "netconvert --node-files " + Quote((folder / "road.nod.xml").string()) + " --edge-files " +
         Quote((folder / "road.edg.xml").string()) + " --output-file " + Quote(net) +
         " --offset.disable-normalization true --no-turnarounds true --xml-validation never" +
-        " --no-internal-links true --geometry.remove false --seed " +
+        " --no-internal-links true --geometry.remove false" +
+        (scenario.road.drive_left ? " --lefthand true" : "") + " --seed " +
         std::to_string(seed % 2147483647) + " > " + Quote(log) + " 2>&1";
     const int rc = std::system(command.c_str());
     if (rc != 0 || !fs::exists(net)) {

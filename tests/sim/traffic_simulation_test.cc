@@ -30,6 +30,17 @@ Scenario TestScenario(const std::string& extra_yaml = "") {
       .Episode(0);
 }
 
+// The same road with traffic keeping left.
+Scenario KeepLeft() {
+  ScenarioFile file = ScenarioFile::FromString(
+      "name: sim-test\nroad: {length_m: 800, lanes_per_direction: 3, lane_width_m: 3.5}\n"
+      "traffic: {flow_forward_veh_h: 3000, flow_backward_veh_h: 2000, warmup_s: 60, "
+      "step_length_s: 0.2}\nstation: {station_m: 300}\nsampling: {seed: 11}\n",
+      "sim-test.yaml");
+  file.Set("road.drive_left=true");
+  return file.Episode(0);
+}
+
 Scenario Curved(double radius_m, const char* direction) {
   ScenarioFile file = ScenarioFile::FromString(
       "name: curve\nroad: {alignment: arc, length_m: 900, lanes_per_direction: 4}\n"
@@ -40,8 +51,9 @@ Scenario Curved(double radius_m, const char* direction) {
   return file.Episode(0);
 }
 
-GTEST_TEST(TrafficSimulation, NetworkHasTheConfiguredLanesWhereTheRoadSaysTheyAre) {
-  const Scenario s = TestScenario();
+// Also with traffic keeping left (road.drive_left): SUMO's lefthand network puts each lane where
+// radcam's road draws it, lane 0 the outermost, the forward carriageway at positive offsets.
+void ExpectLanesWhereTheRoadSays(const Scenario& s) {
   TrafficSimulation sim(s);
   const RoadGeometry& road = sim.road();
   for (const auto& [edge, carriageway] : {std::pair{kForwardEdgeId, Carriageway::kForward},
@@ -55,9 +67,15 @@ GTEST_TEST(TrafficSimulation, NetworkHasTheConfiguredLanesWhereTheRoadSaysTheyAr
         const auto [station, lateral] = road.StationAndOffset({p.x, p.y});
         EXPECT_NEAR(lateral, road.LaneCentreOffset(carriageway, lane), 0.01)
             << id << " at " << station;
+        EXPECT_EQ(lateral > 0, (carriageway == Carriageway::kForward) == s.road.drive_left) << id;
       }
     }
   }
+}
+
+GTEST_TEST(TrafficSimulation, NetworkHasTheConfiguredLanesWhereTheRoadSaysTheyAre) {
+  ExpectLanesWhereTheRoadSays(TestScenario());
+  ExpectLanesWhereTheRoadSays(KeepLeft());
 }
 
 GTEST_TEST(TrafficSimulation, BothDirectionsCarryVehiclesAfterWarmup) {
@@ -92,7 +110,8 @@ void ExpectVehiclesOnLanes(const Scenario& s) {
     for (const Vehicle& v : world.vehicles) {
       const auto [station, lateral] = road.StationAndOffset(v.centre_m.head<2>());
       if (station < v.length_m || station > road.length_m() - v.length_m) continue;  // entering
-      const Carriageway c = lateral < 0 ? Carriageway::kForward : Carriageway::kBackward;
+      const Carriageway c =
+          (lateral < 0) != s.road.drive_left ? Carriageway::kForward : Carriageway::kBackward;
       double nearest = 1e9;
       for (int lane = 0; lane < s.road.lanes_per_direction; ++lane) {
         nearest = std::min(nearest, std::abs(lateral - road.LaneCentreOffset(c, lane)));
@@ -110,6 +129,21 @@ void ExpectVehiclesOnLanes(const Scenario& s) {
 
 GTEST_TEST(TrafficSimulation, VehiclesFollowTheLanesOfAStraightRoad) {
   ExpectVehiclesOnLanes(TestScenario());
+}
+
+GTEST_TEST(TrafficSimulation, VehiclesKeepLeftOnALefthandRoad) {
+  const Scenario s = KeepLeft();
+  ExpectVehiclesOnLanes(s);
+  // Travelling towards increasing s means driving on the left of the reference line.
+  TrafficSimulation sim(s);
+  int forward = 0;
+  for (const Vehicle& v : sim.Advance(5.0).vehicles) {
+    const auto [station, lateral] = sim.road().StationAndOffset(v.centre_m.head<2>());
+    if (std::cos((v.heading_deg - sim.road().HeadingDegAt(station)) * M_PI / 180) < 0) continue;
+    EXPECT_GT(lateral, 0) << "vehicle " << v.id;
+    ++forward;
+  }
+  EXPECT_GT(forward, 5);
 }
 
 GTEST_TEST(TrafficSimulation, VehiclesFollowTheLanesOfALeftCurve) {

@@ -7,7 +7,8 @@
 // heading east (+x) for straight and arc alignments. Stations s run along it from 0 to length.
 // Traffic keeps right: the forward carriageway (travelling towards increasing s) lies to the
 // right of the reference line, at negative lateral offsets; lateral offsets are positive to the
-// left of increasing s.
+// left of increasing s. With drive_left (Singapore, the UK, Japan) the carriageways swap sides:
+// the forward one lies to the left, at positive offsets, and lane 0 is still its outermost.
 
 #include <string>
 #include <string_view>
@@ -45,6 +46,7 @@ struct RoadSpec {
   double hard_shoulder_width_m = 2.5;
   double verge_width_m = 1.5;  // unpaved, beyond the hard shoulder
   bool outer_barriers = true;  // guardrails at the outer edge of each verge
+  bool drive_left = false;     // traffic keeps left (SUMO's lefthand network)
 
   template <class A>
   void Serialize(A* a) {
@@ -61,6 +63,7 @@ struct RoadSpec {
     a->Visit("hard_shoulder_width_m", &hard_shoulder_width_m);
     a->Visit("verge_width_m", &verge_width_m);
     a->Visit("outer_barriers", &outer_barriers);
+    a->Visit("drive_left", &drive_left);
   }
 
   // From the reference line to the outer edge of a verge, metres.
