@@ -10,8 +10,9 @@
 #           (from RT_body_from_sensor); field_of_view_deg 120; it reports elevation, so the
 #           radar model measures it (a 4D radar, output_3d with 1 deg of elevation noise).
 # The camera-to-radar time offset is not given (frames are synchronised keyframes at 15 Hz): 0.
-# Night with headlights is not rendered yet: dusk stands for it (the open part of the ego-rig
-# issue).
+# Night as recorded: the sun well below the horizon, the ego's low beams lighting the road ahead
+# (render ego_headlights), the other cars' head and rear lights, and the recording's strong
+# sensor noise.
 name: ego-aimotive
 description: aiMotive's front camera and Smartmicro front radar on a car in motorway traffic.
 
@@ -73,8 +74,9 @@ ego:
   camera_delay_s: 0
 
 environment:
-  time_of_day_h: {uniform: [18.5, 19.5]}
+  time_of_day_h: {uniform: [21.5, 23.5]}
   weather: clear
+  noise_sigma: {uniform: [3, 6]}
 
 sampling:
   seed: 71

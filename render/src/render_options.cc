@@ -62,6 +62,10 @@ void RenderOptions::Validate(const Validator& v) const {
     return v.Fail("fog_visibility_m", " must be > 0 metres, got " + FormatNumber(fog_visibility_m));
   }
   effects.Validate(v);
+  if (!std::isfinite(ego_headlights) || ego_headlights > 100) {
+    return v.Fail("ego_headlights", " must be finite and <= 100 (negative = automatic), got " +
+                                        FormatNumber(ego_headlights));
+  }
   if (!std::isfinite(vehicle_lights) || vehicle_lights > 100) {
     return v.Fail("vehicle_lights", " must be finite and <= 100 (negative = automatic), got " +
                                         FormatNumber(vehicle_lights));

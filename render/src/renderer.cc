@@ -35,6 +35,7 @@ double SmoothStep(double e0, double e1, double x) {
 struct Lighting {
   Eigen::Vector3f sun_dir, sun_radiance, zenith, horizon, ambient;
   float sun_disc = 0, lamps = 0, shadow_alpha = 0;
+  float headlights = 0;  // the ego's low beams, 1 = a car's
   double sun_elevation_deg = 0;
 };
 
@@ -98,6 +99,9 @@ Lighting ComputeLighting(const RenderOptions& o) {
   } else {
     l.lamps = e < 6.0 ? static_cast<float>(3.0 + 22.0 * (1.0 - SmoothStep(-6.0, 6.0, e))) : 0.0f;
   }
+  l.headlights =
+      static_cast<float>(o.ego_headlights >= 0 ? o.ego_headlights : 1.0 - SmoothStep(-6.0, 6.0, e));
+  if (!(e < 6.0) && o.ego_headlights < 0) l.headlights = 0;
   return l;
 }
 
@@ -353,6 +357,25 @@ struct Renderer::Impl {
     context->ClipControl(GL_LOWER_LEFT, GL_ZERO_TO_ONE);
     glPixelStorei(GL_PACK_ALIGNMENT, 1);
     CheckGl("setting up the renderer");
+  }
+
+  // The ego's low beams: two lamps at its front, 0.7 m up, as one source between them.
+  template <class Loc>
+  void SetHeadlightUniforms(const Loc& loc, const WorldState& world, const Lighting& light) {
+    float power = 0;
+    Eigen::Vector3f pos = Eigen::Vector3f::Zero(), dir = Eigen::Vector3f::UnitX();
+    if (world.ego && light.headlights > 0) {
+      const Vehicle& e = *world.ego;
+      const Eigen::Vector2d fwd = e.Forward();
+      const Eigen::Vector2d front = e.centre_m.head<2>() + fwd * (0.5 * e.length_m);
+      pos = Eigen::Vector3f(static_cast<float>(front.x()), static_cast<float>(front.y()),
+                            static_cast<float>(e.centre_m.z() + 0.7));
+      dir = Eigen::Vector3f(static_cast<float>(fwd.x()), static_cast<float>(fwd.y()), 0.0f);
+      power = light.headlights;
+    }
+    glUniform3fv(loc("u_head_pos"), 1, pos.data());
+    glUniform3fv(loc("u_head_dir"), 1, dir.data());
+    glUniform1f(loc("u_head_power"), power);
   }
 
   void SetCommonUniforms(GLuint program, const Lighting& l, const Eigen::Matrix4f& view_proj,
@@ -638,6 +661,7 @@ void Renderer::Impl::ColourPass(Frame* f) {
     SetCommonUniforms(program, f->light, colour_view_proj, camera_pos, f->cc, f->vignette_k);
     auto loc = [&](const char* name) { return glGetUniformLocation(program, name); };
     glUniform1f(loc("u_lamps"), f->light.lamps);
+    SetHeadlightUniforms(loc, *f->world, f->light);
     glUniform1f(loc("u_shadow_alpha"), f->light.shadow_alpha);
     glUniform2f(loc("u_lanes_inner"), cross_section.lanes_inner[0], cross_section.lanes_inner[1]);
     glUniform2f(loc("u_lanes_outer"), cross_section.lanes_outer[0], cross_section.lanes_outer[1]);

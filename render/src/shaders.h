@@ -112,6 +112,9 @@ layout(location = 1) out uint o_id;  // the instance id, when the pass draws bot
 uniform int u_shadow;
 uniform float u_shadow_alpha;
 uniform float u_lamps;  // emitted radiance of vehicle lights
+uniform vec3 u_head_pos;     // the ego's headlights (world, metres)
+uniform vec3 u_head_dir;     // unit, horizontal, the ego's heading
+uniform float u_head_power;  // 0: off; 1: a car's low beams
 // Cross-section, absolute lateral offsets [forward, backward], metres.
 uniform vec2 u_lanes_inner;
 uniform vec2 u_lanes_outer;
@@ -194,6 +197,24 @@ vec3 TerrainAlbedo(vec2 p) {
   return field * (0.75 + 0.5 * n);
 }
 
+// Irradiance from the ego's low beams at this surface: a beam +-25 deg wide that ends sharply
+// just below the lamps' horizon (a dipped beam's cut-off), falling off with the squared
+// distance (softened near the lamps, whose light spreads over their lenses).
+vec3 Headlights(vec3 n) {
+  if (u_head_power <= 0.0) return vec3(0.0);
+  vec3 l = u_head_pos - v_world;
+  float d = length(l);
+  vec3 to = -l / max(d, 1e-3);
+  float along = dot(to, u_head_dir);
+  float across = abs(to.x * u_head_dir.y - to.y * u_head_dir.x);
+  float azimuth = atan(across, max(along, 1e-4));
+  float elevation = asin(clamp(to.z, -1.0, 1.0));
+  float beam = (1.0 - smoothstep(0.15, 0.65, azimuth)) *
+               (1.0 - smoothstep(-0.02, 0.005, elevation)) * step(0.0, along);
+  float ndl = max(dot(n, l / max(d, 1e-3)), 0.0);
+  return vec3(1.0, 0.96, 0.88) * (4000.0 * u_head_power * beam * ndl / (d * d + 25.0));
+}
+
 void main() {
   vec3 to_eye = u_camera_pos - v_world;
   float dist = length(to_eye);
@@ -209,9 +230,9 @@ void main() {
   vec3 ambient = u_ambient * (0.7 + 0.3 * n.z);
 #if defined(ROAD_PROGRAM)
   vec3 albedo = RoadAlbedo(v_uv.x, v_uv.y, v_world.xy, fwidth(v_uv.y) * 1.2, fwidth(v_uv.x) * 1.2);
-  vec3 radiance = albedo * (u_sun_radiance * ndl + ambient);
+  vec3 radiance = albedo * (u_sun_radiance * ndl + ambient + Headlights(n));
 #elif defined(TERRAIN_PROGRAM)
-  vec3 radiance = TerrainAlbedo(v_uv) * (u_sun_radiance * ndl + ambient);
+  vec3 radiance = TerrainAlbedo(v_uv) * (u_sun_radiance * ndl + ambient + Headlights(n));
 #else
   // Objects: per material Fresnel at normal incidence, specular strength, gloss, reflection
   // scale, emission (lamps).
@@ -225,7 +246,7 @@ void main() {
   vec3 emission = m == 4 ? v_colour * u_lamps * (v_colour.g > 0.5 ? 1.0 : 0.12) : vec3(0.0);
   if (m == 4) albedo *= 0.5;
   if (m == 8) albedo *= 0.7 + 0.6 * Hash(floor(v_world.xy * 1.3 + v_world.z));
-  vec3 radiance = albedo * (u_sun_radiance * ndl + ambient) + emission;
+  vec3 radiance = albedo * (u_sun_radiance * ndl + ambient + Headlights(n)) + emission;
   float cos_v = clamp(dot(n, view), 0.0, 1.0);
   float f = fresnel0 + (fresnel0 > 0.0 ? (1.0 - fresnel0) * pow(1.0 - cos_v, 5.0) : 0.0);
   vec3 r = reflect(-view, n);

@@ -276,6 +276,44 @@ GTEST_TEST(Renderer, RoadsideObjectsAreDrawnAndHideWhatIsBehindThem) {
   EXPECT_GT(town.StaticTriangleCount(), plain.StaticTriangleCount());
 }
 
+// At night the car that carries the camera lights the road ahead with its low beams (automatic
+// ego_headlights): a road point 15 m ahead in its lane is several times brighter with the ego in
+// the world than without it, a point 40 degrees to the side (outside the beam) and the sky are not;
+// by day the beams change nothing.
+GTEST_TEST(Renderer, TheEgosHeadlightsLightTheRoadAheadAtNight) {
+  // A wide lens (86 deg), so that the image also shows road outside the beam.
+  const CameraModel camera = CameraModel::FromFocalLength(6.0, 5.86, 1920, 1200).Rescaled(480, 300);
+  Vehicle ego;
+  ego.id = 99;
+  ego.centre_m = Eigen::Vector3d(300, -10, 0);
+  ego.heading_deg = 0;
+  ego.length_m = 4.8;
+  const Eigen::Isometry3d pose = LookAlong({301.0, -10.0, 1.4}, 0.0, 2.0);
+  for (const double hour : {23.0, 12.0}) {
+    RenderOptions o = QuietOptions();
+    o.time_of_day_h = hour;
+    Renderer renderer(Road(), o);
+    WorldState lit, dark;
+    lit.ego = ego;
+    const RenderResult a = renderer.Render(lit, camera, pose, 1);
+    const RenderResult b = renderer.Render(dark, camera, pose, 1);
+    auto grey = [&](const RenderResult& r, const Eigen::Vector3d& p) {
+      const Projection q = ProjectPoint(camera, pose, p);
+      EXPECT_TRUE(q.in_image) << p.transpose();
+      const cv::Vec3b c = r.bgr.at<cv::Vec3b>(PixelOf(q.uv));
+      return (c[0] + c[1] + c[2]) / 3.0;
+    };
+    const Eigen::Vector3d ahead(318, -10, 0), aside(318, 4, 0.0);  // aside: 40 deg off the beam
+    if (hour == 23.0) {
+      EXPECT_GT(grey(a, ahead), 3 * grey(b, ahead) + 20) << grey(a, ahead) << " " << grey(b, ahead);
+      EXPECT_NEAR(grey(a, aside), grey(b, aside), 3.0);
+    } else {
+      EXPECT_NEAR(grey(a, ahead), grey(b, ahead), 1e-9);
+    }
+    EXPECT_NEAR(a.bgr.at<cv::Vec3b>(5, 240)[0], b.bgr.at<cv::Vec3b>(5, 240)[0], 1.0);  // sky
+  }
+}
+
 GTEST_TEST(Renderer, VisibleFractionOfPartlyHiddenVehicle) {
   const CameraModel camera = kNative.Rescaled(480, 300);
   WorldState w;

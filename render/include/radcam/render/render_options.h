@@ -65,6 +65,10 @@ struct RenderOptions {
   // Headlights and rear lights: emitted radiance relative to the daylight sun (0 = off; negative =
   // automatic: on when the sun is less than 6 degrees above the horizon).
   double vehicle_lights = -1.0;
+  // The low beams of the car that carries the camera (WorldState::ego), lighting the road and
+  // what stands on it ahead: 1 is a car's dipped headlights, 0 off; negative = automatic (on with
+  // the vehicle lights, at full strength once the sun is 6 degrees below the horizon).
+  double ego_headlights = -1.0;
 
   VehicleStyle vehicle_style = VehicleStyle::kDetailed;
   // OBJ meshes replacing the procedural ones for some classes (kDetailed only); read when the
