@@ -5,7 +5,7 @@ configure_file(version.h.in ${CMAKE_CURRENT_BINARY_DIR}/radcam_version.h @ONLY)
 find_package(Threads REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
-add_executable(radcam main.cc calibrate_command.cc compare_command.cc demo.cc demo_command.cc eval_command.cc export_command.cc generate_command.cc import_command.cc inspect_command.cc models_command.cc progress.cc scenario_command.cc score_command.cc
+add_executable(radcam main.cc calibrate_command.cc compare_command.cc demo.cc demo_command.cc eval_command.cc export_command.cc generate_command.cc import_command.cc inspect_command.cc models_command.cc progress.cc formats_command.cc scenario_command.cc score_command.cc
   train_command.cc)
 target_include_directories(radcam PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
 # CLI11 (header-only in Debian) alone takes ~13 s to parse per translation unit, and every

@@ -54,6 +54,7 @@ void AddDemoCommand(CLI::App& app);
 void AddExportCommand(CLI::App& app);
 void AddModelsCommand(CLI::App& app);
 void AddScoreCommand(CLI::App& app, int* exit_code);
+void AddFormatsCommand(CLI::App& app);
 // Sets *exit_code (e.g. 130 when interrupted) after running.
 void AddGenerateCommand(CLI::App& app, int* exit_code);
 

@@ -7,7 +7,7 @@
 #include "commands.h"
 #include "radcam/core/dataset.h"
 #include "radcam/core/folder_lock.h"
-#include "radcam/formats/export.h"
+#include "radcam/formats/registry.h"
 
 namespace radcam::apps {
 
@@ -26,7 +26,7 @@ void AddExportCommand(CLI::App& app) {
                   "openlabel (ASAM OpenLABEL 1.0 per frame, laid out as the TUM Traffic dataset) "
                   "or openlabel-tumtraf (the variant TUMTraf's dev-kit loads)")
       ->required()
-      ->check(CLI::IsMember({"kitti-radar", "nuscenes", "openlabel", "openlabel-tumtraf"}));
+      ->check(CLI::IsMember(Names(Exporters())));
   cmd->add_option("--version", args->nuscenes.version, "nuscenes: the table folder")
       ->capture_default_str();
   cmd->add_option("--camera", args->nuscenes.camera, "nuscenes: the camera channel")
@@ -37,13 +37,9 @@ void AddExportCommand(CLI::App& app) {
   cmd->callback([args] {
     const FolderLock lock = FolderLock::ForFile(args->out, "radcam export");
     const Dataset d = Dataset::Open(args->data);
-    const ExportSummary s =
-        args->format == "nuscenes" ? ExportNuscenes(d, args->out, args->nuscenes)
-        : args->format.rfind("openlabel", 0) == 0
-            ? ExportOpenlabel(
-                  d, args->out,
-                  {"station_camera", "station_radar", args->format == "openlabel-tumtraf"})
-            : ExportKittiRadar(d, args->out);
+    ExportRequest request;
+    request.nuscenes = args->nuscenes;
+    const ExportSummary s = Export(args->format, d, args->out, request);
     for (const std::string& note : s.notes) std::cerr << "radcam: note: " << note << "\n";
     std::cout << "exported " << s.frames << " frames (" << s.detections << " detections, "
               << s.objects << " labelled objects) to " << args->out << "\n";

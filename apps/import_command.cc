@@ -1,12 +1,13 @@
 // radcam import --from FORMAT SRC --out DIR: recorded data into the dataset format. The importers
-// live in core (radcam/formats/import.h), where the fuzzers (fuzz/) reach them too.
+// live in formats/ (radcam/formats/registry.h dispatches), where the fuzzers (fuzz/) reach them
+// too.
 
 #include <iostream>
 #include <memory>
 
 #include "commands.h"
 #include "radcam/core/folder_lock.h"
-#include "radcam/formats/import.h"
+#include "radcam/formats/registry.h"
 #include "radcam_version.h"
 
 namespace radcam::apps {
@@ -22,9 +23,9 @@ void AddImportCommand(CLI::App& app) {
   auto args = std::make_shared<Args>();
   CLI::App* cmd =
       app.add_subcommand("import", "Convert recorded radar-camera data into a radcam dataset");
-  cmd->add_option("--from", args->format, "kitti-radar, pjlab-ars408, nuscenes or aimotive")
+  cmd->add_option("--from", args->format, "the recording's format (radcam formats lists them)")
       ->required()
-      ->check(CLI::IsMember({"kitti-radar", "pjlab-ars408", "nuscenes", "aimotive"}));
+      ->check(CLI::IsMember(Names(Importers())));
   cmd->add_option("src", args->src, "the recording's folder")
       ->required()
       ->check(CLI::ExistingDirectory);
@@ -43,23 +44,14 @@ void AddImportCommand(CLI::App& app) {
     const std::string command =
         "radcam " RADCAM_VERSION " import --from " + args->format + " " + args->src;
     const FolderLock lock(args->out, "radcam import");
-    ImportSummary summary;
-    if (args->format == "pjlab-ars408") {
-      summary = ImportPjlab(args->src, args->out, command);
-    } else if (args->format == "kitti-radar") {
-      summary = ImportKitti(args->src, args->out, command);
-    } else if (args->format == "aimotive") {
-      AimotiveOptions o = args->aimotive;
-      if (!args->camera.empty()) o.camera = args->camera;
-      if (!args->radar.empty()) o.radar = args->radar;
-      summary = ImportAimotive(args->src, args->out, o, command);
-    } else {
-      NuscenesOptions o = args->nuscenes;
-      if (!args->camera.empty()) o.camera = args->camera;
-      if (!args->radar.empty()) o.radar = args->radar;
-      o.devkit_filters = !args->no_radar_filters;
-      summary = ImportNuscenes(args->src, args->out, o, command);
-    }
+    ImportRequest request;
+    request.camera = args->camera;
+    request.radar = args->radar;
+    request.nuscenes = args->nuscenes;
+    request.nuscenes.devkit_filters = !args->no_radar_filters;
+    request.aimotive = args->aimotive;
+    request.command = command;
+    const ImportSummary summary = Import(args->format, args->src, args->out, request);
     for (const std::string& note : summary.notes) std::cerr << "radcam: note: " << note << "\n";
     if (args->format == "pjlab-ars408") {
       std::cout << "imported " << summary.frames << " scans (" << summary.detections

@@ -39,6 +39,7 @@ int main(int argc, char** argv) {
   radcam::apps::AddExportCommand(app);
   radcam::apps::AddModelsCommand(app);
   radcam::apps::AddScoreCommand(app, &exit_code);
+  radcam::apps::AddFormatsCommand(app);
 
   try {
     app.parse(argc, argv);

@@ -14,6 +14,7 @@ add_library(radcam_formats
   src/export_openlabel.cc
   src/extrinsic_file.cc
   src/import.cc
+  src/registry.cc
 )
 add_library(radcam::formats ALIAS radcam_formats)
 target_include_directories(radcam_formats PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
