@@ -3,12 +3,14 @@
 # lens, mounting height and angles, the radar's mounting, range, field of view and 2D flavour
 # (z = 0 as nuScenes stores it, or on the reflection plane), the timing between the two, the
 # light, and the street lights, signs and buildings beside the road. The two built-in rigs
-# (ego-nuscenes, ego-aimotive) lie inside its ranges. Not drawn yet: 4D radars (output_3d cannot
-# be drawn with zero_z), lens distortion, night.
+# (ego-nuscenes, ego-aimotive) lie inside its ranges; traffic keeps left in a quarter of the
+# episodes, and some are at night. Not drawn yet: 4D radars (output_3d cannot be drawn with
+# zero_z), lens distortion.
 name: ego-perspectives
 description: Randomised camera and radar rigs on a car in arterial and motorway traffic.
 
 road:
+  drive_left: {choice: [false, true], weights: [3, 1]}
   alignment: {choice: [straight, arc], weights: [2, 1]}
   length_m: 2600
   curve_radius_m: {uniform: [600, 3000]}
@@ -85,7 +87,7 @@ ego:
   camera_delay_s: {uniform: [-0.08, 0.02]}
 
 environment:
-  time_of_day_h: {uniform: [7, 19]}
+  time_of_day_h: {choice: [9, 12, 15, 18, 23], weights: [3, 3, 3, 2, 2]}  # night: the ego's beams
   weather: {choice: [clear, overcast, haze], weights: [3, 2, 1]}
   exposure_ev: {normal: [0, 0.4], min: -1.2, max: 1.2}
   noise_sigma: {uniform: [0.5, 3]}
