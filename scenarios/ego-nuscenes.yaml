@@ -8,12 +8,14 @@
 #              its detections in 2D: z = 0 in the radar frame;
 #   camera minus radar time over the 38 keyframes: -72 ... +1.5 ms, median -37 ms;
 #   ego speed 2-9 m/s (urban Singapore).
-# Roads are radcam's own motorway kinds for now (a two-lane arterial here); urban grids and
-# parked cars are the open part of the ego-rig issue.
+# Roads are radcam's own kinds (a two-lane arterial here, traffic keeping left as in Singapore),
+# lined with parked cars, street lights, signs and buildings; junctions and urban grids are not
+# modelled yet.
 name: ego-nuscenes
 description: nuScenes' front camera and ARS408 front radar on a car in arterial traffic.
 
 road:
+  drive_left: true           # Singapore keeps left, as scene-0061 shows (kerb and parking on the left)
   alignment: straight
   length_m: 2400
   lanes_per_direction: 2
