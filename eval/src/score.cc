@@ -32,6 +32,7 @@
 #include "radcam/core/rigid.h"
 #include "radcam/eval/evaluate.h"
 #include "radcam/formats/extrinsic_file.h"
+#include "radcam/formats/registry.h"
 
 namespace radcam::eval {
 namespace {
@@ -243,7 +244,7 @@ std::vector<CasePlan> PlanCases(const Suite& suite, std::size_t set_index, const
 
 // The case folder: data/ (the frames, its rig's extrinsic the decalibrated one), the initial
 // extrinsic in every form, and case.yaml saying what is where. Truth never enters it.
-void WriteCase(const CasePlan& p, const Dataset& d) {
+void WriteCase(const CasePlan& p, const Dataset& d, const std::vector<std::string>& exports) {
   const fs::path folder(p.folder);
   fs::create_directories(folder);
   const RigRecord& source = d.rig(p.frames.front()->rig_id);
@@ -272,6 +273,10 @@ void WriteCase(const CasePlan& p, const Dataset& d) {
     const std::string ext = fs::path(e->image).extension() == ".jpg" ? "jpg" : "png";
     writer.WriteFrame(entry, d.ReadImage(*e), d.ReadRadar(*e), nullptr, ext);
   }
+  const Dataset data = Dataset::Open((folder / "data").string());
+  for (const std::string& format : exports) {
+    if (!fs::exists(folder / format)) Export(format, data, (folder / format).string());
+  }
   const CameraModel camera = source.camera.Model();
   WriteFileAtomically((folder / "initial.yaml").string(),
                       FormatExtrinsic(p.initial, ExtrinsicFormat::kRadcam));
@@ -288,6 +293,13 @@ void WriteCase(const CasePlan& p, const Dataset& d) {
     << "id: " << p.result.id << "\nframes: " << p.frames.size() << "\ndata: data\n"
     << "initial: {radcam: initial.yaml, opencv: initial.opencv.yaml, kitti: initial.kitti.txt, "
        "ros: initial.ros.yaml}\n"
+    << "layouts: [data" <<
+      [&] {
+        std::string l;
+        for (const std::string& e : exports) l += ", " + e;
+        return l;
+      }()
+    << "]  # the frames as radcam's dataset and in these tools' layouts\n"
     << "camera: {width_px: " << camera.width << ", height_px: " << camera.height
     << ", fx_px: " << FormatNumber(camera.K()(0, 0))
     << ", fy_px: " << FormatNumber(camera.K()(1, 1))
@@ -522,6 +534,14 @@ void Suite::Validate(const Validator& v) const {
   v.InRange("translation_m", translation_m, 0, 10, "metres");
   v.InRange("time_limit_s", time_limit_s, 0.1, 86400, "seconds");
   v.InRange("thresholds.max_failure_share", thresholds.max_failure_share, 0, 1, "");
+  const std::vector<std::string> known = Names(Exporters());
+  for (const std::string& e : exports) {
+    if (std::find(known.begin(), known.end(), e) == known.end()) {
+      std::string list;
+      for (const std::string& k : known) list += (list.empty() ? "" : ", ") + k;
+      v.Fail("exports", ": '" + e + "' is not a layout radcam exports (" + list + ")");
+    }
+  }
 }
 
 std::vector<std::string> BuiltinSuites() {
@@ -578,7 +598,7 @@ ScoreReport Score(const Suite& suite, const ScoreOptions& o,
         } catch (const std::exception&) {  // a half-written or foreign file: run it again
         }
       }
-      WriteCase(p, d);
+      WriteCase(p, d, suite.exports);
       todo.push_back(&p);
     }
     log("set " + set.name + ": " + std::to_string(plans.size()) + " cases (" +

@@ -97,6 +97,10 @@ TEST_F(ScoreTest, TheTruthInAnyFormScoresZeroAndIdentityTheInitialError) {
   EXPECT_TRUE(data.rig(data.frames()[0].rig_id).T_camera_radar.isApprox(initial.matrix(), 1e-12));
   EXPECT_FALSE(initial.matrix().isApprox(truth_.matrix(), 1e-3));
   EXPECT_EQ(data.frames().size(), 1u);
+  // ... and so does the case's KITTI radar layout (the suite's default exports).
+  const Eigen::Isometry3d kitti =
+      ParseExtrinsicAnyForm(ReadWholeFile(case0 + "/kitti-radar/calib/000000.txt"), "kitti calib");
+  EXPECT_TRUE(kitti.matrix().isApprox(initial.matrix(), 1e-9));
 
   ASSERT_EQ(Score(suite, "builtin:identity", (dir_ / "identity").string(), &output), 1) << output;
   const nlohmann::json identity = Report((dir_ / "identity").string());

@@ -69,6 +69,9 @@ struct Suite {
   double translation_m = 0.1;
   std::uint64_t seed = 1;     // the cases' frames and decalibrations
   double time_limit_s = 300;  // per case, for an external calibrator
+  // Each case's frames also in these layouts of other tools (formats/registry.h: kitti-radar,
+  // nuscenes, openlabel), under CASE/NAME/, their extrinsic the initial one.
+  std::vector<std::string> exports = {"kitti-radar"};
   SuiteThresholds thresholds;
   std::string folder;  // not in the file: where it was read from (relative dataset paths)
 
@@ -87,6 +90,7 @@ struct Suite {
     a->Visit("translation_m", &translation_m);
     a->Visit("seed", &seed);
     a->Visit("time_limit_s", &time_limit_s);
+    a->Visit("exports", &exports);
     a->Visit("thresholds", &thresholds);
   }
   void Validate(const Validator& v) const;
