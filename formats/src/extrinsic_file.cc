@@ -164,6 +164,55 @@ Eigen::Isometry3d FromKitti(const std::string& text, const std::string& name) {
   throw Error(name + ": kitti form: no Tr_velo_to_cam line");
 }
 
+// OpenCV's FileStorage YAML, read here rather than by cv::FileStorage: an answer file comes from
+// outside, and FileStorage allocates whatever rows x cols a hostile header asks for.
+Eigen::MatrixXd OpenCvMatrix(const YAML::Node& node, int rows, int cols, const std::string& what) {
+  if (!node || !node.IsMap()) throw Error(what + " is missing or not an opencv-matrix");
+  for (const auto& [key, want] : {std::pair{"rows", rows}, std::pair{"cols", cols}}) {
+    const YAML::Node n = node[key];
+    int got = -1;
+    try {
+      got = n && n.IsScalar() ? n.as<int>() : -1;
+    } catch (const YAML::Exception&) {
+    }
+    if (got != want) {
+      throw Error(what + "." + key + " must be " + std::to_string(want) + ", got '" +
+                  (n && n.IsScalar() ? n.Scalar() : std::string("?")) + "'");
+    }
+  }
+  const YAML::Node data = node["data"];
+  if (!data || !data.IsSequence() || data.size() != static_cast<std::size_t>(rows * cols)) {
+    throw Error(what + ".data must hold " + std::to_string(rows * cols) + " numbers");
+  }
+  Eigen::MatrixXd m(rows, cols);
+  for (int i = 0; i < rows * cols; ++i) {
+    m(i / cols, i % cols) = Finite(data[i], what + ".data[" + std::to_string(i) + "]");
+  }
+  return m;
+}
+
+Eigen::Isometry3d FromOpenCv(std::string text, const std::string& name) {
+  // FileStorage's "%YAML:1.0" is no YAML directive yaml-cpp takes: drop that first line.
+  if (text.rfind("%YAML", 0) == 0) {
+    const std::size_t eol = text.find('\n');
+    text = eol == std::string::npos ? std::string() : text.substr(eol + 1);
+  }
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw Error(name + ":" + std::to_string(e.mark.line + 2) + ": opencv form: not YAML: " + e.msg);
+  }
+  if (!root.IsMap()) throw Error(name + ": opencv form: needs R (3x3) and T (3x1)");
+  try {
+    const Eigen::Matrix3d R = OpenCvMatrix(root["R"], 3, 3, name + ": opencv form: R");
+    const Eigen::Vector3d t = OpenCvMatrix(root["T"], 3, 1, name + ": opencv form: T");
+    return Rigid(R, t, name + ": opencv form: R, T");
+  } catch (const YAML::Exception& e) {
+    throw Error(name + ": opencv form: " + e.msg);
+  }
+}
+
 Eigen::Isometry3d FromYaml(const YAML::Node& root, const std::string& text, const std::string& name,
                            ExtrinsicFormat* form) {
   if (root["T_camera_radar"]) {
@@ -219,28 +268,7 @@ Eigen::Isometry3d ParseExtrinsicAnyForm(const std::string& text, const std::stri
   }
   if (text.find("opencv-matrix") != std::string::npos) {
     *form = ExtrinsicFormat::kOpenCv;
-    cv::Mat R, T;
-    try {
-      cv::FileStorage fs(text, cv::FileStorage::READ | cv::FileStorage::MEMORY);
-      fs["R"] >> R;
-      fs["T"] >> T;
-    } catch (const cv::Exception& e) {
-      throw Error(name + ": opencv form: " + e.msg);
-    }
-    if (R.rows != 3 || R.cols != 3 || T.total() != 3) {
-      throw Error(name + ": opencv form: needs R (3x3) and T (3x1)");
-    }
-    R.convertTo(R, CV_64F);
-    T.convertTo(T, CV_64F);
-    Eigen::Matrix3d Re;
-    Eigen::Vector3d te;
-    for (int i = 0; i < 3; ++i) {
-      te(i) = T.at<double>(i);
-      for (int j = 0; j < 3; ++j) Re(i, j) = R.at<double>(i, j);
-    }
-    if (!Re.allFinite() || !te.allFinite())
-      throw Error(name + ": opencv form: R or T is not finite");
-    return Rigid(Re, te, name + ": opencv form: R, T");
+    return FromOpenCv(text, name);
   }
   YAML::Node root;
   try {

@@ -103,5 +103,46 @@ GTEST_TEST(ExtrinsicFile, RadcamFormReadsBackAndItsErrorsAreNamed) {
   EXPECT_NE(error("other: 1\n").find("T_camera_radar"), std::string::npos) << error("other: 1\n");
 }
 
+// An outside calibrator's answer (radcam score) in every form reads back to the transform
+// written; a hostile OpenCV header (the fuzzer's finding F4: "cols: s", which cv::FileStorage
+// turned into a 48 GiB allocation) and a wrong shape are errors naming the form and the field.
+GTEST_TEST(ExtrinsicFile, AnswersInAnyFormReadBackAndBadOnesAreNamed) {
+  const Eigen::Isometry3d T = SomeExtrinsic();
+  const CameraModel camera = CameraModel::FromFocalLength(25, 5.86, 1920, 1200);
+  for (const ExtrinsicFormat f : {ExtrinsicFormat::kRadcam, ExtrinsicFormat::kOpenCv,
+                                  ExtrinsicFormat::kKitti, ExtrinsicFormat::kRos}) {
+    ExtrinsicFormat seen = ExtrinsicFormat::kRadcam;
+    const Eigen::Isometry3d back =
+        ParseExtrinsicAnyForm(FormatExtrinsic(T, f, &camera), "answer", &seen);
+    EXPECT_EQ(seen, f);
+    EXPECT_TRUE(back.matrix().isApprox(T.matrix(), 1e-12)) << static_cast<int>(f);
+  }
+  auto error = [](const std::string& text) {
+    try {
+      ParseExtrinsicAnyForm(text, "answer.yaml");
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const std::string hostile =
+      "%YAML:1.0\n---\nR: !!opencv-matrix\n   rows: 3\n   cols: s\n   dt: d\n"
+      "   data: [ 1, 0, 0 ]\n";
+  EXPECT_NE(error(hostile).find("answer.yaml: opencv form: R.cols must be 3, got 's'"),
+            std::string::npos)
+      << error(hostile);
+  std::string short_t = FormatExtrinsic(T, ExtrinsicFormat::kOpenCv);
+  short_t.replace(short_t.rfind("rows: 3"), 7, "rows: 2");
+  EXPECT_NE(error(short_t).find("opencv form: T.rows must be 3"), std::string::npos)
+      << error(short_t);
+  EXPECT_NE(error("Tr_velo_to_cam: 1 2 3\n").find("kitti form: Tr_velo_to_cam has 3 numbers"),
+            std::string::npos);
+  EXPECT_NE(error("transform: {translation: {x: 0, y: 0, z: 0}, rotation: {x: 0, y: 0, z: 0, "
+                  "w: 2}}\n")
+                .find("not a unit quaternion"),
+            std::string::npos);
+  EXPECT_NE(error("hello\n").find("not an extrinsic in any form"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace radcam
