@@ -10,9 +10,9 @@
 #           (from RT_body_from_sensor); field_of_view_deg 120; it reports elevation, so the
 #           radar model measures it (a 4D radar, output_3d with 1 deg of elevation noise).
 # The camera-to-radar time offset is not given (frames are synchronised keyframes at 15 Hz): 0.
-# Night as recorded: the sun well below the horizon, the ego's low beams lighting the road ahead
-# (render ego_headlights), the other cars' head and rear lights, and the recording's strong
-# sensor noise.
+# Dusk stands for the recording's night: ego-aimotive-night renders the night itself (the ego's
+# low beams, strong sensor noise), and a model trained on it did no better on the real night
+# recording (docs/results.md); the shipped ego-aimotive model is trained on this one.
 name: ego-aimotive
 description: aiMotive's front camera and Smartmicro front radar on a car in motorway traffic.
 
@@ -74,9 +74,8 @@ ego:
   camera_delay_s: 0
 
 environment:
-  time_of_day_h: {uniform: [21.5, 23.5]}
+  time_of_day_h: {uniform: [18.5, 19.5]}
   weather: clear
-  noise_sigma: {uniform: [3, 6]}
 
 sampling:
   seed: 71

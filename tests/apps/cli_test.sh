@@ -30,7 +30,7 @@ check "scenario --format kitti prints the true extrinsic as a KITTI calib" 0 "^T
 check "scenario --format must be a known form" 2 "--format: nope not in" -- scenario a9-gantry --format nope
 check "scenario --set reaches the file" 0 "lanes_per_direction: 3" -- scenario a9-gantry --set road.lanes_per_direction=3
 check "scenario --set error names the override" 1 "^radcam: error: --set road.lanes_per_direction=0: road.lanes_per_direction must be in \\[1, 8\\], got 0$" -- scenario a9-gantry --set road.lanes_per_direction=0
-check "unknown scenario lists the built-in ones" 1 "built-in: a9-gantry, a9-gantry-b, ego-aimotive, ego-nuscenes, ego-perspectives, perspectives" -- scenario nope
+check "unknown scenario lists the built-in ones" 1 "built-in: a9-gantry, a9-gantry-b, ego-aimotive, ego-aimotive-night, ego-nuscenes, ego-perspectives, perspectives" -- scenario nope
 check "scenario without a name is a usage error" 2 "scenario is required" -- scenario
 check "train on CUDA says it is unavailable" 1 "CUDA is not available to this build" -- train --data /nonexistent --val /nonexistent --out /tmp/radcam-cli-test-model --device cuda
 check "train without data is a usage error" 2 "--data is required" -- train --val x --out y

@@ -184,7 +184,7 @@ TEST_F(ScenarioFileTest, UnknownKeyNamesFileLineAndKey) {
       ErrorOf(
           "name: x\nroad:\n  lanes_per_direction: 3\n  lane_widht_m: 3.5\nsampling: {seed: 1}\n"),
       "FILE:4: road.lane_widht_m: unknown key 'lane_widht_m' in road (known keys: alignment, "
-      "curve_direction, curve_radius_m, hard_shoulder_width_m, inner_edge_strip_m, "
+      "curve_direction, curve_radius_m, drive_left, hard_shoulder_width_m, inner_edge_strip_m, "
       "lane_width_m, lanes_per_direction, length_m, median_barrier, median_width_m, "
       "outer_barriers, polyline_m, verge_width_m)");
 }
