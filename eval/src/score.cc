@@ -327,9 +327,13 @@ void RunCase(const Calibrator& calibrator, const ScoreOptions& o, double limit_s
         CalibrateOptions co;
         co.threads = o.threads;
         co.refine = calibrator.refine;
-        const Calibration c = Calibrate({(folder / "data").string()}, calibrator.model, co,
-                                        [](const std::string&) {});
-        WriteCalibration(c, answer, /*force=*/true);
+        try {
+          const Calibration c = Calibrate({(folder / "data").string()}, calibrator.model, co,
+                                          [](const std::string&) {});
+          WriteCalibration(c, answer, /*force=*/true);
+        } catch (const Error& e) {  // the cascade declines the case: no answer, not a bad one
+          failure = std::string("refused: ") + e.what();
+        }
         break;
       }
       case Calibrator::kCommand: {
