@@ -80,12 +80,6 @@ std::string AssociationPath(const std::string& truth_path) {
   return stem + ".detections.csv";
 }
 
-std::string Fixed(double v, int decimals) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof(buffer), "%.*f", decimals, v);
-  return buffer;
-}
-
 // An int column; Integer() alone would let static_cast<int> wrap 4294967299 to 3.
 int IntColumn(const CsvTable& t, std::size_t row, int column) {
   const long long v = t.Integer(row, column);
@@ -394,15 +388,15 @@ std::string RadarCsv(const std::vector<RadarRecord>& radar) {
   }
   out += "\n";
   for (const RadarRecord& r : radar) {
-    out += Fixed(r.position_m.x(), 4) + "," + Fixed(r.position_m.y(), 4) + "," +
-           Fixed(r.position_m.z(), 4);
+    out += FormatFixed(r.position_m.x(), 4) + "," + FormatFixed(r.position_m.y(), 4) + "," +
+           FormatFixed(r.position_m.z(), 4);
     for (int i : present) {
       const double v = r.*(optional[i].field);
       if (!std::isfinite(v)) {
         throw Error("radar detection with " + std::string(optional[i].name) +
                     " missing while other detections of the scan have it");
       }
-      out += "," + Fixed(v, optional[i].decimals);
+      out += "," + FormatFixed(v, optional[i].decimals);
     }
     out += "\n";
   }
@@ -415,12 +409,13 @@ std::string TruthCsv(const FrameTruth& truth) {
   out += "\n";
   for (const TruthVehicle& v : truth.vehicles) {
     out += std::to_string(v.id) + "," + std::string(ToString(v.vehicle_class)) + "," +
-           Fixed(v.centre_m.x(), 4) + "," + Fixed(v.centre_m.y(), 4) + "," +
-           Fixed(v.centre_m.z(), 4) + "," + Fixed(v.heading_deg, 4) + "," + Fixed(v.length_m, 3) +
-           "," + Fixed(v.width_m, 3) + "," + Fixed(v.height_m, 3) + "," + Fixed(v.speed_mps, 3) +
-           "," + std::to_string(v.box_u0) + "," + std::to_string(v.box_v0) + "," +
+           FormatFixed(v.centre_m.x(), 4) + "," + FormatFixed(v.centre_m.y(), 4) + "," +
+           FormatFixed(v.centre_m.z(), 4) + "," + FormatFixed(v.heading_deg, 4) + "," +
+           FormatFixed(v.length_m, 3) + "," + FormatFixed(v.width_m, 3) + "," +
+           FormatFixed(v.height_m, 3) + "," + FormatFixed(v.speed_mps, 3) + "," +
+           std::to_string(v.box_u0) + "," + std::to_string(v.box_v0) + "," +
            std::to_string(v.box_u1) + "," + std::to_string(v.box_v1) + "," +
-           Fixed(v.visible_fraction, 4) + "\n";
+           FormatFixed(v.visible_fraction, 4) + "\n";
   }
   return out;
 }
@@ -530,8 +525,9 @@ void DatasetWriter::WriteFrame(const FrameEntry& frame, const cv::Mat& image,
     WriteFileAtomically((base / truth_rel).string(), TruthCsv(*truth));
   }
   // One write() of one line: the manifest grows by whole frames.
-  std::string line = frame.id + "," + Fixed(frame.time_s, 3) + "," + std::to_string(frame.rig_id) +
-                     "," + image_rel + "," + radar_rel + "," + truth_rel;
+  std::string line = frame.id + "," + FormatFixed(frame.time_s, 3) + "," +
+                     std::to_string(frame.rig_id) + "," + image_rel + "," + radar_rel + "," +
+                     truth_rel;
   if (info_.moving_rig) {
     line += "," + MatrixText(*frame.T_camera_radar) + "," + MatrixText(*frame.T_world_camera);
   }

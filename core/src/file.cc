@@ -6,6 +6,7 @@
 #include <cerrno>
 #include <cstring>
 #include <fstream>
+#include <iterator>
 
 #include "radcam/core/error.h"
 
@@ -20,6 +21,14 @@ std::string ReadWholeFile(const std::string& path) {
   // A failed read (EIO, a folder) sets badbit; the end of the file only eofbit and failbit.
   if (in.bad()) throw Error(path + ": cannot read: " + std::strerror(errno));
   return bytes;
+}
+
+std::string ReadFileTail(const std::string& path, std::size_t max_chars) {
+  std::ifstream in(path, std::ios::binary);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (text.size() > max_chars) text = "..." + text.substr(text.size() - max_chars);
+  while (!text.empty() && (text.back() == '\n' || text.back() == ' ')) text.pop_back();
+  return text;
 }
 
 void WriteFileAtomically(const std::string& path, const std::string& bytes) {

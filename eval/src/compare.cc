@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "radcam/core/error.h"
+#include "radcam/core/format.h"
 
 namespace radcam::eval {
 namespace {
@@ -77,13 +78,7 @@ Digest Read(const fs::path& folder) {
   return d;
 }
 
-std::string Fixed(double v, int digits) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof(buffer), "%.*f", digits, v);
-  return buffer;
-}
-
-std::string F(double v) { return Fixed(v, 2); }
+std::string F(double v) { return FormatFixed(v, 2); }
 
 std::string Triple(const Axes& a) {
   return F(a.tilt) + " / " + F(a.pan) + " / " + F(a.roll) + " / **" + F(a.total) + "**";
@@ -114,7 +109,8 @@ std::string CompareReports(const std::vector<ReportRow>& rows, const CompareOpti
     const double share = d.initial.total > 0 ? d.fine.total / d.initial.total : 0;
     md << "| [" << rows[i].label << "](" << link(rows[i].folder, "report.md") << ") | "
        << d.protocol << " | " << d.samples << " | " << Triple(d.initial) << " | "
-       << Triple(d.coarse) << " | " << Triple(d.fine) << " | " << Fixed(100 * share, 0) << " % |";
+       << Triple(d.coarse) << " | " << Triple(d.fine) << " | " << FormatFixed(100 * share, 0)
+       << " % |";
     if (refined) md << " " << (d.refined ? Triple(*d.refined) : std::string("—")) << " |";
     md << "\n";
   }

@@ -14,6 +14,7 @@
 #include <fstream>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <thread>
@@ -77,31 +78,11 @@ Calibrator ParseCalibrator(const std::string& spec) {
               "builtin:radcam-refine:MODEL (MODEL: a shipped model's name or a model folder)");
 }
 
-std::string Quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
 std::string Replace(std::string s, const std::string& from, const std::string& to) {
   for (std::size_t at = s.find(from); at != std::string::npos; at = s.find(from, at + to.size())) {
     s.replace(at, from.size(), to);
   }
   return s;
-}
-
-std::string Fixed(double v, int digits = 2) {
-  char b[32];
-  std::snprintf(b, sizeof(b), "%.*f", digits, v);
-  return b;
-}
-
-// The last few lines of a file, for a failure's report.
-std::string Tail(const std::string& path, std::size_t max_chars = 1500) {
-  std::ifstream in(path, std::ios::binary);
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (text.size() > max_chars) text = "..." + text.substr(text.size() - max_chars);
-  return text;
 }
 
 // Runs `command` through /bin/sh in its own process group, stdout and stderr into files; kills
@@ -273,9 +254,13 @@ void WriteCase(const CasePlan& p, const Dataset& d, const std::vector<std::strin
     const std::string ext = fs::path(e->image).extension() == ".jpg" ? "jpg" : "png";
     writer.WriteFrame(entry, d.ReadImage(*e), d.ReadRadar(*e), nullptr, ext);
   }
-  const Dataset data = Dataset::Open((folder / "data").string());
+  std::string layouts = "data";
+  std::optional<Dataset> data;  // read back once, only when a layout is still to be written
   for (const std::string& format : exports) {
-    if (!fs::exists(folder / format)) Export(format, data, (folder / format).string());
+    layouts += ", " + format;
+    if (fs::exists(folder / format)) continue;
+    if (!data) data = Dataset::Open((folder / "data").string());
+    Export(format, *data, (folder / format).string());
   }
   const CameraModel camera = source.camera.Model();
   WriteFileAtomically((folder / "initial.yaml").string(),
@@ -293,12 +278,7 @@ void WriteCase(const CasePlan& p, const Dataset& d, const std::vector<std::strin
     << "id: " << p.result.id << "\nframes: " << p.frames.size() << "\ndata: data\n"
     << "initial: {radcam: initial.yaml, opencv: initial.opencv.yaml, kitti: initial.kitti.txt, "
        "ros: initial.ros.yaml}\n"
-    << "layouts: [data" <<
-      [&] {
-        std::string l;
-        for (const std::string& e : exports) l += ", " + e;
-        return l;
-      }()
+    << "layouts: [" << layouts
     << "]  # the frames as radcam's dataset and in these tools' layouts\n"
     << "camera: {width_px: " << camera.width << ", height_px: " << camera.height
     << ", fx_px: " << FormatNumber(camera.K()(0, 0))
@@ -341,10 +321,10 @@ void RunCase(const Calibrator& calibrator, const ScoreOptions& o, double limit_s
         if (cmd.find("{case}") == std::string::npos && cmd.find("{out}") == std::string::npos) {
           cmd += " {case} {out}";
         }
-        cmd = Replace(Replace(cmd, "{case}", Quote(p->folder)), "{out}", Quote(answer));
+        cmd = Replace(Replace(cmd, "{case}", ShellQuote(p->folder)), "{out}", ShellQuote(answer));
         failure = RunCommand(cmd, (folder / "stdout.txt").string(),
                              (folder / "stderr.txt").string(), limit_s);
-        r.stderr_tail = Tail((folder / "stderr.txt").string());
+        r.stderr_tail = ReadFileTail((folder / "stderr.txt").string(), 1500);
         break;
       }
     }
@@ -390,7 +370,8 @@ SetScore ScoreSet(const Suite& suite, const std::string& name, const std::vector
   s.initial_median = Summarise(initial).median;
   const SuiteThresholds& t = suite.thresholds;
   auto fail = [&](const std::string& what, double value, double limit, const std::string& unit) {
-    s.threshold_failures.push_back(what + " " + Fixed(value) + " > " + Fixed(limit) + unit);
+    s.threshold_failures.push_back(what + " " + FormatFixed(value, 2) + " > " +
+                                   FormatFixed(limit, 2) + unit);
   };
   const double share = s.cases ? static_cast<double>(s.failures) / s.cases : 0;
   if (share > t.max_failure_share) fail("failure share", share, t.max_failure_share, "");
@@ -447,13 +428,13 @@ std::string Junit(const ScoreReport& r) {
     x << "  <testsuite package=\"radcam.score." << Xml(r.suite) << "\" id=\"" << id++
       << "\" name=\"" << Xml(s.name) << "\" timestamp=\"" << stamp << "\" hostname=\"" << Xml(host)
       << "\" tests=\"" << s.cases + 1 << "\" failures=\"" << failures << "\" errors=\"0\" time=\""
-      << Fixed(time, 3) << "\">\n"
+      << FormatFixed(time, 3) << "\">\n"
       << "    <properties>\n      <property name=\"calibrator\" value=\"" << Xml(r.calibrator)
       << "\"/>\n    </properties>\n";
     for (const CaseResult& c : r.cases) {
       if (c.set != s.name) continue;
       x << "    <testcase name=\"" << Xml(c.id) << "\" classname=\"" << Xml(r.suite + "." + s.name)
-        << "\" time=\"" << Fixed(c.seconds, 3) << "\"";
+        << "\" time=\"" << FormatFixed(c.seconds, 3) << "\"";
       if (c.ok) {
         x << "/>\n";
       } else {
@@ -471,7 +452,7 @@ std::string Junit(const ScoreReport& r) {
       x << ">\n      <failure type=\"threshold\" message=\"" << Xml(all)
         << "\"/>\n    </testcase>\n";
     }
-    x << "    <system-out>median total " << Fixed(s.median.total_deg) << " deg over "
+    x << "    <system-out>median total " << FormatFixed(s.median.total_deg, 2) << " deg over "
       << s.cases - s.failures << " scored cases</system-out>\n    <system-err></system-err>\n"
       << "  </testsuite>\n";
   }
@@ -493,10 +474,11 @@ std::string Markdown(const ScoreReport& r) {
       t += "**";
     }
     m << "| " << s.name << " | " << s.cases << " | " << s.failures << " | "
-      << Fixed(s.initial_median.total_deg) << " | " << Fixed(s.median.tilt_deg) << " / "
-      << Fixed(s.median.pan_deg) << " / " << Fixed(s.median.roll_deg) << " | "
-      << Fixed(s.median.total_deg) << " | " << Fixed(s.mean.total_deg) << " | "
-      << Fixed(s.p95.total_deg) << " | " << Fixed(s.seconds_per_case, 1) << " | " << t << " |\n";
+      << FormatFixed(s.initial_median.total_deg, 2) << " | " << FormatFixed(s.median.tilt_deg, 2)
+      << " / " << FormatFixed(s.median.pan_deg, 2) << " / " << FormatFixed(s.median.roll_deg, 2)
+      << " | " << FormatFixed(s.median.total_deg, 2) << " | " << FormatFixed(s.mean.total_deg, 2)
+      << " | " << FormatFixed(s.p95.total_deg, 2) << " | " << FormatFixed(s.seconds_per_case, 1)
+      << " | " << t << " |\n";
   }
   m << "\nErrors in degrees against the truth radcam kept back (the rotation of the answer "
        "against the true extrinsic, split into tilt, pan and roll as docs/method.md does).\n";
@@ -619,10 +601,10 @@ ScoreReport Score(const Suite& suite, const ScoreOptions& o,
         std::lock_guard<std::mutex> lock(log_mutex);
         log("  " + r.id + " (" + std::to_string(++finished) + "/" + std::to_string(todo.size()) +
             "): " +
-            (r.ok ? "total " + Fixed(r.error.total_deg) + " deg (initial " +
-                        Fixed(r.initial.total_deg) + ")"
+            (r.ok ? "total " + FormatFixed(r.error.total_deg, 2) + " deg (initial " +
+                        FormatFixed(r.initial.total_deg, 2) + ")"
                   : r.failure) +
-            ", " + Fixed(r.seconds, 1) + " s");
+            ", " + FormatFixed(r.seconds, 1) + " s");
       }
     };
     std::vector<std::thread> threads;
@@ -712,7 +694,7 @@ void DrawLeaderboard(const std::vector<Run>& runs, const std::string& path) {
   cv::line(img, {left, top + height}, {left + sets * group, top + height}, cv::Scalar(0, 0, 0));
   for (int k = 0; k <= 4; ++k) {
     const double v = vmax * k / 4;
-    cv::putText(img, Fixed(v, 1), {5, y(v) + 4}, font, 0.4, cv::Scalar(0, 0, 0));
+    cv::putText(img, FormatFixed(v, 1), {5, y(v) + 4}, font, 0.4, cv::Scalar(0, 0, 0));
   }
   cv::putText(img, "median total error, deg (dashed: initial)", {left, 20}, font, 0.5,
               cv::Scalar(0, 0, 0));
@@ -765,17 +747,17 @@ std::string Leaderboard(const std::vector<std::pair<std::string, std::string>>& 
   for (std::size_t s = 0; s < runs[0].sets.size(); ++s) m << "---|";
   m << "---|\n| | *initial* |";
   for (std::size_t s = 0; s < runs[0].sets.size(); ++s)
-    m << " " << Fixed(runs[0].initial[s]) << " |";
+    m << " " << FormatFixed(runs[0].initial[s], 2) << " |";
   m << " |\n";
   for (std::size_t k = 0; k < order.size(); ++k) {
     const Run& r = runs[order[k]];
     m << "| " << k + 1 << " | " << r.label << " |";
     for (std::size_t s = 0; s < r.sets.size(); ++s) {
-      m << " " << Fixed(r.median[s]) << " / " << Fixed(r.p95[s]);
+      m << " " << FormatFixed(r.median[s], 2) << " / " << FormatFixed(r.p95[s], 2);
       if (r.failures[s] > 0) m << " (" << r.failures[s] << " of " << r.cases[s] << ")";
       m << " |";
     }
-    m << " **" << Fixed(r.mean_median) << "** |\n";
+    m << " **" << FormatFixed(r.mean_median, 2) << "** |\n";
   }
   if (!picture_path.empty()) {
     DrawLeaderboard(runs, picture_path);

@@ -213,8 +213,7 @@ Eigen::Isometry3d FromOpenCv(std::string text, const std::string& name) {
   }
 }
 
-Eigen::Isometry3d FromYaml(const YAML::Node& root, const std::string& text, const std::string& name,
-                           ExtrinsicFormat* form) {
+Eigen::Isometry3d FromYaml(const YAML::Node& root, const std::string& name, ExtrinsicFormat* form) {
   if (root["T_camera_radar"]) {
     *form = ExtrinsicFormat::kRadcam;
     const YAML::Node rows = root["T_camera_radar"];
@@ -250,7 +249,6 @@ Eigen::Isometry3d FromYaml(const YAML::Node& root, const std::string& text, cons
     rotation.normalize();
     return Rigid(rotation.toRotationMatrix(), translation, at + "rotation");
   }
-  (void)text;
   throw Error(name +
               ": neither T_camera_radar (radcam), R and T (opencv), transform (ros) nor "
               "Tr_velo_to_cam (kitti)");
@@ -280,7 +278,7 @@ Eigen::Isometry3d ParseExtrinsicAnyForm(const std::string& text, const std::stri
     throw Error(name + ": not an extrinsic in any form radcam reads (radcam, opencv, kitti, ros)");
   }
   try {
-    return FromYaml(root, text, name, form);
+    return FromYaml(root, name, form);
   } catch (const YAML::Exception& e) {
     throw Error(name + ": " + e.msg);
   }

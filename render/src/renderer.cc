@@ -101,7 +101,6 @@ Lighting ComputeLighting(const RenderOptions& o) {
   }
   l.headlights =
       static_cast<float>(o.ego_headlights >= 0 ? o.ego_headlights : 1.0 - SmoothStep(-6.0, 6.0, e));
-  if (!(e < 6.0) && o.ego_headlights < 0) l.headlights = 0;
   return l;
 }
 
@@ -205,7 +204,6 @@ void PinLlvmpipeThreads() {
 struct Renderer::Impl {
   RenderOptions options;
   RoadGeometry road;
-  std::vector<RoadsideObject> roadside;
   CrossSection cross_section;
   std::optional<GlContext> context;
   GLuint object_program = 0, road_program = 0, terrain_program = 0, shadow_program = 0;
@@ -228,8 +226,7 @@ struct Renderer::Impl {
   std::optional<CameraModel> map_camera;
   DistortionMap distortion_map;
 
-  Impl(const RoadGeometry& r, const RenderOptions& o, std::vector<RoadsideObject> side)
-      : options(o), road(r), roadside(std::move(side)) {}
+  Impl(const RoadGeometry& r, const RenderOptions& o) : options(o), road(r) {}
 
   ~Impl() {
     if (!context) return;
@@ -312,7 +309,7 @@ struct Renderer::Impl {
     fb_samples = samples;
   }
 
-  void Init() {
+  void Init(const std::vector<RoadsideObject>& roadside) {
     options.Validate();
     PinLlvmpipeThreads();
     context.emplace(options.gl_major_version, options.gl_minor_version);
@@ -429,9 +426,9 @@ struct Renderer::Impl {
 };
 
 Renderer::Renderer(const RoadGeometry& road, const RenderOptions& options,
-                   std::vector<RoadsideObject> roadside)
-    : impl_(std::make_unique<Impl>(road, options, std::move(roadside))) {
-  impl_->Init();
+                   const std::vector<RoadsideObject>& roadside)
+    : impl_(std::make_unique<Impl>(road, options)) {
+  impl_->Init(roadside);
 }
 
 Renderer::~Renderer() = default;

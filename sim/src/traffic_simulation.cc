@@ -15,6 +15,7 @@
 #include <libsumo/Vehicle.h>
 
 #include "radcam/core/error.h"
+#include "radcam/core/file.h"
 #include "radcam/core/format.h"
 #include "radcam/core/random.h"
 
@@ -43,22 +44,6 @@ const char* SumoVehicleClass(VehicleClass c) {
       return "coach";
   }
   return "passenger";
-}
-
-std::string Quote(const std::string& s) {
-  std::string out = "'";
-  for (char ch : s) out += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
-  return out + "'";
-}
-
-std::string Tail(const std::string& path, std::size_t max_chars) {
-  std::ifstream in(path);
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  std::string text = buffer.str();
-  if (text.size() > max_chars) text = "..." + text.substr(text.size() - max_chars);
-  while (!text.empty() && (text.back() == '\n' || text.back() == ' ')) text.pop_back();
-  return text;
 }
 
 void WriteFile(const fs::path& path, const std::string& text) {
@@ -170,16 +155,17 @@ SumoInputs WriteSumoInputs(const Scenario& scenario, const std::string& dir, std
     net = (folder / "road.net.xml").string();
     const std::string log = (folder / "netconvert.log").string();
     const std::string command =
-        "netconvert --node-files " + Quote((folder / "road.nod.xml").string()) + " --edge-files " +
-        Quote((folder / "road.edg.xml").string()) + " --output-file " + Quote(net) +
+        "netconvert --node-files " + ShellQuote((folder / "road.nod.xml").string()) +
+        " --edge-files " + ShellQuote((folder / "road.edg.xml").string()) + " --output-file " +
+        ShellQuote(net) +
         " --offset.disable-normalization true --no-turnarounds true --xml-validation never" +
         " --no-internal-links true --geometry.remove false" +
         (scenario.road.drive_left ? " --lefthand true" : "") + " --seed " +
-        std::to_string(seed % 2147483647) + " > " + Quote(log) + " 2>&1";
+        std::to_string(seed % 2147483647) + " > " + ShellQuote(log) + " 2>&1";
     const int rc = std::system(command.c_str());
     if (rc != 0 || !fs::exists(net)) {
       throw Error("netconvert failed (exit status " + std::to_string(rc) +
-                  ") building the road of " + scenario.name + ": " + Tail(log, 600));
+                  ") building the road of " + scenario.name + ": " + ReadFileTail(log, 600));
     }
   }
 

@@ -54,7 +54,7 @@ class Renderer {
   // trees, and the roadside objects the radar model also reflects). Throws radcam::Error when the
   // options are invalid or no context can be created.
   Renderer(const RoadGeometry& road, const RenderOptions& options,
-           std::vector<RoadsideObject> roadside = {});
+           const std::vector<RoadsideObject>& roadside = {});
   ~Renderer();
   Renderer(const Renderer&) = delete;
   Renderer& operator=(const Renderer&) = delete;
