@@ -6,7 +6,7 @@ find_package(OpenCV REQUIRED COMPONENTS core imgcodecs)
 
 set(RADCAM_FUZZERS dataset_yaml frames_csv radar_csv truth_csv import_pjlab import_kitti
   nuscenes_pcd aimotive_radar extrinsic_yaml extrinsic_any model_card
-  train_config)
+  train_config suite)
 if(TARGET radcam_scenarios)
   list(APPEND RADCAM_FUZZERS scenario)
 endif()
@@ -45,6 +45,11 @@ foreach(name ${RADCAM_FUZZERS})
     target_include_directories(${exe} PRIVATE ${PROJECT_SOURCE_DIR}/train/include)
     target_sources(${exe} PRIVATE ${PROJECT_SOURCE_DIR}/train/src/compute.cc
       ${PROJECT_SOURCE_DIR}/train/src/options.cc)
+  elseif(name STREQUAL "suite")
+    # The torch-free suite reader only (eval/src/suite.cc; score.cc needs torch).
+    target_include_directories(${exe} PRIVATE ${PROJECT_SOURCE_DIR}/eval/include)
+    target_sources(${exe} PRIVATE ${PROJECT_SOURCE_DIR}/eval/src/suite.cc)
+    target_compile_definitions(${exe} PRIVATE RADCAM_SUITE_DIR="${PROJECT_SOURCE_DIR}/suites")
   endif()
 endforeach()
 
