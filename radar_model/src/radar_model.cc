@@ -160,8 +160,18 @@ void RadarModel::SetPose(const Eigen::Isometry3d& T_world_radar,
 
 bool RadarModel::InFieldOfView(const Eigen::Vector3d& p) const {
   const double range = p.norm();
-  if (range < options_.min_range_m || range > options_.max_range_m) return false;
-  return std::abs(std::atan2(p.y(), p.x())) <= 0.5 * options_.azimuth_fov_deg * kDegToRad;
+  return range >= options_.min_range_m && range <= ReachM(std::atan2(p.y(), p.x()));
+}
+
+double RadarModel::ReachM(double azimuth_rad) const {
+  const double az = std::abs(azimuth_rad);
+  if (!(az <= 0.5 * options_.azimuth_fov_deg * kDegToRad)) return 0.0;
+  if (options_.scans.empty()) return options_.max_range_m;
+  double reach = 0.0;
+  for (const ScanSector& s : options_.scans) {
+    if (az <= 0.5 * s.azimuth_fov_deg * kDegToRad) reach = std::max(reach, s.max_range_m);
+  }
+  return reach;
 }
 
 double RadarModel::PlaneElevation(double range_m, double azimuth_rad, bool* reachable) const {
@@ -200,12 +210,11 @@ Eigen::Vector3d RadarModel::PointFromPolar(double range_m, double azimuth_rad,
                                    std::cos(el) * std::sin(azimuth_rad), std::sin(el));
 }
 
-double RadarModel::DetectionProbability(double range_m, double rcs_m2) const {
-  if (!(range_m >= options_.min_range_m && range_m <= options_.max_range_m) || !(rcs_m2 > 0)) {
-    return 0.0;
-  }
+double RadarModel::DetectionProbability(double range_m, double rcs_m2, double azimuth_rad) const {
+  const double reach = ReachM(azimuth_rad);
+  if (!(range_m >= options_.min_range_m && range_m <= reach) || !(rcs_m2 > 0)) return 0.0;
   const double margin_db = 10.0 * std::log10(rcs_m2 / options_.reference_rcs_m2) -
-                           40.0 * std::log10(range_m / options_.max_range_m) + snr_offset_db_;
+                           40.0 * std::log10(range_m / reach) + snr_offset_db_;
   return NormalCdf(margin_db / options_.detection_noise_sigma_db);
 }
 
@@ -252,7 +261,7 @@ Detection RadarModel::MakeClutter(Rng& rng) const {
       const double el =
           std::asin(std::clamp(p.z() / p.norm(), -1.0, 1.0)) +
           (options_.output_3d ? rng.Normal(0.0, options_.elevation_sigma_deg * kDegToRad) : 0.0);
-      if (r < rmin || r > rmax || std::abs(az) > half_fov) continue;
+      if (r < rmin || r > ReachM(az)) continue;
       d.position_m = PointFromPolar(r, az, el);
       placed = true;
     }
@@ -262,12 +271,14 @@ Detection RadarModel::MakeClutter(Rng& rng) const {
     // reflection plane in both outputs (clutter has no true elevation to measure); ranges too
     // short to reach the plane (under the radar's height) are drawn again.
     double az = 0, r = rmax, el = 0;
+    // With scan sectors, over their union: points beyond the sector at their azimuth are drawn
+    // again too.
     for (int attempt = 0; attempt < 64; ++attempt) {
       az = rng.Uniform(-half_fov, half_fov);
       r = std::sqrt(rng.Uniform01() * (rmax * rmax - rmin * rmin) + rmin * rmin);
       bool reachable = false;
       el = PlaneElevation(r, az, &reachable);
-      if (reachable) break;
+      if (reachable && r <= ReachM(az)) break;
     }
     d.position_m =
         r * Eigen::Vector3d(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
@@ -292,7 +303,6 @@ struct ScanGeometry {
   Eigen::Vector3d radar_velocity = Eigen::Vector3d::Zero();  // world frame, m/s
   Eigen::Vector2d radar_ground;                              // its foot on the road plane
   double radar_height = 0;                                   // metres above the road plane
-  double half_fov = 0;                                       // radians
   double max_ground = 0;  // ground distance of the maximum range at reflection height
 };
 
@@ -475,16 +485,16 @@ std::vector<Return> DrawReturns(const RadarModel& model, const ScanGeometry& g,
       const Eigen::Vector3d p_world(point.x(), point.y(), v.centre_m.z() + o.reflection_height_m);
       const Eigen::Vector3d p = g.T_radar_world * p_world;
       const double range = p.norm();
-      if (range < o.min_range_m || range > o.max_range_m) continue;
       const double azimuth = std::atan2(p.y(), p.x());
-      if (std::abs(azimuth) > g.half_fov) continue;
+      if (range < o.min_range_m || range > model.ReachM(azimuth)) continue;
       // The range rate a moving radar measures: the target's velocity relative to its own.
       const double radial =
           (velocity_world - g.radar_velocity).dot((p_world - g.radar_world) / range);
       if (std::abs(radial) < o.min_radial_speed_mps) continue;
       const double rcs_dbsm = vehicle_rcs_dbsm + rng.Normal(0.0, o.rcs_fluctuation_sigma_db);
       const double rcs_m2 = std::pow(10.0, rcs_dbsm / 10.0);
-      const double pd = model.DetectionProbability(range, rcs_m2) * (1.0 - t.occluded_fraction);
+      const double pd =
+          model.DetectionProbability(range, rcs_m2, azimuth) * (1.0 - t.occluded_fraction);
       if (!(rng.Uniform01() < pd)) continue;
       returns.push_back({range, azimuth, std::asin(std::clamp(p.z() / range, -1.0, 1.0)), rcs_m2,
                          R_radar_world * velocity_world, radial, t.reported_id});
@@ -550,14 +560,12 @@ std::vector<Detection> RadarModel::Scan(const WorldState& world, Rng& rng) const
   g.radar_velocity = velocity_world_mps_;
   g.radar_ground = g.radar_world.head<2>();
   g.radar_height = g.radar_world.z();
-  g.half_fov = 0.5 * o.azimuth_fov_deg * kDegToRad;
   const double height_drop = std::abs(o.reflection_height_m - g.radar_height);
   g.max_ground =
       std::sqrt(std::max(0.0, o.max_range_m * o.max_range_m - height_drop * height_drop));
   std::vector<Target> targets = FindTargets(o, world, roadside_, g);
   Occlude(o, g.radar_height, &targets);
   const std::vector<Return> merged = MergeReturns(o, DrawReturns(*this, g, targets, rng));
-  const double half_fov = g.half_fov;
 
   // 5. Measurement noise in polar coordinates; what the noise pushes out of view is not reported.
   std::vector<Detection> detections;
@@ -572,7 +580,7 @@ std::vector<Detection> RadarModel::Scan(const WorldState& world, Rng& rng) const
         r.velocity_radar.head<2>() + Eigen::Vector2d(rng.Normal(0.0, o.velocity_sigma_mps),
                                                      rng.Normal(0.0, o.velocity_sigma_mps));
     d.radial_velocity_mps = r.radial_mps + rng.Normal(0.0, o.radial_velocity_sigma_mps);
-    if (range < o.min_range_m || range > o.max_range_m || std::abs(azimuth) > half_fov) continue;
+    if (range < o.min_range_m || range > ReachM(azimuth)) continue;
     d.position_m = PointFromPolar(range, azimuth, elevation);
     d.rcs_dbsm = 10.0 * std::log10(r.rcs_m2);
     d.vehicle_id = r.vehicle_id;

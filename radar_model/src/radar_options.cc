@@ -52,6 +52,17 @@ void RadarOptions::Validate(const Validator& v) const {
              azimuth_fov_deg, "degrees")) {
     return;
   }
+  for (std::size_t i = 0; i < scans.size(); ++i) {
+    const std::string key = "scans[" + std::to_string(i) + "].";
+    if (!check(scans[i].max_range_m > min_range_m && scans[i].max_range_m <= max_range_m,
+               key + "max_range_m", "in (min_range_m, max_range_m]", scans[i].max_range_m,
+               "metres") ||
+        !check(scans[i].azimuth_fov_deg > 0 && scans[i].azimuth_fov_deg <= azimuth_fov_deg,
+               key + "azimuth_fov_deg", "in (0, azimuth_fov_deg]", scans[i].azimuth_fov_deg,
+               "degrees")) {
+      return;
+    }
+  }
   if (!non_negative("reflection_height_m", reflection_height_m, "metres") ||
       !non_negative("range_sigma_m", range_sigma_m, "metres") ||
       !non_negative("azimuth_sigma_deg", azimuth_sigma_deg, "degrees") ||

@@ -320,8 +320,9 @@ TEST_F(GenerateTest, GoldenDatasetOfTheDefaultScenario) {
   }
   // dataset.yaml changed on 2026-12-21 with the scenario's new keys (ego, radar zero_z,
   // parked_per_km) in the rig's resolved scenario, and on 2026-12-22 with roadside: (none by
-  // default) and road.drive_left; frames, radar and truth did not, so the generator version stayed.
-  EXPECT_EQ(HashText(Bytes(out / "dataset.yaml")), 6853461525015530932ull);
+  // default) and road.drive_left, and again with the radar's scans: (none by default); frames,
+  // radar and truth did not, so the generator version stayed.
+  EXPECT_EQ(HashText(Bytes(out / "dataset.yaml")), 14114861232409571497ull);
   EXPECT_EQ(HashText(Bytes(out / "frames.csv")), 4519735099981045474ull);
   EXPECT_EQ(HashText(radar), 6694510004963181419ull) << radar.substr(0, 300);
   EXPECT_EQ(HashText(truth), 8405288308927951158ull) << truth.substr(0, 300);

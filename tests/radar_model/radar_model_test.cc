@@ -234,6 +234,79 @@ GTEST_TEST(RadarModel, NothingIsReportedOutsideRangeAndFieldOfView) {
   EXPECT_GT(clutter, 400 * 4);
 }
 
+// An ARS408's scans (a far one to 250 m within +-9 deg, a near one to 70 m within +-45 deg and
+// to 20 m within +-60 deg): a reflector is seen by the sector of longest reach that holds its
+// azimuth, with that sector's reach in the detection law, and nothing (clutter neither) lies
+// beyond the sector at its azimuth. The reference Pd is that of a one-scan radar of the sector's
+// reach and width.
+GTEST_TEST(RadarModel, ScanSectorsSeeFarOnTheBoresightAndWideOnlyNear) {
+  RadarOptions o = FixedRcsOptions();
+  o.max_range_m = 250;
+  o.azimuth_fov_deg = 120;
+  o.scans = {{250, 18}, {70, 90}, {20, 120}};
+  o.min_radial_speed_mps = 0;
+  ASSERT_TRUE(o.IsValid(nullptr));
+  const Eigen::Isometry3d T = LevelRadar(o.reflection_height_m);  // slant range = ground distance
+  const RadarModel model(o, T, {});
+  EXPECT_EQ(model.ReachM(0), 250);
+  EXPECT_EQ(model.ReachM(-8.9 * kDeg), 250);
+  EXPECT_EQ(model.ReachM(9.1 * kDeg), 70);
+  EXPECT_EQ(model.ReachM(-44.9 * kDeg), 70);
+  EXPECT_EQ(model.ReachM(45.1 * kDeg), 20);
+  EXPECT_EQ(model.ReachM(59.9 * kDeg), 20);
+  EXPECT_EQ(model.ReachM(-60.1 * kDeg), 0);
+
+  RadarOptions near = FixedRcsOptions(), far = FixedRcsOptions();
+  near.max_range_m = 70, near.azimuth_fov_deg = 90;
+  far.max_range_m = 250, far.azimuth_fov_deg = 18;
+  const RadarModel near_model(near, T, {}), far_model(far, T, {});
+  for (double r : {5.0, 40.0, 69.0}) {
+    EXPECT_DOUBLE_EQ(model.DetectionProbability(r, 10, 30 * kDeg),
+                     near_model.DetectionProbability(r, 10));
+    EXPECT_DOUBLE_EQ(model.DetectionProbability(r, 10, 0), far_model.DetectionProbability(r, 10));
+  }
+  EXPECT_EQ(model.DetectionProbability(100, 1e4, 30 * kDeg), 0);
+
+  // Detection rates of a 10 m^2 point target over 400 scans at (range, azimuth).
+  auto rate = [&](double range_m, double azimuth_deg) {
+    WorldState world;
+    world.vehicles.push_back(PointTarget(1, range_m * std::cos(azimuth_deg * kDeg),
+                                         range_m * std::sin(azimuth_deg * kDeg)));
+    Rng rng(7);
+    int seen = 0;
+    for (int scan = 0; scan < 400; ++scan) seen += !model.Scan(world, rng).empty();
+    return seen / 400.0;
+  };
+  EXPECT_GT(rate(150, 0), 0.9);  // far scan: Pd(150 m) ~ 0.999 for 10 m^2 at a 250 m reach
+  EXPECT_EQ(rate(150, 30), 0);   // beyond the near scan's 70 m
+  EXPECT_GT(rate(60, 30), 0.6);  // Pd(60 of 70 m) = Phi(2.7 / 3) ~ 0.8
+  EXPECT_GT(rate(15, 55), 0.9);  // the near scan's widest part
+  EXPECT_EQ(rate(30, 55), 0);
+
+  o.clutter_mean_per_scan = 20;
+  const RadarModel cluttered(o, T, {});
+  Rng rng(9);
+  int beyond_near = 0, wide = 0, total = 0;
+  for (int scan = 0; scan < 500; ++scan) {
+    for (const Detection& d : cluttered.Scan(WorldState{}, rng)) {
+      ++total;
+      ASSERT_LE(d.RangeM(), cluttered.ReachM(d.AzimuthDeg() * kDeg) + 1e-6)
+          << d.RangeM() << " m at " << d.AzimuthDeg() << " deg";
+      beyond_near += d.RangeM() > 70;
+      wide += std::abs(d.AzimuthDeg()) > 45;
+    }
+  }
+  EXPECT_GT(total, 9000);
+  EXPECT_GT(beyond_near, 0.1 * total);  // the far sector's area: ~ 18/360 * 250^2 of the union
+  EXPECT_GT(wide, 0.002 * total);
+
+  o.scans[1].max_range_m = 300;
+  std::string why;
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_NE(why.find("radar.scans[1].max_range_m"), std::string::npos) << why;
+  EXPECT_NE(why.find("300"), std::string::npos) << why;
+}
+
 // --- Measurement noise ----------------------------------------------------------------------
 
 // Point targets, no scatter, all within range and well inside the field of view: the standard

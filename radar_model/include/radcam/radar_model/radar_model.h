@@ -57,8 +57,13 @@ class RadarModel {
   }
 
   // The configured curve: probability that a reflector whose RCS in this scan is rcs_m2 at slant
-  // range range_m is detected, without occlusion; 0 outside [min_range_m, max_range_m].
-  double DetectionProbability(double range_m, double rcs_m2) const;
+  // range range_m is detected, without occlusion; 0 outside [min_range_m, max_range_m]. With
+  // scan sectors (RadarOptions::scans) at that azimuth (radar frame, radians; 0: the boresight),
+  // the reach of the longest sector holding it in place of max_range_m, and 0 outside them all.
+  double DetectionProbability(double range_m, double rcs_m2, double azimuth_rad = 0) const;
+  // Slant range (metres) to which the radar sees at this azimuth (radians): max_range_m within
+  // the field of view, or the longest scan sector's holding it; 0 outside the field of view.
+  double ReachM(double azimuth_rad) const;
   // The same averaged over the class's RCS distribution and the scan-to-scan fluctuation (all
   // normal in dB, so the average is again a normal CDF), for one scattering centre.
   double MeanDetectionProbability(double range_m, VehicleClass vehicle_class) const;

@@ -8,6 +8,7 @@
 #include <array>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "radcam/core/validator.h"
 #include "radcam/core/world_state.h"
@@ -38,11 +39,30 @@ struct PerClass {
   }
 };
 
+// One scan of a radar that interleaves several (Continental's ARS408: a far scan to 250 m within
+// +-9 deg, a near scan to 70 m within +-45 deg and to 20 m within +-60 deg): a sector of the
+// field of view with its own reach. Its Pd follows the same law as the radar's, with this range
+// in place of max_range_m.
+struct ScanSector {
+  double max_range_m = 70.0;      // slant range, metres; <= the radar's max_range_m
+  double azimuth_fov_deg = 90.0;  // full width, degrees; <= the radar's azimuth_fov_deg
+
+  template <class A>
+  void Serialize(A* a) {
+    a->Visit("max_range_m", &max_range_m);
+    a->Visit("azimuth_fov_deg", &azimuth_fov_deg);
+  }
+};
+
 struct RadarOptions {
   // --- Field of view (radar frame: x along the boresight, y left, z up) ---
   double min_range_m = 0.5;       // slant range from the radar origin, metres
   double max_range_m = 200.0;     // slant range, metres; Pd drops to 0 beyond it
   double azimuth_fov_deg = 32.0;  // full width, degrees, symmetric about the boresight (+-16)
+  // Empty: one scan, max_range_m within azimuth_fov_deg. Otherwise the field of view is the
+  // union of these sectors (max_range_m and azimuth_fov_deg then bound them all), and a
+  // reflector is seen by the sector of longest reach that holds its azimuth.
+  std::vector<ScanSector> scans;
 
   // --- Output geometry ---
   // false: a 2D traffic radar (range and azimuth only); the reported z is that of the point at
@@ -124,6 +144,7 @@ struct RadarOptions {
     a->Visit("min_range_m", &min_range_m);
     a->Visit("max_range_m", &max_range_m);
     a->Visit("azimuth_fov_deg", &azimuth_fov_deg);
+    a->Visit("scans", &scans);
     a->Visit("output_3d", &output_3d);
     a->Visit("zero_z", &zero_z);
     a->Visit("reflection_height_m", &reflection_height_m);
