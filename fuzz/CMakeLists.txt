@@ -41,10 +41,12 @@ foreach(name ${RADCAM_FUZZERS})
     target_include_directories(${exe} PRIVATE ${PROJECT_SOURCE_DIR}/train/include)
     target_sources(${exe} PRIVATE ${PROJECT_SOURCE_DIR}/train/src/model_card.cc)
   elseif(name STREQUAL "train_config")
-    # The torch-free header only (trainer.cc needs torch; see train_config_fuzzer.cc).
+    # The torch-free options and their checks (see train_config_fuzzer.cc).
     target_include_directories(${exe} PRIVATE ${PROJECT_SOURCE_DIR}/train/include)
     target_sources(${exe} PRIVATE ${PROJECT_SOURCE_DIR}/train/src/compute.cc
-      ${PROJECT_SOURCE_DIR}/train/src/options.cc)
+      ${PROJECT_SOURCE_DIR}/train/src/options.cc ${PROJECT_SOURCE_DIR}/train/src/sample.cc)
+    find_package(OpenCV REQUIRED COMPONENTS imgproc)
+    target_link_libraries(${exe} PRIVATE opencv_imgproc)
   elseif(name STREQUAL "suite")
     # The torch-free suite reader only (eval/src/suite.cc; score.cc needs torch).
     target_include_directories(${exe} PRIVATE ${PROJECT_SOURCE_DIR}/eval/include)

@@ -1,8 +1,7 @@
-// Training config (radcam train --config): LoadTrainOptions (train/src/trainer.cc) is
-// ConfigDocument::FromFile + Read(&TrainOptions) + TrainOptions::IsValid. trainer.cc includes
-// torch and is not built here; the strict config layer is, reading the real TrainOptions struct
-// (train/include/radcam/train/trainer.h is torch-free). What it reads must write back (ToYaml)
-// and read again.
+// Training config (radcam train --config): LoadTrainOptions (train/src/options.cc) is
+// ConfigDocument::FromFile + Read(&TrainOptions) + TrainOptions::Validate, all torch-free, so
+// this target runs the same reader and checks as `radcam train`. What it reads must write back
+// (ToYaml) and read again; what the checks accept must be usable.
 
 #include "fuzz_util.h"
 #include "radcam/core/config.h"
@@ -26,5 +25,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     fuzz::Finding(std::string("written train options do not read again: ") + e.what() +
                   "\n--- YAML:\n" + yaml);
   }
+  std::string why;
+  if (!options.IsValid(&why)) {
+    if (why.rfind("train.", 0) != 0) fuzz::Finding("a refusal that names no field: " + why);
+    return 0;
+  }
+  if (options.epochs < 1 || options.batch_size < 1 || !(options.learning_rate > 0) ||
+      options.fine_stages < 1 || options.sample.width_px < 1 || options.sample.height_px < 1)
+    fuzz::Finding("valid train options that cannot train");
   return 0;
 }
