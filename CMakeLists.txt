@@ -56,7 +56,8 @@ set(RADCAM_SKIP_ROOMS "" CACHE STRING "Rooms to leave out of the build")
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 # Imported targets are directory-scoped: find torch here so that train/, eval/ and their tests
 # all see it (only they need it).
-if(NOT (train IN_LIST RADCAM_SKIP_ROOMS AND eval IN_LIST RADCAM_SKIP_ROOMS))
+# The fuzz build needs it too, for the weight-file target (fuzz/model_weights_fuzzer.cc).
+if(RADCAM_FUZZ OR NOT (train IN_LIST RADCAM_SKIP_ROOMS AND eval IN_LIST RADCAM_SKIP_ROOMS))
   find_package(Torch REQUIRED)
 endif()
 # The rooms, in dependency order (docs/architecture.md), and every folder of radcam's own code:

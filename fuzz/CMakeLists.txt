@@ -10,6 +10,11 @@ set(RADCAM_FUZZERS dataset_yaml frames_csv radar_csv truth_csv import_pjlab impo
 if(TARGET radcam_scenarios)
   list(APPEND RADCAM_FUZZERS scenario)
 endif()
+# Weight files: libtorch's loader behind radcam's (the fuzz build compiles the two network files
+# itself; a tree with train/ links it; the sanitizer tree has neither).
+if(RADCAM_FUZZ OR TARGET radcam_train)
+  list(APPEND RADCAM_FUZZERS model_weights)
+endif()
 
 add_library(radcam_fuzz_util STATIC fuzz_util.cc)
 target_link_libraries(radcam_fuzz_util PUBLIC radcam::formats radcam::core opencv_core opencv_imgcodecs
@@ -47,6 +52,19 @@ foreach(name ${RADCAM_FUZZERS})
       ${PROJECT_SOURCE_DIR}/train/src/options.cc ${PROJECT_SOURCE_DIR}/train/src/sample.cc)
     find_package(OpenCV REQUIRED COMPONENTS imgproc)
     target_link_libraries(${exe} PRIVATE opencv_imgproc)
+  elseif(name STREQUAL "model_weights")
+    if(RADCAM_FUZZ)
+      find_package(OpenMP REQUIRED)
+      target_include_directories(${exe} PRIVATE ${PROJECT_SOURCE_DIR}/train/include)
+      target_sources(${exe} PRIVATE ${PROJECT_SOURCE_DIR}/train/src/network.cc
+        ${PROJECT_SOURCE_DIR}/train/src/batch_norm_relu6.cc
+        ${PROJECT_SOURCE_DIR}/train/src/compute.cc)
+      set_source_files_properties(${PROJECT_SOURCE_DIR}/train/src/batch_norm_relu6.cc
+        TARGET_DIRECTORY ${exe} PROPERTIES COMPILE_OPTIONS "${OpenMP_CXX_FLAGS}")
+      target_link_libraries(${exe} PRIVATE ${TORCH_LIBRARIES} ${OpenMP_CXX_LIBRARIES})
+    else()
+      target_link_libraries(${exe} PRIVATE radcam::train)
+    endif()
   elseif(name STREQUAL "suite")
     # The torch-free suite reader only (eval/src/suite.cc; score.cc needs torch).
     target_include_directories(${exe} PRIVATE ${PROJECT_SOURCE_DIR}/eval/include)
