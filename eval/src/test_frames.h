@@ -1,0 +1,62 @@
+#pragma once
+
+// A test set's frames as every protocol and the refinement use them, and the refinement's run
+// over a set's samples.
+
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+#include <opencv2/core.hpp>
+
+#include "radcam/core/camera.h"
+#include "radcam/core/dataset.h"
+#include "radcam/core/rotation.h"
+#include "radcam/eval/evaluate.h"
+#include "radcam/refine/refine.h"
+#include "radcam/train/model.h"
+
+namespace radcam::eval {
+
+struct Frame {
+  std::string id;
+  cv::Mat image;
+  CameraModel camera;
+  Eigen::Isometry3d H;
+  std::vector<Eigen::Vector3d> points;
+  int rig = 0;
+};
+
+TiltPanRoll Signed(const Eigen::Matrix3d& estimate, const Eigen::Matrix3d& truth);
+
+std::vector<Frame> LoadFrames(const Dataset& d);
+
+train::CascadeModel::Input InputOf(const Frame& f, const Eigen::Isometry3d& H_init,
+                                   std::uint64_t seed);
+
+// The refinement needs a fixed station: its background is the median of the station's frames.
+void RefuseMovingRig(const Dataset& d, const std::string& data);
+
+// The refinement's view of a test set (EvalOptions::refine): per frame, the distance to the
+// lower edges of what moves in it, against its station's median background (up to
+// background_frames of the station's frames, spread over them). Empty when it is off.
+std::vector<refine::LowerEdgeDistance> LowerEdgesOf(const std::vector<Frame>& frames,
+                                                    const EvalOptions& o, const std::string& data);
+
+// fn(i) for i in [0, n), on `threads` threads (0: every core); fn must be safe to run at once.
+void ParallelFor(std::size_t n, int threads, const std::function<void(std::size_t)>& fn);
+
+// The cascade's fine estimate of each sample (`used`: the samples' frames, elements of
+// `frames`), refined in its frame; empty when the refinement is off (no edges). *rms (if given)
+// gets each one's final RMS distance to the lower edges, pixels.
+std::vector<Eigen::Isometry3d> Refine(const std::vector<Frame>& frames,
+                                      const std::vector<refine::LowerEdgeDistance>& edges,
+                                      const std::vector<const Frame*>& used,
+                                      const std::vector<train::CascadeModel::Input>& inputs,
+                                      const std::vector<train::CascadeModel::Estimate>& estimates,
+                                      const EvalOptions& o, std::vector<double>* rms = nullptr);
+
+}  // namespace radcam::eval
