@@ -329,9 +329,18 @@ void SaveBackbone(CalibNet& net, const std::string& path) {
   }
 }
 
-void ThrowCheckpointError(const std::string& path, const c10::Error& e) {
-  throw Error(path + ": corrupt or not a radcam checkpoint (" +
-              std::string(e.what_without_backtrace()).substr(0, 160) + ")");
+namespace {
+
+// An exception's message without libtorch's C++ backtrace, at most `chars` characters.
+std::string Brief(const std::exception& e, std::size_t chars) {
+  const auto* c10 = dynamic_cast<const c10::Error*>(&e);
+  return std::string(c10 ? c10->what_without_backtrace() : e.what()).substr(0, chars);
+}
+
+}  // namespace
+
+void ThrowCheckpointError(const std::string& path, const std::exception& e) {
+  throw Error(path + ": corrupt or not a radcam checkpoint (" + Brief(e, 160) + ")");
 }
 
 void LoadBackbone(CalibNet& net, const std::string& path) {
@@ -339,8 +348,8 @@ void LoadBackbone(CalibNet& net, const std::string& path) {
     torch::serialize::InputArchive archive;
     archive.load_from(path);
     net->backbone->load(archive);
-  } catch (const c10::Error& e) {
-    throw Error(path + ": not a radcam backbone file: " + e.what_without_backtrace());
+  } catch (const std::exception& e) {
+    throw Error(path + ": not a radcam backbone file: " + Brief(e, 400));
   }
 }
 
@@ -384,21 +393,27 @@ void LoadHalfPrecision(CalibNet& net, const std::string& path) {
   torch::serialize::InputArchive archive;
   try {
     archive.load_from(path);
-  } catch (const c10::Error& e) {
+  } catch (const std::exception& e) {
     ThrowCheckpointError(path, e);
   }
   torch::NoGradGuard no_grad;
-  for (auto& [name, t] : NamedTensors(net)) {
-    torch::Tensor stored;
-    if (!archive.try_read(name, stored, /*is_buffer=*/true)) {
-      throw Error(path + ": no tensor " + name +
-                  " (the weights are of another network than train.yaml describes)");
+  try {
+    for (auto& [name, t] : NamedTensors(net)) {
+      torch::Tensor stored;
+      if (!archive.try_read(name, stored, /*is_buffer=*/true)) {
+        throw Error(path + ": no tensor " + name +
+                    " (the weights are of another network than train.yaml describes)");
+      }
+      if (stored.sizes() != t.sizes()) {
+        throw Error(path + ": tensor " + name + " has shape " + ShapeText(stored) +
+                    ", the network of train.yaml wants " + ShapeText(t));
+      }
+      t.copy_(stored.to(t.dtype()));
     }
-    if (stored.sizes() != t.sizes()) {
-      throw Error(path + ": tensor " + name + " has shape " + ShapeText(stored) +
-                  ", the network of train.yaml wants " + ShapeText(t));
-    }
-    t.copy_(stored.to(t.dtype()));
+  } catch (const Error&) {
+    throw;
+  } catch (const std::exception& e) {  // an attribute that is no tensor, a dtype torch refuses
+    ThrowCheckpointError(path, e);
   }
 }
 

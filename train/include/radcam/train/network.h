@@ -114,13 +114,15 @@ torch::Tensor GeodesicLoss(const torch::Tensor& q_hat, const torch::Tensor& q,
 // converted from ImageNet weights elsewhere). Throws radcam::Error naming the file.
 void SaveBackbone(CalibNet& net, const std::string& path);
 
-// torch::load with a radcam::Error naming the file when it is corrupt or not a checkpoint.
-[[noreturn]] void ThrowCheckpointError(const std::string& path, const c10::Error& e);
+// torch::load with a radcam::Error naming the file when it is corrupt or not a checkpoint. Any
+// exception: on a malformed file libtorch's loader throws std::out_of_range, std::runtime_error
+// and torch::jit::ErrorReport besides c10::Error (fuzz finding F5, docs/hardening.md).
+[[noreturn]] void ThrowCheckpointError(const std::string& path, const std::exception& e);
 template <class T>
 void LoadCheckpoint(T& object, const std::string& path) {
   try {
     torch::load(object, path);
-  } catch (const c10::Error& e) {
+  } catch (const std::exception& e) {
     ThrowCheckpointError(path, e);
   }
 }
