@@ -169,14 +169,20 @@ struct CasePlan {
   std::string folder;
 };
 
-// Cases spread evenly over the set's frames; a case's frames are consecutive frames of one rig.
+// Whether frames a and b (a before b in the dataset) belong to one drive: the same folder, the
+// same episode (the id before its last '-', as radcam generates them), later and within 10 s.
+bool SameDrive(const FrameEntry& a, const FrameEntry& b) {
+  const auto episode = [](const std::string& id) { return id.substr(0, id.rfind('-')); };
+  return a.folder == b.folder && episode(a.id) == episode(b.id) && b.time_s > a.time_s &&
+         b.time_s - a.time_s < 10;
+}
+
+// Cases spread evenly over the set's frames; a case's frames are consecutive frames of one rig
+// (a station), or of one drive (a moving rig: every frame has a rig of its own on reading).
 std::vector<CasePlan> PlanCases(const Suite& suite, std::size_t set_index, const Dataset& d,
                                 const std::string& out) {
   const SuiteSet& set = suite.sets[set_index];
-  if (d.info().moving_rig) {
-    throw Error("suite set '" + set.name +
-                "': a moving rig (a drive) cannot be scored yet: its frames' extrinsics differ");
-  }
+  const bool drive = d.info().moving_rig;
   const std::vector<FrameEntry>& frames = d.frames();
   if (frames.empty()) throw Error("suite set '" + set.name + "': the dataset has no frames");
   DecalibrationOptions range;
@@ -190,10 +196,12 @@ std::vector<CasePlan> PlanCases(const Suite& suite, std::size_t set_index, const
   for (int k = 0; k < suite.cases_per_set; ++k) {
     CasePlan p;
     std::size_t start = static_cast<std::size_t>(k) * n / suite.cases_per_set;
-    const int rig = frames[start].rig_id;
-    std::size_t lo = start, hi = start;  // the rig's run of frames around start
-    while (lo > 0 && frames[lo - 1].rig_id == rig) --lo;
-    while (hi + 1 < n && frames[hi + 1].rig_id == rig) ++hi;
+    const auto together = [&](std::size_t a, std::size_t b) {
+      return drive ? SameDrive(frames[a], frames[b]) : frames[b].rig_id == frames[a].rig_id;
+    };
+    std::size_t lo = start, hi = start;  // the rig's (the drive's) run of frames around start
+    while (lo > 0 && together(lo - 1, lo)) --lo;
+    while (hi + 1 < n && together(hi, hi + 1)) ++hi;
     const std::size_t run = hi - lo + 1;
     const std::size_t want =
         suite.frames_per_case == 0 ? run : std::min<std::size_t>(run, suite.frames_per_case);
@@ -201,7 +209,8 @@ std::vector<CasePlan> PlanCases(const Suite& suite, std::size_t set_index, const
     start = std::min(start, hi + 1 - want);
     for (std::size_t i = start; i < start + want; ++i) p.frames.push_back(&frames[i]);
     p.decalibration = sampler.Sample();
-    p.truth = ToRigidTransform(d.rig(rig).T_camera_radar, "T_camera_radar");
+    // A drive's truth: its first frame's extrinsic (the decalibration turns every frame's alike).
+    p.truth = ToRigidTransform(d.rig(p.frames.front()->rig_id).T_camera_radar, "T_camera_radar");
     p.initial = Decalibrate(p.decalibration, p.truth);
     char id[64];
     std::snprintf(id, sizeof(id), "%s-%03d", set.name.c_str(), k);
@@ -229,12 +238,14 @@ void WriteCase(const CasePlan& p, const Dataset& d, const std::vector<std::strin
   // station whose camera drifted believes), so that the poses do not give the truth away.
   rig.T_world_radar = source.T_world_radar;
   rig.T_world_camera = source.T_world_radar * p.initial.inverse().matrix();
+  const bool drive = d.info().moving_rig;
   DatasetInfo info;
   info.source = DatasetSource::kRecorded;
   info.name = p.result.id;
   info.description = "radcam score case: the frames with a decalibrated extrinsic";
   info.generator = "radcam score";
   info.fingerprint = p.result.id;
+  info.moving_rig = drive;
   DatasetWriter writer((folder / "data").string(), info);
   writer.PutRig(rig);
   for (const FrameEntry* e : p.frames) {
@@ -243,6 +254,13 @@ void WriteCase(const CasePlan& p, const Dataset& d, const std::vector<std::strin
     entry.id = e->id;
     entry.time_s = e->time_s;
     entry.rig_id = 0;
+    if (drive) {  // each frame's own extrinsic, turned by the case's decalibration
+      const RigRecord& own = d.rig(e->rig_id);
+      const Eigen::Isometry3d initial =
+          Decalibrate(p.decalibration, ToRigidTransform(own.T_camera_radar, "T_camera_radar"));
+      entry.T_camera_radar = initial.matrix();
+      entry.T_world_camera = own.T_world_camera * own.T_camera_radar * initial.inverse().matrix();
+    }
     const std::string ext = fs::path(e->image).extension() == ".jpg" ? "jpg" : "png";
     writer.WriteFrame(entry, d.ReadImage(*e), d.ReadRadar(*e), nullptr, ext);
   }
@@ -267,8 +285,12 @@ void WriteCase(const CasePlan& p, const Dataset& d, const std::vector<std::strin
   c << "# A radcam score case (docs/score.md). Correct the initial extrinsic from the frames and\n"
     << "# write T_camera_radar to the answer path in any form of initial.*: radcam, opencv,\n"
     << "# kitti or ros.\n"
-    << "id: " << p.result.id << "\nframes: " << p.frames.size() << "\ndata: data\n"
-    << "initial: {radcam: initial.yaml, opencv: initial.opencv.yaml, kitti: initial.kitti.txt, "
+    << "id: " << p.result.id << "\nframes: " << p.frames.size() << "\ndata: data\n";
+  if (drive) {
+    c << "# A drive: every frame has its own extrinsic (data/frames.csv, one decalibration for\n"
+      << "# all); initial.* and the answer are the first frame's.\ndrive: true\n";
+  }
+  c << "initial: {radcam: initial.yaml, opencv: initial.opencv.yaml, kitti: initial.kitti.txt, "
        "ros: initial.ros.yaml}\n"
     << "layouts: [" << layouts
     << "]  # the frames as radcam's dataset and in these tools' layouts\n"

@@ -195,6 +195,72 @@ TEST_F(ScoreTest, ARunResumesAndBadInputIsNamed) {
   EXPECT_NE(output.find("builtin:identity, builtin:radcam:MODEL"), std::string::npos) << output;
 }
 
+// A drive (a rig on a car, every frame with its own extrinsic) is scored on its frames' own
+// extrinsics: each case's frames carry them turned by one decalibration, and the answer is the
+// case's first frame's. An oracle that answers each case's first source frame's truth scores
+// zero, identity the initial error, and the refinement (fixed stations only) is refused.
+TEST_F(ScoreTest, ADriveIsScoredOnItsFramesOwnExtrinsics) {
+  std::string output;
+  ASSERT_EQ(
+      test::Shell(std::string(RADCAM_BINARY) + " generate --scenario ego-nuscenes --out '" +
+                      (dir_ / "drive").string() + "' --frames 8 --seed 5 --set sampling.episodes=1",
+                  &output),
+      0)
+      << output;
+  const Dataset drive = Dataset::Open((dir_ / "drive").string());
+  ASSERT_TRUE(drive.info().moving_rig);
+  for (const FrameEntry& f : drive.frames()) {
+    const RigRecord& rig = drive.rig(f.rig_id);
+    WriteFileAtomically(
+        (dir_ / ("truth-" + f.id + ".yaml")).string(),
+        FormatExtrinsic(ToRigidTransform(rig.T_camera_radar, "truth"), ExtrinsicFormat::kRadcam));
+  }
+  const std::string oracle =
+      Script("drive-oracle.sh", "id=$(awk -F, 'NR == 2 {print $1}' \"$1/data/frames.csv\")\ncp \"" +
+                                    dir_.string() + "/truth-$id.yaml\" \"$2\"");
+  const std::string suite = (dir_ / "drive.yaml").string();
+  std::ofstream(suite) << "name: drive\nsets:\n  - {name: car, dataset: drive}\n"
+                       << "cases_per_set: 2\nframes_per_case: 3\ntime_limit_s: 10\n";
+  ASSERT_EQ(Score(suite, oracle, (dir_ / "drive-oracle").string(), &output), 0) << output;
+  const nlohmann::json r = Report((dir_ / "drive-oracle").string());
+  ASSERT_EQ(r["cases"].size(), 2u);
+  for (const auto& c : r["cases"]) {
+    ASSERT_TRUE(c["ok"].get<bool>()) << c.dump();
+    EXPECT_LT(c["error"]["total_deg"].get<double>(), 1e-5) << c.dump();
+    EXPECT_LT(c["translation_error_m"].get<double>(), 1e-6) << c.dump();
+    EXPECT_GT(c["initial"]["total_deg"].get<double>(), 0.5) << c.dump();
+  }
+  // Case 1's frames (source frames 4-6): each its own extrinsic, all turned alike, and the
+  // initial extrinsic is its first frame's.
+  const std::string case1 = (dir_ / "drive-oracle/cases/car/car-001").string();
+  const Dataset data = Dataset::Open(case1 + "/data");
+  ASSERT_EQ(data.frames().size(), 3u);
+  EXPECT_TRUE(data.info().moving_rig);
+  const Eigen::Isometry3d initial =
+      ParseExtrinsicFile(ReadWholeFile(case1 + "/initial.yaml"), "initial.yaml");
+  const auto own = [&](const Dataset& d, std::size_t i) {
+    return ToRigidTransform(d.rig(d.frames()[i].rig_id).T_camera_radar, "T_camera_radar");
+  };
+  const Eigen::Isometry3d turn = initial * own(drive, 4).inverse();
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_EQ(data.frames()[i].id, drive.frames()[4 + i].id);
+    EXPECT_TRUE(
+        (own(data, i) * own(drive, 4 + i).inverse()).matrix().isApprox(turn.matrix(), 1e-9));
+  }
+  EXPECT_NE(ReadWholeFile(case1 + "/case.yaml").find("drive: true"), std::string::npos);
+
+  ASSERT_EQ(Score(suite, "builtin:identity", (dir_ / "drive-identity").string(), &output), 0);
+  const nlohmann::json identity = Report((dir_ / "drive-identity").string());
+  for (const auto& c : identity["cases"]) {
+    EXPECT_NEAR(c["error"]["total_deg"].get<double>(), c["initial"]["total_deg"].get<double>(),
+                1e-9);
+  }
+  Score(suite, "builtin:radcam-refine:ego-nuscenes", (dir_ / "drive-refine").string(), &output);
+  const std::string refused = Report((dir_ / "drive-refine").string())["cases"][0]["failure"];
+  EXPECT_NE(refused.find("refused"), std::string::npos) << refused;
+  EXPECT_NE(refused.find("fixed station"), std::string::npos) << refused;
+}
+
 // The example calibrator of examples/ (Python, edge alignment, nothing of radcam's code) run
 // from the outside on the quick suite's real frames of the default station: every case
 // answered, each closer to the truth than half its initial error.
