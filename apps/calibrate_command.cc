@@ -2,6 +2,7 @@
 //                  --out corrected.yaml:
 // the cascade over a station's frames, corrections averaged over time (and refined).
 
+#include <cstdlib>
 #include <iostream>
 #include <memory>
 
@@ -26,6 +27,7 @@ void AddCalibrateCommand(CLI::App& app) {
     bool force = false;
     bool refine = false;
     std::string refine_from = "cascade";
+    std::string refine_height = "0.5";
     std::vector<double> decalibrate;
     std::string format = "radcam";
   };
@@ -63,6 +65,10 @@ void AddCalibrateCommand(CLI::App& app) {
                   "the given extrinsic (given: the refinement alone)")
       ->capture_default_str()
       ->check(CLI::IsMember({"cascade", "given"}));
+  cmd->add_option("--refine-height", args->refine_height,
+                  "with --refine: how far above the road the radar reflects, metres (radcam's "
+                  "radar model: 0.5), or auto: estimated with the rotation (docs/refine.md)")
+      ->capture_default_str();
   cmd->add_flag("--force", args->force, "write the correction even when it is not trusted");
   cmd->add_option("--format", args->format,
                   "radcam (the corrected extrinsic with its confidence and provenance), opencv "
@@ -91,6 +97,14 @@ void AddCalibrateCommand(CLI::App& app) {
       options.drive_decalibration = &decalibration;
     }
     if (options.refine_from_given && !options.refine) throw Error("--refine-from needs --refine");
+    if (args->refine_height == "auto") {
+      options.refine_options.estimate_road_offset = true;
+    } else {
+      char* end = nullptr;
+      options.refine_options.road_offset_m = std::strtod(args->refine_height.c_str(), &end);
+      if (args->refine_height.empty() || *end != '\0')
+        throw Error("--refine-height: expected metres or auto, got '" + args->refine_height + "'");
+    }
     const eval::Calibration c = eval::Calibrate(
         args->data, args->model, options, [](const std::string& l) { std::cerr << l << "\n"; });
     std::printf(
@@ -103,9 +117,10 @@ void AddCalibrateCommand(CLI::App& app) {
     if (c.refined) {
       std::printf(
           "of which refined: tilt %.3f pan %.3f roll %.3f deg over %ld frames "
-          "(detections to lower edges %.2f -> %.2f px RMS)\n",
+          "(detections to lower edges %.2f -> %.2f px RMS, lowered %.2f m%s)\n",
           c.refinement.tilt_deg, c.refinement.pan_deg, c.refinement.roll_deg, c.refine_frames,
-          c.refine_initial_rms_px, c.refine_final_rms_px);
+          c.refine_initial_rms_px, c.refine_final_rms_px, c.refine_road_offset_m,
+          options.refine_options.estimate_road_offset ? ", estimated" : "");
     }
     if (c.has_truth) {
       std::printf(

@@ -64,6 +64,7 @@ void RefineCalibration(const Dataset& d, const std::string& what, const Calibrat
   c->refine_frames = static_cast<long>(used.size());
   c->refine_initial_rms_px = summary.initial_rms_px;
   c->refine_final_rms_px = summary.final_rms_px;
+  c->refine_road_offset_m = summary.road_offset_m;
   c->correction =
       TiltPanRollFromRotation(c->T_camera_radar.linear() * c->initial.linear().transpose());
   log("calibrate: refined over " + std::to_string(used.size()) + " frames by tilt " +
@@ -71,7 +72,8 @@ void RefineCalibration(const Dataset& d, const std::string& what, const Calibrat
       FormatNumber(summary.correction.pan_deg) + ", roll " +
       FormatNumber(summary.correction.roll_deg) + " deg; detections to lower edges " +
       FormatNumber(summary.initial_rms_px) + " -> " + FormatNumber(summary.final_rms_px) +
-      " px RMS");
+      " px RMS, lowered " + FormatNumber(summary.road_offset_m) + " m" +
+      (o.refine_options.estimate_road_offset ? " (estimated)" : ""));
 }
 
 struct CalibrationFile {

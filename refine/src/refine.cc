@@ -29,6 +29,13 @@ void RefineOptions::Validate(const Validator& v) const {
                   " must be in [1, 255] grey levels, got " + std::to_string(foreground_threshold));
   }
   v.NonNegative("road_offset_m", road_offset_m, "metres");
+  v.InRange("max_road_offset_m", max_road_offset_m, 0, 10, "metres");
+  if (estimate_road_offset && road_offset_m > max_road_offset_m) {
+    return v.Fail("road_offset_m",
+                  " must be <= max_road_offset_m (" + std::to_string(max_road_offset_m) +
+                      " metres) to be estimated, got " + std::to_string(road_offset_m));
+  }
+  v.Positive("first_offset_step_m", first_offset_step_m, "metres");
   v.Positive("truncation_px", truncation_px, "pixels");
   if (wide_steps < 0)
     return v.Fail("wide_steps", " must be >= 0, got " + std::to_string(wide_steps));
@@ -121,6 +128,12 @@ double LowerEdgeDistance::At(double u, double v) const {
 
 namespace {
 
+// Where the search is: the turn on the camera side, and how far the detections are lowered.
+struct State {
+  TiltPanRoll angles;
+  double offset_m = 0;
+};
+
 struct Problem {
   const CameraModel& camera;
   const Eigen::Isometry3d& H;
@@ -133,14 +146,16 @@ struct Problem {
     turn.angles = angles;
     return Decalibrate(turn, H);
   }
-  // Summed squared truncated distances, pixels squared.
-  double Cost(const TiltPanRoll& angles, double truncation_px) {
+  // Summed squared truncated distances of the detections lowered by the state's offset, pixels
+  // squared.
+  double Cost(const State& x, double truncation_px) {
     ++evaluations;
-    const Eigen::Isometry3d T = At(angles);
+    const Eigen::Isometry3d T = At(x.angles);
+    const Eigen::Vector3d down(0, 0, x.offset_m);
     double cost = 0;
     for (const auto& [edges, points] : frames) {
       for (const Eigen::Vector3d& p : points) {
-        const Projection pr = ProjectPoint(camera, T, p);
+        const Projection pr = ProjectPoint(camera, T, p - down);
         const double d =
             pr.in_image ? std::min(edges->At(pr.uv.x(), pr.uv.y()), truncation_px) : truncation_px;
         cost += d * d;
@@ -159,16 +174,26 @@ Eigen::Isometry3d RefineRotation(const CameraModel& camera, const Eigen::Isometr
   if (!options.IsValid(&why)) throw Error(why);
   Problem problem{camera, H, {}, 0, 0};
   for (const RefineFrame& f : frames) {
-    std::vector<Eigen::Vector3d> lowered;
-    for (const Eigen::Vector3d& p : *f.points_radar)
-      lowered.push_back(p - Eigen::Vector3d(0, 0, options.road_offset_m));
-    problem.detections += static_cast<long>(lowered.size());
-    problem.frames.emplace_back(f.edges, std::move(lowered));
+    problem.detections += static_cast<long>(f.points_radar->size());
+    problem.frames.emplace_back(f.edges, *f.points_radar);
   }
-  TiltPanRoll x;
+  State x;
+  x.offset_m = options.road_offset_m;
   double TiltPanRoll::*const axes[] = {&TiltPanRoll::tilt_deg, &TiltPanRoll::pan_deg,
                                        &TiltPanRoll::roll_deg};
   const double initial = problem.Cost(x, options.truncation_px);
+  // One move of the search along axis k (0-2: tilt, pan, roll; 3: the offset) by `sign` steps.
+  auto moved = [&](State y, int k, double sign, double step_deg) {
+    if (k < 3) {
+      y.angles.*axes[k] += sign * step_deg * (k == 2 ? 2 : 1);  // roll's steps are twice as long
+    } else {
+      y.offset_m = std::clamp(
+          y.offset_m + sign * step_deg / options.first_step_deg * options.first_offset_step_m, 0.0,
+          options.max_road_offset_m);
+    }
+    return y;
+  };
+  const int dimensions = options.estimate_road_offset ? 4 : 3;
   // Halving steps; at each, move along any axis while that lowers the cost.
   int level = 0;
   for (double step = options.first_step_deg; step >= options.last_step_deg * (1 - 1e-9);
@@ -176,17 +201,16 @@ Eigen::Isometry3d RefineRotation(const CameraModel& camera, const Eigen::Isometr
     const double truncation =
         options.truncation_px * (level < options.wide_steps ? options.wide_truncation_factor : 1.0);
     double best = problem.Cost(x, truncation);
-    for (bool moved = true; moved;) {
-      moved = false;
-      for (double TiltPanRoll::*axis : axes) {
+    for (bool improved = true; improved;) {
+      improved = false;
+      for (int k = 0; k < dimensions; ++k) {
         for (double sign : {-1.0, 1.0}) {
-          TiltPanRoll y = x;
-          y.*axis += sign * step * (axis == &TiltPanRoll::roll_deg ? 2 : 1);
+          const State y = moved(x, k, sign, step);
           const double c = problem.Cost(y, truncation);
           if (c < best - 1e-9) {
             best = c;
             x = y;
-            moved = true;
+            improved = true;
           }
         }
       }
@@ -194,13 +218,14 @@ Eigen::Isometry3d RefineRotation(const CameraModel& camera, const Eigen::Isometr
   }
   if (summary) {
     const double n = std::max(1L, problem.detections);
-    summary->correction = x;
+    summary->correction = x.angles;
+    summary->road_offset_m = x.offset_m;
     summary->initial_rms_px = std::sqrt(initial / n);
     summary->final_rms_px = std::sqrt(problem.Cost(x, options.truncation_px) / n);
     summary->detections = problem.detections;
     summary->evaluations = problem.evaluations;
   }
-  return problem.At(x);
+  return problem.At(x.angles);
 }
 
 }  // namespace radcam::refine

@@ -45,7 +45,7 @@ struct Scene {
   cv::Mat image;
   std::vector<Eigen::Vector3d> detections;
 };
-Scene Draw(const std::vector<std::pair<double, double>>& vehicles) {
+Scene Draw(const std::vector<std::pair<double, double>>& vehicles, double reflection_m = 0.5) {
   const CameraModel cam = Camera();
   const Eigen::Isometry3d H = TrueExtrinsic();
   Scene s{Background(), {}};
@@ -62,18 +62,18 @@ Scene Draw(const std::vector<std::pair<double, double>>& vehicles) {
     std::vector<cv::Point> hull;
     cv::convexHull(corners, hull);
     cv::fillConvexPoly(s.image, hull, cv::Scalar(40, 40, 200));
-    s.detections.emplace_back(near_m, lateral_m, -kRadarHeightM + 0.5);
+    s.detections.emplace_back(near_m, lateral_m, -kRadarHeightM + reflection_m);
   }
   return s;
 }
 
-std::vector<Scene> Traffic() {
+std::vector<Scene> Traffic(double reflection_m = 0.5) {
   std::vector<Scene> scenes;
   const double lanes[] = {-9, -5.5, -2, 1.5, 5};
   for (int f = 0; f < 6; ++f) {
     std::vector<std::pair<double, double>> v;
     for (int k = 0; k < 8; ++k) v.emplace_back(45 + 17 * k + 3 * f, lanes[(k + f) % 5]);
-    scenes.push_back(Draw(v));
+    scenes.push_back(Draw(v, reflection_m));
   }
   return scenes;
 }
@@ -153,6 +153,60 @@ GTEST_TEST(RefineRotation, TurnsADecalibratedExtrinsicBackOntoTheLowerEdges) {
   level.road_offset_m = 0;
   const Eigen::Isometry3d unlowered = RefineRotation(Camera(), start, frames, level);
   EXPECT_GT(RotationErrorDeg(unlowered.linear(), TrueExtrinsic().linear()).tilt_deg, 0.15);
+}
+
+// A radar that reflects 1.1 m above the road, not the 0.5 m the refinement assumes: told the
+// wrong height it aims every detection 0.6 m too high and leaves a tilt; estimating the height
+// with the rotation finds both (nearer detections move more pixels per metre than far ones,
+// while a tilt moves them alike).
+GTEST_TEST(RefineRotation, EstimatesAReflectionHeightItWasNotTold) {
+  const std::vector<Scene> scenes = Traffic(1.1);
+  std::vector<cv::Mat> images;
+  for (const Scene& s : scenes) images.push_back(s.image);
+  const cv::Mat background = MedianBackground(images);
+  std::vector<LowerEdgeDistance> edges;
+  for (const Scene& s : scenes) edges.emplace_back(s.image, background, RefineOptions{});
+  std::vector<RefineFrame> frames;
+  for (std::size_t i = 0; i < scenes.size(); ++i)
+    frames.push_back({&edges[i], &scenes[i].detections});
+  Decalibration dec;
+  dec.angles = {0.7, -0.6, 1.5};
+  const Eigen::Isometry3d start = Decalibrate(dec, TrueExtrinsic());
+
+  const Eigen::Isometry3d told = RefineRotation(Camera(), start, frames, RefineOptions{});
+  EXPECT_GT(RotationErrorDeg(told.linear(), TrueExtrinsic().linear()).tilt_deg, 0.15);
+
+  RefineOptions estimate;
+  estimate.estimate_road_offset = true;
+  RefineSummary summary;
+  const Eigen::Isometry3d found = RefineRotation(Camera(), start, frames, estimate, &summary);
+  const RotationError after = RotationErrorDeg(found.linear(), TrueExtrinsic().linear());
+  EXPECT_LT(after.tilt_deg, 0.1);
+  EXPECT_LT(after.pan_deg, 0.35);
+  EXPECT_LT(after.roll_deg, 0.3);
+  EXPECT_NEAR(summary.road_offset_m, 1.1, 0.15);
+  EXPECT_LT(summary.final_rms_px, 1.0);
+
+  // On the radar it assumes, estimating changes nothing that matters.
+  const std::vector<Scene> usual = Traffic();
+  std::vector<LowerEdgeDistance> usual_edges;
+  std::vector<cv::Mat> usual_images;
+  for (const Scene& s : usual) usual_images.push_back(s.image);
+  const cv::Mat usual_background = MedianBackground(usual_images);
+  for (const Scene& s : usual) usual_edges.emplace_back(s.image, usual_background, RefineOptions{});
+  std::vector<RefineFrame> usual_frames;
+  for (std::size_t i = 0; i < usual.size(); ++i)
+    usual_frames.push_back({&usual_edges[i], &usual[i].detections});
+  RefineSummary usual_summary;
+  const Eigen::Isometry3d kept =
+      RefineRotation(Camera(), start, usual_frames, estimate, &usual_summary);
+  EXPECT_LT(RotationErrorDeg(kept.linear(), TrueExtrinsic().linear()).tilt_deg, 0.1);
+  EXPECT_NEAR(usual_summary.road_offset_m, 0.5, 0.15);
+
+  estimate.road_offset_m = 2;
+  std::string why;
+  EXPECT_FALSE(estimate.IsValid(&why));
+  EXPECT_NE(why.find("refine.road_offset_m"), std::string::npos) << why;
 }
 
 GTEST_TEST(CheckFixedCamera, RefusesFramesThatAreNotTheirBackground) {

@@ -232,6 +232,7 @@ struct Calibration {
   TiltPanRoll refinement;
   long refine_frames = 0;
   double refine_initial_rms_px = 0, refine_final_rms_px = 0;
+  double refine_road_offset_m = 0;  // how far the detections were lowered (estimated or given)
 };
 Calibration Calibrate(const std::vector<std::string>& data, const std::string& model,
                       const CalibrateOptions& options,

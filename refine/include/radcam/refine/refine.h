@@ -34,6 +34,14 @@ struct RefineOptions {
   // reflection_height_m; docs/radar-model.md): each detection is lowered by it along the radar's
   // z axis.
   double road_offset_m = 0.5;
+  // A real radar does not promise radcam's 0.5 m: estimate the offset jointly with the rotation,
+  // as a fourth axis of the search within [0, max_road_offset_m] metres, starting from
+  // road_offset_m (RefineSummary::road_offset_m says where it ended). Heights separate from
+  // tilt by range: a height moves a near detection by more pixels than a far one, a tilt moves
+  // them alike, so a station's detections over many ranges pin both.
+  bool estimate_road_offset = false;
+  double max_road_offset_m = 1.5;
+  double first_offset_step_m = 0.2;  // the offset's first step, halved with the angles'
   // A detection further than this from every lower edge counts as this far (pixels of the
   // stored image): clutter, and detections of vehicles the background hides, cost the same
   // wherever they land.
@@ -89,7 +97,8 @@ struct RefineFrame {
 };
 
 struct RefineSummary {
-  TiltPanRoll correction;  // applied on the camera side to the starting extrinsic, degrees
+  TiltPanRoll correction;    // applied on the camera side to the starting extrinsic, degrees
+  double road_offset_m = 0;  // how far the detections were lowered: estimated or as given
   // Root mean square of the truncated distances of the detections to the lower edges, pixels
   // (detections outside the image count as truncated), before and after.
   double initial_rms_px = 0, final_rms_px = 0;
