@@ -54,8 +54,11 @@ void RefineCalibration(const Dataset& d, const std::string& what, const Calibrat
   std::vector<const refine::LowerEdgeDistance*> checked;
   for (const refine::LowerEdgeDistance& e : edges) checked.push_back(&e);
   refine::CheckFixedCamera(checked, o.refine_options, what);
+  std::vector<Eigen::Isometry3d> poses;  // where the radar stands: a 2D radar's z = 0 put back
+  for (const FrameEntry* e : used) poses.emplace_back(d.rig(e->rig_id).T_world_radar);
   std::vector<refine::RefineFrame> frames;
-  for (std::size_t i = 0; i < used.size(); ++i) frames.push_back({&edges[i], &points[i]});
+  for (std::size_t i = 0; i < used.size(); ++i)
+    frames.push_back({&edges[i], &points[i], &poses[i]});
   refine::RefineSummary summary;
   c->T_camera_radar =
       refine::RefineRotation(c->camera, c->T_camera_radar, frames, o.refine_options, &summary);

@@ -23,6 +23,7 @@ std::vector<Frame> LoadFrames(const Dataset& d) {
     f.image = d.ReadImage(e);
     for (const RadarRecord& r : d.ReadRadar(e)) f.points.push_back(r.position_m);
     f.rig = e.rig_id;
+    f.T_world_radar = Eigen::Isometry3d(rig.T_world_radar);
     frames.push_back(std::move(f));
   }
   return frames;
@@ -92,8 +93,9 @@ std::vector<Eigen::Isometry3d> Refine(const std::vector<Frame>& frames,
     const Frame& f = *used[i];
     refine::RefineSummary summary;
     const Eigen::Isometry3d& start = o.refine_from_initial ? inputs[i].H_init : estimates[i].H_fine;
-    out[i] = refine::RefineRotation(f.camera, start, {{&edges[used[i] - frames.data()], &f.points}},
-                                    o.refine_options, &summary);
+    out[i] = refine::RefineRotation(
+        f.camera, start, {{&edges[used[i] - frames.data()], &f.points, &f.T_world_radar}},
+        o.refine_options, &summary);
     final_rms[i] = summary.final_rms_px;
   });
   if (rms) *rms = std::move(final_rms);

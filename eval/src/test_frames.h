@@ -28,6 +28,7 @@ struct Frame {
   Eigen::Isometry3d H;
   std::vector<Eigen::Vector3d> points;
   int rig = 0;
+  Eigen::Isometry3d T_world_radar = Eigen::Isometry3d::Identity();  // the refinement's 2D radars
 };
 
 TiltPanRoll Signed(const Eigen::Matrix3d& estimate, const Eigen::Matrix3d& truth);

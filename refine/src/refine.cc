@@ -134,10 +134,42 @@ struct State {
   double offset_m = 0;
 };
 
+// One frame of the problem. `planar`: a 2D radar's z = 0 detections, with the world's up in the
+// radar frame and the radar's height above the road to put them back on a plane.
+struct ProblemFrame {
+  const LowerEdgeDistance* edges = nullptr;
+  std::vector<Eigen::Vector3d> points;
+  bool planar = false;
+  Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
+  double radar_height_m = 0;
+};
+
+// The road point under a 2D detection (x, y, 0): the point at its slant range and azimuth that
+// lies height_m above the road, lowered onto the road along the world's up. Of the two
+// elevations that reach the plane, the one nearer the boresight; out of reach, the nearest.
+Eigen::Vector3d RoadPointOfPlanar(const Eigen::Vector3d& p, const ProblemFrame& f,
+                                  double height_m) {
+  const double range = p.head<2>().norm(), azimuth = std::atan2(p.y(), p.x());
+  const double a = f.up.x() * std::cos(azimuth) + f.up.y() * std::sin(azimuth), b = f.up.z();
+  const double amplitude = std::hypot(a, b);
+  double elevation = 0;
+  if (amplitude > 1e-12 && range > 0) {
+    const double c = std::clamp((height_m - f.radar_height_m) / range / amplitude, -1.0, 1.0);
+    const double phi = std::atan2(b, a), delta = std::acos(c);
+    const double e1 = std::remainder(phi + delta, 2 * M_PI),
+                 e2 = std::remainder(phi - delta, 2 * M_PI);
+    elevation = std::abs(e1) < std::abs(e2) ? e1 : e2;
+  }
+  const Eigen::Vector3d on_plane =
+      range * Eigen::Vector3d(std::cos(elevation) * std::cos(azimuth),
+                              std::cos(elevation) * std::sin(azimuth), std::sin(elevation));
+  return on_plane - height_m * f.up;
+}
+
 struct Problem {
   const CameraModel& camera;
   const Eigen::Isometry3d& H;
-  std::vector<std::pair<const LowerEdgeDistance*, std::vector<Eigen::Vector3d>>> frames;
+  std::vector<ProblemFrame> frames;
   long detections = 0;
   int evaluations = 0;
 
@@ -153,9 +185,11 @@ struct Problem {
     const Eigen::Isometry3d T = At(x.angles);
     const Eigen::Vector3d down(0, 0, x.offset_m);
     double cost = 0;
-    for (const auto& [edges, points] : frames) {
-      for (const Eigen::Vector3d& p : points) {
-        const Projection pr = ProjectPoint(camera, T, p - down);
+    for (const ProblemFrame& f : frames) {
+      const LowerEdgeDistance* edges = f.edges;
+      for (const Eigen::Vector3d& p : f.points) {
+        const Projection pr =
+            ProjectPoint(camera, T, f.planar ? RoadPointOfPlanar(p, f, x.offset_m) : p - down);
         const double d =
             pr.in_image ? std::min(edges->At(pr.uv.x(), pr.uv.y()), truncation_px) : truncation_px;
         cost += d * d;
@@ -175,7 +209,17 @@ Eigen::Isometry3d RefineRotation(const CameraModel& camera, const Eigen::Isometr
   Problem problem{camera, H, {}, 0, 0};
   for (const RefineFrame& f : frames) {
     problem.detections += static_cast<long>(f.points_radar->size());
-    problem.frames.emplace_back(f.edges, *f.points_radar);
+    ProblemFrame pf;
+    pf.edges = f.edges;
+    pf.points = *f.points_radar;
+    pf.planar = f.T_world_radar && !pf.points.empty() &&
+                std::all_of(pf.points.begin(), pf.points.end(),
+                            [](const Eigen::Vector3d& p) { return p.z() == 0; });
+    if (f.T_world_radar) {
+      pf.up = f.T_world_radar->linear().transpose() * Eigen::Vector3d::UnitZ();
+      pf.radar_height_m = f.T_world_radar->translation().z();
+    }
+    problem.frames.push_back(std::move(pf));
   }
   State x;
   x.offset_m = options.road_offset_m;

@@ -209,6 +209,43 @@ GTEST_TEST(RefineRotation, EstimatesAReflectionHeightItWasNotTold) {
   EXPECT_NE(why.find("refine.road_offset_m"), std::string::npos) << why;
 }
 
+// A 2D radar that stores z = 0 in its own frame (nuScenes' storage) keeps only range and
+// azimuth: lowered from the radar's own height its detections land far from their vehicles.
+// Given where the radar stands, the refinement puts each back on the reflection plane at its
+// range and azimuth, and refines as well as from the 3D detections.
+GTEST_TEST(RefineRotation, PutsA2DRadarsDetectionsBackOnTheirPlane) {
+  const std::vector<Scene> scenes = Traffic();
+  std::vector<cv::Mat> images;
+  for (const Scene& s : scenes) images.push_back(s.image);
+  const cv::Mat background = MedianBackground(images);
+  std::vector<LowerEdgeDistance> edges;
+  std::vector<std::vector<Eigen::Vector3d>> flat(scenes.size());
+  for (std::size_t i = 0; i < scenes.size(); ++i) {
+    edges.emplace_back(scenes[i].image, background, RefineOptions{});
+    for (const Eigen::Vector3d& d : scenes[i].detections) {
+      const double range = d.norm(), azimuth = std::atan2(d.y(), d.x());
+      flat[i].emplace_back(range * std::cos(azimuth), range * std::sin(azimuth), 0.0);
+    }
+  }
+  Eigen::Isometry3d T_world_radar = Eigen::Isometry3d::Identity();
+  T_world_radar.translation() = Eigen::Vector3d(0, 0, kRadarHeightM);
+  std::vector<RefineFrame> placed, unplaced;
+  for (std::size_t i = 0; i < scenes.size(); ++i) {
+    placed.push_back({&edges[i], &flat[i], &T_world_radar});
+    unplaced.push_back({&edges[i], &flat[i]});
+  }
+  Decalibration dec;
+  dec.angles = {0.7, -0.6, 1.5};
+  const Eigen::Isometry3d start = Decalibrate(dec, TrueExtrinsic());
+  const Eigen::Isometry3d refined = RefineRotation(Camera(), start, placed, RefineOptions{});
+  const RotationError after = RotationErrorDeg(refined.linear(), TrueExtrinsic().linear());
+  EXPECT_LT(after.tilt_deg, 0.1);
+  EXPECT_LT(after.pan_deg, 0.35);
+  EXPECT_LT(after.roll_deg, 0.3);
+  const Eigen::Isometry3d lost = RefineRotation(Camera(), start, unplaced, RefineOptions{});
+  EXPECT_GT(RotationErrorDeg(lost.linear(), TrueExtrinsic().linear()).total_deg, 1.0);
+}
+
 GTEST_TEST(CheckFixedCamera, RefusesFramesThatAreNotTheirBackground) {
   const std::vector<Scene> scenes = Traffic();
   std::vector<cv::Mat> images;

@@ -94,6 +94,11 @@ void CheckFixedCamera(const std::vector<const LowerEdgeDistance*>& frames,
 struct RefineFrame {
   const LowerEdgeDistance* edges = nullptr;
   const std::vector<Eigen::Vector3d>* points_radar = nullptr;
+  // Where the radar stands above the road (world z = 0), or null. Needed for a 2D radar that
+  // stores z = 0 in its own frame (nuScenes' storage; a frame whose detections all have z = 0):
+  // each detection is then put back at its range and azimuth on the plane road_offset_m above the
+  // road before it is lowered onto it, instead of being lowered from the radar's own height.
+  const Eigen::Isometry3d* T_world_radar = nullptr;
 };
 
 struct RefineSummary {
