@@ -5,7 +5,7 @@
 find_package(OpenCV REQUIRED COMPONENTS core imgcodecs)
 
 set(RADCAM_FUZZERS dataset_yaml frames_csv radar_csv truth_csv import_pjlab import_kitti
-  nuscenes_pcd aimotive_radar extrinsic_yaml extrinsic_any model_card
+  nuscenes_pcd import_nuscenes import_aimotive aimotive_radar extrinsic_yaml extrinsic_any model_card
   train_config suite)
 if(TARGET radcam_scenarios)
   list(APPEND RADCAM_FUZZERS scenario)

@@ -66,8 +66,11 @@ const nlohmann::json& Field(const nlohmann::json& param, const char* key, const 
 // on 1e300).
 long long IntegerField(const nlohmann::json& value, const std::string& name, const std::string& key,
                        long long low, long long high) {
+  // Unsigned (non-negative) and signed integers, both held to [low, high] (an unsigned 0
+  // passed a low of 1 before).
   const bool ok = (value.is_number_unsigned() &&
-                   value.get<std::uint64_t>() <= static_cast<std::uint64_t>(high)) ||
+                   value.get<std::uint64_t>() <= static_cast<std::uint64_t>(high) &&
+                   (low <= 0 || value.get<std::uint64_t>() >= static_cast<std::uint64_t>(low))) ||
                   (value.is_number_integer() && !value.is_number_unsigned() &&
                    value.get<std::int64_t>() >= low && value.get<std::int64_t>() <= high);
   if (!ok) {
@@ -898,11 +901,17 @@ ImportSummary ImportAimotive(const std::string& src_folder, const std::string& o
   }
   const std::vector<double> f = Numbers(cam, "focal_length_px", 2, cam_name),
                             c = Numbers(cam, "principal_point_px", 2, cam_name),
-                            size = Numbers(cam, "image_resolution_px", 2, cam_name),
                             dist = Numbers(cam, "distortion_coeffs", 5, cam_name);
+  // Whole pixels: a double cast to int was undefined beyond int's range (1e300).
+  const auto resolution = cam.find("image_resolution_px");
+  if (resolution == cam.end() || !resolution->is_array() || resolution->size() != 2)
+    throw Error(cam_name + ": \"image_resolution_px\" must hold 2 numbers");
+  constexpr long long kMaxPixels = 1 << 16;
   RigRecord rig;
-  rig.camera.width_px = static_cast<int>(size[0]);
-  rig.camera.height_px = static_cast<int>(size[1]);
+  rig.camera.width_px = static_cast<int>(
+      IntegerField((*resolution)[0], cam_name, "image_resolution_px[0]", 1, kMaxPixels));
+  rig.camera.height_px = static_cast<int>(
+      IntegerField((*resolution)[1], cam_name, "image_resolution_px[1]", 1, kMaxPixels));
   rig.camera.fx_px = f[0];
   rig.camera.fy_px = f[1];
   rig.camera.cx_px = c[0];

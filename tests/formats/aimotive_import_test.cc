@@ -2,6 +2,7 @@
 // (the camera is an OpenCV pinhole with distortion) and aiMotive's documented target geometry.
 
 #include <fstream>
+#include <iterator>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -138,6 +139,25 @@ TEST_F(AimotiveImportTest, BadInputIsNamed) {
                                          "finite number"),
               std::string::npos)
         << e.what();
+  }
+  // The image size in whole pixels: 1e300 was cast to int (undefined), 64.5 truncated.
+  for (const char* size : {"[1e300, 704]", "[1280.5, 704]", "[0, 704]"}) {
+    std::ifstream in(src_ / "sensor/calibration/calibration.json");
+    std::string calib((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    json j = json::parse(calib);
+    j["F_MIDLONGRANGECAM_CL"]["image_resolution_px"] = json::parse(size);
+    std::ofstream(src_ / "sensor/calibration/calibration.json") << j.dump(1);
+    try {
+      ImportAimotive(src_.string(), (dir_ / "out-size").string(), {}, "test");
+      ADD_FAILURE() << "image_resolution_px " << size << " was accepted";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("image_resolution_px[0] must be an integer in [1, "
+                                           "65536]"),
+                std::string::npos)
+          << e.what();
+    }
+    j["F_MIDLONGRANGECAM_CL"]["image_resolution_px"] = {1280, 704};
+    std::ofstream(src_ / "sensor/calibration/calibration.json") << j.dump(1);
   }
   AimotiveOptions other;
   other.camera = "B_MIDRANGECAM_C";

@@ -89,6 +89,11 @@ GTEST_TEST(Import, PjlabIntegersMustBeIntegersInRange) {
                                   "i.json");
             }),
             "i.json: img_dist_w must be an integer in [1, 65536], got 4294967360");
+  // A non-negative integer below the range (JSON's unsigned) was let through.
+  EXPECT_EQ(ErrorOf([&] {
+              ParsePjlabIntrinsic(with("\"img_dist_w\": 64", "\"img_dist_w\": 0"), "i.json");
+            }),
+            "i.json: img_dist_w must be an integer in [1, 65536], got 0");
   EXPECT_EQ(ErrorOf([&] {
               ParsePjlabIntrinsic(
                   with("\"cols\": 4, \"data\": [[-0.12", "\"cols\": \"4\", \"data\": [[-0.12"),
