@@ -78,6 +78,31 @@ std::vector<Scene> Traffic(double reflection_m = 0.5) {
   return scenes;
 }
 
+// A station's frames ready for the refinement: their lower edges against the median background
+// and the frames pointing at them (and at the scenes' detections).
+struct Station {
+  std::vector<LowerEdgeDistance> edges;
+  std::vector<RefineFrame> frames;
+};
+Station Prepare(const std::vector<Scene>& scenes) {
+  std::vector<cv::Mat> images;
+  for (const Scene& s : scenes) images.push_back(s.image);
+  const cv::Mat background = MedianBackground(images);
+  Station st;
+  st.edges.reserve(scenes.size());
+  for (const Scene& s : scenes) st.edges.emplace_back(s.image, background, RefineOptions{});
+  for (std::size_t i = 0; i < scenes.size(); ++i)
+    st.frames.push_back({&st.edges[i], &scenes[i].detections});
+  return st;
+}
+
+// The start of every refinement here: the truth turned by tilt 0.7, pan -0.6, roll 1.5 degrees.
+Eigen::Isometry3d DecalibratedStart() {
+  Decalibration dec;
+  dec.angles = {0.7, -0.6, 1.5};
+  return Decalibrate(dec, TrueExtrinsic());
+}
+
 GTEST_TEST(MedianBackground, LeavesOutWhatMoves) {
   const std::vector<Scene> scenes = Traffic();
   std::vector<cv::Mat> images;
@@ -118,18 +143,9 @@ GTEST_TEST(LowerEdgeDistance, IsZeroOnTheLowerEdgeOfWhatMovesAndGrowsBelowIt) {
 
 GTEST_TEST(RefineRotation, TurnsADecalibratedExtrinsicBackOntoTheLowerEdges) {
   const std::vector<Scene> scenes = Traffic();
-  std::vector<cv::Mat> images;
-  for (const Scene& s : scenes) images.push_back(s.image);
-  const cv::Mat background = MedianBackground(images);
-  std::vector<LowerEdgeDistance> edges;
-  for (const Scene& s : scenes) edges.emplace_back(s.image, background, RefineOptions{});
-  std::vector<RefineFrame> frames;
-  for (std::size_t i = 0; i < scenes.size(); ++i)
-    frames.push_back({&edges[i], &scenes[i].detections});
-
-  Decalibration dec;
-  dec.angles = {0.7, -0.6, 1.5};
-  const Eigen::Isometry3d start = Decalibrate(dec, TrueExtrinsic());
+  const Station station = Prepare(scenes);
+  const std::vector<RefineFrame>& frames = station.frames;
+  const Eigen::Isometry3d start = DecalibratedStart();
   RefineSummary summary;
   const Eigen::Isometry3d refined =
       RefineRotation(Camera(), start, frames, RefineOptions{}, &summary);
@@ -161,17 +177,9 @@ GTEST_TEST(RefineRotation, TurnsADecalibratedExtrinsicBackOntoTheLowerEdges) {
 // while a tilt moves them alike).
 GTEST_TEST(RefineRotation, EstimatesAReflectionHeightItWasNotTold) {
   const std::vector<Scene> scenes = Traffic(1.1);
-  std::vector<cv::Mat> images;
-  for (const Scene& s : scenes) images.push_back(s.image);
-  const cv::Mat background = MedianBackground(images);
-  std::vector<LowerEdgeDistance> edges;
-  for (const Scene& s : scenes) edges.emplace_back(s.image, background, RefineOptions{});
-  std::vector<RefineFrame> frames;
-  for (std::size_t i = 0; i < scenes.size(); ++i)
-    frames.push_back({&edges[i], &scenes[i].detections});
-  Decalibration dec;
-  dec.angles = {0.7, -0.6, 1.5};
-  const Eigen::Isometry3d start = Decalibrate(dec, TrueExtrinsic());
+  const Station station = Prepare(scenes);
+  const std::vector<RefineFrame>& frames = station.frames;
+  const Eigen::Isometry3d start = DecalibratedStart();
 
   const Eigen::Isometry3d told = RefineRotation(Camera(), start, frames, RefineOptions{});
   EXPECT_GT(RotationErrorDeg(told.linear(), TrueExtrinsic().linear()).tilt_deg, 0.15);
@@ -189,17 +197,10 @@ GTEST_TEST(RefineRotation, EstimatesAReflectionHeightItWasNotTold) {
 
   // On the radar it assumes, estimating changes nothing that matters.
   const std::vector<Scene> usual = Traffic();
-  std::vector<LowerEdgeDistance> usual_edges;
-  std::vector<cv::Mat> usual_images;
-  for (const Scene& s : usual) usual_images.push_back(s.image);
-  const cv::Mat usual_background = MedianBackground(usual_images);
-  for (const Scene& s : usual) usual_edges.emplace_back(s.image, usual_background, RefineOptions{});
-  std::vector<RefineFrame> usual_frames;
-  for (std::size_t i = 0; i < usual.size(); ++i)
-    usual_frames.push_back({&usual_edges[i], &usual[i].detections});
+  const Station usual_station = Prepare(usual);
   RefineSummary usual_summary;
   const Eigen::Isometry3d kept =
-      RefineRotation(Camera(), start, usual_frames, estimate, &usual_summary);
+      RefineRotation(Camera(), start, usual_station.frames, estimate, &usual_summary);
   EXPECT_LT(RotationErrorDeg(kept.linear(), TrueExtrinsic().linear()).tilt_deg, 0.1);
   EXPECT_NEAR(usual_summary.road_offset_m, 0.5, 0.15);
 
@@ -215,13 +216,10 @@ GTEST_TEST(RefineRotation, EstimatesAReflectionHeightItWasNotTold) {
 // range and azimuth, and refines as well as from the 3D detections.
 GTEST_TEST(RefineRotation, PutsA2DRadarsDetectionsBackOnTheirPlane) {
   const std::vector<Scene> scenes = Traffic();
-  std::vector<cv::Mat> images;
-  for (const Scene& s : scenes) images.push_back(s.image);
-  const cv::Mat background = MedianBackground(images);
-  std::vector<LowerEdgeDistance> edges;
+  const Station station = Prepare(scenes);
+  const std::vector<LowerEdgeDistance>& edges = station.edges;
   std::vector<std::vector<Eigen::Vector3d>> flat(scenes.size());
   for (std::size_t i = 0; i < scenes.size(); ++i) {
-    edges.emplace_back(scenes[i].image, background, RefineOptions{});
     for (const Eigen::Vector3d& d : scenes[i].detections) {
       const double range = d.norm(), azimuth = std::atan2(d.y(), d.x());
       flat[i].emplace_back(range * std::cos(azimuth), range * std::sin(azimuth), 0.0);
@@ -234,9 +232,7 @@ GTEST_TEST(RefineRotation, PutsA2DRadarsDetectionsBackOnTheirPlane) {
     placed.push_back({&edges[i], &flat[i], &T_world_radar});
     unplaced.push_back({&edges[i], &flat[i]});
   }
-  Decalibration dec;
-  dec.angles = {0.7, -0.6, 1.5};
-  const Eigen::Isometry3d start = Decalibrate(dec, TrueExtrinsic());
+  const Eigen::Isometry3d start = DecalibratedStart();
   const Eigen::Isometry3d refined = RefineRotation(Camera(), start, placed, RefineOptions{});
   const RotationError after = RotationErrorDeg(refined.linear(), TrueExtrinsic().linear());
   EXPECT_LT(after.tilt_deg, 0.1);
