@@ -87,7 +87,8 @@ void RunRandom(const train::CascadeModel& model, const std::vector<Frame>& frame
   }
   const auto estimates = model.RunBatch(inputs);
   const std::vector<Eigen::Isometry3d> refined =
-      Refine(frames, edges, used, inputs, estimates, o, &rep->sample_refine_rms_px);
+      Refine(frames, edges, used, inputs, estimates, o, &rep->sample_refine_rms_px,
+             &rep->sample_refine_initial_rms_px);
   auto record = [&](EvalStage stage, const Eigen::Matrix3d& est, const Eigen::Matrix3d& truth) {
     rep->errors[stage].push_back(RotationErrorDeg(est, truth));
     rep->signed_errors[stage].push_back(Signed(est, truth));

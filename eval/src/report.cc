@@ -258,8 +258,9 @@ void WriteTables(const Report& rep, const fs::path& dir) {
         "frame,rig,detections,initial_tilt_deg,initial_pan_deg,initial_roll_deg,coarse_tilt_deg,"
         "coarse_pan_deg,coarse_roll_deg,fine_tilt_deg,fine_pan_deg,fine_roll_deg,"
         "fine_total_deg,trusted";
-    csv +=
-        rep.refined ? ",refined_tilt_deg,refined_pan_deg,refined_roll_deg,refined_rms_px\n" : "\n";
+    csv += rep.refined ? ",refined_tilt_deg,refined_pan_deg,refined_roll_deg,refined_rms_px,"
+                         "refine_initial_rms_px\n"
+                       : "\n";
     for (std::size_t i = 0; i < rep.sample_frames.size(); ++i) {
       csv += rep.sample_frames[i] + "," + std::to_string(rep.sample_rigs[i]) + "," +
              std::to_string(rep.sample_detections[i]);
@@ -274,8 +275,8 @@ void WriteTables(const Report& rep, const fs::path& dir) {
       csv += line;
       if (rep.refined) {
         const TiltPanRoll& e = rep.signed_errors[S::kRefined][i];
-        std::snprintf(line, sizeof(line), ",%.4f,%.4f,%.4f,%.3f", e.tilt_deg, e.pan_deg, e.roll_deg,
-                      rep.sample_refine_rms_px[i]);
+        std::snprintf(line, sizeof(line), ",%.4f,%.4f,%.4f,%.3f,%.3f", e.tilt_deg, e.pan_deg,
+                      e.roll_deg, rep.sample_refine_rms_px[i], rep.sample_refine_initial_rms_px[i]);
         csv += line;
       }
       csv += "\n";

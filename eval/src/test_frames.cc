@@ -85,10 +85,11 @@ std::vector<Eigen::Isometry3d> Refine(const std::vector<Frame>& frames,
                                       const std::vector<const Frame*>& used,
                                       const std::vector<train::CascadeModel::Input>& inputs,
                                       const std::vector<train::CascadeModel::Estimate>& estimates,
-                                      const EvalOptions& o, std::vector<double>* rms) {
+                                      const EvalOptions& o, std::vector<double>* rms,
+                                      std::vector<double>* initial_rms) {
   if (edges.empty()) return {};
   std::vector<Eigen::Isometry3d> out(used.size());
-  std::vector<double> final_rms(used.size());
+  std::vector<double> final_rms(used.size()), start_rms(used.size());
   ParallelFor(used.size(), o.threads, [&](std::size_t i) {
     const Frame& f = *used[i];
     refine::RefineSummary summary;
@@ -97,8 +98,10 @@ std::vector<Eigen::Isometry3d> Refine(const std::vector<Frame>& frames,
         f.camera, start, {{&edges[used[i] - frames.data()], &f.points, &f.T_world_radar}},
         o.refine_options, &summary);
     final_rms[i] = summary.final_rms_px;
+    start_rms[i] = summary.initial_rms_px;
   });
   if (rms) *rms = std::move(final_rms);
+  if (initial_rms) *initial_rms = std::move(start_rms);
   return out;
 }
 

@@ -263,11 +263,15 @@ TEST_F(EvalTest, RefinementAddsAStageBesideTheCascade) {
   EXPECT_EQ(j["refine"]["foreground_threshold"], refine::RefineOptions().foreground_threshold);
   EXPECT_NE(ReadWholeFile((out / "report.md").string()).find("| refined |"), std::string::npos);
   const std::string csv = ReadWholeFile((out / "samples.csv").string());
-  EXPECT_NE(csv.find(",trusted,refined_tilt_deg,refined_pan_deg,refined_roll_deg,refined_rms_px\n"),
+  EXPECT_NE(csv.find(",trusted,refined_tilt_deg,refined_pan_deg,refined_roll_deg,refined_rms_px,"
+                     "refine_initial_rms_px\n"),
             std::string::npos);
   ASSERT_EQ(refined.sample_refine_rms_px.size(), static_cast<std::size_t>(refined.samples));
+  ASSERT_EQ(refined.sample_refine_initial_rms_px.size(), static_cast<std::size_t>(refined.samples));
   // No lower edge in a view where nothing moves: every detection counts as truncated.
   EXPECT_NEAR(refined.sample_refine_rms_px.front(), refined.refine_options.truncation_px, 1e-9);
+  EXPECT_NEAR(refined.sample_refine_initial_rms_px.front(), refined.refine_options.truncation_px,
+              1e-9);
   const fs::path plain_out = dir_ / "plain";
   WriteReport(plain, plain_out.string());
   // The table over reports gets a refined column, "—" where a report has none.

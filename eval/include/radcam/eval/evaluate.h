@@ -133,6 +133,7 @@ struct Report {
   // Random protocol with the refinement: each sample's RMS distance of its detections to the
   // lower edges after it, pixels (near refine_options.truncation_px: it found no edges).
   std::vector<double> sample_refine_rms_px;
+  std::vector<double> sample_refine_initial_rms_px;  // the same before it (at the fine estimate)
   // Random protocol, 25 samples or more: the fine errors of each fifth of the samples by
   // detections (fewest first; samples of one count share a bin), and the least-squares line of
   // the fine signed error on the count (degrees per detection; Pearson's r). A model whose
