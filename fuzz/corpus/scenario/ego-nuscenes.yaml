@@ -8,12 +8,14 @@
 #              its detections in 2D: z = 0 in the radar frame;
 #   camera minus radar time over the 38 keyframes: -72 ... +1.5 ms, median -37 ms;
 #   ego speed 2-9 m/s (urban Singapore).
-# Roads are radcam's own motorway kinds for now (a two-lane arterial here); urban grids and
-# parked cars are the open part of the ego-rig issue.
+# Roads are radcam's own kinds (a two-lane arterial here, traffic keeping left as in Singapore),
+# lined with parked cars, street lights, signs and buildings; junctions and urban grids are not
+# modelled yet.
 name: ego-nuscenes
 description: nuScenes' front camera and ARS408 front radar on a car in arterial traffic.
 
 road:
+  drive_left: true           # Singapore keeps left, as scene-0061 shows (kerb and parking on the left)
   alignment: straight
   length_m: 2400
   lanes_per_direction: 2
@@ -32,12 +34,26 @@ traffic:
   step_length_s: 0.05
   warmup_s: 120
   parked_per_km: 60          # per side: a car's radar sees mostly static things
-  classes:                   # urban speeds, not the motorway's defaults
-    car: {desired_speed_kmh: 50, desired_speed_sd_kmh: 8, max_speed_kmh: 120}
-    van: {desired_speed_kmh: 48, desired_speed_sd_kmh: 7, max_speed_kmh: 110}
-    truck: {desired_speed_kmh: 45, desired_speed_sd_kmh: 5, max_speed_kmh: 90}
-    truck_trailer: {desired_speed_kmh: 45, desired_speed_sd_kmh: 5, max_speed_kmh: 90}
-    bus: {desired_speed_kmh: 40, desired_speed_sd_kmh: 5, max_speed_kmh: 90}
+  classes:                   # city speeds (scene-0061's moving targets: median 3.5 m/s)
+    car: {desired_speed_kmh: 30, desired_speed_sd_kmh: 10, max_speed_kmh: 120}
+    van: {desired_speed_kmh: 28, desired_speed_sd_kmh: 8, max_speed_kmh: 110}
+    truck: {desired_speed_kmh: 25, desired_speed_sd_kmh: 6, max_speed_kmh: 90}
+    truck_trailer: {desired_speed_kmh: 25, desired_speed_sd_kmh: 6, max_speed_kmh: 90}
+    bus: {desired_speed_kmh: 25, desired_speed_sd_kmh: 6, max_speed_kmh: 90}
+
+# Singapore's One North as scene-0061 shows it: street lights, signs and buildings a few metres
+# beyond the kerb on both sides, which is where most of the ARS408's static returns come from.
+roadside:
+  pole_spacing_m: 30
+  signs_per_km: 10
+  building_frontage: 0.6
+  building_setback_min_m: 1
+  building_setback_max_m: 10
+  building_height_min_m: 6
+  building_height_max_m: 30
+  pole_rcs_dbsm: 3
+  sign_rcs_dbsm: 6
+  building_rcs_dbsm: 5
 
 station:
   camera:
@@ -63,8 +79,8 @@ station:
       single_detection_length_m: 2.0
       multi_detection_spacing_m: 1.2
       max_detections_per_vehicle: 8
-      # Kerbs, poles, posts and the median barrier: static returns (radcam draws no buildings).
-      clutter_mean_per_scan: 40
+      # Kerbs, posts, trees and the median barrier: static returns beside the roadside objects'.
+      clutter_mean_per_scan: 15
       clutter_static_fraction: 0.9
       clutter_rcs_mean_dbsm: 5
 
