@@ -169,10 +169,21 @@ struct CasePlan {
   std::string folder;
 };
 
-// Whether frames a and b (a before b in the dataset) belong to one drive: the same folder, the
-// same episode (the id before its last '-', as radcam generates them), later and within 10 s.
+// A drive: a rig on a vehicle (moving_rig), or a recording imported with a rig per distinct
+// extrinsic (nuScenes: every keyframe its own). A synthetic set of several rigs is stations.
+bool IsDrive(const Dataset& d) {
+  return d.info().moving_rig ||
+         (d.info().source == DatasetSource::kRecorded && d.info().rigs.size() > 1);
+}
+
+// Whether frames a and b (a before b in the dataset) belong to one drive: the same folder, later
+// and within 10 s, and, for ids as radcam generates them (e0003-000017), the same episode.
+// Recorded ids (nuScenes' tokens) say nothing of the drive: time alone decides there.
 bool SameDrive(const FrameEntry& a, const FrameEntry& b) {
-  const auto episode = [](const std::string& id) { return id.substr(0, id.rfind('-')); };
+  const auto episode = [](const std::string& id) {
+    const std::size_t dash = id.rfind('-');
+    return dash == std::string::npos ? std::string() : id.substr(0, dash);
+  };
   return a.folder == b.folder && episode(a.id) == episode(b.id) && b.time_s > a.time_s &&
          b.time_s - a.time_s < 10;
 }
@@ -182,7 +193,7 @@ bool SameDrive(const FrameEntry& a, const FrameEntry& b) {
 std::vector<CasePlan> PlanCases(const Suite& suite, std::size_t set_index, const Dataset& d,
                                 const std::string& out) {
   const SuiteSet& set = suite.sets[set_index];
-  const bool drive = d.info().moving_rig;
+  const bool drive = IsDrive(d);
   const std::vector<FrameEntry>& frames = d.frames();
   if (frames.empty()) throw Error("suite set '" + set.name + "': the dataset has no frames");
   DecalibrationOptions range;
@@ -238,7 +249,7 @@ void WriteCase(const CasePlan& p, const Dataset& d, const std::vector<std::strin
   // station whose camera drifted believes), so that the poses do not give the truth away.
   rig.T_world_radar = source.T_world_radar;
   rig.T_world_camera = source.T_world_radar * p.initial.inverse().matrix();
-  const bool drive = d.info().moving_rig;
+  const bool drive = IsDrive(d);
   DatasetInfo info;
   info.source = DatasetSource::kRecorded;
   info.name = p.result.id;

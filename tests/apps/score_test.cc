@@ -255,6 +255,27 @@ TEST_F(ScoreTest, ADriveIsScoredOnItsFramesOwnExtrinsics) {
     EXPECT_NEAR(c["error"]["total_deg"].get<double>(), c["initial"]["total_deg"].get<double>(),
                 1e-9);
   }
+  // The same drive as a recording, through nuScenes' tables: its frames are named by tokens, and
+  // time alone says which belong to one drive.
+  ASSERT_EQ(test::Shell(std::string(RADCAM_BINARY) + " export '" + (dir_ / "drive").string() +
+                            "' --to nuscenes --out '" + (dir_ / "drive-nuscenes").string() +
+                            "' && " + RADCAM_BINARY + " import --from nuscenes '" +
+                            (dir_ / "drive-nuscenes").string() + "' --out '" +
+                            (dir_ / "drive-recorded").string() + "'",
+                        &output),
+            0)
+      << output;
+  std::ofstream(dir_ / "recorded.yaml")
+      << "name: recorded\nsets:\n  - {name: car, dataset: drive-recorded}\n"
+      << "cases_per_set: 2\nframes_per_case: 3\nexports: []\n";
+  ASSERT_EQ(Score((dir_ / "recorded.yaml").string(), "builtin:identity",
+                  (dir_ / "recorded-identity").string(), &output),
+            0)
+      << output;
+  const nlohmann::json recorded = Report((dir_ / "recorded-identity").string());
+  ASSERT_EQ(recorded["cases"].size(), 2u);
+  for (const auto& c : recorded["cases"]) EXPECT_EQ(c["frames"].get<int>(), 3) << c.dump();
+
   Score(suite, "builtin:radcam-refine:ego-nuscenes", (dir_ / "drive-refine").string(), &output);
   const std::string refused = Report((dir_ / "drive-refine").string())["cases"][0]["failure"];
   EXPECT_NE(refused.find("refused"), std::string::npos) << refused;
