@@ -1,9 +1,14 @@
 #include "radcam/train/network.h"
 
 #include <malloc.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <cstdio>
+#include <cstring>
 
 #include <ATen/autocast_mode.h>
 
@@ -339,11 +344,36 @@ std::string Brief(const std::exception& e, std::size_t chars) {
 
 }  // namespace
 
+void CheckLoadableInAChild(const std::string& path) {
+  std::fflush(nullptr);
+  const pid_t child = fork();
+  if (child < 0) return;  // no child to probe with: the load itself decides
+  if (child == 0) {
+    try {
+      torch::serialize::InputArchive archive;
+      archive.load_from(path);
+    } catch (...) {
+      _exit(1);  // an exception: the load in the parent names it
+    }
+    _exit(0);
+  }
+  int status = 0;
+  while (waitpid(child, &status, 0) < 0) {
+    if (errno != EINTR) return;
+  }
+  if (WIFSIGNALED(status)) {
+    throw Error(path +
+                ": corrupt or not a radcam checkpoint (libtorch's loader crashed reading it: " +
+                strsignal(WTERMSIG(status)) + ")");
+  }
+}
+
 void ThrowCheckpointError(const std::string& path, const std::exception& e) {
   throw Error(path + ": corrupt or not a radcam checkpoint (" + Brief(e, 160) + ")");
 }
 
 void LoadBackbone(CalibNet& net, const std::string& path) {
+  CheckLoadableInAChild(path);
   try {
     torch::serialize::InputArchive archive;
     archive.load_from(path);
@@ -390,6 +420,7 @@ void SaveHalfPrecision(CalibNet& net, const std::string& path) {
 }
 
 void LoadHalfPrecision(CalibNet& net, const std::string& path) {
+  CheckLoadableInAChild(path);
   torch::serialize::InputArchive archive;
   try {
     archive.load_from(path);

@@ -118,8 +118,13 @@ void SaveBackbone(CalibNet& net, const std::string& path);
 // exception: on a malformed file libtorch's loader throws std::out_of_range, std::runtime_error
 // and torch::jit::ErrorReport besides c10::Error (fuzz finding F5, docs/hardening.md).
 [[noreturn]] void ThrowCheckpointError(const std::string& path, const std::exception& e);
+// libtorch's loader can also crash on a malformed file (a SEGV in its TorchScript parser: fuzz
+// finding F6, docs/hardening.md), which no handler catches: the file is first read by a forked
+// child, and a child killed by a signal becomes a radcam::Error naming the file.
+void CheckLoadableInAChild(const std::string& path);
 template <class T>
 void LoadCheckpoint(T& object, const std::string& path) {
+  CheckLoadableInAChild(path);
   try {
     torch::load(object, path);
   } catch (const std::exception& e) {
