@@ -1,0 +1,17 @@
+# radcam model card (docs/models.md). Every figure below was measured with the command beside it
+# on 2026-12-22 on the project's 2-core CPU machine.
+name: a9-gantry
+summary: "The paper's single-station cascade (coarse + fine, 240x150): the default A9 gantry station's camera and 2D traffic radar, trained on 30,000 frames of it"
+trained_on: "a9-gantry (scenarios/a9-gantry.yaml, the paper's station): train seed 201, 30,000 frames (29,977 samples after the >= 10 detections filter); validation seed 202, 1,000 frames; stored at 240x150; the paper's decalibration ranges (tilt and pan +-10, roll +-5 deg, translation noise 0.1 m); at most 60 epochs per stage, the RGB stream frozen after 3"
+command: "FINE_STAGES=1 FREEZE=3 EPOCHS=60 THREADS=2 bash bench/accuracy/run.sh build/radcam out/bench/accuracy-a9   (its training step: radcam train --data out/bench/accuracy-a9/data/train --val out/bench/accuracy-a9/data/val --out out/bench/accuracy-a9/model --epochs 60 --threads 2 --set freeze_rgb_after_epochs=3 --set fine_stages=1; then radcam models pack --from out/bench/accuracy-a9/model --out models/a9-gantry)"
+figures:
+  - "validation (a9-gantry seed 202, 1,000 samples): coarse 2.72 deg (best epoch 55 of 60, 2,164 s), fine 1.74 deg (best epoch 59 of 60, 2,388 s); neither stage stopped early: roll was still falling"
+  - "T1 (a9-gantry seed 203, a later time window, 2,596 samples), random protocol, tilt / pan / roll / total: initial 4.28 / 4.94 / 2.50 / 7.73, coarse 0.38 / 0.64 / 2.50 / 2.73, fine 0.18 / 0.34 / 1.64 / 1.75 deg (the paper's fine: 0.21 / 0.32 / 1.32 / 1.45); refined per frame (eval --refine) 0.07 / 0.19 / 0.54 / 0.62 deg"
+  - "T2 (the unseen a9-gantry-b, 2,564 samples): initial 7.36, coarse 5.64, fine 1.88 / 4.64 / 2.92 / 6.17 deg (the paper's T2 fine: 0.36 / 1.88 / 2.83); refined per frame 6.42 deg (worse: a one-station model's estimate is too far for one frame's refinement)"
+  - "T3 (a station of another kind: an 800 m curve, three lanes, a 7 m gantry, a 16 mm lens; 2,583 samples): initial 7.72, fine 2.50 / 3.48 / 2.90 / 5.69 deg, refined per frame 4.88 deg"
+  - "half precision (these weights) against the trained fp32 model, same samples: fine total 1.75 vs 1.75 deg on T1 (roll 1.65 vs 1.64), 1.93 vs 1.93 on the check below"
+  - "whole stations (radcam score --suite stations: each case all 40 frames of T1, T2 or T3, 8 decalibrations each), median / p95 total: the cascade alone (builtin:radcam:a9-gantry) T1 0.51 / 1.67, T2 7.08 / 7.61, T3 5.33 / 6.52 deg; with the refinement (builtin:radcam-refine:a9-gantry, calibrate --refine) T1 0.13 / 0.25, T2 0.25 / 0.47, T3 0.53 / 0.85 deg; 4 of the 24 cases refused (their decalibration leaves no frame with 10 detections in the image)"
+limits: "One station: the default A9 gantry's camera (25 mm lens, 1920 pixels wide, pitched 5.5 deg down, 9 m above the road) and 2D radar at their mounting. On another station it is weak (T2 6.2 deg, T3 5.7 deg): use a generalist there. Per frame roll is only partly learnt (1.64 deg of 2.50); calibrate --refine over the station's frames corrects it. Trained within the paper's ranges: the trust check refuses corrections beyond them + 2 deg. Two stages: a third (fine_stages 2, bench/accuracy's FINE_STAGES=2 on this folder) would take roll further."
+checks:
+  - {scenario: a9-gantry, seed: 163, episodes: 1, frames: 40, protocol: random, eval_seed: 2,
+     stage: fine, total_deg: 1.93, tolerance_deg: 0.15}
