@@ -86,9 +86,11 @@ void RunRandom(const train::CascadeModel& model, const std::vector<Frame>& frame
     inputs.push_back(InputOf(f, Decalibrate(s->decalibration, f.H), seed));
   }
   const auto estimates = model.RunBatch(inputs);
+  RefineRms rms;
   const std::vector<Eigen::Isometry3d> refined =
-      Refine(frames, edges, used, inputs, estimates, o, &rep->sample_refine_rms_px,
-             &rep->sample_refine_initial_rms_px);
+      Refine(frames, edges, used, inputs, estimates, o, &rms);
+  rep->sample_refine_initial_rms_px = std::move(rms.initial_px);
+  rep->sample_refine_rms_px = std::move(rms.final_px);
   auto record = [&](EvalStage stage, const Eigen::Matrix3d& est, const Eigen::Matrix3d& truth) {
     rep->errors[stage].push_back(RotationErrorDeg(est, truth));
     rep->signed_errors[stage].push_back(Signed(est, truth));

@@ -85,8 +85,7 @@ std::vector<Eigen::Isometry3d> Refine(const std::vector<Frame>& frames,
                                       const std::vector<const Frame*>& used,
                                       const std::vector<train::CascadeModel::Input>& inputs,
                                       const std::vector<train::CascadeModel::Estimate>& estimates,
-                                      const EvalOptions& o, std::vector<double>* rms,
-                                      std::vector<double>* initial_rms) {
+                                      const EvalOptions& o, RefineRms* rms) {
   if (edges.empty()) return {};
   std::vector<Eigen::Isometry3d> out(used.size());
   std::vector<double> final_rms(used.size()), start_rms(used.size());
@@ -100,8 +99,7 @@ std::vector<Eigen::Isometry3d> Refine(const std::vector<Frame>& frames,
     final_rms[i] = summary.final_rms_px;
     start_rms[i] = summary.initial_rms_px;
   });
-  if (rms) *rms = std::move(final_rms);
-  if (initial_rms) *initial_rms = std::move(start_rms);
+  if (rms) *rms = {std::move(start_rms), std::move(final_rms)};
   return out;
 }
 

@@ -50,15 +50,20 @@ std::vector<refine::LowerEdgeDistance> LowerEdgesOf(const std::vector<Frame>& fr
 // fn(i) for i in [0, n), on `threads` threads (0: every core); fn must be safe to run at once.
 void ParallelFor(std::size_t n, int threads, const std::function<void(std::size_t)>& fn);
 
+// Each refined sample's RMS distance of its detections to the lower edges, pixels: before and
+// after the refinement.
+struct RefineRms {
+  std::vector<double> initial_px, final_px;
+};
+
 // The cascade's fine estimate of each sample (`used`: the samples' frames, elements of
-// `frames`), refined in its frame; empty when the refinement is off (no edges). *rms and
-// *initial_rms (if given) get each one's RMS distance to the lower edges after and before, pixels.
+// `frames`), refined in its frame; empty when the refinement is off (no edges). *rms (if given)
+// gets each one's RMS distances to the lower edges.
 std::vector<Eigen::Isometry3d> Refine(const std::vector<Frame>& frames,
                                       const std::vector<refine::LowerEdgeDistance>& edges,
                                       const std::vector<const Frame*>& used,
                                       const std::vector<train::CascadeModel::Input>& inputs,
                                       const std::vector<train::CascadeModel::Estimate>& estimates,
-                                      const EvalOptions& o, std::vector<double>* rms = nullptr,
-                                      std::vector<double>* initial_rms = nullptr);
+                                      const EvalOptions& o, RefineRms* rms = nullptr);
 
 }  // namespace radcam::eval
