@@ -1,9 +1,10 @@
 # Hard conditions at the default station (docs/score.md): fog, rain, low sun in the morning,
-# dusk with the vehicles' lights, and dense traffic, one frame per case at 240x150 and the
+# dusk with the vehicles' lights, dense traffic, and night (last, so that the other sets keep the
+# cases they had before it was added), one frame per case at 240x150 and the
 # paper's decalibration ranges. No set here is in the paper; the thresholds are the paper
 # suite's, so a calibrator that passes it is as good in bad weather as the paper on T1.
 name: hard
-description: The default station in fog, rain, low sun, at dusk and in dense traffic.
+description: The default station in fog, rain, low sun, at dusk, at night and in dense traffic.
 sets:
   - {name: fog, scenario: a9-gantry, seed: 301, episodes: 1, frames: 50,
      set: [environment.weather=fog, sampling.image_width_px=240, sampling.image_height_px=150]}
@@ -16,6 +17,8 @@ sets:
   - {name: dense, scenario: a9-gantry, seed: 305, episodes: 1, frames: 50,
      set: [traffic.flow_forward_veh_h=7500, traffic.flow_backward_veh_h=7500,
            sampling.image_width_px=240, sampling.image_height_px=150]}
+  - {name: night, scenario: a9-gantry, seed: 306, episodes: 1, frames: 50,
+     set: [environment.time_of_day_h=23, sampling.image_width_px=240, sampling.image_height_px=150]}
 cases_per_set: 50
 frames_per_case: 1
 seed: 3
