@@ -1,6 +1,7 @@
 #include "radcam/train/network.h"
 
 #include <malloc.h>
+#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -346,26 +347,33 @@ std::string Brief(const std::exception& e, std::size_t chars) {
 
 void CheckLoadableInAChild(const std::string& path) {
   std::fflush(nullptr);
+  constexpr int kLoaded = 0, kThrew = 3;
   const pid_t child = fork();
   if (child < 0) return;  // no child to probe with: the load itself decides
   if (child == 0) {
+    // A crash must end the child by its signal, not in a handler that exits (a sanitizer's).
+    struct sigaction plain {};
+    plain.sa_handler = SIG_DFL;
+    for (int sig : {SIGSEGV, SIGBUS, SIGILL, SIGFPE}) sigaction(sig, &plain, nullptr);
     try {
       torch::serialize::InputArchive archive;
       archive.load_from(path);
     } catch (...) {
-      _exit(1);  // an exception: the load in the parent names it
+      _exit(kThrew);  // an exception: the load in the parent names it
     }
-    _exit(0);
+    _exit(kLoaded);
   }
   int status = 0;
   while (waitpid(child, &status, 0) < 0) {
     if (errno != EINTR) return;
   }
-  if (WIFSIGNALED(status)) {
-    throw Error(path +
-                ": corrupt or not a radcam checkpoint (libtorch's loader crashed reading it: " +
-                strsignal(WTERMSIG(status)) + ")");
-  }
+  if (WIFEXITED(status) && (WEXITSTATUS(status) == kLoaded || WEXITSTATUS(status) == kThrew))
+    return;
+  throw Error(path +
+              ": corrupt or not a radcam checkpoint (libtorch's loader crashed reading it: " +
+              (WIFSIGNALED(status) ? std::string(strsignal(WTERMSIG(status)))
+                                   : "exit code " + std::to_string(WEXITSTATUS(status))) +
+              ")");
 }
 
 void ThrowCheckpointError(const std::string& path, const std::exception& e) {
