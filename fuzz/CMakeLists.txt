@@ -58,7 +58,7 @@ foreach(name ${RADCAM_FUZZERS})
       target_include_directories(${exe} PRIVATE ${PROJECT_SOURCE_DIR}/train/include)
       target_sources(${exe} PRIVATE ${PROJECT_SOURCE_DIR}/train/src/network.cc
         ${PROJECT_SOURCE_DIR}/train/src/batch_norm_relu6.cc
-        ${PROJECT_SOURCE_DIR}/train/src/compute.cc)
+        ${PROJECT_SOURCE_DIR}/train/src/compute.cc ${PROJECT_SOURCE_DIR}/train/src/weights_archive.cc)
       set_source_files_properties(${PROJECT_SOURCE_DIR}/train/src/batch_norm_relu6.cc
         TARGET_DIRECTORY ${exe} PROPERTIES COMPILE_OPTIONS "${OpenMP_CXX_FLAGS}")
       target_link_libraries(${exe} PRIVATE ${TORCH_LIBRARIES} ${OpenMP_CXX_LIBRARIES})

@@ -5,7 +5,7 @@ add_library(radcam_train src/batch_norm_relu6.cc src/cascade.cc src/compute.cc s
   # The trainer, in its parts (docs/training.md): the sets, the batches, the RGB features, one
   # stage's epochs, its schedule, what distribution adds, the curves, and the cascade (trainer.cc).
   src/training_set.cc src/batches.cc src/rgb_features.cc src/stage_trainer.cc src/schedule.cc
-  src/distributed.cc src/learning_curves.cc src/trainer.cc)
+  src/distributed.cc src/learning_curves.cc src/trainer.cc src/weights_archive.cc)
 add_library(radcam::train ALIAS radcam_train)
 target_include_directories(radcam_train PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 # The shipped models (models/, docs/models.md); $RADCAM_MODELS overrides it at run time. A
@@ -30,4 +30,4 @@ target_link_libraries(radcam_train PRIVATE ${OpenMP_CXX_LIBRARIES})
 # not use libtorch skip it (loading the precompiled header alone takes seconds).
 target_precompile_headers(radcam_train PRIVATE <torch/torch.h>)
 set_source_files_properties(src/cascade.cc src/compute.cc src/learning_curves.cc src/model_card.cc
-  src/options.cc src/sample.cc src/world.cc PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
+  src/options.cc src/sample.cc src/weights_archive.cc src/world.cc PROPERTIES SKIP_PRECOMPILE_HEADERS ON)

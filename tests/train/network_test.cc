@@ -4,6 +4,8 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -118,6 +120,55 @@ GTEST_TEST(CalibNet, SaveAndLoadGiveIdenticalOutputs) {
   EXPECT_TRUE(torch::equal(a->backbone->forward(rgb), c->backbone->forward(rgb)));
   { std::ofstream(path) << "not a checkpoint"; }
   EXPECT_THROW(LoadBackbone(c, path), Error);
+  std::filesystem::remove(path);
+}
+
+// A weight file whose pickle or zip directory states more bytes than the file holds is refused,
+// naming the record and the value, before libtorch reserves them (fuzz finding F7: a 1.6 kB file
+// made it allocate 1.9 GB).
+GTEST_TEST(CalibNet, WeightFileStatingMoreBytesThanItHoldsIsRefused) {
+  torch::set_num_threads(1);
+  CalibNet net;
+  net->Initialise(5);
+  const std::string path = (std::filesystem::temp_directory_path() /
+                            ("radcam_f7_" + std::to_string(::getpid()) + ".f16.pt"))
+                               .string();
+  SaveHalfPrecision(net, path);
+  EXPECT_NO_THROW(LoadHalfPrecision(net, path));
+  std::string good;
+  {
+    std::ifstream in(path, std::ios::binary);
+    good.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  auto load_with = [&](const std::string& bytes) {
+    { std::ofstream(path, std::ios::binary) << bytes; }
+    try {
+      LoadHalfPrecision(net, path);
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("loaded");
+  };
+  // The first tensor name in data.pkl is a BINUNICODE opcode ('X', a 4-byte length, the name).
+  const std::size_t name = good.find("backbone/");
+  ASSERT_NE(name, std::string::npos);
+  ASSERT_EQ(good[name - 5], 'X');
+  std::string bad = good;
+  bad.replace(name - 4, 4, std::string("\x00\x00\x00\x71", 4));
+  const std::string pickle = load_with(bad);
+  EXPECT_NE(pickle.find(path + ": corrupt or not a radcam checkpoint (record '"), std::string::npos)
+      << pickle;
+  EXPECT_NE(pickle.find("data.pkl': the pickle opcode 0x58 at byte "), std::string::npos) << pickle;
+  EXPECT_NE(pickle.find(" states 1895825408 bytes, the record holds "), std::string::npos)
+      << pickle;
+  // The zip directory's first entry stating 1 GB uncompressed (its stored size is 4 bytes on).
+  const std::size_t directory = good.find("PK\x01\x02");
+  ASSERT_NE(directory, std::string::npos);
+  bad = good;
+  bad.replace(directory + 24, 4, std::string("\x00\x00\x00\x40", 4));
+  const std::string zip = load_with(bad);
+  EXPECT_NE(zip.find("/data/0' states 1073741824 bytes stored in "), std::string::npos) << zip;
+  EXPECT_EQ(load_with(good), "loaded");
   std::filesystem::remove(path);
 }
 

@@ -14,6 +14,7 @@
 #include <ATen/autocast_mode.h>
 
 #include "radcam/core/error.h"
+#include "weights_archive.h"
 
 namespace radcam::train {
 namespace {
@@ -346,6 +347,7 @@ std::string Brief(const std::exception& e, std::size_t chars) {
 }  // namespace
 
 void CheckLoadableInAChild(const std::string& path) {
+  CheckWeightsArchive(path);
   std::fflush(nullptr);
   constexpr int kLoaded = 0, kThrew = 3;
   const pid_t child = fork();
