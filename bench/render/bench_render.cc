@@ -94,11 +94,12 @@ int main(int argc, char** argv) {
       std::printf(
           "  %4dx%-4d %6.2f fps  %6.1f ms/frame wall, %6.1f ms CPU (%d frames); %d of %zu "
           "vehicles drawn, %d visible, %d triangles\n"
-          "             last frame: meshes %.1f, colour %.1f, instance %.1f, coverage "
-          "%.1f, post %.1f ms\n",
+          "             last frame: meshes %.1f, draw %.1f, read-back %.1f, instance %.1f, "
+          "coverage %.1f, filter %.1f, effects %.1f, visibility %.1f ms\n",
           c.width, c.height, frames / elapsed, 1000.0 * elapsed / frames, 1000.0 * cpu / frames,
           frames, drawn, st.world.vehicles.size(), visible, renderer->LastTriangleCount(),
-          t.meshes_ms, t.colour_ms, t.instance_ms, t.coverage_ms, t.post_ms);
+          t.meshes_ms, t.draw_ms, t.readback_ms, t.instance_ms, t.coverage_ms, t.filter_ms,
+          t.effects_ms, t.visibility_ms);
     }
     std::printf("load average at the end %s (2 cores shared: other work slows the figures)\n",
                 LoadAverage().c_str());

@@ -416,6 +416,7 @@ struct Renderer::Impl {
     DrawList scene_list, caster_list, object_list, road_list, terrain_list;
     cv::Mat rgba, ids_render;        // the colour pass's pixels; the ids at the render size
     std::vector<GLuint> unoccluded;  // per vehicle, pixels when drawn alone
+    std::chrono::steady_clock::time_point readback_start;  // the colour pass's drawing done
   };
   void SetUpCameras(const CameraModel& camera, Frame* f);
   void BuildGeometry(const Eigen::Isometry3d& T_camera_world, Frame* f);
@@ -492,16 +493,15 @@ RenderResult Renderer::Impl::Render(const WorldState& world, const CameraModel& 
   timings.meshes_ms = since(t);
   t = Clock::now();
   ColourPass(&f);
-  timings.colour_ms = since(t);
+  timings.readback_ms = since(f.readback_start);
+  timings.draw_ms = since(t) - timings.readback_ms;
   t = Clock::now();
   InstancePass(&f);
   timings.instance_ms = since(t);
   t = Clock::now();
   CoverageQueries(&f);
   timings.coverage_ms = since(t);
-  t = Clock::now();
   RenderResult out = Output(f, seed);
-  timings.post_ms = since(t);
   return out;
 }
 
@@ -713,6 +713,8 @@ void Renderer::Impl::ColourPass(Frame* f) {
     glDisable(GL_BLEND);
     glDepthMask(GL_TRUE);
   }
+  glFinish();  // the drawing's cost apart from the copies' (FrameTimings)
+  f->readback_start = std::chrono::steady_clock::now();
   f->ids_render.create(f->H, f->W, CV_32S);
   glBindFramebuffer(GL_READ_FRAMEBUFFER, msaa_fbo);
   if (single_pass) {
@@ -801,13 +803,24 @@ void Renderer::Impl::CoverageQueries(Frame* f) {
 RenderResult Renderer::Impl::Output(const Frame& frame, std::uint64_t seed) {
   const Frame* f = &frame;
   // Output images.
+  using Clock = std::chrono::steady_clock;
+  auto since = [](Clock::time_point t) {
+    return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
+  };
+  Clock::time_point t = Clock::now();
   RenderResult out;
   cv::Mat bgr_render;
-  cv::cvtColor(f->rgba, bgr_render, cv::COLOR_RGBA2BGR);
-  if (options.supersampling >
-      1) {  // box filter: each output pixel averages its ss x ss samples exactly
-    cv::resize(bgr_render, bgr_render, cv::Size(f->W, f->H), 0, 0, cv::INTER_AREA);
+  if (options.supersampling > 1) {
+    // Box filter: each output pixel averages its ss x ss samples exactly, channel by channel, so
+    // filtering before dropping alpha gives the same pixels at 1/ss^2 of the conversion's cost.
+    cv::Mat small;
+    cv::resize(f->rgba, small, cv::Size(f->W, f->H), 0, 0, cv::INTER_AREA);
+    cv::cvtColor(small, bgr_render, cv::COLOR_RGBA2BGR);
+  } else {
+    cv::cvtColor(f->rgba, bgr_render, cv::COLOR_RGBA2BGR);
   }
+  timings.filter_ms = since(t);
+  t = Clock::now();
   if (f->dmap) {
     cv::remap(bgr_render, out.bgr, f->dmap->map, cv::noArray(), cv::INTER_LINEAR,
               cv::BORDER_CONSTANT, cv::Scalar(0, 0, 0));
@@ -818,6 +831,8 @@ RenderResult Renderer::Impl::Output(const Frame& frame, std::uint64_t seed) {
   }
   ApplyBlur(options.effects.blur_px, &out.bgr);
   ApplyNoise(options.effects.noise_sigma, Rng::DeriveSeed(seed, 0x6e6f697365ull), &out.bgr);
+  timings.effects_ms = since(t);
+  t = Clock::now();
 
   // Visibility from the instance buffer.
   std::unordered_map<std::uint32_t, std::size_t> index;
@@ -878,6 +893,7 @@ RenderResult Renderer::Impl::Output(const Frame& frame, std::uint64_t seed) {
     }
     if (x1[i] >= 0) vis.box = cv::Rect(x0[i], y0[i], x1[i] - x0[i] + 1, y1[i] - y0[i] + 1);
   }
+  timings.visibility_ms = since(t);
   return out;
 }
 

@@ -198,6 +198,7 @@ SynthFrame EpisodeGenerator::Make() {
   render::RenderResult image = m.renderer.Render(*camera_world, m.camera, T_camera_world,
                                                  DeriveSeed(frame_seed, Stream::kRender, 0));
   times_.render_s += Since(t0);
+  times_.render_phases += m.renderer.LastFrameTimings();
   SynthFrame out;
   if (ego.enabled) {
     out.entry.T_camera_radar = (T_camera_world * T_world_radar).matrix();

@@ -39,13 +39,29 @@ struct RenderResult {
   std::vector<VehicleVisibility> visibility;
 };
 
-// Wall time of the phases of the last Render() (milliseconds), for benchmarks.
+// Wall time of the phases of the last Render() (milliseconds), for benchmarks (bench/generate's
+// profile). llvmpipe draws asynchronously: draw_ms ends with a glFinish, so that it holds the
+// vertex work, rasterisation and fragment shading, and readback_ms only the copies.
 struct FrameTimings {
-  double meshes_ms = 0;    // culling, vehicle meshes, upload
-  double colour_ms = 0;    // sky, scene, shadows, multisample resolve, read-back
-  double instance_ms = 0;  // instance-id pass and read-back
-  double coverage_ms = 0;  // per-vehicle unoccluded coverage (occlusion queries)
-  double post_ms = 0;      // distortion resampling, blur, noise, visibility statistics
+  double meshes_ms = 0;      // culling, vehicle meshes, upload
+  double draw_ms = 0;        // the colour pass: sky, scene, shadows (geometry and fragments)
+  double readback_ms = 0;    // multisample resolve, colour (and single-pass ids) read-back
+  double instance_ms = 0;    // instance-id pass and read-back (supersampled or distorted only)
+  double coverage_ms = 0;    // per-vehicle unoccluded coverage (occlusion queries)
+  double filter_ms = 0;      // RGBA to BGR and the supersampling's box filter
+  double effects_ms = 0;     // distortion resampling, blur, noise
+  double visibility_ms = 0;  // per-vehicle visible pixels and boxes from the instance buffer
+
+  double total_ms() const {
+    return meshes_ms + draw_ms + readback_ms + instance_ms + coverage_ms + filter_ms + effects_ms +
+           visibility_ms;
+  }
+  FrameTimings& operator+=(const FrameTimings& o) {
+    meshes_ms += o.meshes_ms, draw_ms += o.draw_ms, readback_ms += o.readback_ms;
+    instance_ms += o.instance_ms, coverage_ms += o.coverage_ms, filter_ms += o.filter_ms;
+    effects_ms += o.effects_ms, visibility_ms += o.visibility_ms;
+    return *this;
+  }
 };
 
 class Renderer {

@@ -41,7 +41,8 @@ struct SynthFrame {
 // Wall time per stage over the frames made so far, seconds.
 struct StageTimes {
   double sim_s = 0, render_s = 0, radar_s = 0;
-  long frames = 0;  // frames made (skipped ones are simulated, not counted)
+  render::FrameTimings render_phases;  // render_s by phase, summed over the frames
+  long frames = 0;                     // frames made (skipped ones are simulated, not counted)
 };
 
 class EpisodeGenerator {
