@@ -5,12 +5,15 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
 #include <libsumo/Edge.h>
+#include <libsumo/Lane.h>
+#include <libsumo/Route.h>
 #include <libsumo/Simulation.h>
 #include <libsumo/Vehicle.h>
 
@@ -376,19 +379,71 @@ TrafficSimulation::~TrafficSimulation() {
 
 double TrafficSimulation::time_s() const { return libsumo::Simulation::getTime(); }
 
-// SUMO inserts a vehicle only where there is room: where traffic blocks the ego's departure
-// point, it waits (at most a minute of simulated time, then the scenario is at fault).
+// SUMO inserts a vehicle only where there is room, and inserts the vehicles of one edge in the
+// order they are due: where traffic backs up to the road's start (a slow car's platoon), the
+// flow's next vehicles wait there and the ego, due after them, waits too, however free its own
+// place is. It waits a minute of simulated time for that; then the flow's vehicles still waiting
+// to enter the ego's edge are dropped (they never entered the road) and the ego tries its place,
+// the other lanes and places further along, in a fixed order, so that the same scenario and seed
+// still give the same episode. Only an episode whose ego could not depart is changed, and it
+// says so.
 void TrafficSimulation::WaitForEgo() {
   const double step = scenario_.traffic.step_length_s;
-  for (double waited = 0; waited <= 60.0; waited += step) {
-    const std::vector<std::string> ids =
-        Sumo("reading the vehicles", [] { return libsumo::Vehicle::getIDList(); });
-    if (std::find(ids.begin(), ids.end(), kEgoVehicleId) != ids.end()) return;
-    Sumo("waiting for the ego", [&] { libsumo::Simulation::step(time_s() + step); });
+  auto inserted_within = [&](double seconds) {
+    for (double waited = 0; waited <= seconds; waited += step) {
+      const std::vector<std::string> ids =
+          Sumo("reading the vehicles", [] { return libsumo::Vehicle::getIDList(); });
+      if (std::find(ids.begin(), ids.end(), kEgoVehicleId) != ids.end()) return true;
+      Sumo("waiting for the ego", [&] { libsumo::Simulation::step(time_s() + step); });
+    }
+    return false;
+  };
+  const EgoSpec& e = scenario_.ego;
+  if (inserted_within(60.0)) return;
+  int dropped = 0;
+  auto drop_waiting_flow = [&] {
+    Sumo("dropping the flow's waiting vehicles", [&] {
+      for (const std::string& id : libsumo::Simulation::getPendingVehicles()) {
+        if (id != kEgoVehicleId && libsumo::Vehicle::getRouteID(id) == "r_forward") {
+          libsumo::Vehicle::remove(id);
+          ++dropped;
+        }
+      }
+    });
+  };
+  const std::string edge =
+      Sumo("reading the ego's route", [] { return libsumo::Route::getEdges("r_ego").front(); });
+  const int lanes = Sumo("reading the lanes", [&] { return libsumo::Edge::getLaneNumber(edge); });
+  const double edge_m =
+      Sumo("reading the lanes", [&] { return libsumo::Lane::getLength(edge + "_0"); });
+  for (double ahead_m = 0; ahead_m <= 1000.0; ahead_m += 50.0) {
+    const double front_m = e.depart_m + ahead_m + e.length_m;
+    if (front_m >= edge_m) break;
+    for (int k = 0; k < lanes; ++k) {
+      const int lane = (e.depart_lane + k) % lanes;
+      drop_waiting_flow();
+      if (ahead_m > 0 || k > 0) {
+        Sumo("moving the ego's departure", [&] {
+          libsumo::Vehicle::remove(kEgoVehicleId);
+          libsumo::Vehicle::add(kEgoVehicleId, "r_ego", kEgoVehicleId, "now", std::to_string(lane),
+                                FormatNumber(front_m), "max");
+        });
+      }
+      if (inserted_within(10.0)) {
+        std::fprintf(stderr,
+                     "%s: episode %d: the ego could not depart for 60 s (traffic queued at the "
+                     "road's start); %d of the flow's waiting vehicles dropped, the ego departed "
+                     "%s m beyond ego.depart_m on lane %d\n",
+                     scenario_.name.c_str(), scenario_.episode, dropped,
+                     FormatNumber(ahead_m).c_str(), lane);
+        return;
+      }
+    }
   }
   throw Error(scenario_.name + ": SUMO could not insert the ego vehicle at ego.depart_m " +
-              FormatNumber(scenario_.ego.depart_m) + " on lane ego.depart_lane " +
-              std::to_string(scenario_.ego.depart_lane) + " within 60 s of the warm-up's end");
+              FormatNumber(e.depart_m) + " on lane ego.depart_lane " +
+              std::to_string(e.depart_lane) +
+              " within 60 s of the warm-up's end, nor on any lane up to 1 km further");
 }
 
 WorldState TrafficSimulation::Advance(double dt_s) {

@@ -301,6 +301,41 @@ GTEST_TEST(TrafficSimulation, AnEgoOnAUserNetworkIsReportedUntilItLeaves) {
   std::filesystem::remove_all(dir);
 }
 
+// A road whose traffic backs up to its start: SUMO inserts one edge's vehicles in the order they
+// are due, so the flow's queued vehicles held the ego back however free its own place was, and
+// generation failed after a minute ("could not insert the ego vehicle"; episode 144 of a
+// 160-episode ego-nuscenes set). The flow's waiting vehicles are dropped and the ego departs, and
+// says so; the same scenario still gives the same episode.
+GTEST_TEST(TrafficSimulation, AnEgoHeldBackByTrafficQueuedAtTheRoadsStartDeparts) {
+  const std::string yaml =
+      "name: jam\nroad: {length_m: 600, lanes_per_direction: 1, lane_width_m: 3.5}\n"
+      "traffic: {flow_forward_veh_h: 4000, flow_backward_veh_h: 0, warmup_s: 30, "
+      "classes: {car: {desired_speed_kmh: 8, desired_speed_sd_kmh: 0}, "
+      "van: {desired_speed_kmh: 8, desired_speed_sd_kmh: 0}, "
+      "truck: {desired_speed_kmh: 8, desired_speed_sd_kmh: 0}, "
+      "truck_trailer: {desired_speed_kmh: 8, desired_speed_sd_kmh: 0}, "
+      "bus: {desired_speed_kmh: 8, desired_speed_sd_kmh: 0}}}\n"
+      "ego: {enabled: true, desired_speed_kmh: 30, depart_m: 150}\n"
+      "sampling: {seed: 3, frame_interval_s: 0.5, frames_per_episode: 10}\n";
+  double ego_x = 0;
+  for (int run = 0; run < 2; ++run) {
+    testing::internal::CaptureStderr();
+    TrafficSimulation sim(ScenarioFile::FromString(yaml, "jam.yaml").Episode(0));
+    const std::string said = testing::internal::GetCapturedStderr();
+    EXPECT_NE(said.find("jam: episode 0: the ego could not depart for 60 s (traffic queued at the "
+                        "road's start); "),
+              std::string::npos)
+        << said;
+    const WorldState w = sim.Advance(1.0);
+    ASSERT_TRUE(w.ego.has_value());
+    if (run == 0) {
+      ego_x = w.ego->centre_m.x();
+    } else {
+      EXPECT_EQ(w.ego->centre_m.x(), ego_x);  // the same episode
+    }
+  }
+}
+
 GTEST_TEST(TrafficSimulation, SumoErrorsBecomeRadcamErrorsWithContext) {
   const Scenario s = TestScenario("");
   Scenario bad = s;
