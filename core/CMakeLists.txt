@@ -10,6 +10,7 @@ add_library(radcam_core
   src/file.cc
   src/decalibration.cc
   src/folder_lock.cc
+  src/memory.cc
   src/projection.cc
   src/random.cc
   src/rigid.cc

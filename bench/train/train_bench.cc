@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "radcam/core/memory.h"
 #include "radcam/core/projection.h"
 #include "radcam/core/random.h"
 #include "radcam/core/rotation.h"
@@ -253,7 +254,7 @@ int main(int argc, char** argv) {
   const int steps = argc > 2 ? std::atoi(argv[2]) : 20;
   const bool profile = argc > 3 && std::strcmp(argv[3], "--profile") == 0;
   torch::set_num_threads(threads);
-  if (!std::getenv("RADCAM_DEFAULT_MALLOC")) rt::KeepFreedMemoryForReuse();
+  if (!std::getenv("RADCAM_DEFAULT_MALLOC")) radcam::KeepFreedMemoryForReuse();
 
   const double peak = SgemmGflops();
   rt::CalibNet counting;

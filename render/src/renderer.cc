@@ -214,10 +214,14 @@ struct Renderer::Impl {
   std::size_t dynamic_capacity = 0;
   int fb_width = 0, fb_height = 0, fb_samples = 0, id_width = 0, id_height = 0;
   // Without anti-aliasing the colour pass also writes the instance ids (a second attachment),
-  // sparing the separate instance pass.
+  // sparing the separate instance pass. With an odd supersampling factor too: the middle sample
+  // of each ss x ss block lies on its output pixel's centre, where the instance pass samples, so
+  // the colour pass writes ids at its own size (ss_id_colour) and they are picked from there.
   bool single_pass = false;
+  int ss_ids = 0;  // the supersampling factor the ids are picked at; 0: not supersampled
   GLuint msaa_fbo = 0, msaa_colour = 0, msaa_depth = 0, resolve_fbo = 0, resolve_colour = 0;
-  GLuint id_fbo = 0, id_colour = 0, id_depth = 0;
+  GLuint id_fbo = 0, id_colour = 0, id_depth = 0, ss_id_colour = 0;
+  cv::Mat ss_ids_read;  // the colour pass's ids at its size, kept from frame to frame
   std::vector<GLuint> queries;
   std::vector<std::optional<VehicleTemplate>> templates =
       std::vector<std::optional<VehicleTemplate>>(kNumVehicleClasses);
@@ -250,6 +254,8 @@ struct Renderer::Impl {
     glDeleteFramebuffers(3, fbos);
     const GLuint rbs[] = {msaa_colour, msaa_depth, resolve_colour, id_colour, id_depth};
     glDeleteRenderbuffers(5, rbs);
+    if (ss_id_colour) glDeleteRenderbuffers(1, &ss_id_colour);
+    ss_id_colour = 0;
     fb_width = fb_height = id_width = id_height = 0;
   }
 
@@ -293,9 +299,13 @@ struct Renderer::Impl {
     id_depth = Renderbuffer(0, GL_DEPTH32F_STENCIL8, iw, ih);
     id_fbo = Framebuffer(id_colour, id_depth);
     single_pass = samples == 0 && w == iw && h == ih;
-    if (single_pass) {
+    const int ss = w / iw;
+    ss_ids = samples == 0 && ss > 1 && ss % 2 == 1 && w == ss * iw && h == ss * ih ? ss : 0;
+    if (ss_ids) ss_id_colour = Renderbuffer(0, GL_R32UI, w, h);
+    if (single_pass || ss_ids) {
       glBindFramebuffer(GL_FRAMEBUFFER, msaa_fbo);
-      glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT1, GL_RENDERBUFFER, id_colour);
+      glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT1, GL_RENDERBUFFER,
+                                single_pass ? id_colour : ss_id_colour);
       if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
         throw Error("render: the off-screen framebuffer (colour and ids) is incomplete");
       }
@@ -646,7 +656,7 @@ void Renderer::Impl::ColourPass(Frame* f) {
   glClearDepth(0.0);
   glClearStencil(0);
   glClear(GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
-  if (single_pass) {
+  if (single_pass || ss_ids) {
     glDrawBuffers(2, both);
     glClearBufferuiv(GL_COLOR, 1, zero_id);
   } else {
@@ -683,7 +693,7 @@ void Renderer::Impl::ColourPass(Frame* f) {
   // The sky where nothing was drawn (the cleared depth 0 is infinitely far).
   glDepthFunc(GL_GEQUAL);
   glDepthMask(GL_FALSE);
-  if (single_pass) glDrawBuffers(2, colour_only);  // the sky and f->shadows write no ids
+  if (single_pass || ss_ids) glDrawBuffers(2, colour_only);  // the sky and shadows: no ids
   SetCommonUniforms(sky_program, f->light, colour_view_proj, camera_pos, f->cc, f->vignette_k);
   glUniformMatrix4fv(glGetUniformLocation(sky_program, "u_inv_view_proj"), 1, GL_FALSE,
                      inv_view_proj.data());
@@ -722,6 +732,18 @@ void Renderer::Impl::ColourPass(Frame* f) {
     glReadPixels(0, 0, f->W, f->H, GL_RED_INTEGER, GL_UNSIGNED_INT, f->ids_render.data);
     glReadBuffer(GL_COLOR_ATTACHMENT0);
     glDrawBuffers(2, both);
+  } else if (ss_ids) {
+    ss_ids_read.create(f->CH, f->CW, CV_32S);
+    glReadBuffer(GL_COLOR_ATTACHMENT1);
+    glReadPixels(0, 0, f->CW, f->CH, GL_RED_INTEGER, GL_UNSIGNED_INT, ss_ids_read.data);
+    glReadBuffer(GL_COLOR_ATTACHMENT0);
+    glDrawBuffers(2, both);
+    const int mid = ss_ids / 2;
+    for (int v = 0; v < f->H; ++v) {
+      const auto* in = ss_ids_read.ptr<std::uint32_t>(v * ss_ids + mid) + mid;
+      auto* out = f->ids_render.ptr<std::uint32_t>(v);
+      for (int u = 0; u < f->W; ++u) out[u] = in[u * ss_ids];
+    }
   }
   glBindFramebuffer(GL_DRAW_FRAMEBUFFER, resolve_fbo);
   glBlitFramebuffer(0, 0, f->CW, f->CH, 0, 0, f->CW, f->CH, GL_COLOR_BUFFER_BIT, GL_NEAREST);
@@ -742,7 +764,7 @@ void Renderer::Impl::InstancePass(Frame* f) {
   glUniformMatrix4fv(glGetUniformLocation(id_program, "u_view_proj"), 1, GL_FALSE,
                      view_proj.data());
   glUniform1i(glGetUniformLocation(id_program, "u_shadow"), 0);
-  if (!single_pass) {
+  if (!single_pass && !ss_ids) {
     glClearBufferuiv(GL_COLOR, 0, zero_id);
     if (f->vehicle_count > 0) {  // the same order as the colour pass
       glBindVertexArray(dynamic_vao);

@@ -11,6 +11,7 @@
 
 #include "radcam/core/error.h"
 #include "radcam/core/format.h"
+#include "radcam/core/memory.h"
 
 namespace radcam::synth {
 namespace {
@@ -110,6 +111,8 @@ GenerateSummary Generate(const ScenarioFile& file, const std::string& out, const
   if (o.image_format != "png" && o.image_format != "jpg") {
     throw Error("--image-format must be png or jpg, got '" + o.image_format + "'");
   }
+  // Every frame allocates its read-back, images and PNG buffer anew (megabytes at full size).
+  KeepFreedMemoryForReuse();
   const Scenario first = file.Episode(0);
   const std::vector<WorkItem> items =
       PlanShard(first.sampling.episodes, first.sampling.frames_per_episode, o.shard);

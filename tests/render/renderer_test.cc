@@ -477,6 +477,41 @@ GTEST_TEST(Renderer, AntiAliasingKeepsTheInstanceBuffer) {
   }
 }
 
+// With an odd supersampling factor the ids come from the colour pass's middle samples, which lie
+// on the output pixels' centres: the same instance buffer but for the rasteriser's rounding at a
+// few edge pixels (the same geometry at 3x the size), and the same visibility within a pixel.
+GTEST_TEST(Renderer, OddSupersamplingPicksTheInstanceIdsAtThePixelCentres) {
+  const CameraModel camera = kNative.Rescaled(240, 150);
+  WorldState w = MixedTraffic();
+  for (int k = 0; k < 8; ++k) {
+    w.vehicles.push_back(MakeVehicle(100 + k, k % 2 ? VehicleClass::kCar : VehicleClass::kTruck,
+                                     k % 3 ? Carriageway::kForward : Carriageway::kBackward, k % 4,
+                                     520.0 + 60.0 * k));
+  }
+  const RenderResult plain = SharedRenderer().Render(w, camera, StationPose(), 1);
+  RenderOptions o = QuietOptions();
+  o.supersampling = 3;
+  Renderer r(Road(), o);
+  const RenderResult ss = r.Render(w, camera, StationPose(), 1);
+  int vehicle_pixels = 0, differ = 0;
+  for (int v = 0; v < camera.height; ++v) {
+    for (int u = 0; u < camera.width; ++u) {
+      vehicle_pixels += plain.instance_ids.at<int>(v, u) != 0;
+      differ += ss.instance_ids.at<int>(v, u) != plain.instance_ids.at<int>(v, u);
+    }
+  }
+  ASSERT_GT(vehicle_pixels, 500);
+  EXPECT_LE(differ, vehicle_pixels / 100) << differ << " of " << vehicle_pixels;
+  ASSERT_EQ(ss.visibility.size(), plain.visibility.size());
+  for (std::size_t i = 0; i < ss.visibility.size(); ++i) {
+    const VehicleVisibility &a = ss.visibility[i], &b = plain.visibility[i];
+    EXPECT_NEAR(a.visible_pixels, b.visible_pixels, 2 + 0.05 * b.visible_pixels) << i;
+    EXPECT_EQ(a.unoccluded_pixels, b.unoccluded_pixels) << i;
+    EXPECT_NEAR(a.box.x, b.box.x, 1) << i;
+    EXPECT_NEAR(a.box.br().y, b.box.br().y, 1) << i;
+  }
+}
+
 GTEST_TEST(Renderer, ColoursComeOutInBgrOrder) {
   const CameraModel camera = kNative.Rescaled(240, 150);
   WorldState w;

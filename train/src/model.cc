@@ -10,6 +10,7 @@
 
 #include "radcam/core/config.h"
 #include "radcam/core/error.h"
+#include "radcam/core/memory.h"
 #include "radcam/core/random.h"
 #include "radcam/train/cascade.h"
 #include "radcam/train/network.h"

@@ -1,6 +1,5 @@
 #include "radcam/train/network.h"
 
-#include <malloc.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -295,12 +294,6 @@ void CalibNetImpl::Initialise(std::uint64_t seed) {
       nn::init::constant_(prelu->weight, 0.25);
     }
   }
-}
-
-void KeepFreedMemoryForReuse() {
-  mallopt(M_MMAP_MAX, 0);              // large blocks from the heap, not fresh mappings
-  mallopt(M_TRIM_THRESHOLD, 1 << 30);  // do not give freed heap back to the kernel
-  mallopt(M_TOP_PAD, 256 << 20);       // grow the heap in large steps
 }
 
 std::int64_t ParameterCount(const torch::nn::Module& module) {

@@ -12,6 +12,7 @@
 #include "radcam/core/config.h"
 #include "radcam/core/error.h"
 #include "radcam/core/file.h"
+#include "radcam/core/memory.h"
 #include "radcam/core/random.h"
 #include "radcam/core/rotation.h"
 #include "radcam/train/cascade.h"

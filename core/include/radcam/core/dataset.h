@@ -22,8 +22,11 @@ namespace radcam {
 
 inline constexpr int kDatasetFormatVersion = 1;
 // What `radcam generate` makes of a scenario and seed: bumped whenever the same scenario and seed
-// give other data. 2 (December 2026): the named random streams of random.h (1: offsets).
-inline constexpr int kGeneratorVersion = 2;
+// give other data. 2 (December 2026): the named random streams of random.h (1: offsets). 3
+// (2026-12-22): with an odd supersampling factor the instance ids come from the colour pass's
+// middle samples, not a pass of their own (images and radar unchanged; about 1 % of the ground
+// truth's rows move by a pixel at a vehicle's edge: its box or visible fraction).
+inline constexpr int kGeneratorVersion = 3;
 
 enum class DatasetSource { kSynthetic, kRecorded };
 const std::vector<std::pair<DatasetSource, std::string_view>>& EnumNames(DatasetSource);

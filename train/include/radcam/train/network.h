@@ -96,11 +96,6 @@ torch::Tensor BatchNormRelu6(const torch::Tensor& x, torch::nn::BatchNorm2dImpl&
 
 std::int64_t ParameterCount(const torch::nn::Module& module);
 
-// Makes glibc keep freed memory for reuse instead of returning large blocks to the kernel:
-// libtorch allocates every activation anew, and with glibc's defaults each batch page-faults
-// its tens of megabytes back in (measured: 3x slower training). Call once before training.
-void KeepFreedMemoryForReuse();
-
 // Mean over the batch of ||W (q - q_hat)|| (the paper's loss with W = I), W = diag(1, tilt, pan,
 // roll weights): for small angles a correction's x, y, z components are half its tilt, pan and
 // roll (about camera x, y, z), so the weights say how much each axis's error counts.
