@@ -1,6 +1,6 @@
 // radcam eval --data DIR[,DIR...] --model MODEL --protocol random|static|temporal --out REPORT
 //             [--decalibrations 100] [--window N]... [--seed S] [--restart-pairs N] [--refine
-//             [--refine-from initial]]
+//             [--refine-from initial] [--refine-accept RATIO]]
 //             [--check thresholds.yaml]
 
 #include <cstdint>
@@ -62,6 +62,11 @@ void AddEvalCommand(CLI::App& app, int* exit_code) {
                   "sample's decalibrated extrinsic (initial: the refinement alone)")
       ->capture_default_str()
       ->check(CLI::IsMember({"fine", "initial"}));
+  cmd->add_option("--refine-accept", args->options.refine_accept_ratio,
+                  "with --refine: keep a frame's refinement only where it brings the RMS "
+                  "distance to the edges below this fraction of its start (0: keep all)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1.0));
   cmd->add_option("--check", args->check,
                   "thresholds YAML: exit 1 listing every metric that is worse");
   cmd->callback([args, exit_code] {

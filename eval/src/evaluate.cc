@@ -91,6 +91,7 @@ void RunRandom(const train::CascadeModel& model, const std::vector<Frame>& frame
       Refine(frames, edges, used, inputs, estimates, o, &rms);
   rep->sample_refine_initial_rms_px = std::move(rms.initial_px);
   rep->sample_refine_rms_px = std::move(rms.final_px);
+  rep->refinements_kept = rms.kept;
   auto record = [&](EvalStage stage, const Eigen::Matrix3d& est, const Eigen::Matrix3d& truth) {
     rep->errors[stage].push_back(RotationErrorDeg(est, truth));
     rep->signed_errors[stage].push_back(Signed(est, truth));
@@ -312,6 +313,7 @@ Report Evaluate(const std::vector<std::string>& data, const std::string& model_d
   rep.refined = o.refine;
   rep.refine_options = o.refine_options;
   rep.refined_from_initial = o.refine && o.refine_from_initial;
+  rep.refine_accept_ratio = o.refine ? o.refine_accept_ratio : 0;
   const std::vector<refine::LowerEdgeDistance> edges = LowerEdgesOf(frames, o, data.front());
   if (o.protocol == Protocol::kRandom) {
     RunRandom(model, frames, edges, o, &rep);

@@ -58,7 +58,9 @@ nlohmann::json ReportJson(const Report& rep) {
                    {"wide_truncation_factor", r.wide_truncation_factor},
                    {"first_step_deg", r.first_step_deg},
                    {"last_step_deg", r.last_step_deg},
-                   {"from", rep.refined_from_initial ? "initial" : "fine"}};
+                   {"from", rep.refined_from_initial ? "initial" : "fine"},
+                   {"accept_ratio", rep.refine_accept_ratio},
+                   {"kept", rep.refinements_kept}};
   }
   for (EvalStage stage : kEvalStages) {
     const Summary& s = rep.stages[stage];
@@ -120,6 +122,12 @@ std::string ReportMarkdown(const Report& rep) {
                                     : "; \"refined\" is the fine estimate refined in its frame "
                                       "against the lower edges of the moving vehicles (radcam "
                                       "eval --refine)")
+     << (rep.refined && rep.refine_accept_ratio > 0 && !rep.sample_refine_rms_px.empty()
+             ? ", kept where it lowered the RMS distance to the edges below " +
+                   FormatNumber(rep.refine_accept_ratio) + "x its start (" +
+                   std::to_string(rep.refinements_kept) + " of " +
+                   std::to_string(rep.sample_refine_rms_px.size()) + " samples)"
+             : "")
      << ".\n\nMean absolute error, degrees:\n\n| stage | tilt | pan | roll | total "
         "|\n|---|---|---|---|---|\n";
   for (EvalStage stage : kEvalStages) {

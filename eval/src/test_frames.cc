@@ -98,8 +98,16 @@ std::vector<Eigen::Isometry3d> Refine(const std::vector<Frame>& frames,
         o.refine_options, &summary);
     final_rms[i] = summary.final_rms_px;
     start_rms[i] = summary.initial_rms_px;
+    if (o.refine_accept_ratio > 0 &&
+        !(summary.final_rms_px < o.refine_accept_ratio * summary.initial_rms_px)) {
+      out[i] = start;  // the fit did not improve enough to trust this frame's edges
+    }
   });
-  if (rms) *rms = {std::move(start_rms), std::move(final_rms)};
+  long kept = 0;
+  for (std::size_t i = 0; i < used.size(); ++i) {
+    kept += !(o.refine_accept_ratio > 0) || final_rms[i] < o.refine_accept_ratio * start_rms[i];
+  }
+  if (rms) *rms = {std::move(start_rms), std::move(final_rms), kept};
   return out;
 }
 

@@ -54,6 +54,7 @@ void ParallelFor(std::size_t n, int threads, const std::function<void(std::size_
 // after the refinement.
 struct RefineRms {
   std::vector<double> initial_px, final_px;
+  long kept = 0;  // refinements kept (EvalOptions::refine_accept_ratio)
 };
 
 // The cascade's fine estimate of each sample (`used`: the samples' frames, elements of

@@ -379,6 +379,27 @@ TEST_F(EvalTest, RefinementAloneCorrectsTheSamplesOfARealStation) {
   EXPECT_LT(refined.mean.tilt_deg, 0.4 * initial.mean.tilt_deg);
   EXPECT_LT(refined.mean.pan_deg, 0.6 * initial.mean.pan_deg);
   EXPECT_LT(refined.mean.total_deg, initial.mean.total_deg);
+  // The trust check on each frame's fit (EvalOptions::refine_accept_ratio, 0.9 by default): a
+  // refinement stands only where its RMS distance to the edges fell below 0.9x its start's;
+  // elsewhere the start (here the decalibrated extrinsic) stands. Against an evaluation that
+  // keeps every refinement, sample by sample.
+  EvalOptions all = o;
+  all.refine_accept_ratio = 0;
+  const Report every = Evaluate({station}, model, all, [](const std::string&) {});
+  ASSERT_EQ(every.samples, r.samples);
+  EXPECT_EQ(every.refinements_kept, every.samples);
+  long kept = 0;
+  for (long i = 0; i < r.samples; ++i) {
+    const bool keep = r.sample_refine_rms_px[i] < 0.9 * r.sample_refine_initial_rms_px[i];
+    kept += keep;
+    EXPECT_DOUBLE_EQ(
+        r.errors[EvalStage::kRefined][i].total_deg,
+        (keep ? every.errors[EvalStage::kRefined] : r.errors[EvalStage::kInitial])[i].total_deg)
+        << i;
+  }
+  EXPECT_EQ(r.refinements_kept, kept);
+  EXPECT_GT(kept, r.samples / 2);
+  std::cout << kept << " of " << r.samples << " refinements kept\n";
   WriteReport(r, (dir_ / "alone").string());
   EXPECT_NE(ReadWholeFile((dir_ / "alone/report.md").string())
                 .find("\"refined\" is the refinement alone, from each sample's decalibrated"),

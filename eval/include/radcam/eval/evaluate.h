@@ -49,6 +49,12 @@ struct EvalOptions {
   // The refinement alone: start it from each sample's decalibrated extrinsic instead of the
   // cascade's fine estimate (the stage "refined" is then the geometry without the network).
   bool refine_from_initial = false;
+  // A frame's refinement is kept only where it brings the RMS distance of the detections to the
+  // lower edges below this fraction of what it was at the start (else the start is kept): one
+  // frame's edges can pull a good estimate away, and a worse fit says so. Measured on the
+  // a9-gantry model's reports (docs/results.md): 0.9 is never worse than either the cascade or
+  // the refinement alone on T1, T2 and T3. 0: keep every refinement. [0, 1].
+  double refine_accept_ratio = 0.9;
 };
 
 // Mean, median and 95th percentile of absolute errors, per axis and total, degrees.
@@ -165,6 +171,8 @@ struct Report {
   bool refined = false;   // EvalOptions::refine: the stage "refined" was evaluated, with
   refine::RefineOptions refine_options;  // these
   bool refined_from_initial = false;     // EvalOptions::refine_from_initial
+  double refine_accept_ratio = 0;        // EvalOptions::refine_accept_ratio
+  long refinements_kept = 0;             // random protocol: of the refined samples
 };
 
 Report Evaluate(const std::vector<std::string>& data, const std::string& model,
