@@ -50,7 +50,8 @@ void AddScoreCommand(CLI::App& app, int* exit_code) {
   cmd->add_option("--suite", args->suite, "a built-in suite's name or a suite file (YAML)")
       ->required();
   cmd->add_option("--calibrator", args->calibrator,
-                  "builtin:identity, builtin:radcam:MODEL, builtin:radcam-refine:MODEL, or a "
+                  "builtin:identity, builtin:radcam:MODEL, builtin:radcam-refine:MODEL, "
+                  "builtin:refine:MODEL, or a "
                   "command run per case with {case} and {out} (else appended as two arguments)")
       ->capture_default_str();
   cmd->add_option("--out", args->out, "the run's folder (a second run resumes it)")->required();

@@ -44,6 +44,7 @@ using nlohmann::json;
 struct Calibrator {
   enum Kind { kIdentity, kRadcam, kCommand } kind = kIdentity;
   bool refine = false;
+  bool refine_alone = false;  // builtin:refine: from the given extrinsic, the cascade's unused
   std::string model, command;
 };
 
@@ -57,17 +58,19 @@ Calibrator ParseCalibrator(const std::string& spec) {
   }
   const std::string rest = spec.substr(8);
   if (rest == "identity") return c;
-  for (const char* name : {"radcam-refine:", "radcam:"}) {
+  for (const char* name : {"radcam-refine:", "radcam:", "refine:"}) {
     if (rest.rfind(name, 0) == 0 && rest.size() > std::string(name).size()) {
       c.kind = Calibrator::kRadcam;
-      c.refine = std::string(name) == "radcam-refine:";
+      c.refine = std::string(name) != "radcam:";
+      c.refine_alone = std::string(name) == "refine:";
       c.model = rest.substr(std::string(name).size());
       return c;
     }
   }
   throw Error("--calibrator '" + spec +
-              "': the built-in calibrators are builtin:identity, builtin:radcam:MODEL and "
-              "builtin:radcam-refine:MODEL (MODEL: a shipped model's name or a model folder)");
+              "': the built-in calibrators are builtin:identity, builtin:radcam:MODEL, "
+              "builtin:radcam-refine:MODEL and builtin:refine:MODEL (MODEL: a shipped model's "
+              "name or a model folder)");
 }
 
 std::string Replace(std::string s, const std::string& from, const std::string& to) {
@@ -332,6 +335,7 @@ void RunCase(const Calibrator& calibrator, const ScoreOptions& o, double limit_s
         CalibrateOptions co;
         co.threads = o.threads;
         co.refine = calibrator.refine;
+        co.refine_from_given = calibrator.refine_alone;
         try {
           const Calibration c = Calibrate({(folder / "data").string()}, calibrator.model, co,
                                           [](const std::string&) {});

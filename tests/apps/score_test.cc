@@ -282,6 +282,33 @@ TEST_F(ScoreTest, ADriveIsScoredOnItsFramesOwnExtrinsics) {
   EXPECT_NE(refused.find("fixed station"), std::string::npos) << refused;
 }
 
+// The refinement alone (builtin:refine:MODEL: from the given extrinsic; the model's cascade runs
+// but its answer is not used) over whole stations decalibrated within its reach (1 / 1 / 0.5
+// deg): every case answered, well inside its initial error, and not the cascade's answer.
+TEST_F(ScoreTest, TheRefinementAloneIsABuiltInCalibrator) {
+  std::ofstream(dir_ / "near.yaml")
+      << "name: near\nsets:\n  - {name: a9, scenario: a9-gantry, seed: 7, episodes: 1, "
+         "frames: 40,\n     set: [sampling.image_width_px=240, sampling.image_height_px=150, "
+         "traffic.warmup_s=60]}\ncases_per_set: 2\nframes_per_case: 0\nseed: 3\n"
+         "tilt_deg: 1\npan_deg: 1\nroll_deg: 0.5\ntranslation_m: 0\nexports: []\n";
+  const std::string suite = (dir_ / "near.yaml").string();
+  std::string output;
+  Score(suite, "builtin:refine:a9-gantry", (dir_ / "alone").string(), &output);
+  Score(suite, "builtin:radcam:a9-gantry", (dir_ / "cascade").string(), &output);
+  const nlohmann::json alone = Report((dir_ / "alone").string());
+  const nlohmann::json cascade = Report((dir_ / "cascade").string());
+  ASSERT_EQ(alone["cases"].size(), 2u) << output;
+  ASSERT_EQ(cascade["cases"].size(), 2u) << output;
+  for (std::size_t i = 0; i < 2; ++i) {
+    const nlohmann::json& c = alone["cases"][i];
+    ASSERT_TRUE(c["ok"].get<bool>()) << c.dump();
+    EXPECT_LT(c["error"]["total_deg"].get<double>(), 0.5 * c["initial"]["total_deg"].get<double>())
+        << c.dump();
+    EXPECT_NE(c["error"]["total_deg"].get<double>(),
+              cascade["cases"][i]["error"]["total_deg"].get<double>());
+  }
+}
+
 // The example calibrator of examples/ (Python, edge alignment, nothing of radcam's code) run
 // from the outside on the quick suite's real frames of the default station: every case
 // answered, each closer to the truth than half its initial error.
