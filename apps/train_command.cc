@@ -59,7 +59,9 @@ void AddTrainCommand(CLI::App& app) {
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--batch-size", args->batch_size, "batch size")->check(CLI::PositiveNumber);
   cmd->add_option("--init-from", args->init_from, "start from this model's weights (fine-tuning)");
-  cmd->add_flag("--resume", args->resume, "continue an interrupted run from MODEL's checkpoints");
+  cmd->add_flag("--resume", args->resume,
+                "continue an interrupted run from MODEL's checkpoints (implied when MODEL holds "
+                "a run of the same configuration; with --resume it may differ, e.g. more epochs)");
   cmd->add_option("--device", args->device, "cpu or cuda")
       ->check(CLI::IsMember(EnumNameList<train::Device>()));
   cmd->add_option("--threads", args->threads, "torch threads (0: the cores other work leaves idle)")

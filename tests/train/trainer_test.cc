@@ -438,6 +438,35 @@ TEST_F(TrainerTest, ResumedRunContinuesAtTheNextEpoch) {
   EXPECT_TRUE(resumed);
 }
 
+// The same command again on a folder that holds a run of the same configuration continues it
+// (a session that ended hard loses nothing when its command is run again): nothing is redone.
+// A run of another configuration is refused, naming train.yaml's first differing line, not
+// overwritten.
+TEST_F(TrainerTest, TheSameCommandAgainResumesItsRunAndAnotherConfigurationIsRefused) {
+  TrainRequest r = Request(1);
+  Train(r, [](const std::string&) {});
+  const auto coarse = Column(fs::path(r.out) / "coarse/log.csv", "train_loss");
+  const auto fine = Column(fs::path(r.out) / "fine/log.csv", "train_loss");
+  std::vector<std::string> lines;
+  Train(r, [&](const std::string& l) { lines.push_back(l); });
+  EXPECT_NE(std::find(lines.begin(), lines.end(),
+                      "resuming the unfinished run in " + r.out + " (the same configuration)"),
+            lines.end());
+  EXPECT_NE(std::find(lines.begin(), lines.end(), "coarse: resuming after epoch 1"), lines.end());
+  EXPECT_EQ(Column(fs::path(r.out) / "coarse/log.csv", "train_loss"), coarse);
+  EXPECT_EQ(Column(fs::path(r.out) / "fine/log.csv", "train_loss"), fine);
+  r.options.learning_rate = 0.01;
+  const std::string refused = ErrorOf(r);
+  EXPECT_NE(
+      refused.find(r.out + " holds a run of another configuration (" + r.out + "/train.yaml:"),
+      std::string::npos)
+      << refused;
+  EXPECT_NE(refused.find("'learning_rate: 0.002', this run: 'learning_rate: 0.01'"),
+            std::string::npos)
+      << refused;
+  EXPECT_EQ(Column(fs::path(r.out) / "coarse/log.csv", "train_loss"), coarse);  // untouched
+}
+
 // After freeze_rgb_after_epochs the MobileNet and MlpConv weights and batch-norm statistics stay
 // as they were, while the embeddings and the head go on training; a resumed run freezes again.
 TEST_F(TrainerTest, FrozenRgbStreamStaysAsItWasAfterTheEndToEndEpochs) {

@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <sstream>
+#include <string>
 
 #include "batches.h"
 #include "distributed.h"
@@ -166,6 +168,32 @@ std::vector<StageSummary> Train(const TrainRequest& request,
                              ? req.world.cpus_per_rank
                              : std::max(1, IdleCores() / req.world.local_size));
   const fs::path model(req.out);
+  // An unfinished run of the whole cascade with the same configuration resumes by itself (after a
+  // session or a job that ended hard, the same command continues it); one of another
+  // configuration is refused rather than overwritten. (--stage coarse|fine train one stage into
+  // a folder on purpose, as before.)
+  if (!req.resume && req.stage == Stage::kCascade && fs::exists(model / "train.yaml") &&
+      (fs::exists(model / "coarse" / "state.yaml") || fs::exists(model / "fine" / "state.yaml"))) {
+    const std::string here = ReadWholeFile((model / "train.yaml").string());
+    TrainOptions copy = o;
+    const std::string now = "# the training config of this model\n" + ToYaml(copy);
+    if (here != now) {
+      std::istringstream a(here), b(now);
+      std::string la, lb;
+      int line = 0;
+      while (true) {
+        ++line;
+        const bool more_a = static_cast<bool>(std::getline(a, la));
+        const bool more_b = static_cast<bool>(std::getline(b, lb));
+        if (la != lb || !more_a || !more_b) break;
+      }
+      throw Error(req.out + " holds a run of another configuration (" + req.out +
+                  "/train.yaml:" + std::to_string(line) + ": '" + la + "', this run: '" + lb +
+                  "'); continue that run with --resume, or choose another --out");
+    }
+    resolved.resume = true;
+    log("resuming the unfinished run in " + req.out + " (the same configuration)");
+  }
   if (writer) fs::create_directories(model);
   std::unique_ptr<ProcessGroup> group;
   if (req.world.distributed()) group = ProcessGroup::Connect(req.world);
