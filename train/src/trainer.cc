@@ -132,6 +132,38 @@ Normalisation StartingNormalisation(const TrainRequest& req, const fs::path& nor
   return norm;
 }
 
+// A model folder's train.yaml: the configuration it was trained with.
+std::string TrainYaml(TrainOptions o) {
+  return "# the training config of this model\n" + ToYaml(o);
+}
+
+// An unfinished run of the whole cascade with the same configuration resumes by itself (after a
+// session or a job that ended hard, the same command continues it): true when `out` holds a run
+// whose train.yaml is this configuration's. One of another configuration is refused rather than
+// overwritten. (--stage coarse|fine train one stage into a folder on purpose, as before.)
+bool HoldsARunOfThisConfiguration(const std::string& out, const TrainOptions& o) {
+  const fs::path model(out);
+  if (!fs::exists(model / "train.yaml") ||
+      !(fs::exists(model / "coarse" / "state.yaml") || fs::exists(model / "fine" / "state.yaml"))) {
+    return false;
+  }
+  const std::string here = ReadWholeFile((model / "train.yaml").string());
+  const std::string now = TrainYaml(o);
+  if (here == now) return true;
+  std::istringstream a(here), b(now);
+  std::string la, lb;
+  int line = 0;
+  while (true) {
+    ++line;
+    const bool more_a = static_cast<bool>(std::getline(a, la));
+    const bool more_b = static_cast<bool>(std::getline(b, lb));
+    if (la != lb || !more_a || !more_b) break;
+  }
+  throw Error(out + " holds a run of another configuration (" + out +
+              "/train.yaml:" + std::to_string(line) + ": '" + la + "', this run: '" + lb +
+              "'); continue that run with --resume, or choose another --out");
+}
+
 }  // namespace
 
 std::vector<StageSummary> Train(const TrainRequest& request,
@@ -168,29 +200,7 @@ std::vector<StageSummary> Train(const TrainRequest& request,
                              ? req.world.cpus_per_rank
                              : std::max(1, IdleCores() / req.world.local_size));
   const fs::path model(req.out);
-  // An unfinished run of the whole cascade with the same configuration resumes by itself (after a
-  // session or a job that ended hard, the same command continues it); one of another
-  // configuration is refused rather than overwritten. (--stage coarse|fine train one stage into
-  // a folder on purpose, as before.)
-  if (!req.resume && req.stage == Stage::kCascade && fs::exists(model / "train.yaml") &&
-      (fs::exists(model / "coarse" / "state.yaml") || fs::exists(model / "fine" / "state.yaml"))) {
-    const std::string here = ReadWholeFile((model / "train.yaml").string());
-    TrainOptions copy = o;
-    const std::string now = "# the training config of this model\n" + ToYaml(copy);
-    if (here != now) {
-      std::istringstream a(here), b(now);
-      std::string la, lb;
-      int line = 0;
-      while (true) {
-        ++line;
-        const bool more_a = static_cast<bool>(std::getline(a, la));
-        const bool more_b = static_cast<bool>(std::getline(b, lb));
-        if (la != lb || !more_a || !more_b) break;
-      }
-      throw Error(req.out + " holds a run of another configuration (" + req.out +
-                  "/train.yaml:" + std::to_string(line) + ": '" + la + "', this run: '" + lb +
-                  "'); continue that run with --resume, or choose another --out");
-    }
+  if (!req.resume && req.stage == Stage::kCascade && HoldsARunOfThisConfiguration(req.out, o)) {
     resolved.resume = true;
     log("resuming the unfinished run in " + req.out + " (the same configuration)");
   }
@@ -231,9 +241,7 @@ std::vector<StageSummary> Train(const TrainRequest& request,
   Normalisation norm = StartingNormalisation(req, norm_file, train_frames, train_items, log);
   if (writer) {
     WriteFileAtomically(norm_file.string(), ToYaml(norm));
-    TrainOptions written = o;
-    WriteFileAtomically((model / "train.yaml").string(),
-                        "# the training config of this model\n" + ToYaml(written));
+    WriteFileAtomically((model / "train.yaml").string(), TrainYaml(o));
   }
   const StageContext context{o, norm, device, group.get()};
 
