@@ -16,7 +16,7 @@ redraw_each_epoch: true
 stage_budget_minutes: 0
 progress_interval_s: 60
 fine_starts_from_coarse: true
-fine_stages: 1
+fine_stages: 2
 freeze_rgb_after_epochs: 3
 camera_turn_deg: [0, 0, 0]
 detection_dropout: 0
