@@ -89,6 +89,7 @@ std::vector<Eigen::Isometry3d> Refine(const std::vector<Frame>& frames,
   if (edges.empty()) return {};
   std::vector<Eigen::Isometry3d> out(used.size());
   std::vector<double> final_rms(used.size()), start_rms(used.size());
+  std::vector<char> kept(used.size(), 1);
   ParallelFor(used.size(), o.threads, [&](std::size_t i) {
     const Frame& f = *used[i];
     refine::RefineSummary summary;
@@ -101,13 +102,13 @@ std::vector<Eigen::Isometry3d> Refine(const std::vector<Frame>& frames,
     if (o.refine_accept_ratio > 0 &&
         !(summary.final_rms_px < o.refine_accept_ratio * summary.initial_rms_px)) {
       out[i] = start;  // the fit did not improve enough to trust this frame's edges
+      kept[i] = 0;
     }
   });
-  long kept = 0;
-  for (std::size_t i = 0; i < used.size(); ++i) {
-    kept += !(o.refine_accept_ratio > 0) || final_rms[i] < o.refine_accept_ratio * start_rms[i];
+  if (rms) {
+    *rms = {std::move(start_rms), std::move(final_rms),
+            static_cast<long>(std::count(kept.begin(), kept.end(), 1))};
   }
-  if (rms) *rms = {std::move(start_rms), std::move(final_rms), kept};
   return out;
 }
 

@@ -27,6 +27,12 @@ constexpr double kCoarsePx = 8.0;         // vehicles smaller than this (pixels)
 constexpr double kDetailPx = 0.25;        // posts and rails thinner than this (pixels) are skipped
 constexpr float kMinShadowSunZ = 0.035f;  // no planar shadows below ~2 degrees of sun
 
+using Clock = std::chrono::steady_clock;
+
+double MillisecondsSince(Clock::time_point t) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
+}
+
 double SmoothStep(double e0, double e1, double x) {
   const double t = std::clamp((x - e0) / (e1 - e0), 0.0, 1.0);
   return t * t * (3 - 2 * t);
@@ -219,6 +225,7 @@ struct Renderer::Impl {
   // the colour pass writes ids at its own size (ss_id_colour) and they are picked from there.
   bool single_pass = false;
   int ss_ids = 0;  // the supersampling factor the ids are picked at; 0: not supersampled
+  bool IdsInColourPass() const { return single_pass || ss_ids > 0; }
   GLuint msaa_fbo = 0, msaa_colour = 0, msaa_depth = 0, resolve_fbo = 0, resolve_colour = 0;
   GLuint id_fbo = 0, id_colour = 0, id_depth = 0, ss_id_colour = 0;
   cv::Mat ss_ids_read;  // the colour pass's ids at its size, kept from frame to frame
@@ -302,7 +309,7 @@ struct Renderer::Impl {
     const int ss = w / iw;
     ss_ids = samples == 0 && ss > 1 && ss % 2 == 1 && w == ss * iw && h == ss * ih ? ss : 0;
     if (ss_ids) ss_id_colour = Renderbuffer(0, GL_R32UI, w, h);
-    if (single_pass || ss_ids) {
+    if (IdsInColourPass()) {
       glBindFramebuffer(GL_FRAMEBUFFER, msaa_fbo);
       glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT1, GL_RENDERBUFFER,
                                 single_pass ? id_colour : ss_id_colour);
@@ -424,9 +431,9 @@ struct Renderer::Impl {
     std::vector<std::pair<GLint, GLsizei>> ranges;  // per vehicle, its vertices
     GLsizei vehicle_count = 0;
     DrawList scene_list, caster_list, object_list, road_list, terrain_list;
-    cv::Mat rgba, ids_render;        // the colour pass's pixels; the ids at the render size
-    std::vector<GLuint> unoccluded;  // per vehicle, pixels when drawn alone
-    std::chrono::steady_clock::time_point readback_start;  // the colour pass's drawing done
+    cv::Mat rgba, ids_render;          // the colour pass's pixels; the ids at the render size
+    std::vector<GLuint> unoccluded;    // per vehicle, pixels when drawn alone
+    Clock::time_point readback_start;  // the colour pass's drawing done
   };
   void SetUpCameras(const CameraModel& camera, Frame* f);
   void BuildGeometry(const Eigen::Isometry3d& T_camera_world, Frame* f);
@@ -487,10 +494,6 @@ void CheckInputs(const WorldState& world, const Eigen::Isometry3d& T_camera_worl
 
 RenderResult Renderer::Impl::Render(const WorldState& world, const CameraModel& camera,
                                     const Eigen::Isometry3d& T_camera_world, std::uint64_t seed) {
-  using Clock = std::chrono::steady_clock;
-  auto since = [](Clock::time_point t) {
-    return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
-  };
   Clock::time_point t = Clock::now();
   camera.Validate();
   CheckInputs(world, T_camera_world);
@@ -500,17 +503,17 @@ RenderResult Renderer::Impl::Render(const WorldState& world, const CameraModel& 
   f.camera = camera;
   SetUpCameras(camera, &f);
   BuildGeometry(T_camera_world, &f);
-  timings.meshes_ms = since(t);
+  timings.meshes_ms = MillisecondsSince(t);
   t = Clock::now();
   ColourPass(&f);
-  timings.readback_ms = since(f.readback_start);
-  timings.draw_ms = since(t) - timings.readback_ms;
+  timings.readback_ms = MillisecondsSince(f.readback_start);
+  timings.draw_ms = MillisecondsSince(t) - timings.readback_ms;
   t = Clock::now();
   InstancePass(&f);
-  timings.instance_ms = since(t);
+  timings.instance_ms = MillisecondsSince(t);
   t = Clock::now();
   CoverageQueries(&f);
-  timings.coverage_ms = since(t);
+  timings.coverage_ms = MillisecondsSince(t);
   RenderResult out = Output(f, seed);
   return out;
 }
@@ -656,7 +659,7 @@ void Renderer::Impl::ColourPass(Frame* f) {
   glClearDepth(0.0);
   glClearStencil(0);
   glClear(GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
-  if (single_pass || ss_ids) {
+  if (IdsInColourPass()) {
     glDrawBuffers(2, both);
     glClearBufferuiv(GL_COLOR, 1, zero_id);
   } else {
@@ -693,7 +696,7 @@ void Renderer::Impl::ColourPass(Frame* f) {
   // The sky where nothing was drawn (the cleared depth 0 is infinitely far).
   glDepthFunc(GL_GEQUAL);
   glDepthMask(GL_FALSE);
-  if (single_pass || ss_ids) glDrawBuffers(2, colour_only);  // the sky and shadows: no ids
+  if (IdsInColourPass()) glDrawBuffers(2, colour_only);  // the sky and shadows: no ids
   SetCommonUniforms(sky_program, f->light, colour_view_proj, camera_pos, f->cc, f->vignette_k);
   glUniformMatrix4fv(glGetUniformLocation(sky_program, "u_inv_view_proj"), 1, GL_FALSE,
                      inv_view_proj.data());
@@ -724,7 +727,7 @@ void Renderer::Impl::ColourPass(Frame* f) {
     glDepthMask(GL_TRUE);
   }
   glFinish();  // the drawing's cost apart from the copies' (FrameTimings)
-  f->readback_start = std::chrono::steady_clock::now();
+  f->readback_start = Clock::now();
   f->ids_render.create(f->H, f->W, CV_32S);
   glBindFramebuffer(GL_READ_FRAMEBUFFER, msaa_fbo);
   if (single_pass) {
@@ -764,7 +767,7 @@ void Renderer::Impl::InstancePass(Frame* f) {
   glUniformMatrix4fv(glGetUniformLocation(id_program, "u_view_proj"), 1, GL_FALSE,
                      view_proj.data());
   glUniform1i(glGetUniformLocation(id_program, "u_shadow"), 0);
-  if (!single_pass && !ss_ids) {
+  if (!IdsInColourPass()) {
     glClearBufferuiv(GL_COLOR, 0, zero_id);
     if (f->vehicle_count > 0) {  // the same order as the colour pass
       glBindVertexArray(dynamic_vao);
@@ -825,10 +828,6 @@ void Renderer::Impl::CoverageQueries(Frame* f) {
 RenderResult Renderer::Impl::Output(const Frame& frame, std::uint64_t seed) {
   const Frame* f = &frame;
   // Output images.
-  using Clock = std::chrono::steady_clock;
-  auto since = [](Clock::time_point t) {
-    return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
-  };
   Clock::time_point t = Clock::now();
   RenderResult out;
   cv::Mat bgr_render;
@@ -841,7 +840,7 @@ RenderResult Renderer::Impl::Output(const Frame& frame, std::uint64_t seed) {
   } else {
     cv::cvtColor(f->rgba, bgr_render, cv::COLOR_RGBA2BGR);
   }
-  timings.filter_ms = since(t);
+  timings.filter_ms = MillisecondsSince(t);
   t = Clock::now();
   if (f->dmap) {
     cv::remap(bgr_render, out.bgr, f->dmap->map, cv::noArray(), cv::INTER_LINEAR,
@@ -853,7 +852,7 @@ RenderResult Renderer::Impl::Output(const Frame& frame, std::uint64_t seed) {
   }
   ApplyBlur(options.effects.blur_px, &out.bgr);
   ApplyNoise(options.effects.noise_sigma, Rng::DeriveSeed(seed, 0x6e6f697365ull), &out.bgr);
-  timings.effects_ms = since(t);
+  timings.effects_ms = MillisecondsSince(t);
   t = Clock::now();
 
   // Visibility from the instance buffer.
@@ -915,7 +914,7 @@ RenderResult Renderer::Impl::Output(const Frame& frame, std::uint64_t seed) {
     }
     if (x1[i] >= 0) vis.box = cv::Rect(x0[i], y0[i], x1[i] - x0[i] + 1, y1[i] - y0[i] + 1);
   }
-  timings.visibility_ms = since(t);
+  timings.visibility_ms = MillisecondsSince(t);
   return out;
 }
 

@@ -216,18 +216,18 @@ SumoInputs WriteSumoInputs(const Scenario& scenario, const std::string& dir, std
     return joined;
   };
   if (traffic.flow_forward_veh_h > 0) {
-    routes << "  <route id=\"r_forward\" edges=\""
+    routes << "  <route id=\"" << kForwardRouteId << "\" edges=\""
            << edges_of(traffic.forward_route, kForwardEdgeId) << "\"/>\n";
   }
   if (traffic.flow_backward_veh_h > 0) {
-    routes << "  <route id=\"r_backward\" edges=\""
+    routes << "  <route id=\"" << kBackwardRouteId << "\" edges=\""
            << edges_of(traffic.backward_route, kBackwardEdgeId) << "\"/>\n";
   }
   // Poisson arrivals: SUMO's per-second insertion probability, split over several flows so that
   // each stays at or below 0.5 (a flow inserts at most one vehicle per second).
   int flow_index = 0;
-  for (const auto& [route, veh_h] : {std::pair{"r_forward", traffic.flow_forward_veh_h},
-                                     std::pair{"r_backward", traffic.flow_backward_veh_h}}) {
+  for (const auto& [route, veh_h] : {std::pair{kForwardRouteId, traffic.flow_forward_veh_h},
+                                     std::pair{kBackwardRouteId, traffic.flow_backward_veh_h}}) {
     if (veh_h <= 0) continue;
     const int parts = static_cast<int>(std::ceil(veh_h / 1800.0));
     for (int k = 0; k < parts; ++k) {
@@ -244,10 +244,10 @@ SumoInputs WriteSumoInputs(const Scenario& scenario, const std::string& dir, std
            << FormatNumber(e.length_m) << "\" width=\"" << FormatNumber(e.width_m) << "\" height=\""
            << FormatNumber(e.height_m) << "\" maxSpeed=\""
            << FormatNumber(e.desired_speed_kmh / 3.6) << "\" speedFactor=\"1\"/>\n";
-    routes << "  <route id=\"r_ego\" edges=\"" << edges_of(traffic.forward_route, kForwardEdgeId)
-           << "\"/>\n";
-    routes << "  <vehicle id=\"" << kEgoVehicleId << "\" type=\"" << kEgoVehicleId
-           << "\" route=\"r_ego\" depart=\"" << FormatNumber(traffic.warmup_s) << "\" departPos=\""
+    routes << "  <route id=\"" << kEgoRouteId << "\" edges=\""
+           << edges_of(traffic.forward_route, kForwardEdgeId) << "\"/>\n";
+    routes << "  <vehicle id=\"" << kEgoVehicleId << "\" type=\"" << kEgoVehicleId << "\" route=\""
+           << kEgoRouteId << "\" depart=\"" << FormatNumber(traffic.warmup_s) << "\" departPos=\""
            << FormatNumber(e.depart_m + e.length_m) << "\" departLane=\"" << e.depart_lane
            << "\" departSpeed=\"max\"/>\n";
   }
@@ -404,7 +404,7 @@ void TrafficSimulation::WaitForEgo() {
   auto drop_waiting_flow = [&] {
     Sumo("dropping the flow's waiting vehicles", [&] {
       for (const std::string& id : libsumo::Simulation::getPendingVehicles()) {
-        if (id != kEgoVehicleId && libsumo::Vehicle::getRouteID(id) == "r_forward") {
+        if (id != kEgoVehicleId && libsumo::Vehicle::getRouteID(id) == kForwardRouteId) {
           libsumo::Vehicle::remove(id);
           ++dropped;
         }
@@ -412,7 +412,7 @@ void TrafficSimulation::WaitForEgo() {
     });
   };
   const std::string edge =
-      Sumo("reading the ego's route", [] { return libsumo::Route::getEdges("r_ego").front(); });
+      Sumo("reading the ego's route", [] { return libsumo::Route::getEdges(kEgoRouteId).front(); });
   const int lanes = Sumo("reading the lanes", [&] { return libsumo::Edge::getLaneNumber(edge); });
   const double edge_m =
       Sumo("reading the lanes", [&] { return libsumo::Lane::getLength(edge + "_0"); });
@@ -425,8 +425,8 @@ void TrafficSimulation::WaitForEgo() {
       if (ahead_m > 0 || k > 0) {
         Sumo("moving the ego's departure", [&] {
           libsumo::Vehicle::remove(kEgoVehicleId);
-          libsumo::Vehicle::add(kEgoVehicleId, "r_ego", kEgoVehicleId, "now", std::to_string(lane),
-                                FormatNumber(front_m), "max");
+          libsumo::Vehicle::add(kEgoVehicleId, kEgoRouteId, kEgoVehicleId, "now",
+                                std::to_string(lane), FormatNumber(front_m), "max");
         });
       }
       if (inserted_within(10.0)) {

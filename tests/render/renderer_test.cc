@@ -107,6 +107,17 @@ WorldState MixedTraffic() {
   return w;
 }
 
+// MixedTraffic and far vehicles too, a few pixels tall (the coarse level of detail).
+WorldState MixedTrafficWithFarVehicles() {
+  WorldState w = MixedTraffic();
+  for (int k = 0; k < 8; ++k) {
+    w.vehicles.push_back(MakeVehicle(100 + k, k % 2 ? VehicleClass::kCar : VehicleClass::kTruck,
+                                     k % 3 ? Carriageway::kForward : Carriageway::kBackward, k % 4,
+                                     520.0 + 60.0 * k));
+  }
+  return w;
+}
+
 void ExpectRoofCentresOnTheirVehicles(const CameraModel& camera, const RenderResult& r,
                                       const WorldState& w) {
   ASSERT_EQ(r.instance_ids.size(), cv::Size(camera.width, camera.height));
@@ -451,13 +462,7 @@ GTEST_TEST(Renderer, SameInputRendersByteIdenticalImages) {
 // Anti-aliasing changes the colour image only: the instance buffer stays the pixel-centre one.
 GTEST_TEST(Renderer, AntiAliasingKeepsTheInstanceBuffer) {
   CameraModel camera = kNative.Rescaled(240, 150);
-  WorldState w = MixedTraffic();
-  // Far vehicles too, a few pixels tall (coarse level of detail).
-  for (int k = 0; k < 8; ++k) {
-    w.vehicles.push_back(MakeVehicle(100 + k, k % 2 ? VehicleClass::kCar : VehicleClass::kTruck,
-                                     k % 3 ? Carriageway::kForward : Carriageway::kBackward, k % 4,
-                                     520.0 + 60.0 * k));
-  }
+  const WorldState w = MixedTrafficWithFarVehicles();
   const RenderResult plain = SharedRenderer().Render(w, camera, StationPose(), 1);
   for (int variant = 0; variant < 2; ++variant) {
     RenderOptions o = QuietOptions();
@@ -482,12 +487,7 @@ GTEST_TEST(Renderer, AntiAliasingKeepsTheInstanceBuffer) {
 // few edge pixels (the same geometry at 3x the size), and the same visibility within a pixel.
 GTEST_TEST(Renderer, OddSupersamplingPicksTheInstanceIdsAtThePixelCentres) {
   const CameraModel camera = kNative.Rescaled(240, 150);
-  WorldState w = MixedTraffic();
-  for (int k = 0; k < 8; ++k) {
-    w.vehicles.push_back(MakeVehicle(100 + k, k % 2 ? VehicleClass::kCar : VehicleClass::kTruck,
-                                     k % 3 ? Carriageway::kForward : Carriageway::kBackward, k % 4,
-                                     520.0 + 60.0 * k));
-  }
+  const WorldState w = MixedTrafficWithFarVehicles();
   const RenderResult plain = SharedRenderer().Render(w, camera, StationPose(), 1);
   RenderOptions o = QuietOptions();
   o.supersampling = 3;

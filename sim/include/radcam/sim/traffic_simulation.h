@@ -17,6 +17,10 @@ namespace radcam {
 // The SUMO edge ids of the two carriageways (lane i of edge E is "E_i", 0 the outermost).
 inline constexpr const char* kForwardEdgeId = "forward";
 inline constexpr const char* kBackwardEdgeId = "backward";
+// The SUMO route ids of the forward and backward flows, and the ego's.
+inline constexpr const char* kForwardRouteId = "r_forward";
+inline constexpr const char* kBackwardRouteId = "r_backward";
+inline constexpr const char* kEgoRouteId = "r_ego";
 // The ego vehicle of an ego rig (its SUMO id and vType) and its radcam id, outside every flow's.
 inline constexpr const char* kEgoVehicleId = "ego";
 inline constexpr std::uint32_t kEgoId = 0xFFFFFFFFu;
