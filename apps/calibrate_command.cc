@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "commands.h"
+#include "learn_commands.h"
 #include "radcam/core/config.h"
 #include "radcam/core/error.h"
 #include "radcam/core/file.h"
@@ -32,8 +33,7 @@ void AddCalibrateCommand(CLI::App& app) {
     std::string format = "radcam";
   };
   auto args = std::make_shared<Args>();
-  CLI::App* cmd = app.add_subcommand(
-      "calibrate", "Correct a station's radar-to-camera extrinsic from its frames");
+  CLI::App* cmd = app.add_subcommand("calibrate", LearnCommandDescription("calibrate"));
   cmd->add_option("--data", args->data, "the station's dataset folder(s)")->required();
   cmd->add_option("--model", args->model, "model folder from radcam train")->required();
   cmd->add_option("--extrinsic", args->extrinsic,

@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "commands.h"
+#include "learn_commands.h"
 #include "radcam/core/csv.h"
 #include "radcam/core/error.h"
 #include "radcam/eval/compare.h"
@@ -20,8 +21,7 @@ void AddCompareCommand(CLI::App& app) {
     std::string out, title = "radcam evaluation reports";
   };
   auto args = std::make_shared<Args>();
-  CLI::App* cmd =
-      app.add_subcommand("compare", "One markdown table over several eval report folders");
+  CLI::App* cmd = app.add_subcommand("compare", LearnCommandDescription("compare"));
   cmd->add_option("--report", args->reports, "LABEL=DIR (repeatable): a row and its report folder");
   cmd->add_option("--score", args->scores,
                   "LABEL=DIR (repeatable): a calibrator's radcam score run, for a leaderboard");

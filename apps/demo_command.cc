@@ -7,15 +7,13 @@
 
 #include "commands.h"
 #include "demo.h"
+#include "learn_commands.h"
 
 namespace radcam::apps {
 
 void AddDemoCommand(CLI::App& app) {
   auto args = std::make_shared<DemoOptions>();
-  CLI::App* cmd = app.add_subcommand(
-      "demo",
-      "The whole study on the built-in scenarios (generate, train, eval on T1 and T2, "
-      "calibrate), written to one folder with an index.md; rerun to resume");
+  CLI::App* cmd = app.add_subcommand("demo", LearnCommandDescription("demo"));
   cmd->add_option("--out", args->out, "output folder (default: out/demo, or out/demo-quick)");
   cmd->add_flag("--quick", args->quick, "a tiny plan (about a minute): checks the set-up only");
   cmd->add_option("--threads", args->threads, "torch threads (0: the cores other work leaves idle)")

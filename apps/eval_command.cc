@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "commands.h"
+#include "learn_commands.h"
 #include "radcam/core/error.h"
 #include "radcam/core/folder_lock.h"
 #include "radcam/eval/evaluate.h"
@@ -27,8 +28,7 @@ void AddEvalCommand(CLI::App& app, int* exit_code) {
     std::string refine_from = "fine";
   };
   auto args = std::make_shared<Args>();
-  CLI::App* cmd =
-      app.add_subcommand("eval", "Evaluate a model with the paper's protocols and write a report");
+  CLI::App* cmd = app.add_subcommand("eval", LearnCommandDescription("eval"));
   cmd->add_option("--data", args->data, "test dataset folder(s), comma-separated or repeated")
       ->required();
   cmd->add_option("--model", args->model, "model folder from radcam train")->required();

@@ -14,6 +14,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "commands.h"
+#include "learn_commands.h"
 #include "radcam/core/dataset.h"
 #include "radcam/core/error.h"
 #include "radcam/core/projection.h"
@@ -162,8 +163,7 @@ void Frame(const Dataset& d, const InspectArgs& args) {
 
 void AddInspectCommand(CLI::App& app) {
   auto args = std::make_shared<InspectArgs>();
-  CLI::App* cmd =
-      app.add_subcommand("inspect", "Summarise a dataset, or draw one frame's detections");
+  CLI::App* cmd = app.add_subcommand("inspect", LearnCommandDescription("inspect"));
   cmd->add_option("dataset", args->folders, "dataset folder(s); several are read as one")
       ->required();
   cmd->add_option("--frame", args->frame, "a frame id (frames.csv)");

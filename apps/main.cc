@@ -1,60 +1,64 @@
-// The radcam command line. Each later room adds its subcommand (generate, train, eval,
-// calibrate, inspect, demo) with a callback that may throw radcam::Error for bad input.
+// The radcam command line. Each room adds its subcommand with a callback that may throw
+// radcam::Error for bad input. The commands that need libtorch live in radcam-learn
+// (learn_commands.h): radcam hands them over before parsing anything.
 
-#include <exception>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
 #include <iostream>
 #include <string>
+#include <string_view>
 
 #include <CLI/CLI.hpp>
 
 #include "commands.h"
-#include "radcam/core/error.h"
-#include "radcam_version.h"
+#include "learn_commands.h"
+#include "run_cli.h"
 
 namespace {
 
-// Exit codes: 0 success, 1 the job failed, 2 the command line was wrong.
-constexpr int kExitFailure = 1;
-constexpr int kExitUsage = 2;
+// The subcommand a command line names: the root takes only flags (--help, --version), so it is
+// the first word that is not one.
+const char* SubcommandOf(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i) {
+    if (argv[i][0] != '-') return argv[i];
+  }
+  return nullptr;
+}
+
+// Replaces this process with radcam-learn beside this executable, with the same arguments.
+int RunLearnCommand(const char* command, char** argv) {
+  std::error_code ec;
+  const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
+  const std::filesystem::path learn =
+      (ec ? std::filesystem::path(argv[0]) : self).parent_path() / "radcam-learn";
+  execv(learn.c_str(), argv);
+  std::cerr << "radcam: error: '" << command << "' runs in radcam-learn, which could not be "
+            << "started from " << learn.string() << " (" << std::strerror(errno)
+            << "): keep radcam-learn beside radcam\n";
+  return 1;
+}
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{
-      "radcam: synthetic highway traffic data (SUMO, OSMesa, a statistical traffic radar) and "
-      "the coarse + fine CNN cascade for targetless radar-camera rotation calibration.",
-      "radcam"};
-  app.set_version_flag("--version", std::string("radcam ") + RADCAM_VERSION);
-  app.require_subcommand(0, 1);
+  const char* command = SubcommandOf(argc, argv);
+  if (command && radcam::apps::LearnCommandDescription(command)) {
+    return RunLearnCommand(command, argv);
+  }
+  CLI::App app;
+  radcam::apps::SetUpRootApp(app);
   int exit_code = 0;
   radcam::apps::AddScenarioCommand(app);
   radcam::apps::AddGenerateCommand(app, &exit_code);
-  radcam::apps::AddInspectCommand(app);
   radcam::apps::AddImportCommand(app);
-  radcam::apps::AddTrainCommand(app);
-  radcam::apps::AddEvalCommand(app, &exit_code);
-  radcam::apps::AddCalibrateCommand(app);
-  radcam::apps::AddCompareCommand(app);
-  radcam::apps::AddDemoCommand(app);
   radcam::apps::AddExportCommand(app);
-  radcam::apps::AddModelsCommand(app);
-  radcam::apps::AddScoreCommand(app, &exit_code);
   radcam::apps::AddFormatsCommand(app);
-
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::Success& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    std::cerr << "radcam: error: " << e.what() << "\nRun 'radcam --help' for usage.\n";
-    return kExitUsage;
-  } catch (const radcam::Error& e) {
-    std::cerr << "radcam: error: " << e.what() << "\n";
-    return kExitFailure;
-  } catch (const std::exception& e) {
-    std::cerr << "radcam: internal error: " << e.what() << "\n";
-    return kExitFailure;
+  // radcam-learn's commands, so that --help lists them; never parsed here.
+  for (const radcam::apps::LearnCommand& c : radcam::apps::kLearnCommands) {
+    app.add_subcommand(c.name, c.description)->allow_extras();
   }
-  if (app.get_subcommands().empty()) std::cout << app.help();
-  return exit_code;
+  return radcam::apps::RunCli(app, argc, argv, exit_code);
 }

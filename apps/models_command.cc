@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "commands.h"
+#include "learn_commands.h"
 #include "radcam/core/error.h"
 #include "radcam/train/model.h"
 #include "radcam/train/model_card.h"
@@ -13,8 +14,7 @@
 namespace radcam::apps {
 
 void AddModelsCommand(CLI::App& app) {
-  CLI::App* cmd = app.add_subcommand(
-      "models", "List the shipped models (a name is taken wherever --model takes a folder)");
+  CLI::App* cmd = app.add_subcommand("models", LearnCommandDescription("models"));
   cmd->callback([cmd] {
     if (!cmd->get_subcommands().empty()) return;
     const std::vector<std::string> names = train::ShippedModelNames();

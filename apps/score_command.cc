@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "commands.h"
+#include "learn_commands.h"
 #include "radcam/core/folder_lock.h"
 #include "radcam/eval/score.h"
 #include "radcam/scenarios/scenario.h"
@@ -45,8 +46,7 @@ void AddScoreCommand(CLI::App& app, int* exit_code) {
     int jobs = 1, threads = 0;
   };
   auto args = std::make_shared<Args>();
-  CLI::App* cmd =
-      app.add_subcommand("score", "Score any radar-camera calibrator on a suite of test cases");
+  CLI::App* cmd = app.add_subcommand("score", LearnCommandDescription("score"));
   cmd->add_option("--suite", args->suite, "a built-in suite's name or a suite file (YAML)")
       ->required();
   cmd->add_option("--calibrator", args->calibrator,

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "commands.h"
+#include "learn_commands.h"
 #include "radcam/core/error.h"
 #include "radcam/core/folder_lock.h"
 #include "radcam/train/trainer.h"
@@ -40,7 +41,7 @@ void AddTrainCommand(CLI::App& app) {
     bool resume = false;
   };
   auto args = std::make_shared<Args>();
-  CLI::App* cmd = app.add_subcommand("train", "Train the coarse + fine calibration cascade");
+  CLI::App* cmd = app.add_subcommand("train", LearnCommandDescription("train"));
   cmd->add_option("--data", args->data, "training dataset folder(s), comma-separated or repeated")
       ->required();
   cmd->add_option("--val", args->val, "validation dataset folder(s)")->required();

@@ -34,4 +34,13 @@ check "unknown scenario lists the built-in ones" 1 "built-in: a9-gantry, a9-gant
 check "scenario without a name is a usage error" 2 "scenario is required" -- scenario
 check "train on CUDA says it is unavailable" 1 "CUDA is not available to this build" -- train --data /nonexistent --val /nonexistent --out /tmp/radcam-cli-test-model --device cuda
 check "train without data is a usage error" 2 "--data is required" -- train --val x --out y
+check "a learn command's help comes from radcam-learn" 0 "Usage: radcam train \\[OPTIONS\\]" -- train --help
+check "radcam --help lists radcam-learn's commands" 0 "calibrate +Correct a station" -- --help
+# radcam hands train, eval, ... to radcam-learn beside it; a radcam copied alone says so.
+lone="$(mktemp -d)"
+cp "$radcam" "$lone/radcam"
+radcam="$lone/radcam" check "a radcam without radcam-learn beside it names the missing file" 1 \
+  "'eval' runs in radcam-learn, which could not be started from $lone/radcam-learn" -- eval --help
+radcam="$lone/radcam" check "a radcam without radcam-learn still generates" 0 "kitti-radar" -- formats
+rm -rf "$lone"
 [ "$failures" -eq 0 ]
