@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <future>
+#include <utility>
 
 #include "radcam/core/random.h"
 #include "radcam/radar_model/barriers.h"
@@ -149,25 +151,47 @@ struct EpisodeGenerator::Impl {
   TrafficSimulation sim;
   std::uint64_t episode_seed;
   WorldState world;
-  int frame = -1;  // the frame Advance() reached
+  int frame = -1;        // the frame Advance() reached
+  int advances_left = 0;  // Advance() calls still to come, when the caller said
+  // The next frame's traffic and its simulation time (seconds), simulated while this one is
+  // made; only that thread touches `sim` until it is collected. Last, so destroyed first.
+  std::future<std::pair<WorldState, double>> next;
 };
 
-EpisodeGenerator::EpisodeGenerator(const Scenario& s, int first_frame)
+EpisodeGenerator::EpisodeGenerator(const Scenario& s, int first_frame, int frames)
     : impl_(std::make_unique<Impl>(s)) {
   const auto t0 = Clock::now();
   if (first_frame > 0) impl_->sim.Advance(first_frame * s.sampling.frame_interval_s);
   impl_->frame = first_frame - 1;
+  impl_->advances_left = frames;
   times_.sim_s += Since(t0);
 }
 
-EpisodeGenerator::~EpisodeGenerator() = default;
+EpisodeGenerator::~EpisodeGenerator() {
+  if (impl_->next.valid()) impl_->next.wait();  // SUMO may not be closed under a running step
+}
 
 std::string EpisodeGenerator::Advance() {
-  const auto t0 = Clock::now();
-  impl_->world = impl_->sim.Advance(impl_->scenario.sampling.frame_interval_s);
-  ++impl_->frame;
-  times_.sim_s += Since(t0);
-  return FrameId(impl_->scenario.episode, impl_->frame);
+  Impl& m = *impl_;
+  const double dt_s = m.scenario.sampling.frame_interval_s;
+  if (m.next.valid()) {
+    std::pair<WorldState, double> next = m.next.get();
+    m.world = std::move(next.first);
+    times_.sim_s += next.second;
+  } else {
+    const auto t0 = Clock::now();
+    m.world = m.sim.Advance(dt_s);
+    times_.sim_s += Since(t0);
+  }
+  ++m.frame;
+  if (--m.advances_left > 0) {
+    m.next = std::async(std::launch::async, [&m, dt_s] {
+      const auto t0 = Clock::now();
+      WorldState w = m.sim.Advance(dt_s);
+      return std::pair<WorldState, double>(std::move(w), Since(t0));
+    });
+  }
+  return FrameId(m.scenario.episode, m.frame);
 }
 
 SynthFrame EpisodeGenerator::Make() {

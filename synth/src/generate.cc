@@ -156,7 +156,7 @@ GenerateSummary Generate(const ScenarioFile& file, const std::string& out, const
       progress();
       continue;
     }
-    EpisodeGenerator episode(s, item.first_frame);
+    EpisodeGenerator episode(s, item.first_frame, item.frames);
     for (int f = 0; f < item.frames; ++f) {
       const std::string id = episode.Advance();
       if (writer.HasFrame(id)) {

@@ -48,8 +48,11 @@ struct StageTimes {
 class EpisodeGenerator {
  public:
   // Starts the episode's simulation; the first Advance() reaches frame `first_frame`, so a
-  // window or a resumed run sees exactly the traffic an uninterrupted run saw.
-  EpisodeGenerator(const Scenario& s, int first_frame);
+  // window or a resumed run sees exactly the traffic an uninterrupted run saw. With `frames`
+  // (the Advance() calls to come, 0: not said), each Advance() but the last starts simulating
+  // the next frame on another thread, beside the current frame's Make(): the same SUMO steps in
+  // the same order, so the same data, while the renderer leaves a core idle.
+  EpisodeGenerator(const Scenario& s, int first_frame, int frames = 0);
   ~EpisodeGenerator();
 
   // Simulates up to the next frame and returns its id.
