@@ -151,7 +151,7 @@ struct EpisodeGenerator::Impl {
   TrafficSimulation sim;
   std::uint64_t episode_seed;
   WorldState world;
-  int frame = -1;        // the frame Advance() reached
+  int frame = -1;         // the frame Advance() reached
   int advances_left = 0;  // Advance() calls still to come, when the caller said
   // The next frame's traffic and its simulation time (seconds), simulated while this one is
   // made; only that thread touches `sim` until it is collected. Last, so destroyed first.
