@@ -47,11 +47,12 @@ constexpr Plan kQuick{60, 24, 120, 1, 1, 4};
 // The known decalibration the calibrate step starts from, degrees (within the trained ranges).
 constexpr double kCalibrateTilt = 4, kCalibratePan = -5, kCalibrateRoll = 2;
 
-std::string SelfPath() {
+// The radcam beside this radcam-learn (learn_commands.h): each step may be either's command.
+std::string RadcamPath() {
   std::error_code ec;
   const fs::path p = fs::read_symlink("/proc/self/exe", ec);
   if (ec) throw Error("cannot find the radcam executable (/proc/self/exe): " + ec.message());
-  return p.string();
+  return (p.parent_path() / "radcam").string();
 }
 
 std::string Quoted(const std::vector<std::string>& argv) {
@@ -291,7 +292,7 @@ std::string RunDemo(const DemoOptions& options) {
   AddTrainStep(p, l, &steps);
   AddEvalSteps(p, l, &steps, &rows);
   AddCalibrateStep(l, &steps);
-  const auto timings = RunSteps(SelfPath(), steps);
+  const auto timings = RunSteps(RadcamPath(), steps);
   const fs::path index = l.out / "index.md";
   WriteFileAtomically(index.string(), Index(p, l, rows, timings));
   return index.string();
