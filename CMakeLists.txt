@@ -64,7 +64,7 @@ endif()
 # the one list that the build and every guardrail (clang-format, the function-size ratchet,
 # clang-tidy, Style.EveryCodeFolderIsListed) read. A room joins the build when its CMakeLists.txt
 # exists.
-set(RADCAM_ROOMS core formats radar_model refine render scenarios sim synth train eval)
+set(RADCAM_ROOMS core formats radar_model refine render scenarios sim synth train eval study)
 set(RADCAM_CODE_FOLDERS ${RADCAM_ROOMS} apps bench fuzz tests)
 foreach(room ${RADCAM_ROOMS})
   if(NOT room IN_LIST RADCAM_SKIP_ROOMS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${room}/CMakeLists.txt)
@@ -72,7 +72,7 @@ foreach(room ${RADCAM_ROOMS})
   endif()
 endforeach()
 # The CLI links every room: a tree that skips one (the sanitizer and fuzz builds) has no radcam.
-if(TARGET radcam_eval AND TARGET radcam_train AND TARGET radcam_synth)
+if(TARGET radcam_eval AND TARGET radcam_train AND TARGET radcam_synth AND TARGET radcam_study)
   add_subdirectory(apps)
 else()
   message(STATUS "apps/ (the radcam CLI) left out: it needs every room (RADCAM_SKIP_ROOMS)")

@@ -9,6 +9,7 @@
 #include <CLI/CLI.hpp>
 
 #include "radcam/core/archive.h"
+#include "radcam/study/runner.h"
 
 namespace radcam::apps {
 
@@ -55,6 +56,10 @@ void AddExportCommand(CLI::App& app);
 void AddModelsCommand(CLI::App& app);
 void AddScoreCommand(CLI::App& app, int* exit_code);
 void AddFormatsCommand(CLI::App& app);
+void AddStudyCommand(CLI::App& app);
+// Loads a plan, sets its variables and runs it into `out` (the study and demo commands).
+study::RunSummary RunStudyCommand(const std::string& plan, const std::string& out,
+                                  const std::string& profile, const std::vector<std::string>& sets);
 // Sets *exit_code (e.g. 130 when interrupted) after running.
 void AddGenerateCommand(CLI::App& app, int* exit_code);
 

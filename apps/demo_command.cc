@@ -1,29 +1,34 @@
-// radcam demo [--out out/demo] [--quick] [--threads N]: option parsing only; the study is in
-// demo.h.
+// radcam demo [--out out/demo] [--quick] [--threads N]: the plan experiments/demo.yaml (its quick
+// profile with --quick) through the study runner; option parsing only.
 
-#include <chrono>
-#include <cstdio>
 #include <memory>
 
 #include "commands.h"
-#include "demo.h"
-#include "learn_commands.h"
+#include "radcam/study/runner.h"
 
 namespace radcam::apps {
 
 void AddDemoCommand(CLI::App& app) {
-  auto args = std::make_shared<DemoOptions>();
-  CLI::App* cmd = app.add_subcommand("demo", LearnCommandDescription("demo"));
+  struct Args {
+    std::string out;
+    bool quick = false;
+    int threads = 0;
+  };
+  auto args = std::make_shared<Args>();
+  CLI::App* cmd = app.add_subcommand(
+      "demo",
+      "The whole study on the built-in scenarios (generate, train, eval on T1 and T2, "
+      "calibrate), written to one folder with an index.md; rerun to resume");
   cmd->add_option("--out", args->out, "output folder (default: out/demo, or out/demo-quick)");
   cmd->add_flag("--quick", args->quick, "a tiny plan (about a minute): checks the set-up only");
   cmd->add_option("--threads", args->threads, "torch threads (0: the cores other work leaves idle)")
       ->check(CLI::NonNegativeNumber);
   cmd->callback([args] {
-    const auto start = std::chrono::steady_clock::now();
-    const std::string index = RunDemo(*args);
-    std::printf("demo finished in %.0f s: %s\n",
-                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(),
-                index.c_str());
+    const std::string out = !args->out.empty() ? args->out
+                            : args->quick      ? "out/demo-quick"
+                                               : "out/demo";
+    RunStudyCommand("demo", out, args->quick ? "quick" : "",
+                    {"threads=" + std::to_string(args->threads)});
   });
 }
 

@@ -20,9 +20,6 @@ inline constexpr LearnCommand kLearnCommands[] = {
     {"eval", "Evaluate a model with the paper's protocols and write a report"},
     {"calibrate", "Correct a station's radar-to-camera extrinsic from its frames"},
     {"compare", "One markdown table over several eval report folders"},
-    {"demo",
-     "The whole study on the built-in scenarios (generate, train, eval on T1 and T2, "
-     "calibrate), written to one folder with an index.md; rerun to resume"},
     {"inspect", "Summarise a dataset, or draw one frame's detections"},
     {"models", "List the shipped models (a name is taken wherever --model takes a folder)"},
     {"score", "Score any radar-camera calibrator on a suite of test cases"},

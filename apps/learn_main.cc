@@ -14,7 +14,6 @@ int main(int argc, char** argv) {
   radcam::apps::AddEvalCommand(app, &exit_code);
   radcam::apps::AddCalibrateCommand(app);
   radcam::apps::AddCompareCommand(app);
-  radcam::apps::AddDemoCommand(app);
   radcam::apps::AddInspectCommand(app);
   radcam::apps::AddModelsCommand(app);
   radcam::apps::AddScoreCommand(app, &exit_code);

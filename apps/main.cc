@@ -56,6 +56,8 @@ int main(int argc, char** argv) {
   radcam::apps::AddImportCommand(app);
   radcam::apps::AddExportCommand(app);
   radcam::apps::AddFormatsCommand(app);
+  radcam::apps::AddStudyCommand(app);
+  radcam::apps::AddDemoCommand(app);
   // radcam-learn's commands, so that --help lists them; never parsed here.
   for (const radcam::apps::LearnCommand& c : radcam::apps::kLearnCommands) {
     app.add_subcommand(c.name, c.description)->allow_extras();

@@ -30,7 +30,7 @@ target_precompile_headers(radcam_core_tests PRIVATE <gtest/gtest.h> <Eigen/Core>
 gtest_discover_tests(radcam_core_tests DISCOVERY_TIMEOUT 60)
 
 # Each room's tests live in tests/ROOM/ with their own CMakeLists.txt and executable.
-foreach(room formats radar_model refine render scenarios sim synth train eval)
+foreach(room formats radar_model refine render scenarios sim synth train eval study)
   if(NOT room IN_LIST RADCAM_SKIP_ROOMS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${room}/CMakeLists.txt)
     add_subdirectory(${room})
   endif()

@@ -37,7 +37,7 @@ void Suite::Validate(const Validator& v) const {
   std::set<std::string> names;
   for (std::size_t i = 0; i < sets.size(); ++i) {
     const SuiteSet& s = sets[i];
-    const Validator sv = v.Scope("sets." + std::to_string(i));
+    const Validator sv = v.Scope("sets[" + std::to_string(i) + "]");  // the origins' form
     if (!IsName(s.name)) {
       sv.Fail("name", " must be letters, digits, '-', '_' or '.', got '" + s.name + "'");
     }

@@ -37,13 +37,22 @@ grep -qE '^refine_rms_px: \[' "$index" || fail "the index does not show the refi
 grep -qE '^\| train the cascade' "$index" || fail "the first run's index lists no training step"
 grep -q '^\[demo 1/' "$dir/log1" || fail "no step progress printed"
 
-# A second run keeps the datasets and the model: no frame is written, no training step runs.
+# A second run does nothing again: every step is done before, no frame is written, no training
+# runs, and the index is still there.
 if ! "$radcam" demo --quick --out "$dir/demo" >"$dir/log2" 2>&1; then
   cat "$dir/log2"; fail "the second run failed"
 fi
-[ "$(grep -cE '^wrote 0 frames' "$dir/log2")" -eq 4 ] || fail "the second run did not resume all four datasets"
-grep -qE '^wrote [1-9]' "$dir/log2" && fail "the second run generated frames again"
-grep -q 'train the cascade' "$dir/log2" && fail "the second run trained again"
+[ "$(grep -cE '^\[demo [0-9]+/[0-9]+\] .*: done before$' "$dir/log2")" -eq 12 ] ||
+  fail "the second run did not find all 12 steps done before"
+grep -qE '^wrote [0-9]' "$dir/log2" && fail "the second run generated frames again"
+grep -qE '^\| train the cascade .* \| done before \|$' "$index" ||
+  fail "the second run's index does not say the training was done before"
 grep -qE '^\| \[T1 random\]' "$index" || fail "the second run lost the index"
+# A step whose output has gone runs again, and only that one.
+rm -rf "$dir/demo/reports/T2-static"
+"$radcam" demo --quick --out "$dir/demo" >"$dir/log3" 2>&1 || { cat "$dir/log3"; fail "the third run failed"; }
+[ "$(grep -cE ': done before$' "$dir/log3")" -eq 11 ] || fail "the third run ran more than the missing step"
+grep -q '^\[demo 9/12\] evaluate static protocol on T2$' "$dir/log3" || fail "the third run did not redo T2 static"
+[ -f "$dir/demo/reports/T2-static/report.json" ] || fail "the third run did not make T2 static again"
 
 [ "$failures" -eq 0 ] && echo "ok: radcam demo --quick" || exit 1
