@@ -83,6 +83,8 @@ station:
       clutter_mean_per_scan: 15
       clutter_static_fraction: 0.9
       clutter_rcs_mean_dbsm: 5
+      # The ARS408 classifies each cluster (nuScenes' dyn_prop): moving, stationary, oncoming...
+      dynamic_property: true
 
 ego:
   enabled: true

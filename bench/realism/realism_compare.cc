@@ -23,6 +23,7 @@ using namespace radcam;
 struct Stats {
   std::vector<double> per_frame, in_image, range, azimuth, rcs, speed, moving_speed;
   long static_count = 0, with_velocity = 0;
+  long dyn_prop[8] = {}, with_dyn_prop = 0;  // the radar's own classes, where it reports them
 };
 
 Stats Measure(const std::string& folder) {
@@ -39,6 +40,10 @@ Stats Measure(const std::string& folder) {
       s.range.push_back(r.position_m.head<2>().norm());
       s.azimuth.push_back(std::atan2(r.position_m.y(), r.position_m.x()) * 180 / M_PI);
       if (std::isfinite(r.rcs_dbsm)) s.rcs.push_back(r.rcs_dbsm);
+      if (std::isfinite(r.dyn_prop)) {
+        ++s.dyn_prop[static_cast<int>(r.dyn_prop)];
+        ++s.with_dyn_prop;
+      }
       if (std::isfinite(r.vx_mps) && std::isfinite(r.vy_mps)) {
         const double v = std::hypot(r.vx_mps, r.vy_mps);
         s.speed.push_back(v);
@@ -129,6 +134,18 @@ int main(int argc, char** argv) {
       return s.with_velocity ? 100.0 * s.static_count / s.with_velocity : NAN;
     };
     Row("static share (< 1 m/s), %", share(real), share(synth), 0.20);
+    // The radar's own classification (an ARS408's dyn_prop), where both sets have it.
+    if (real.with_dyn_prop > 0 && synth.with_dyn_prop > 0) {
+      const char* names[8] = {
+          "moving",  "stationary",          "oncoming",        "stationary candidate",
+          "unknown", "crossing stationary", "crossing moving", "stopped"};
+      for (int k = 0; k < 8; ++k) {
+        if (real.dyn_prop[k] == 0 && synth.dyn_prop[k] == 0) continue;
+        Row(("dyn_prop " + std::to_string(k) + " (" + names[k] + "), %").c_str(),
+            100.0 * real.dyn_prop[k] / real.with_dyn_prop,
+            100.0 * synth.dyn_prop[k] / synth.with_dyn_prop, 0.20);
+      }
+    }
     std::printf("\n%zu and %zu frames.\n", real.per_frame.size(), synth.per_frame.size());
 
     cv::Mat canvas(260, 4 * 320, CV_8UC3, cv::Scalar(255, 255, 255));

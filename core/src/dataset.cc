@@ -66,8 +66,8 @@ Eigen::Matrix4d ParseMatrixText(const std::string& text, const std::string& wher
   ToRigidTransform(m, where + ": " + column);  // refuses what is not rigid; the bits stay as read
   return m;
 }
-const std::vector<std::string> kRadarColumns = {"x_m",    "y_m",      "z_m",   "vx_mps",
-                                                "vy_mps", "rcs_dbsm", "vr_mps"};
+const std::vector<std::string> kRadarColumns = {"x_m",    "y_m",      "z_m",    "vx_mps",
+                                                "vy_mps", "rcs_dbsm", "vr_mps", "dyn_prop"};
 const std::vector<std::string> kTruthColumns = {
     "id",          "class",    "x_m",     "y_m",      "z_m",
     "heading_deg", "length_m", "width_m", "height_m", "speed_mps",
@@ -301,7 +301,7 @@ std::vector<RadarRecord> Dataset::ReadRadar(const FrameEntry& frame) const {
   t.CheckColumns({"x_m", "y_m", "z_m"}, kRadarColumns);
   const int x = t.Column("x_m"), y = t.Column("y_m"), z = t.Column("z_m");
   const int vx = t.Column("vx_mps"), vy = t.Column("vy_mps"), rcs = t.Column("rcs_dbsm");
-  const int vr = t.Column("vr_mps");
+  const int vr = t.Column("vr_mps"), dyn = t.Column("dyn_prop");
   std::vector<RadarRecord> out(t.rows());
   for (std::size_t r = 0; r < t.rows(); ++r) {
     out[r].position_m = {t.Number(r, x), t.Number(r, y), t.Number(r, z)};
@@ -309,6 +309,15 @@ std::vector<RadarRecord> Dataset::ReadRadar(const FrameEntry& frame) const {
     if (vy >= 0) out[r].vy_mps = t.Number(r, vy);
     if (rcs >= 0) out[r].rcs_dbsm = t.Number(r, rcs);
     if (vr >= 0) out[r].vr_mps = t.Number(r, vr);
+    if (dyn >= 0) {
+      const long long code = t.Integer(r, dyn);
+      if (code < 0 || code > 7) {
+        throw Error(t.name() + ":" + std::to_string(t.line(r)) +
+                    ": column 'dyn_prop': expected an ARS408 dynamic property in [0, 7], got " +
+                    std::to_string(code));
+      }
+      out[r].dyn_prop = static_cast<double>(code);
+    }
   }
   return out;
 }
@@ -377,11 +386,13 @@ std::string RadarCsv(const std::vector<RadarRecord>& radar) {
   } optional[] = {{"vx_mps", &RadarRecord::vx_mps, 3},
                   {"vy_mps", &RadarRecord::vy_mps, 3},
                   {"rcs_dbsm", &RadarRecord::rcs_dbsm, 2},
-                  {"vr_mps", &RadarRecord::vr_mps, 3}};
+                  {"vr_mps", &RadarRecord::vr_mps, 3},
+                  {"dyn_prop", &RadarRecord::dyn_prop, 0}};
   std::string out = "x_m,y_m,z_m";
   std::vector<int> present;
-  for (int i = 0; i < 4; ++i) {
-    if (radar.empty() || any(optional[i].field)) {
+  for (int i = 0; i < 5; ++i) {
+    // An empty scan names the columns every scan has; dyn_prop only where a radar reports it.
+    if ((radar.empty() && i < 4) || any(optional[i].field)) {
       present.push_back(i);
       out += std::string(",") + optional[i].name;
     }

@@ -140,16 +140,17 @@ std::string RadarPcd(const std::vector<RadarRecord>& radar, bool* unmeasured) {
     put(static_cast<float>(r.position_m.x()));
     put(static_cast<float>(r.position_m.y()));
     put(static_cast<float>(r.position_m.z()));
-    put(static_cast<std::int8_t>(moving ? 0 : 1));  // dyn_prop: moving / stationary
-    put(static_cast<std::int16_t>(i));              // id
-    put(finite(r.rcs_dbsm));                        // rcs
-    put(vx), put(vy), put(vx), put(vy);             // vx, vy, vx_comp, vy_comp: a static sensor
-    put(std::int8_t{1});                            // is_quality_valid
-    put(std::int8_t{3});                            // ambig_state: unambiguous
-    put(std::int8_t{0}), put(std::int8_t{0});       // x_rms, y_rms: not carried
-    put(std::int8_t{0});                            // invalid_state: valid
-    put(std::int8_t{1});                            // pdh0: < 25 % false-alarm probability
-    put(std::int8_t{0}), put(std::int8_t{0});       // vx_rms, vy_rms: not carried
+    // dyn_prop: the radar's own, else moving / stationary from the velocity
+    put(static_cast<std::int8_t>(std::isfinite(r.dyn_prop) ? r.dyn_prop : moving ? 0 : 1));
+    put(static_cast<std::int16_t>(i));         // id
+    put(finite(r.rcs_dbsm));                   // rcs
+    put(vx), put(vy), put(vx), put(vy);        // vx, vy, vx_comp, vy_comp: a static sensor
+    put(std::int8_t{1});                       // is_quality_valid
+    put(std::int8_t{3});                       // ambig_state: unambiguous
+    put(std::int8_t{0}), put(std::int8_t{0});  // x_rms, y_rms: not carried
+    put(std::int8_t{0});                       // invalid_state: valid
+    put(std::int8_t{1});                       // pdh0: < 25 % false-alarm probability
+    put(std::int8_t{0}), put(std::int8_t{0});  // vx_rms, vy_rms: not carried
   }
   const std::size_t row = data.size() / points;
   data.append(row, '\0');

@@ -716,6 +716,10 @@ std::vector<RadarRecord> ParseNuscenesRadarPcd(const std::string& bytes, const s
     r.rcs_dbsm = value(p, "rcs");
     r.vx_mps = value(p, "vx_comp");  // ego motion compensated, as a static sensor sees it
     r.vy_mps = value(p, "vy_comp");
+    r.dyn_prop = value(p, "dyn_prop");
+    if (!(r.dyn_prop >= 0 && r.dyn_prop <= 7 && r.dyn_prop == std::floor(r.dyn_prop)))
+      throw Error(name + ": point " + std::to_string(p) + " has dyn_prop " +
+                  std::to_string(r.dyn_prop) + ", not an ARS408 dynamic property in [0, 7]");
     out.push_back(r);
   }
   return out;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <string>
 
 #include "radcam/core/error.h"
@@ -295,6 +296,28 @@ Detection RadarModel::MakeClutter(Rng& rng) const {
 }
 
 namespace {
+
+// The ARS408-style class of a detection from its motion-compensated velocity. Which stationary
+// ones are "candidates" is not physics the model has: a share of them, picked by a hash of the
+// detection's own measured values, so that no draw of the scan's random stream moves.
+int DynamicProperty(const Detection& d, const RadarOptions& o) {
+  const double speed = d.velocity_mps.norm();
+  if (speed < o.stationary_below_mps) {
+    std::uint64_t h = 0x9e3779b97f4a7c15ull;
+    for (double v : {d.position_m.x(), d.position_m.y(), d.rcs_dbsm}) {
+      std::uint64_t bits = 0;
+      std::memcpy(&bits, &v, sizeof(bits));
+      h = (h ^ bits) * 0xbf58476d1ce4e5b9ull;
+      h ^= h >> 31;
+    }
+    const double u = static_cast<double>(h >> 11) * 0x1.0p-53;
+    return u < o.stationary_candidate_share ? 3 : 1;  // stationary candidate : stationary
+  }
+  const Eigen::Vector2d los = d.position_m.head<2>().normalized();
+  const double along = d.velocity_mps.dot(los);  // > 0: moving away
+  if (std::abs(along) < 0.5 * speed) return 6;   // crossing moving: mostly across the line of sight
+  return along < 0 ? 2 : 0;                      // oncoming : moving
+}
 
 // Where the radar is, as every phase of a scan uses it.
 struct ScanGeometry {
@@ -590,6 +613,10 @@ std::vector<Detection> RadarModel::Scan(const WorldState& world, Rng& rng) const
   // 6. Clutter.
   const int clutter = Poisson(o.clutter_mean_per_scan, rng);
   for (int i = 0; i < clutter; ++i) detections.push_back(MakeClutter(rng));
+
+  if (o.dynamic_property) {
+    for (Detection& d : detections) d.dynamic_property = DynamicProperty(d, o);
+  }
 
   // By range, then azimuth: nothing about the truth.
   std::sort(detections.begin(), detections.end(), [](const Detection& a, const Detection& b) {

@@ -105,7 +105,10 @@ void RadarOptions::Validate(const Validator& v) const {
       !finite("clutter_rcs_mean_dbsm", clutter_rcs_mean_dbsm, "dBsm") ||
       !non_negative("clutter_rcs_sigma_db", clutter_rcs_sigma_db, "dB") ||
       !non_negative("clutter_radial_velocity_sigma_mps", clutter_radial_velocity_sigma_mps,
-                    "m/s")) {
+                    "m/s") ||
+      !non_negative("stationary_below_mps", stationary_below_mps, "m/s") ||
+      !check(stationary_candidate_share >= 0 && stationary_candidate_share <= 1,
+             "stationary_candidate_share", "in [0, 1]", stationary_candidate_share, "")) {
     return;
   }
 }

@@ -68,6 +68,7 @@ std::vector<RadarRecord> ToRadarRecords(const std::vector<radar::Detection>& det
     r.vy_mps = d.velocity_mps.y();
     r.rcs_dbsm = d.rcs_dbsm;
     r.vr_mps = d.radial_velocity_mps;
+    if (d.dynamic_property >= 0) r.dyn_prop = d.dynamic_property;
     out.push_back(r);
     if (vehicle_of) vehicle_of->push_back(d.vehicle_id);
   }

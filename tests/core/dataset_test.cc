@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
@@ -158,6 +159,44 @@ TEST_F(DatasetTest, MalformedRadarRowsNameFileAndLine) {
     FAIL();
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find(":1: unknown column 'doppler'"), std::string::npos);
+  }
+}
+
+// A radar that classifies its clusters (nuScenes' ARS408 dyn_prop) stores the code per row; a
+// scan without it has no such column, and a code outside [0, 7] is refused by file and line.
+TEST_F(DatasetTest, RadarDynamicPropertyRoundTripsAndIsChecked) {
+  DatasetInfo info;
+  info.name = "unit";
+  info.fingerprint = "f";
+  {
+    DatasetWriter w(dir_.string(), info);
+    w.PutRig(Rig());
+    RadarRecord a, b;
+    a.position_m = {10, 1, 0};
+    a.dyn_prop = 3;
+    b.position_m = {20, -1, 0};
+    b.dyn_prop = 0;
+    w.WriteFrame({"000000", 1.0, 3, "", "", "", "", {}, {}}, Image(), {a, b}, nullptr);
+    w.WriteFrame({"000001", 2.0, 3, "", "", "", "", {}, {}}, Image(), {RadarRecord{}}, nullptr);
+  }
+  const Dataset d = Dataset::Open(dir_.string());
+  const std::vector<RadarRecord> radar = d.ReadRadar(d.frames()[0]);
+  ASSERT_EQ(radar.size(), 2u);
+  EXPECT_EQ(radar[0].dyn_prop, 3);
+  EXPECT_EQ(radar[1].dyn_prop, 0);
+  EXPECT_TRUE(std::isnan(d.ReadRadar(d.frames()[1])[0].dyn_prop));
+  std::ifstream second(dir_ / "radar/000001.csv");
+  std::string header;
+  std::getline(second, header);
+  EXPECT_EQ(header, "x_m,y_m,z_m");
+  Overwrite("radar/000000.csv", "x_m,y_m,z_m,dyn_prop\n10,1,0,1\n12,1,0,9\n");
+  try {
+    d.ReadRadar(d.frames()[0]);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()),
+              (dir_ / "radar/000000.csv").string() +
+                  ":3: column 'dyn_prop': expected an ARS408 dynamic property in [0, 7], got 9");
   }
 }
 

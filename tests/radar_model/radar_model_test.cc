@@ -633,6 +633,75 @@ GTEST_TEST(RadarModel, MovingRadarSeesStaticThingsAtMinusItsOwnSpeed) {
   EXPECT_GT(clutter, 150);
 }
 
+// A moving car's ARS408 classifies each cluster (nuScenes' dyn_prop) from its motion-compensated
+// velocity: static things stationary (1) or, for a share of them, stationary candidates (3);
+// traffic ahead moving (0), traffic towards the car oncoming (2), traffic across it crossing
+// (6). Turning the classification on changes nothing else of the scan.
+GTEST_TEST(RadarModel, DynamicPropertyFollowsTheCompensatedVelocity) {
+  RadarOptions o = FixedRcsOptions();
+  o.min_radial_speed_mps = 0;
+  o.azimuth_fov_deg = 100;
+  o.clutter_mean_per_scan = 3;
+  o.clutter_radial_velocity_sigma_mps = 0.05;
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();  // at the origin, looking east, 15 m/s
+  T.translation() = Eigen::Vector3d(0, 0, 0.5);
+  const Eigen::Vector3d v_radar(15, 0, 0);
+  RadarOptions on = o;
+  on.dynamic_property = true;
+  RadarModel plain(o, T), classified(on, T);
+  plain.SetPose(T, v_radar);
+  classified.SetPose(T, v_radar);
+  std::map<std::uint32_t, std::map<int, int>> codes;  // vehicle id -> code -> count
+  int static_clutter = 0, candidates = 0;
+  for (int i = 0; i < 300; ++i) {
+    WorldState world;
+    const double x = 20 + 0.2 * i;
+    Vehicle parked = PointTarget(1, x, 6);
+    parked.speed_mps = 0;
+    Vehicle ahead = PointTarget(2, x + 5, -2);
+    ahead.heading_deg = 0;  // away from the radar, 10 m/s
+    ahead.speed_mps = 10;
+    Vehicle oncoming = PointTarget(3, x + 10, 4);  // heading 180, 25 m/s
+    Vehicle crossing = PointTarget(4, x + 15, -8);
+    crossing.heading_deg = 90;
+    crossing.speed_mps = 8;
+    world.vehicles = {parked, ahead, oncoming, crossing};
+    Rng a(100 + i), b(100 + i);
+    const std::vector<Detection> without = plain.Scan(world, a), with = classified.Scan(world, b);
+    ASSERT_EQ(without.size(), with.size()) << i;
+    for (std::size_t k = 0; k < with.size(); ++k) {
+      EXPECT_EQ(without[k].position_m, with[k].position_m);
+      EXPECT_EQ(without[k].velocity_mps, with[k].velocity_mps);
+      EXPECT_EQ(without[k].rcs_dbsm, with[k].rcs_dbsm);
+      EXPECT_EQ(without[k].dynamic_property, -1);
+      ++codes[with[k].vehicle_id][with[k].dynamic_property];
+      if (with[k].vehicle_id == 0) {
+        EXPECT_TRUE(with[k].dynamic_property == 1 || with[k].dynamic_property == 3);
+        ++static_clutter;
+        candidates += with[k].dynamic_property == 3;
+      }
+    }
+  }
+  auto only = [&](std::uint32_t id, std::vector<int> allowed) {
+    int n = 0;
+    for (const auto& [code, count] : codes[id]) {
+      EXPECT_NE(std::find(allowed.begin(), allowed.end(), code), allowed.end())
+          << "vehicle " << id << " got code " << code << " " << count << " times";
+      n += count;
+    }
+    EXPECT_GT(n, 200) << "vehicle " << id;
+  };
+  only(1, {1, 3});
+  only(2, {0});
+  only(3, {2});
+  only(4, {6});
+  // The share of candidates among the static detections is the option's (0.36).
+  const double parked_share = codes[1][3] / static_cast<double>(codes[1][1] + codes[1][3]);
+  EXPECT_NEAR(parked_share, 0.36, 0.08);
+  ASSERT_GT(static_clutter, 500);
+  EXPECT_NEAR(candidates / static_cast<double>(static_clutter), 0.36, 0.06);
+}
+
 // nuScenes' radar stores no elevation: with zero_z every detection has z = 0 in the radar frame
 // and x, y from its range and azimuth; zero_z with a 3D radar is refused, naming the key.
 GTEST_TEST(RadarModel, ZeroZReportsTheDetectionsFlatInTheRadarFrame) {

@@ -146,6 +146,10 @@ struct RadarRecord {
   double vy_mps = kNotMeasured;
   double rcs_dbsm = kNotMeasured;
   double vr_mps = kNotMeasured;  // radial velocity (range rate), m/s
+  // A Continental ARS408's dynamic property of the cluster, as nuScenes stores it (0 moving,
+  // 1 stationary, 2 oncoming, 3 stationary candidate, 4 unknown, 5 crossing stationary,
+  // 6 crossing moving, 7 stopped); NaN: not reported.
+  double dyn_prop = kNotMeasured;
 };
 
 struct TruthVehicle {

@@ -25,6 +25,7 @@ struct Detection {
   double radial_velocity_mps = 0.0;  // range rate, m/s (negative when approaching)
   double rcs_dbsm = 0.0;             // radar cross-section, dBsm (10 log10 of m^2)
   std::uint32_t vehicle_id = 0;      // Vehicle::id that caused it; 0 = clutter (ground truth)
+  int dynamic_property = -1;         // RadarOptions::dynamic_property's code; -1: not reported
 
   double RangeM() const { return position_m.norm(); }
   double AzimuthDeg() const;  // atan2(y, x), degrees, positive to the left

@@ -133,6 +133,15 @@ struct RadarOptions {
   double clutter_rcs_sigma_db = 5.0;               // dB
   double clutter_radial_velocity_sigma_mps = 0.3;  // clutter range rate ~ N(0, this), m/s
 
+  // --- Dynamic property (a Continental ARS408's cluster classification, nuScenes' dyn_prop) ---
+  // true: each detection reports 0 moving, 1 stationary, 2 oncoming, 3 stationary candidate or
+  // 6 crossing moving, from its motion-compensated velocity (docs/radar-model.md).
+  bool dynamic_property = false;
+  double stationary_below_mps = 0.5;  // compensated speed under which a reflector is stationary
+  // Of the stationary detections, the share reported as candidates (nuScenes scene-0061's
+  // RADAR_FRONT after the devkit's filters: 859 of 2,358), in [0, 1].
+  double stationary_candidate_share = 0.36;
+
   // True when every field is in range; otherwise false and *why (if given) names the field as
   // "radar.FIELD" and the bad value.
   bool IsValid(std::string* why) const;
@@ -175,6 +184,9 @@ struct RadarOptions {
     a->Visit("clutter_rcs_mean_dbsm", &clutter_rcs_mean_dbsm);
     a->Visit("clutter_rcs_sigma_db", &clutter_rcs_sigma_db);
     a->Visit("clutter_radial_velocity_sigma_mps", &clutter_radial_velocity_sigma_mps);
+    a->Visit("dynamic_property", &dynamic_property);
+    a->Visit("stationary_below_mps", &stationary_below_mps);
+    a->Visit("stationary_candidate_share", &stationary_candidate_share);
   }
 };
 
