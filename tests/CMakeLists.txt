@@ -67,6 +67,9 @@ if(Python3_Interpreter_FOUND)
   add_test(NAME Style.EveryCodeFolderIsListed
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/code_folders_test.py
       ${PROJECT_SOURCE_DIR} "${RADCAM_CODE_FOLDERS}")
+  # Relative links and anchors of the markdown resolve (docs move; a stale link misleads).
+  add_test(NAME Style.DocLinksResolve
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/doc_links_test.py ${PROJECT_SOURCE_DIR})
   add_test(NAME Style.FunctionSizeFindsEveryKindOfDefinition
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/function_size_test.py
       ${CMAKE_CURRENT_SOURCE_DIR})
