@@ -133,6 +133,8 @@ DatasetInfo ReadInfo(const std::string& folder) {
 
 }  // namespace
 
+DatasetInfo ReadDatasetInfo(const std::string& folder) { return ReadInfo(folder); }
+
 const std::vector<std::pair<DatasetSource, std::string_view>>& EnumNames(DatasetSource) {
   static const std::vector<std::pair<DatasetSource, std::string_view>> names = {
       {DatasetSource::kSynthetic, "synthetic"}, {DatasetSource::kRecorded, "recorded"}};

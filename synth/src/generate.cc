@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <deque>
 #include <exception>
+#include <filesystem>
 #include <mutex>
 #include <thread>
 
@@ -15,6 +16,8 @@
 
 namespace radcam::synth {
 namespace {
+
+namespace fs = std::filesystem;
 
 using Clock = std::chrono::steady_clock;
 
@@ -91,6 +94,39 @@ std::string Hex(std::uint64_t v) {
   return buffer;
 }
 
+// The job's identity: the resolved first episode (which holds the seed and every override),
+// the shard, the image format and what the generator makes of them.
+std::string Fingerprint(const Scenario& first, const GenerateOptions& o) {
+  return Hex(HashText(ToYaml(first) + "|" + std::to_string(o.shard.index) + "/" +
+                      std::to_string(o.shard.count) + "|" + o.image_format + "|" +
+                      std::to_string(kGeneratorVersion)));
+}
+
+// A dataset begun by an older radcam whose scenario schema has gained keys since has another
+// fingerprint, yet it is the same job when every episode it stored, read again by today's
+// radcam (the new keys at their defaults), is today's episode and the generator is the same:
+// then its fingerprint is kept and the run continues it. Empty when it is another job.
+std::string SameJobUnderNewerSchema(const std::string& out, const ScenarioFile& file,
+                                    const DatasetInfo& today) {
+  if (!fs::exists(fs::path(out) / "dataset.yaml")) return "";
+  const DatasetInfo stored = ReadDatasetInfo(out);
+  if (stored.fingerprint == today.fingerprint || stored.rigs.empty() ||
+      stored.generator_version != kGeneratorVersion || stored.shard_index != today.shard_index ||
+      stored.shard_count != today.shard_count) {
+    return "";
+  }
+  for (const RigRecord& rig : stored.rigs) {
+    try {
+      const Scenario then =
+          ScenarioFile::FromString(rig.scenario_yaml, out + "/dataset.yaml").Episode(rig.episode);
+      if (ToYaml(then) != ToYaml(file.Episode(rig.episode))) return "";
+    } catch (const Error&) {
+      return "";  // a key today's radcam no longer reads, or an episode it no longer has
+    }
+  }
+  return stored.fingerprint;
+}
+
 }  // namespace
 
 std::vector<WorkItem> PlanShard(int episodes, int frames, const Shard& shard) {
@@ -129,11 +165,15 @@ GenerateSummary Generate(const ScenarioFile& file, const std::string& out, const
   info.generator_version = kGeneratorVersion;
   info.generator = o.generator;
   info.moving_rig = first.ego.enabled;
-  // The job's identity: the resolved first episode (which holds the seed and every override),
-  // the shard, the image format and what the generator makes of them.
-  info.fingerprint = Hex(HashText(ToYaml(first) + "|" + std::to_string(o.shard.index) + "/" +
-                                  std::to_string(o.shard.count) + "|" + o.image_format + "|" +
-                                  std::to_string(kGeneratorVersion)));
+  info.fingerprint = Fingerprint(first, o);
+  const std::string continued = SameJobUnderNewerSchema(out, file, info);
+  if (!continued.empty()) {
+    std::fprintf(stderr,
+                 "generate: %s was begun by an older radcam; its episodes read by this one are "
+                 "the same: continuing it\n",
+                 out.c_str());
+    info.fingerprint = continued;
+  }
   DatasetWriter writer(out, info);
   summary.already = static_cast<long>(writer.frame_count());
 

@@ -442,6 +442,44 @@ TEST_F(GenerateTest, AnotherSeedIntoTheSameFolderIsRefused) {
   EXPECT_EQ(Dataset::Open(out.string()).frames().size(), 2u);
 }
 
+// A dataset begun by an older radcam, before the radar's dynamic-property keys existed: its
+// fingerprint is another, but its episodes read by today's radcam (the new keys at their
+// defaults) are today's, so the same command continues it; with a new key away from its
+// default the job is another and is refused.
+TEST_F(GenerateTest, ADatasetBegunUnderAnOlderSchemaContinuesWhenItIsTheSameJob) {
+  const fs::path out = dir_ / "data";
+  ASSERT_EQ(Run(Args(out.string(), 2)), 0);
+  std::string yaml = Bytes(out / "dataset.yaml");
+  const std::string keys =
+      "\\n      dynamic_property: false\\n      stationary_below_mps: 0.5\\n      "
+      "stationary_candidate_share: 0.36";
+  const std::size_t at = yaml.find(keys);
+  ASSERT_NE(at, std::string::npos) << "the rig's stored scenario has no dynamic-property keys";
+  yaml.erase(at, keys.size());
+  const std::size_t fp = yaml.find("fingerprint: \"");
+  ASSERT_NE(fp, std::string::npos);
+  yaml.replace(fp + 14, 16, "0123456789abcdef");  // what the older radcam's hash was
+  std::ofstream(out / "dataset.yaml", std::ios::trunc) << yaml;
+  // ... and interrupted before its second frame was listed.
+  std::string manifest = Bytes(out / "frames.csv");
+  manifest.erase(manifest.find_last_of('\n', manifest.size() - 2) + 1);
+  std::ofstream(out / "frames.csv", std::ios::trunc) << manifest;
+  ASSERT_EQ(Dataset::Open(out.string()).frames().size(), 1u);
+
+  std::string log;
+  ASSERT_EQ(Run(Args(out.string(), 2), "", &log), 0) << log;
+  EXPECT_NE(log.find("was begun by an older radcam"), std::string::npos) << log;
+  EXPECT_NE(log.find("wrote 1 frames (2 in all)"), std::string::npos) << log;
+  EXPECT_EQ(Dataset::Open(out.string()).frames().size(), 2u);
+  EXPECT_EQ(Dataset::Open(out.string()).info().fingerprint, "0123456789abcdef");
+  std::vector<std::string> other = Args(out.string(), 2);
+  other.push_back("--set");
+  other.push_back("station.radar.model.dynamic_property=true");
+  EXPECT_EQ(Run(other, "", &log), 1);
+  EXPECT_NE(log.find("holds a dataset made by another job"), std::string::npos) << log;
+  EXPECT_EQ(Dataset::Open(out.string()).frames().size(), 2u);
+}
+
 // Seeds are unsigned 64-bit decimal integers at every command; CLI11 alone would wrap "-3" into
 // 2^64 - 3 and read "010" as octal.
 TEST_F(GenerateTest, MalformedSeedsAreRefusedByEveryCommand) {

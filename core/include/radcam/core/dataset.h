@@ -195,6 +195,9 @@ class Dataset {
 // Writes a dataset so that an interruption at any point leaves it consistent: every file is
 // written under a temporary name and renamed, and a frame enters frames.csv only after its
 // files exist. Opening an existing folder resumes it, if it was made by the same job.
+// dataset.yaml of a folder alone (no frames read). Throws radcam::Error naming the file.
+DatasetInfo ReadDatasetInfo(const std::string& folder);
+
 class DatasetWriter {
  public:
   // Throws radcam::Error when the folder holds another job's dataset (fingerprint differs) or
