@@ -10,6 +10,9 @@ set(RADCAM_FUZZERS dataset_yaml frames_csv radar_csv truth_csv import_pjlab impo
 if(TARGET radcam_scenarios)
   list(APPEND RADCAM_FUZZERS scenario)
 endif()
+if(TARGET radcam_study)
+  list(APPEND RADCAM_FUZZERS study_plan)
+endif()
 # Weight files: libtorch's loader behind radcam's (the fuzz build compiles the two network files
 # itself; a tree with train/ links it; the sanitizer tree has neither).
 if(RADCAM_FUZZ OR TARGET radcam_train)
@@ -41,6 +44,8 @@ foreach(name ${RADCAM_FUZZERS})
   target_link_libraries(${exe} PRIVATE radcam_fuzz_util radcam_warnings)
   if(name STREQUAL "scenario")
     target_link_libraries(${exe} PRIVATE radcam::scenarios)
+  elseif(name STREQUAL "study_plan")
+    target_link_libraries(${exe} PRIVATE radcam::study)
   elseif(name STREQUAL "model_card")
     # The torch-free card reader only.
     target_include_directories(${exe} PRIVATE ${PROJECT_SOURCE_DIR}/train/include)

@@ -1,0 +1,3 @@
+name: p
+steps:
+  - {title: "${", run: [scenario]}
