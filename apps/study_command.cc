@@ -26,6 +26,7 @@ study::RunSummary RunStudyCommand(const std::string& plan_name, const std::strin
   const study::RunSummary s = study::RunPlan(study::Expand(plan, o.out, profile, sets), o);
   std::printf("%s%s finished in %.0f s\n", s.Report().c_str(), plan.name.c_str(),
               std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  if (!s.said.empty()) std::printf("\n%s", s.said.c_str());
   return s;
 }
 

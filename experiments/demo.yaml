@@ -60,6 +60,17 @@ steps:
   - title: the table of the four reports
     run: [compare, --title, radcam demo, --out, "${out}/table.md", --report, "T1 random=${out}/reports/T1-random", --report, "T1 static=${out}/reports/T1-static", --report, "T2 random=${out}/reports/T2-random", --report, "T2 static=${out}/reports/T2-static"]
 index:
+  # What the README's demo paragraph says, in its words: printed at the end of the run too.
+  - say: >
+      radcam demo: the cascade brought T1's mean total error (random protocol) from
+      $[${out}/reports/T1-random/report.json:stages.initial.total] deg to
+      $[${out}/reports/T1-random/report.json:stages.coarse.total] deg (coarse) and
+      $[${out}/reports/T1-random/report.json:stages.fine.total] deg (fine), the unseen T2's from
+      $[${out}/reports/T2-random/report.json:stages.initial.total] deg to
+      $[${out}/reports/T2-random/report.json:stages.fine.total] deg; and calibrating T1's station
+      from a known $[${out}/calibrate/T1-corrected.yaml:error_initial_deg.total] deg
+      decalibration left $[${out}/calibrate/T1-corrected.yaml:error_corrected_deg.total] deg (the
+      cascade) and $[${out}/calibrate/T1-refined.yaml:error_corrected_deg.total] deg with --refine.
   - include: ${out}/table.md
   - markdown: |
       ## Calibrating T1's station

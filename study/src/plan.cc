@@ -75,6 +75,7 @@ void ForEachText(const Plan& p, F f) {
     const std::string k = "index[" + std::to_string(i) + "].";
     f(k + "include", p.index[i].include);
     f(k + "markdown", p.index[i].markdown);
+    f(k + "say", p.index[i].say);
     f(k + "excerpt", p.index[i].excerpt);
   }
 }
@@ -89,6 +90,7 @@ void ForEachMutableText(Plan* p, F f) {
   for (IndexPart& part : p->index) {
     f(&part.include);
     f(&part.markdown);
+    f(&part.say);
     f(&part.excerpt);
   }
 }
@@ -145,10 +147,11 @@ void Plan::Validate(const Validator& v) const {
   }
   for (std::size_t i = 0; i < index.size(); ++i) {
     const IndexPart& p = index[i];
-    const int kinds = !p.include.empty() + !p.markdown.empty() + !p.excerpt.empty() + p.timings;
+    const int kinds =
+        !p.include.empty() + !p.markdown.empty() + !p.say.empty() + !p.excerpt.empty() + p.timings;
     if (kinds != 1) {
       v.Fail("index[" + std::to_string(i) + "]",
-             ": give exactly one of include, markdown, excerpt and timings");
+             ": give exactly one of include, markdown, say, excerpt and timings");
     }
     if (!p.prefixes.empty() && p.excerpt.empty()) {
       v.Fail("index[" + std::to_string(i) + "].prefixes", " belong to an excerpt");

@@ -10,8 +10,10 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 
+#include "radcam/core/config.h"
 #include "radcam/core/error.h"
 #include "radcam/core/file.h"
 #include "radcam/core/folder_lock.h"
@@ -86,11 +88,44 @@ std::string Timings(const std::vector<StepRun>& steps) {
   return t;
 }
 
-std::string Index(const Plan& plan, const std::vector<StepRun>& steps) {
+// The text with every $[FILE:key.path] replaced by that value of the JSON or YAML file.
+std::string WithValues(const std::string& text, const std::string& where) {
+  std::string out;
+  std::size_t from = 0;
+  for (std::size_t at = text.find("$["); at != std::string::npos; at = text.find("$[", from)) {
+    const std::size_t close = text.find(']', at);
+    const std::size_t colon = close == std::string::npos ? close : text.rfind(':', close);
+    if (close == std::string::npos || colon == std::string::npos || colon < at + 2) {
+      throw Error(where + ": '" + text.substr(at, 40) + "' is not a $[FILE:key.path] value");
+    }
+    const std::string file = text.substr(at + 2, colon - at - 2);
+    const std::string key = text.substr(colon + 1, close - colon - 1);
+    const std::optional<std::string> value = ConfigDocument::FromFile(file).ScalarAt(key);
+    if (!value) throw Error(where + ": " + file + " has no value at " + key);
+    char* end = nullptr;
+    const double number = std::strtod(value->c_str(), &end);
+    char formatted[32];
+    std::snprintf(formatted, sizeof(formatted), number == std::floor(number) ? "%.0f" : "%.2f",
+                  number);
+    out += text.substr(from, at - from) +
+           (!value->empty() && *end == '\0' ? std::string(formatted) : *value);
+    from = close + 1;
+  }
+  return out + text.substr(from);
+}
+
+std::string Index(const Plan& plan, const std::vector<StepRun>& steps, std::string* said) {
   std::string index;
-  for (const IndexPart& part : plan.index) {
+  for (std::size_t i = 0; i < plan.index.size(); ++i) {
+    const IndexPart& part = plan.index[i];
+    const std::string where = "index[" + std::to_string(i) + "]";
+    if (!part.say.empty()) {
+      *said += WithValues(part.say, where + ".say");
+      if (said->back() != '\n') *said += '\n';
+    }
     std::string text = !part.include.empty()    ? ReadAll(part.include, "a step's page")
-                       : !part.markdown.empty() ? part.markdown
+                       : !part.markdown.empty() ? WithValues(part.markdown, where + ".markdown")
+                       : !part.say.empty()      ? WithValues(part.say, where + ".say")
                        : !part.excerpt.empty()  ? Excerpt(part)
                                                 : Timings(steps);
     if (!text.empty() && text.back() != '\n') text += '\n';
@@ -143,7 +178,7 @@ RunSummary RunPlan(const Plan& plan, const RunOptions& options) {
     summary.steps.push_back(run);
   }
   summary.index = (fs::path(options.out) / "index.md").string();
-  WriteFileAtomically(summary.index, Index(plan, summary.steps));
+  WriteFileAtomically(summary.index, Index(plan, summary.steps, &summary.said));
   return summary;
 }
 

@@ -50,6 +50,7 @@ steps:
     run: [scenario, "${which}"]
 index:
   - markdown: "# tiny"
+  - say: "made $[${out}/d/dataset.yaml:name] with seed $[${out}/d/dataset.yaml:seed]"
   - excerpt: ${out}/d/dataset.yaml
     prefixes: ["name:"]
   - timings: true
@@ -119,7 +120,7 @@ GTEST_TEST(Plan, EveryShippedPlanLoadsWithEachProfile) {
     LoadPlan("no-such-plan");
     ADD_FAILURE();
   } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("neither a file nor a shipped plan (demo"),
+    EXPECT_NE(std::string(e.what()).find("neither a file nor a shipped plan (accuracy, demo, ego"),
               std::string::npos)
         << e.what();
   }
@@ -138,6 +139,9 @@ TEST_F(RunnerTest, RunsTheStepsWritesTheIndexAndResumes) {
   EXPECT_EQ(index.rfind("# tiny\n", 0), 0u) << index;
   EXPECT_NE(index.find("```\nname: \"a9-gantry\"\n```"), std::string::npos) << index;
   EXPECT_NE(index.find("| generate 2 frames | "), std::string::npos) << index;
+  // A say part: in the index, and in what the run says at its end, with the files' values.
+  EXPECT_NE(index.find("made a9-gantry with seed 1\n"), std::string::npos) << index;
+  EXPECT_EQ(s.said, "made a9-gantry with seed 1\n");
 
   // Again: both done before. A changed command line runs its step again; so does a step whose
   // output has gone.

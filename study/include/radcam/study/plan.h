@@ -20,6 +20,7 @@
 //     - excerpt: ${out}/calibrate/T1.yaml       # the file's lines that start with a prefix
 //       prefixes: [error_, trusted]
 //     - timings: true                           # the steps' wall times
+//     - say: "T1 from $[${out}/r/report.json:stages.initial.total] deg"  # markdown, printed too
 
 #include <string>
 #include <vector>
@@ -56,10 +57,13 @@ struct PlanProfile {
   }
 };
 
-// One part of index.md: exactly one of include, markdown, excerpt, timings.
+// One part of index.md: exactly one of include, markdown, excerpt, timings, say. In markdown and
+// say, $[FILE:key.path] is the value at that key of a JSON or YAML file a step wrote (whole
+// numbers as they are, others with two decimals), read when the index is written; say's text is also printed at the end.
 struct IndexPart {
   std::string include;
   std::string markdown;
+  std::string say;
   std::string excerpt;
   std::vector<std::string> prefixes;  // excerpt's line prefixes; empty: every line
   bool timings = false;
@@ -68,6 +72,7 @@ struct IndexPart {
   void Serialize(A* a) {
     a->Visit("include", &include);
     a->Visit("markdown", &markdown);
+    a->Visit("say", &say);
     a->Visit("excerpt", &excerpt);
     a->Visit("prefixes", &prefixes);
     a->Visit("timings", &timings);

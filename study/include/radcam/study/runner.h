@@ -27,6 +27,7 @@ struct StepRun {
 struct RunSummary {
   std::vector<StepRun> steps;
   std::string index;           // the index.md written
+  std::string said;            // the index's say parts, for the end of the run's output
   std::string Report() const;  // one line per step, then the index's path
 };
 
