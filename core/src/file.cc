@@ -3,8 +3,11 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <iterator>
 
@@ -57,6 +60,33 @@ void WriteFileAtomically(const std::string& path, const std::string& bytes) {
     ::unlink(tmp.c_str());
     throw Error(path + ": cannot rename into place: " + std::strerror(err));
   }
+}
+
+bool IsPlainName(const std::string& name) {
+  return !name.empty() && std::all_of(name.begin(), name.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.';
+  });
+}
+
+std::vector<std::string> YamlNamesIn(const std::string& folder) {
+  std::vector<std::string> names;
+  std::error_code ec;
+  for (const auto& entry : std::filesystem::directory_iterator(folder, ec)) {
+    if (entry.path().extension() == ".yaml") names.push_back(entry.path().stem().string());
+  }
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+std::string FileOrShipped(const std::string& name_or_path, const std::string& folder,
+                          const std::string& what, const std::string& kind) {
+  if (std::filesystem::exists(name_or_path)) return name_or_path;
+  const std::filesystem::path shipped = std::filesystem::path(folder) / (name_or_path + ".yaml");
+  if (IsPlainName(name_or_path) && std::filesystem::exists(shipped)) return shipped.string();
+  std::string list;
+  for (const std::string& n : YamlNamesIn(folder)) list += (list.empty() ? "" : ", ") + n;
+  throw Error(what + " '" + name_or_path + "' is neither a file nor a " + kind + " " + what + " (" +
+              list + ")");
 }
 
 }  // namespace radcam

@@ -7,18 +7,13 @@
 
 #include "radcam/core/config.h"
 #include "radcam/core/error.h"
+#include "radcam/core/file.h"
 #include "radcam/formats/registry.h"
 
 namespace radcam::eval {
 namespace {
 
 namespace fs = std::filesystem;
-
-bool IsName(const std::string& s) {
-  return !s.empty() && std::all_of(s.begin(), s.end(), [](char c) {
-    return std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.';
-  });
-}
 
 Suite ReadSuite(const ConfigDocument& doc) {
   Suite suite;
@@ -38,7 +33,7 @@ void Suite::Validate(const Validator& v) const {
   for (std::size_t i = 0; i < sets.size(); ++i) {
     const SuiteSet& s = sets[i];
     const Validator sv = v.Scope("sets[" + std::to_string(i) + "]");  // the origins' form
-    if (!IsName(s.name)) {
+    if (!IsPlainName(s.name)) {
       sv.Fail("name", " must be letters, digits, '-', '_' or '.', got '" + s.name + "'");
     }
     if (!names.insert(s.name).second) sv.Fail("name", " '" + s.name + "' is used twice");
@@ -67,28 +62,10 @@ void Suite::Validate(const Validator& v) const {
   }
 }
 
-std::vector<std::string> BuiltinSuites() {
-  std::vector<std::string> names;
-  for (const auto& entry : fs::directory_iterator(RADCAM_SUITE_DIR)) {
-    if (entry.path().extension() == ".yaml") names.push_back(entry.path().stem().string());
-  }
-  std::sort(names.begin(), names.end());
-  return names;
-}
+std::vector<std::string> BuiltinSuites() { return YamlNamesIn(RADCAM_SUITE_DIR); }
 
 Suite LoadSuite(const std::string& name_or_path) {
-  std::string path = name_or_path;
-  if (!fs::exists(path)) {
-    const fs::path builtin = fs::path(RADCAM_SUITE_DIR) / (name_or_path + ".yaml");
-    if (IsName(name_or_path) && fs::exists(builtin)) {
-      path = builtin.string();
-    } else {
-      std::string list;
-      for (const std::string& n : BuiltinSuites()) list += (list.empty() ? "" : ", ") + n;
-      throw Error("suite '" + name_or_path + "' is neither a file nor a built-in suite (" + list +
-                  ")");
-    }
-  }
+  const std::string path = FileOrShipped(name_or_path, RADCAM_SUITE_DIR, "suite", "built-in");
   Suite suite = ReadSuite(ConfigDocument::FromFile(path));
   suite.folder = fs::absolute(path).parent_path().string();
   return suite;

@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "radcam/core/error.h"
+#include "radcam/core/file.h"
 #include "radcam/core/format.h"
 #include "radcam/core/rotation.h"
 
@@ -495,15 +496,7 @@ std::string BuiltinScenarioDir() {
   return RADCAM_SCENARIO_DIR;
 }
 
-std::vector<std::string> BuiltinScenarioNames() {
-  std::vector<std::string> names;
-  std::error_code ec;
-  for (const auto& entry : std::filesystem::directory_iterator(BuiltinScenarioDir(), ec)) {
-    if (entry.path().extension() == ".yaml") names.push_back(entry.path().stem().string());
-  }
-  std::sort(names.begin(), names.end());
-  return names;
-}
+std::vector<std::string> BuiltinScenarioNames() { return YamlNamesIn(BuiltinScenarioDir()); }
 
 std::string ToYaml(const Scenario& scenario) {
   Scenario copy = scenario;

@@ -7,17 +7,12 @@
 #include <set>
 
 #include "radcam/core/error.h"
+#include "radcam/core/file.h"
 
 namespace radcam::study {
 namespace {
 
 namespace fs = std::filesystem;
-
-bool IsName(const std::string& s) {
-  return !s.empty() && std::all_of(s.begin(), s.end(), [](char c) {
-    return std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.';
-  });
-}
 
 bool IsVariableName(const std::string& s) {
   return !s.empty() && !std::isdigit(static_cast<unsigned char>(s[0])) &&
@@ -107,7 +102,7 @@ Plan ReadPlan(const ConfigDocument& doc) {
 }  // namespace
 
 void Plan::Validate(const Validator& v) const {
-  if (!IsName(name))
+  if (!IsPlainName(name))
     v.Fail("name", " must be letters, digits, '-', '_' or '.', got '" + name + "'");
   std::set<std::string> declared = {"out"};
   for (std::size_t i = 0; i < variables.size(); ++i) {
@@ -124,7 +119,7 @@ void Plan::Validate(const Validator& v) const {
   std::set<std::string> profile_names;
   for (std::size_t i = 0; i < profiles.size(); ++i) {
     const Validator pv = v.Scope("profiles[" + std::to_string(i) + "]");
-    if (!IsName(profiles[i].name))
+    if (!IsPlainName(profiles[i].name))
       pv.Fail("name", " must be a name, got '" + profiles[i].name + "'");
     if (!profile_names.insert(profiles[i].name).second) {
       pv.Fail("name", " '" + profiles[i].name + "' is used twice");
@@ -172,27 +167,10 @@ void Plan::Validate(const Validator& v) const {
   });
 }
 
-std::vector<std::string> BuiltinPlans() {
-  std::vector<std::string> names;
-  for (const auto& entry : fs::directory_iterator(RADCAM_EXPERIMENT_DIR)) {
-    if (entry.path().extension() == ".yaml") names.push_back(entry.path().stem().string());
-  }
-  std::sort(names.begin(), names.end());
-  return names;
-}
+std::vector<std::string> BuiltinPlans() { return YamlNamesIn(RADCAM_EXPERIMENT_DIR); }
 
 Plan LoadPlan(const std::string& name_or_path) {
-  std::string path = name_or_path;
-  if (!fs::exists(path)) {
-    const fs::path builtin = fs::path(RADCAM_EXPERIMENT_DIR) / (name_or_path + ".yaml");
-    if (!IsName(name_or_path) || !fs::exists(builtin)) {
-      std::string list;
-      for (const std::string& n : BuiltinPlans()) list += (list.empty() ? "" : ", ") + n;
-      throw Error("plan '" + name_or_path + "' is neither a file nor a shipped plan (" + list +
-                  ")");
-    }
-    path = builtin.string();
-  }
+  const std::string path = FileOrShipped(name_or_path, RADCAM_EXPERIMENT_DIR, "plan", "shipped");
   return ReadPlan(ConfigDocument::FromFile(path));
 }
 

@@ -37,3 +37,36 @@ TEST_F(FileTest, ReadsEveryByteAndNamesThePathAndTheReasonOnFailure) {
 
 }  // namespace
 }  // namespace radcam
+
+namespace radcam {
+namespace {
+
+// What a room ships (scenarios, suites, plans) is found by name, a file by its path; anything
+// else is named with the shipped names.
+TEST_F(FileTest, ShippedNamesAndFilesAreFoundAndOtherNamesListTheShippedOnes) {
+  const std::filesystem::path shipped = dir_ / "shipped";
+  std::filesystem::create_directories(shipped);
+  for (const char* f : {"b.yaml", "a.yaml", "notes.txt"}) std::ofstream(shipped / f) << "x: 1\n";
+  EXPECT_EQ(YamlNamesIn(shipped.string()), (std::vector<std::string>{"a", "b"}));
+  EXPECT_TRUE(YamlNamesIn((dir_ / "none").string()).empty());
+  EXPECT_EQ(FileOrShipped("b", shipped.string(), "plan", "shipped"), (shipped / "b.yaml").string());
+  const std::string own = (dir_ / "mine.yaml").string();
+  std::ofstream(own) << "x: 2\n";
+  EXPECT_EQ(FileOrShipped(own, shipped.string(), "plan", "shipped"), own);
+  for (const char* bad : {"c", "../shipped/a", "notes"}) {
+    try {
+      FileOrShipped(bad, shipped.string(), "plan", "shipped");
+      ADD_FAILURE() << bad;
+    } catch (const Error& e) {
+      EXPECT_EQ(std::string(e.what()),
+                "plan '" + std::string(bad) + "' is neither a file nor a shipped plan (a, b)");
+    }
+  }
+  EXPECT_TRUE(IsPlainName("ego-nuscenes_2.v1"));
+  EXPECT_FALSE(IsPlainName("a/b"));
+  EXPECT_FALSE(IsPlainName(""));
+  EXPECT_FALSE(IsPlainName("a b"));
+}
+
+}  // namespace
+}  // namespace radcam
