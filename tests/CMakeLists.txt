@@ -42,7 +42,7 @@ if(TARGET radcam)
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/cli_test.sh $<TARGET_FILE:radcam>)
   add_test(NAME Deps.RuntimeLibrariesComeFromDeclaredPackages
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_runtime_deps.sh ${PROJECT_SOURCE_DIR}/run
-      $<TARGET_FILE:radcam> $<TARGET_FILE:radcam_core_tests>)
+      $<TARGET_FILE:radcam> $<TARGET_FILE:radcam-learn> $<TARGET_FILE:radcam_core_tests>)
 endif()
 # libtorch (train/, eval/) calls whatever libblas.so.3 the alternatives system points at; the
 # reference BLAS is an order of magnitude slower than OpenBLAS.
