@@ -59,7 +59,8 @@ struct PlanProfile {
 
 // One part of index.md: exactly one of include, markdown, excerpt, timings, say. In markdown and
 // say, $[FILE:key.path] is the value at that key of a JSON or YAML file a step wrote (whole
-// numbers as they are, others with two decimals), read when the index is written; say's text is also printed at the end.
+// numbers as they are, others with two decimals), read when the index is written; say's text is
+// also printed at the end.
 struct IndexPart {
   std::string include;
   std::string markdown;
