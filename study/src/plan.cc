@@ -55,9 +55,10 @@ std::string Substitute(const std::string& text, const std::map<std::string, std:
   return out + text.substr(from);
 }
 
-// Calls f(key, text) for every string of the plan that may hold ${NAME}, keyed as in the file.
-template <class F>
-void ForEachText(const Plan& p, F f) {
+// Calls f(key, text) for every string of the plan that may hold ${NAME}, keyed as in the file;
+// P is Plan or const Plan, so that validation reads and expansion rewrites the same list.
+template <class P, class F>
+void ForEachText(P& p, F f) {
   for (std::size_t i = 0; i < p.steps.size(); ++i) {
     const std::string k = "steps[" + std::to_string(i) + "].";
     f(k + "title", p.steps[i].title);
@@ -72,21 +73,6 @@ void ForEachText(const Plan& p, F f) {
     f(k + "markdown", p.index[i].markdown);
     f(k + "say", p.index[i].say);
     f(k + "excerpt", p.index[i].excerpt);
-  }
-}
-
-template <class F>
-void ForEachMutableText(Plan* p, F f) {
-  for (PlanStep& s : p->steps) {
-    f(&s.title);
-    for (std::string& a : s.run) f(&a);
-    f(&s.creates);
-  }
-  for (IndexPart& part : p->index) {
-    f(&part.include);
-    f(&part.markdown);
-    f(&part.say);
-    f(&part.excerpt);
   }
 }
 
@@ -210,7 +196,8 @@ Plan Expand(const Plan& plan, const std::string& out, const std::string& profile
   }
   vars["out"] = out;
   Plan expanded = plan;
-  ForEachMutableText(&expanded, [&](std::string* text) { *text = Substitute(*text, vars); });
+  ForEachText(expanded,
+              [&](const std::string&, std::string& text) { text = Substitute(text, vars); });
   return expanded;
 }
 
