@@ -467,6 +467,62 @@ TEST_F(TrainerTest, TheSameCommandAgainResumesItsRunAndAnotherConfigurationIsRef
   EXPECT_EQ(Column(fs::path(r.out) / "coarse/log.csv", "train_loss"), coarse);  // untouched
 }
 
+// A run ended hard inside an epoch resumes from its last checkpoint there (the place in the
+// epoch's order, the weights, the optimiser and the dropout's random state) and ends bit for bit
+// where the uninterrupted run ends; the checkpoint is gone once its epoch is done.
+TEST_F(TrainerTest, ARunKilledInsideAnEpochResumesThereAndEndsAsTheUninterruptedOne) {
+  TrainRequest a = Request(2);
+  a.stage = Stage::kCoarse;
+  a.options.checkpoint_minutes = 0;
+  Train(a, [](const std::string&) {});
+  TrainRequest b = a;
+  b.out = (dir_ / "killed").string();
+  b.options.checkpoint_minutes = 1e-9;  // after every batch
+  ASSERT_TRUE(TrainUntil(b, "coarse epoch 2/2: checkpoint after 4 of 12 samples"));
+  const fs::path stage = fs::path(b.out) / "coarse";
+  ASSERT_TRUE(fs::exists(stage / "partial.yaml"));
+  EXPECT_TRUE(fs::exists(stage / "partial-2-4-weights.pt"));
+  b.resume = true;
+  const std::vector<std::string> lines = TrainLines(b);
+  EXPECT_TRUE(HasLine(lines, "coarse epoch 2: resuming after 4 of its 12 samples")) << lines[0];
+  EXPECT_FALSE(HasLine(lines, "coarse epoch 1/2: train loss"));  // epoch 1 is not trained again
+  EXPECT_EQ(Column(stage / "log.csv", "train_loss"),
+            Column(fs::path(a.out) / "coarse/log.csv", "train_loss"));
+  EXPECT_EQ(Column(stage / "log.csv", "val_loss"),
+            Column(fs::path(a.out) / "coarse/log.csv", "val_loss"));
+  CalibNet x(a.options.Network()), y(a.options.Network());
+  LoadCheckpoint(x, (fs::path(a.out) / "coarse.pt").string());
+  LoadCheckpoint(y, (fs::path(b.out) / "coarse.pt").string());
+  for (std::size_t i = 0; i < x->parameters().size(); ++i)
+    EXPECT_TRUE(torch::equal(x->parameters()[i], y->parameters()[i])) << i;
+  EXPECT_FALSE(fs::exists(stage / "partial.yaml"));
+  for (const auto& entry : fs::directory_iterator(stage))
+    EXPECT_NE(entry.path().filename().string().rfind("partial-", 0), 0u) << entry.path();
+  std::string why;
+  b.options.checkpoint_minutes = -1;
+  EXPECT_FALSE(b.options.IsValid(&why));
+  EXPECT_EQ(why,
+            "train.checkpoint_minutes must be >= 0 (0: at the end of each epoch only), got -1");
+}
+
+// A run begun by a radcam without a key today's has (its train.yaml lacks it), or with other
+// threads or checkpoints, is the same configuration: the same command continues it.
+TEST_F(TrainerTest, ARunFromBeforeANewKeyOrOnOtherThreadsIsTheSameConfiguration) {
+  TrainRequest r = Request(1);
+  Train(r, [](const std::string&) {});
+  const fs::path yaml = fs::path(r.out) / "train.yaml";
+  std::string text = ReadWholeFile(yaml.string());
+  const std::size_t at = text.find("checkpoint_minutes: ");
+  ASSERT_NE(at, std::string::npos);
+  text.erase(at, text.find('\n', at) + 1 - at);
+  WriteFileAtomically(yaml.string(), text);
+  r.options.threads = 2;
+  r.options.checkpoint_minutes = 5;
+  const std::vector<std::string> lines = TrainLines(r);
+  EXPECT_TRUE(
+      HasLine(lines, "resuming the unfinished run in " + r.out + " (the same configuration)"));
+}
+
 // After freeze_rgb_after_epochs the MobileNet and MlpConv weights and batch-norm statistics stay
 // as they were, while the embeddings and the head go on training; a resumed run freezes again.
 TEST_F(TrainerTest, FrozenRgbStreamStaysAsItWasAfterTheEndToEndEpochs) {

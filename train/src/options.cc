@@ -85,6 +85,9 @@ void TrainOptions::Validate(const Validator& v) const {
   if (!(progress_interval_s >= 0) || !std::isfinite(progress_interval_s))
     return v.Fail("progress_interval_s",
                   " must be >= 0 (0: no progress lines), got " + FormatNumber(progress_interval_s));
+  if (!(checkpoint_minutes >= 0) || !std::isfinite(checkpoint_minutes))
+    return v.Fail("checkpoint_minutes", " must be >= 0 (0: at the end of each epoch only), got " +
+                                            FormatNumber(checkpoint_minutes));
   if (freeze_rgb_after_epochs < 0)
     return v.Fail("freeze_rgb_after_epochs",
                   " must be >= 0 (0: never), got " + std::to_string(freeze_rgb_after_epochs));

@@ -16,20 +16,23 @@ class ProgressClock {
  public:
   explicit ProgressClock(double interval_s)
       : interval_s_(interval_s), t0_(std::chrono::steady_clock::now()), last_(t0_) {}
+  // Work that resumes with `done` of it already done: the rate counts from there.
+  ProgressClock(double interval_s, std::size_t done) : ProgressClock(interval_s) { from_ = done; }
   bool Due(std::size_t done, std::size_t total, double* per_s, double* left_s) {
     const auto now = std::chrono::steady_clock::now();
-    if (interval_s_ <= 0 || done >= total ||
+    if (interval_s_ <= 0 || done >= total || done <= from_ ||
         std::chrono::duration<double>(now - last_).count() < interval_s_)
       return false;
     last_ = now;
     const double s = std::chrono::duration<double>(now - t0_).count();
-    *per_s = done / std::max(1e-9, s);
-    *left_s = s * (total - done) / done;
+    *per_s = (done - from_) / std::max(1e-9, s);
+    *left_s = s * (total - done) / (done - from_);
     return true;
   }
 
  private:
   double interval_s_;
+  std::size_t from_ = 0;
   std::chrono::steady_clock::time_point t0_, last_;
 };
 

@@ -3,8 +3,12 @@
 #include <algorithm>
 #include <cstdio>
 
+#include <ATen/CPUGeneratorImpl.h>
+
 #include "radcam/core/config.h"
 #include "radcam/core/csv.h"
+#include "radcam/core/error.h"
+#include "radcam/core/file.h"
 
 namespace radcam::train {
 
@@ -126,6 +130,76 @@ std::vector<std::string> ResumeStage(CalibNet& net, torch::optim::Adam& adam, co
     state->last_epoch_taken_back = true;
   }
   return rows;
+}
+
+namespace {
+
+const char kPartialFile[] = "partial.yaml";
+
+// The stage folder's checkpoint files inside epochs other than `keep`'s.
+void RemovePartialFiles(const fs::path& dir, const std::string& keep) {
+  if (!fs::is_directory(dir)) return;
+  std::vector<fs::path> stale;
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    const std::string name = entry.path().filename().string();
+    if (name.rfind("partial-", 0) == 0 && (keep.empty() || name.rfind(keep, 0) != 0))
+      stale.push_back(entry.path());
+  }
+  for (const fs::path& p : stale) fs::remove(p);
+}
+
+}  // namespace
+
+torch::Tensor CpuRandomState() {
+  at::Generator g = at::detail::getDefaultCPUGenerator();
+  std::lock_guard<std::mutex> lock(g.mutex());
+  return g.get_state();
+}
+
+void SetCpuRandomState(const torch::Tensor& state) {
+  at::Generator g = at::detail::getDefaultCPUGenerator();
+  std::lock_guard<std::mutex> lock(g.mutex());
+  g.set_state(state);
+}
+
+void SavePartialEpoch(CalibNet& net, torch::optim::Adam& adam, const fs::path& dir,
+                      PartialEpoch p) {
+  // Named by the place, so that the files partial.yaml names are never half overwritten.
+  p.files = "partial-" + std::to_string(p.epoch) + "-" + std::to_string(p.samples_done) + "-";
+  SaveAtomically(net, dir / (p.files + "weights.pt"));
+  SaveAtomically(adam, dir / (p.files + "optimizer.pt"));
+  torch::Tensor rng = CpuRandomState();
+  SaveAtomically(rng, dir / (p.files + "rng.pt"));
+  WriteFileAtomically((dir / kPartialFile).string(), ToYaml(p));
+  RemovePartialFiles(dir, p.files);
+}
+
+std::optional<PartialEpoch> LoadPartialEpoch(CalibNet& net, torch::optim::Adam& adam,
+                                             const fs::path& dir, int epoch,
+                                             torch::Tensor* rng_state) {
+  const fs::path file = dir / kPartialFile;
+  if (!fs::exists(file)) return std::nullopt;
+  PartialEpoch p;
+  ConfigDocument::FromFile(file.string()).Read(&p);
+  if (p.epoch != epoch || p.files.rfind("partial-", 0) != 0 || p.samples_done <= 0) {
+    RemovePartialEpoch(dir);
+    return std::nullopt;
+  }
+  LoadCheckpoint(net, (dir / (p.files + "weights.pt")).string());
+  LoadCheckpoint(adam, (dir / (p.files + "optimizer.pt")).string());
+  try {
+    torch::load(*rng_state, (dir / (p.files + "rng.pt")).string());
+  } catch (const std::exception& e) {
+    throw Error((dir / (p.files + "rng.pt")).string() + ": not a random state (" +
+                std::string(e.what()).substr(0, 200) +
+                "); remove partial.yaml to redo that epoch from its start");
+  }
+  return p;
+}
+
+void RemovePartialEpoch(const fs::path& dir) {
+  fs::remove(dir / kPartialFile);
+  RemovePartialFiles(dir, "");
 }
 
 }  // namespace radcam::train

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cstdio>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <vector>
 
@@ -73,11 +74,20 @@ Metrics Evaluate(CalibNet& net, const RgbSource& rgb, const std::vector<Item>& a
   return m;
 }
 
-// One pass over the samples in `order` (distributed: this rank's share of it, gradients averaged
-// over the ranks every step); the mean training loss over all ranks.
+// How far an epoch has come: its samples trained and the training loss summed over its batches.
+struct EpochPlace {
+  std::size_t done = 0;
+  long batches = 0;
+  double loss_sum = 0;
+};
+
+// One pass over the samples in `order` from `place` on (distributed: this rank's share of it,
+// gradients averaged over the ranks every step), `after_batch` told after each batch but the
+// last; the mean training loss over all ranks.
 double TrainEpoch(CalibNet& net, torch::optim::Adam& adam, const StageContext& c,
                   const RgbSource& rgb, const std::vector<Item>& items, std::vector<int> order,
-                  const BatchProgress& progress) {
+                  const BatchProgress& progress, EpochPlace place,
+                  const std::function<void(const EpochPlace&)>& after_batch) {
   if (c.group) order = RankShare(order, c.group->rank(), c.group->size());
   const bool frozen = rgb.features.defined();
   net->train();
@@ -85,10 +95,11 @@ double TrainEpoch(CalibNet& net, torch::optim::Adam& adam, const StageContext& c
     net->backbone->eval();
     net->mlpconv->eval();
   }
-  double loss_sum = 0;
-  long batches = 0;
-  std::size_t done = 0;
+  double loss_sum = place.loss_sum;
+  long batches = place.batches;
+  std::size_t done = std::min(place.done, order.size());
   const std::size_t total = order.size();
+  order.erase(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(done));
   Loader loader(rgb, items, std::move(order), c.o.batch_size, c.norm);
   Batch b;
   while (loader.Next(&b)) {
@@ -110,6 +121,7 @@ double TrainEpoch(CalibNet& net, torch::optim::Adam& adam, const StageContext& c
     ++batches;
     done += static_cast<std::size_t>(b.label.size(0));
     progress(done, total, loss_sum / batches);
+    if (done < total) after_batch({done, batches, loss_sum});
   }
   if (c.group) {
     torch::Tensor t = torch::tensor({loss_sum, static_cast<double>(batches)},
@@ -204,6 +216,15 @@ class StageTrainer {
     stage_start_ = Clock::now();
     if (o_.freeze_rgb_after_epochs > 0)
       CheckFeaturesFit(data_.train_frames.size() + data_.val_frames.size(), net_);
+    // Last: the starting weights' validation above must not see the checkpoint's.
+    if (resume && !context_.group) {
+      partial_ = LoadPartialEpoch(net_, *adam_, dir_, state_.epoch + 1, &partial_rng_);
+      if (partial_) {
+        net_->to(context_.device);
+        net_->SetCompute(o_.compute);
+        SetLearningRate(*adam_, state_.lr);
+      }
+    }
   }
 
   double Elapsed() const {
@@ -227,8 +248,8 @@ class StageTrainer {
 
   // Progress lines inside an epoch. Made when the batches start: the redraw and a feature cache
   // before them (13 min on the perspectives set) would make the rate and the end wrong.
-  BatchProgress EpochProgress(int epoch) {
-    return [this, epoch, clock = ProgressClock(o_.progress_interval_s)](
+  BatchProgress EpochProgress(int epoch, std::size_t resumed_at) {
+    return [this, epoch, clock = ProgressClock(o_.progress_interval_s, resumed_at)](
                std::size_t done, std::size_t total, double loss) mutable {
       double per_s = 0, left_s = 0;
       if (!clock.Due(done, total, &per_s, &left_s)) return;
@@ -255,9 +276,20 @@ class StageTrainer {
       log_(name_ + ": " +
            FreezeRgbStream(net_, context_, &train_rgb_, &val_rgb_, name_, dir_ / kFeatureFile,
                            log_));
-    const double train_loss =
-        TrainEpoch(net_, *adam_, context_, train_rgb_, epoch_items,
-                   ShuffledOrder(epoch_items.size(), o_.seed, epoch), EpochProgress(epoch));
+    EpochPlace place;
+    if (partial_ && partial_->epoch == epoch) {
+      place = {static_cast<std::size_t>(partial_->samples_done),
+               static_cast<long>(partial_->batches), partial_->loss_sum};
+      SetCpuRandomState(partial_rng_);  // the dropout masks go on as they would have
+      log_(name_ + " epoch " + std::to_string(epoch) + ": resuming after " +
+           std::to_string(place.done) + " of its " + std::to_string(epoch_items.size()) +
+           " samples (its checkpoint inside the epoch)");
+    }
+    partial_.reset();
+    const double train_loss = TrainEpoch(net_, *adam_, context_, train_rgb_, epoch_items,
+                                         ShuffledOrder(epoch_items.size(), o_.seed, epoch),
+                                         EpochProgress(epoch, place.done), place,
+                                         CheckpointInside(epoch, epoch_items.size()));
     const double train_s = std::chrono::duration<double>(Clock::now() - t0).count();
     trained_samples_ += static_cast<double>(epoch_items.size());
     training_seconds_ += train_s;
@@ -297,6 +329,23 @@ class StageTrainer {
     if (!rolled_back.empty()) log_(name_ + ": " + rolled_back);
   }
 
+  // Writes a checkpoint after a batch when checkpoint_minutes have passed since the epoch's
+  // batches began or the last one.
+  std::function<void(const EpochPlace&)> CheckpointInside(int epoch, std::size_t samples) {
+    if (!(o_.checkpoint_minutes > 0) || context_.group) return [](const EpochPlace&) {};
+    return [this, epoch, samples, last = Clock::now()](const EpochPlace& p) mutable {
+      if (std::chrono::duration<double>(Clock::now() - last).count() < 60 * o_.checkpoint_minutes)
+        return;
+      PartialEpoch partial{epoch, static_cast<int>(p.done), static_cast<int>(p.batches), p.loss_sum,
+                           ""};
+      SavePartialEpoch(net_, *adam_, dir_, partial);
+      last = Clock::now();
+      log_(name_ + " epoch " + std::to_string(epoch) + "/" + std::to_string(o_.epochs) +
+           ": checkpoint after " + std::to_string(p.done) + " of " + std::to_string(samples) +
+           " samples");
+    };
+  }
+
   // The log, the last weights and optimiser state, and the schedule's state: what a resumed run
   // starts from.
   void WriteEpoch() {
@@ -308,6 +357,7 @@ class StageTrainer {
     SaveAtomically(net_, dir_ / "last.pt");
     SaveAtomically(*adam_, dir_ / "optimizer.pt");
     WriteFileAtomically((dir_ / "state.yaml").string(), ToYaml(state_));
+    RemovePartialEpoch(dir_);
   }
 
   StageSummary Finish() {
@@ -349,6 +399,8 @@ class StageTrainer {
   CalibNet net_;
   std::unique_ptr<torch::optim::Adam> adam_;  // made after the weights are loaded
   EpochState state_;
+  std::optional<PartialEpoch> partial_;  // a checkpoint inside the next epoch, resumed from
+  torch::Tensor partial_rng_;
   std::vector<std::string> log_rows_;
   StageSummary summary_;
   RgbSource train_rgb_, val_rgb_;

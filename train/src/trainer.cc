@@ -137,6 +137,23 @@ std::string TrainYaml(TrainOptions o) {
   return "# the training config of this model\n" + ToYaml(o);
 }
 
+// A model folder's configuration as today's radcam reads it (keys added since at their defaults),
+// with how the run works rather than what it learns (threads, progress lines, checkpoints) taken
+// from `now`: a run started before a key existed, or on more cores, is the same configuration.
+std::string StoredConfiguration(const fs::path& file, const TrainOptions& now) {
+  TrainOptions stored;
+  try {
+    ConfigDocument::FromFile(file.string()).Read(&stored);
+  } catch (const Error&) {
+    return ReadWholeFile(file.string());  // a key today's radcam no longer has: compared as text
+  }
+  stored.threads = now.threads;
+  stored.loader_threads = now.loader_threads;
+  stored.progress_interval_s = now.progress_interval_s;
+  stored.checkpoint_minutes = now.checkpoint_minutes;
+  return TrainYaml(stored);
+}
+
 // An unfinished run of the whole cascade with the same configuration resumes by itself (after a
 // session or a job that ended hard, the same command continues it): true when `out` holds a run
 // whose train.yaml is this configuration's. One of another configuration is refused rather than
@@ -147,7 +164,7 @@ bool HoldsARunOfThisConfiguration(const std::string& out, const TrainOptions& o)
       !(fs::exists(model / "coarse" / "state.yaml") || fs::exists(model / "fine" / "state.yaml"))) {
     return false;
   }
-  const std::string here = ReadWholeFile((model / "train.yaml").string());
+  const std::string here = StoredConfiguration(model / "train.yaml", o);
   const std::string now = TrainYaml(o);
   if (here == now) return true;
   std::istringstream a(here), b(now);

@@ -64,6 +64,12 @@ struct TrainOptions {
   // while RGB features are cached; an end-to-end epoch of 31,000 samples takes 21-35 min on a
   // 2-core AVX2 machine, its feature cache 13 min. 0: none.
   double progress_interval_s = 60;
+  // Minutes between checkpoints inside an epoch: the weights, the optimiser, the random state and
+  // the place in the epoch's order (MODEL/STAGE/partial.yaml), so that a run ended hard loses at
+  // most this much of an end-to-end epoch (an hour on a busy 2-core machine) and, resumed, trains
+  // on as the uninterrupted run would, bit for bit. 0: at the end of each epoch only. Not in a
+  // distributed run (every rank would have to stop at the same batch).
+  double checkpoint_minutes = 10;
   // Start the fine net from the trained coarse net's weights instead of a fresh initialisation
   // (the paper trains both from their own initialisation). The fine net's task is the coarse
   // one at a smaller scale, so on a CPU budget it starts where the coarse net ended.
@@ -125,6 +131,7 @@ struct TrainOptions {
     a->Visit("redraw_each_epoch", &redraw_each_epoch);
     a->Visit("stage_budget_minutes", &stage_budget_minutes);
     a->Visit("progress_interval_s", &progress_interval_s);
+    a->Visit("checkpoint_minutes", &checkpoint_minutes);
     a->Visit("fine_starts_from_coarse", &fine_starts_from_coarse);
     a->Visit("fine_stages", &fine_stages);
     a->Visit("freeze_rgb_after_epochs", &freeze_rgb_after_epochs);
