@@ -305,6 +305,10 @@ void WriteCalibration(const Calibration& c, const std::string& path, bool force,
     text += "refine_frames: " + std::to_string(c.refine_frames) + "\n";
     text += "refine_rms_px: [" + FormatNumber(c.refine_initial_rms_px) + ", " +
             FormatNumber(c.refine_final_rms_px) + "]\n";
+    text +=
+        "# the height above the road the detections were lowered by onto their vehicles' lower "
+        "edges, metres (--refine-height: given, or estimated with the rotation)\n";
+    text += "refine_road_offset_m: " + FormatNumber(c.refine_road_offset_m) + "\n";
   }
 
   if (!c.trusted) text += "# not trusted: " + c.why_not_trusted + "\n";

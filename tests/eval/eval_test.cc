@@ -15,6 +15,7 @@
 #include "radcam/core/decalibration.h"
 #include "radcam/core/error.h"
 #include "radcam/core/file.h"
+#include "radcam/core/format.h"
 #include "radcam/core/rotation.h"
 #include "radcam/eval/compare.h"
 #include "radcam/eval/evaluate.h"
@@ -711,6 +712,9 @@ TEST_F(EvalTest, CalibrateRefinesAfterTheCascadeAndSaysByHowMuch) {
   const std::string yaml = ReadWholeFile(out.string());
   EXPECT_NE(yaml.find("refinement_tilt_pan_roll_deg: ["), std::string::npos) << yaml;
   EXPECT_NE(yaml.find("refine_frames: 4"), std::string::npos) << yaml;
+  EXPECT_NE(yaml.find("refine_road_offset_m: " + FormatNumber(c.refine_road_offset_m)),
+            std::string::npos)
+      << yaml;
   WriteCalibration(plain, out.string());
   EXPECT_EQ(ReadWholeFile(out.string()).find("refine"), std::string::npos);
 
