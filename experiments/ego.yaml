@@ -1,4 +1,4 @@
-# What radcam's ego-rig data is worth on the real recording of the same rig (docs/results.md,
+# What radcam's ego-rig data is worth on the real recording of the same rig (docs/experiments/ego-rigs.md,
 # "Ego rigs"): a cascade trained only on the built-in ego-nuscenes scenario (ego-aimotive with the
 # aimotive profile), evaluated on the whole imported real recording (nuScenes scene-0061, 38
 # keyframes; the aiMotive night motorway, 50 frames) with the random protocol and the paper's

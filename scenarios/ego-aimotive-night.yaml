@@ -14,7 +14,7 @@
 # Night as recorded: the sun well below the horizon, the ego's low beams lighting the road ahead
 # (render ego_headlights), the other cars' head and rear lights, and the recording's strong
 # sensor noise. A model trained on it did no better on the real night recording than the one
-# trained at dusk (ego-aimotive): docs/results.md, "Roadside structures ... night".
+# trained at dusk (ego-aimotive): docs/experiments/ego-rigs.md, "Roadside structures ... night".
 name: ego-aimotive-night
 description: aiMotive's front camera and Smartmicro front radar on a car in motorway traffic at night.
 

@@ -6,7 +6,7 @@
 REPORT: a random-protocol report folder of `radcam eval` (its samples.csv). Each line is one
 report's samples in eighths by their detections in the image: the mean count of each eighth
 against its mean fine signed error minus the report's mean (so stations with different offsets
-share one axis). Plain SVG, no plotting library (docs/results.md, "The number of detections").
+share one axis). Plain SVG, no plotting library (docs/experiments/accuracy.md, "The number of detections").
 """
 import csv
 import os

@@ -8,7 +8,7 @@ REPORT: random-protocol report folders of `radcam eval` on the same test set wit
 the stage's signed errors of each frame are averaged over its first k decalibrations (frames
 with fewer are left out) and the mean absolute error and the bias (mean signed error) printed,
 degrees. What averaging over decalibrations removes is the error that changes with the start;
-what it leaves, as k grows, is the error that is the frame's or the station's (docs/results.md,
+what it leaves, as k grows, is the error that is the frame's or the station's (docs/experiments/accuracy.md,
 "Averaged radar input in training"). The part of a decalibration a stage leaves uncorrected
 averages out too: an axis it does not correct at all (report.md's "left" near 1, roll for most
 models) goes towards 0 as k grows, its error being the decalibration itself.

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # bench/precision: does bf16 train as well as fp32? Coarse-stage trainings on the same a9-gantry
 # data, fp32 with two seeds (the run-to-run spread) and bf16 with the same two seeds, the same
-# epochs each; validation error against epoch and against wall time (docs/results.md, "Speed").
+# epochs each; validation error against epoch and against wall time (docs/experiments/speed.md, "Speed").
 #
 #   bench/precision/run.sh [RADCAM] [OUT]       (./run bench precision)
 #

@@ -1,4 +1,4 @@
-# Compares a synthetic ego-rig dataset with an imported real recording (run.sh; docs/results.md
+# Compares a synthetic ego-rig dataset with an imported real recording (run.sh; docs/experiments/ego-rigs.md,
 # "Ego rigs: realism against the real recordings").
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 add_executable(radcam_realism_compare realism_compare.cc)

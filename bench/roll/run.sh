@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # bench/roll: is roll in radcam's data, and what lets the network learn it? Coarse-only trainings
-# on the same a9-gantry data, each with another decalibration regime (docs/results.md, "Roll"):
+# on the same a9-gantry data, each with another decalibration regime (docs/experiments/roll.md, "Roll"):
 #   a  tilt = pan = 0, roll U(+-5 deg): can roll be learnt at all?
 #   b  tilt, pan U(+-1 deg), roll U(+-5 deg): the paper's post-coarse regime, what the fine net sees
 #   c  as b, with roll's error weighted 3x in the loss (loss_axis_weights [1, 1, 3])

@@ -226,7 +226,7 @@ GTEST_TEST(ComputeOptions, AutoPrecisionIsBf16OnlyWhereTheCpuComputesIt) {
 }
 
 // The training log's compute line: an explicit bf16 on a CPU that only emulates it must say so,
-// since it trains slower than fp32 there (docs/results.md, "Speed").
+// since it trains slower than fp32 there (docs/experiments/speed.md, "Speed").
 GTEST_TEST(ComputeOptions, DescribeSaysWhatThisCpuComputesAndWhy) {
   const bool native = CpuHasNativeBf16();
   EXPECT_EQ((ComputeOptions{true, Precision::kAuto}).Describe(),
