@@ -2,8 +2,11 @@
 // processes (generate and scenario on tiny inputs).
 
 #include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <regex>
 #include <sstream>
 #include <string>
 
@@ -124,6 +127,52 @@ GTEST_TEST(Plan, EveryShippedPlanLoadsWithEachProfile) {
               std::string::npos)
         << e.what();
   }
+}
+
+// What `radcam ARGS --help` prints.
+std::string HelpOf(const std::string& args) {
+  const std::string command = std::string(RADCAM_BINARY) + " " + args + " --help 2>&1";
+  std::FILE* pipe = ::popen(command.c_str(), "r");
+  std::string text;
+  char buffer[4096];
+  for (std::size_t n; pipe && (n = std::fread(buffer, 1, sizeof(buffer), pipe)) > 0;)
+    text.append(buffer, n);
+  if (pipe) ::pclose(pipe);
+  return text;
+}
+
+// A shipped plan's step that names an option its command does not have fails hours into a
+// study: every option of every step (with each profile) is one that the command's help lists.
+GTEST_TEST(Plan, EveryShippedStepNamesOnlyOptionsItsCommandHas) {
+  std::map<std::string, std::string> help;  // by command
+  for (const std::string& name : BuiltinPlans()) {
+    const Plan p = LoadPlan(name);
+    std::vector<std::string> profiles{""};
+    for (const PlanProfile& profile : p.profiles) profiles.push_back(profile.name);
+    for (const std::string& profile : profiles) {
+      for (const PlanStep& step : Expand(p, "/o", profile, {}).steps) {
+        ASSERT_FALSE(step.run.empty());
+        std::string command = step.run[0];
+        if (!help.count(command)) help[command] = HelpOf(command);
+        // A command with subcommands (study run, models pack): the subcommand's options.
+        if (step.run.size() > 1 && help[command].find("Subcommands:") != std::string::npos) {
+          command += " " + step.run[1];
+          if (!help.count(command)) help[command] = HelpOf(command);
+        }
+        ASSERT_NE(help[command].find("Usage:"), std::string::npos)
+            << name << ": '" << step.title << "': radcam " << command << " --help printed "
+            << help[command];
+        for (const std::string& word : step.run) {
+          if (word.rfind("--", 0) != 0) continue;
+          const std::regex listed("(^|[ ,])" + word + "([ ,=]|$)", std::regex::multiline);
+          EXPECT_TRUE(std::regex_search(help[command], listed))
+              << name << (profile.empty() ? "" : " --profile " + profile) << ": step '"
+              << step.title << "': radcam " << command << " has no option " << word;
+        }
+      }
+    }
+  }
+  EXPECT_GT(help.size(), 3u);
 }
 
 class RunnerTest : public test::TempDirTest {};
