@@ -26,7 +26,8 @@ struct Digest {
   std::string protocol, dataset, model;
   long samples = 0;
   Axes initial, coarse, fine;
-  std::optional<Axes> refined;                   // radcam eval --refine
+  std::optional<Axes> refined;  // radcam eval --refine
+  long flagged = -1;  // samples the trust check flags; -1: a report from before it counted them
   std::vector<std::pair<int, double>> temporal;  // window -> fine total, degrees
 };
 
@@ -68,6 +69,8 @@ Digest Read(const fs::path& folder) {
   d.fine = ReadAxes(Field(stages, "fine", w + ": stages"), w + ": stages.fine");
   if (stages.contains("refined"))
     d.refined = ReadAxes(stages.at("refined"), w + ": stages.refined");
+  if (j.contains("untrusted_samples"))
+    d.flagged = static_cast<long>(Number(j, "untrusted_samples", w));
   if (j.contains("temporal")) {
     for (const json& t : j.at("temporal")) {
       d.temporal.emplace_back(
@@ -98,19 +101,21 @@ std::string CompareReports(const std::vector<ReportRow>& rows, const CompareOpti
   md << "# " << o.title << "\n\n"
      << "Mean absolute error per sample (random protocol) or per decalibration (static, "
         "temporal), degrees, as tilt / pan / roll / **total**. \"fine / initial\" is the fine "
-        "stage's total error as a share of the initial one.\n\n"
-     << "| report | protocol | samples | initial | coarse | fine | fine / initial |";
+        "stage's total error as a share of the initial one; \"flagged\" the samples whose "
+        "correction the trust check flags (outside the model's trained range + its margin: "
+        "figures not to believe).\n\n"
+     << "| report | protocol | samples | initial | coarse | fine | fine / initial | flagged |";
   const bool refined = std::any_of(digests.begin(), digests.end(),
                                    [](const Digest& d) { return d.refined.has_value(); });
-  md << (refined ? " refined |\n|---|---|---|---|---|---|---|---|\n"
-                 : "\n|---|---|---|---|---|---|---|\n");
+  md << (refined ? " refined |\n|---|---|---|---|---|---|---|---|---|\n"
+                 : "\n|---|---|---|---|---|---|---|---|\n");
   for (std::size_t i = 0; i < rows.size(); ++i) {
     const Digest& d = digests[i];
     const double share = d.initial.total > 0 ? d.fine.total / d.initial.total : 0;
     md << "| [" << rows[i].label << "](" << link(rows[i].folder, "report.md") << ") | "
        << d.protocol << " | " << d.samples << " | " << Triple(d.initial) << " | "
        << Triple(d.coarse) << " | " << Triple(d.fine) << " | " << FormatFixed(100 * share, 0)
-       << " % |";
+       << " % | " << (d.flagged < 0 ? std::string("—") : std::to_string(d.flagged)) << " |";
     if (refined) md << " " << (d.refined ? Triple(*d.refined) : std::string("—")) << " |";
     md << "\n";
   }

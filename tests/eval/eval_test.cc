@@ -278,8 +278,13 @@ TEST_F(EvalTest, RefinementAddsAStageBesideTheCascade) {
   // The table over reports gets a refined column, "—" where a report has none.
   const std::string table =
       CompareReports({{"with", out.string()}, {"without", plain_out.string()}}, CompareOptions{});
-  EXPECT_NE(table.find("| fine / initial | refined |"), std::string::npos) << table;
-  EXPECT_NE(table.find("% | — |"), std::string::npos) << table;
+  EXPECT_NE(table.find("| fine / initial | flagged | refined |"), std::string::npos) << table;
+  EXPECT_NE(table.find(" % | " + std::to_string(refined.untrusted_samples) + " | "),
+            std::string::npos)
+      << table;
+  EXPECT_NE(table.find("% | " + std::to_string(plain.untrusted_samples) + " | — |"),
+            std::string::npos)
+      << table;
   EXPECT_EQ(ReadWholeFile((plain_out / "samples.csv").string()).find("refined"), std::string::npos);
 
   o.protocol = Protocol::kStatic;
