@@ -83,6 +83,30 @@ steps:
   - {title: "dense: the cascade alone", run: [calibrate, --data, "${out}/data/dense", --model, "${model}", --decalibrate, "3,-4,2", --threads, "${threads}", --force, --out, "${out}/calibrate/dense-cascade.yaml"], creates: "${out}/calibrate/dense-cascade.yaml"}
   - {title: "dense: refined at 0.5 m", run: [calibrate, --data, "${out}/data/dense", --model, "${model}", --decalibrate, "3,-4,2", --refine, --refine-height, "0.5", --threads, "${threads}", --force, --out, "${out}/calibrate/dense-0.5.yaml"], creates: "${out}/calibrate/dense-0.5.yaml"}
   - {title: "dense: refined, the height estimated", run: [calibrate, --data, "${out}/data/dense", --model, "${model}", --decalibrate, "3,-4,2", --refine, --refine-height, "auto", --threads, "${threads}", --force, --out, "${out}/calibrate/dense-auto.yaml"], creates: "${out}/calibrate/dense-auto.yaml"}
+  - {title: "default: per frame, eval --refine (random protocol)", run: [eval, --data, "${out}/data/default", --model, "${model}", --protocol, random, --refine, --seed, "2", --out, "${out}/reports/default-refined", --threads, "${threads}"], creates: "${out}/reports/default-refined/report.json"}
+  - {title: "h1.0: per frame, eval --refine (random protocol)", run: [eval, --data, "${out}/data/h1.0", --model, "${model}", --protocol, random, --refine, --seed, "2", --out, "${out}/reports/h1.0-refined", --threads, "${threads}"], creates: "${out}/reports/h1.0-refined/report.json"}
+  - {title: "h0.2: per frame, eval --refine (random protocol)", run: [eval, --data, "${out}/data/h0.2", --model, "${model}", --protocol, random, --refine, --seed, "2", --out, "${out}/reports/h0.2-refined", --threads, "${threads}"], creates: "${out}/reports/h0.2-refined/report.json"}
+  - {title: "clutter20: per frame, eval --refine (random protocol)", run: [eval, --data, "${out}/data/clutter20", --model, "${model}", --protocol, random, --refine, --seed, "2", --out, "${out}/reports/clutter20-refined", --threads, "${threads}"], creates: "${out}/reports/clutter20-refined/report.json"}
+  - {title: "multi: per frame, eval --refine (random protocol)", run: [eval, --data, "${out}/data/multi", --model, "${model}", --protocol, random, --refine, --seed, "2", --out, "${out}/reports/multi-refined", --threads, "${threads}"], creates: "${out}/reports/multi-refined/report.json"}
+  - {title: "radar2d: per frame, eval --refine (random protocol)", run: [eval, --data, "${out}/data/radar2d", --model, "${model}", --protocol, random, --refine, --seed, "2", --out, "${out}/reports/radar2d-refined", --threads, "${threads}"], creates: "${out}/reports/radar2d-refined/report.json"}
+  - {title: "lowsun: per frame, eval --refine (random protocol)", run: [eval, --data, "${out}/data/lowsun", --model, "${model}", --protocol, random, --refine, --seed, "2", --out, "${out}/reports/lowsun-refined", --threads, "${threads}"], creates: "${out}/reports/lowsun-refined/report.json"}
+  - {title: "dusk: per frame, eval --refine (random protocol)", run: [eval, --data, "${out}/data/dusk", --model, "${model}", --protocol, random, --refine, --seed, "2", --out, "${out}/reports/dusk-refined", --threads, "${threads}"], creates: "${out}/reports/dusk-refined/report.json"}
+  - {title: "night: per frame, eval --refine (random protocol)", run: [eval, --data, "${out}/data/night", --model, "${model}", --protocol, random, --refine, --seed, "2", --out, "${out}/reports/night-refined", --threads, "${threads}"], creates: "${out}/reports/night-refined/report.json"}
+  - {title: "rain: per frame, eval --refine (random protocol)", run: [eval, --data, "${out}/data/rain", --model, "${model}", --protocol, random, --refine, --seed, "2", --out, "${out}/reports/rain-refined", --threads, "${threads}"], creates: "${out}/reports/rain-refined/report.json"}
+  - {title: "dense: per frame, eval --refine (random protocol)", run: [eval, --data, "${out}/data/dense", --model, "${model}", --protocol, random, --refine, --seed, "2", --out, "${out}/reports/dense-refined", --threads, "${threads}"], creates: "${out}/reports/dense-refined/report.json"}
+  - title: the table of the per-frame reports
+    run: [compare, --title, "experiments/refine-radars, per frame", --out, "${out}/per-frame.md",
+          --report, "radcam's default radar (0.5 m)=${out}/reports/default-refined",
+          --report, "reflections 1.0 m above the road=${out}/reports/h1.0-refined",
+          --report, "reflections 0.2 m above the road=${out}/reports/h0.2-refined",
+          --report, "10x the clutter (20 false detections a scan)=${out}/reports/clutter20-refined",
+          --report, "several detections per car (up to 6, every 1.5 m)=${out}/reports/multi-refined",
+          --report, "a 2D radar storing z = 0 (as nuScenes')=${out}/reports/radar2d-refined",
+          --report, "low sun (6:30, long shadows)=${out}/reports/lowsun-refined",
+          --report, "dusk (20:30, the vehicles' lights)=${out}/reports/dusk-refined",
+          --report, "night (23:00, the vehicles' lights)=${out}/reports/night-refined",
+          --report, "rain=${out}/reports/rain-refined",
+          --report, "dense traffic (7,500 vehicles/h per carriageway)=${out}/reports/dense-refined"]
 index:
   - markdown: |
       # experiments/refine-radars
@@ -104,5 +128,13 @@ index:
       | night (23:00, the vehicles' lights) | $[${out}/calibrate/night-cascade.yaml:error_corrected_deg.total] | $[${out}/calibrate/night-0.5.yaml:error_corrected_deg.total] | $[${out}/calibrate/night-auto.yaml:error_corrected_deg.total] (height $[${out}/calibrate/night-auto.yaml:refine_road_offset_m] m) |
       | rain | $[${out}/calibrate/rain-cascade.yaml:error_corrected_deg.total] | $[${out}/calibrate/rain-0.5.yaml:error_corrected_deg.total] | $[${out}/calibrate/rain-auto.yaml:error_corrected_deg.total] (height $[${out}/calibrate/rain-auto.yaml:refine_road_offset_m] m) |
       | dense traffic (7,500 vehicles/h per carriageway) | $[${out}/calibrate/dense-cascade.yaml:error_corrected_deg.total] | $[${out}/calibrate/dense-0.5.yaml:error_corrected_deg.total] | $[${out}/calibrate/dense-auto.yaml:error_corrected_deg.total] (height $[${out}/calibrate/dense-auto.yaml:refine_road_offset_m] m) |
+  - markdown: |
+      ## Per frame
+
+      `radcam eval --protocol random --refine` on the same stations (each frame its own
+      decalibration, refined alone against its own lower edges, kept only where the trust check
+      believes it: `--refine-accept 0.9`): the cascade's fine stage beside the refined one, per
+      axis. The goal: refined never worse than the cascade on any axis.
+  - include: ${out}/per-frame.md
   - markdown: "## What ran"
   - timings: true
