@@ -81,13 +81,20 @@ struct EpochPlace {
   double loss_sum = 0;
 };
 
-// One pass over the samples in `order` from `place` on (distributed: this rank's share of it,
-// gradients averaged over the ranks every step), `after_batch` told after each batch but the
-// last; the mean training loss over all ranks.
+// One epoch's pass: the samples' shuffled order, where in it to start, and who is told.
+struct EpochPass {
+  std::vector<int> order;
+  EpochPlace place;
+  BatchProgress progress;
+  std::function<void(const EpochPlace&)> after_batch;  // after each batch but the last
+};
+
+// One pass over the samples in `pass.order` from `pass.place` on (distributed: this rank's share
+// of it, gradients averaged over the ranks every step); the mean training loss over all ranks.
 double TrainEpoch(CalibNet& net, torch::optim::Adam& adam, const StageContext& c,
-                  const RgbSource& rgb, const std::vector<Item>& items, std::vector<int> order,
-                  const BatchProgress& progress, EpochPlace place,
-                  const std::function<void(const EpochPlace&)>& after_batch) {
+                  const RgbSource& rgb, const std::vector<Item>& items, EpochPass pass) {
+  std::vector<int>& order = pass.order;
+  const EpochPlace& place = pass.place;
   if (c.group) order = RankShare(order, c.group->rank(), c.group->size());
   const bool frozen = rgb.features.defined();
   net->train();
@@ -120,8 +127,8 @@ double TrainEpoch(CalibNet& net, torch::optim::Adam& adam, const StageContext& c
     loss_sum += loss.item<double>();
     ++batches;
     done += static_cast<std::size_t>(b.label.size(0));
-    progress(done, total, loss_sum / batches);
-    if (done < total) after_batch({done, batches, loss_sum});
+    pass.progress(done, total, loss_sum / batches);
+    if (done < total) pass.after_batch({done, batches, loss_sum});
   }
   if (c.group) {
     torch::Tensor t = torch::tensor({loss_sum, static_cast<double>(batches)},
@@ -286,10 +293,10 @@ class StageTrainer {
            " samples (its checkpoint inside the epoch)");
     }
     partial_.reset();
-    const double train_loss = TrainEpoch(net_, *adam_, context_, train_rgb_, epoch_items,
-                                         ShuffledOrder(epoch_items.size(), o_.seed, epoch),
-                                         EpochProgress(epoch, place.done), place,
-                                         CheckpointInside(epoch, epoch_items.size()));
+    const double train_loss =
+        TrainEpoch(net_, *adam_, context_, train_rgb_, epoch_items,
+                   {ShuffledOrder(epoch_items.size(), o_.seed, epoch), place,
+                    EpochProgress(epoch, place.done), CheckpointInside(epoch, epoch_items.size())});
     const double train_s = std::chrono::duration<double>(Clock::now() - t0).count();
     trained_samples_ += static_cast<double>(epoch_items.size());
     training_seconds_ += train_s;
