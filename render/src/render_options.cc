@@ -58,6 +58,9 @@ void RenderOptions::Validate(const Validator& v) const {
   if (!in_range(overcast, 0, 1)) {
     return v.Fail("overcast", " must be in [0, 1], got " + FormatNumber(overcast));
   }
+  if (!in_range(road_wetness, 0, 1)) {
+    return v.Fail("road_wetness", " must be in [0, 1], got " + FormatNumber(road_wetness));
+  }
   if (!std::isfinite(fog_visibility_m) || !(fog_visibility_m > 0)) {
     return v.Fail("fog_visibility_m", " must be > 0 metres, got " + FormatNumber(fog_visibility_m));
   }

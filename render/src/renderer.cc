@@ -679,6 +679,7 @@ void Renderer::Impl::ColourPass(Frame* f) {
                 cross_section.shoulder_outer[1]);
     glUniform1f(loc("u_median_half"), cross_section.median_half_width);
     glUniform1i(loc("u_lanes"), cross_section.lanes_per_direction);
+    glUniform1f(loc("u_wetness"), static_cast<float>(options.road_wetness));
   };
   // Vehicles and objects first, so that the depth test spares the shading of what they hide;
   // one program per kind of surface (llvmpipe pays for every branch of a shader).

@@ -121,6 +121,7 @@ uniform vec2 u_lanes_outer;
 uniform vec2 u_shoulder_outer;
 uniform float u_median_half;
 uniform int u_lanes;
+uniform float u_wetness;  // RenderOptions::road_wetness
 
 // Fraction of [x - w/2, x + w/2] inside [x0, x1] (a box-filtered edge).
 float Band(float x, float x0, float x1, float w) {
@@ -139,7 +140,9 @@ vec3 Grass(vec2 p) {
   return mix(vec3(0.045, 0.085, 0.025), vec3(0.09, 0.13, 0.04), n);
 }
 
-vec3 RoadAlbedo(float s, float lat, vec2 p, float wl, float ws) {
+// `asphalt`: how much of the fragment is asphalt (not grass, gravel or paint): what rain wets.
+vec3 RoadAlbedo(float s, float lat, vec2 p, float wl, float ws, out float asphalt) {
+  asphalt = 0.0;
   float a = abs(lat);
   int side = lat < 0.0 ? 0 : 1;
   float inner = u_lanes_inner[side], outer = u_lanes_outer[side];
@@ -169,6 +172,7 @@ vec3 RoadAlbedo(float s, float lat, vec2 p, float wl, float ws) {
     }
   }
   vec3 albedo = vec3(base) * vec3(1.0, 0.99, 0.97);
+  asphalt = 1.0;
   // Markings (German rules): solid 0.30 m at both edges of the lanes, dashed 0.15 m lane lines.
   float m = Band(a, inner - 0.30, inner, wl) + Band(a, outer, outer + 0.30, wl);
   float dash = Dash(s, ws);
@@ -178,6 +182,7 @@ vec3 RoadAlbedo(float s, float lat, vec2 p, float wl, float ws) {
   }
   m = clamp(m, 0.0, 1.0);
   if (m <= 0.0) return albedo;
+  asphalt = 1.0 - m;
   float wear = 0.8 + 0.2 * grain;
   return mix(albedo, vec3(0.62 * wear), m);
 }
@@ -229,8 +234,19 @@ void main() {
   float ndl = max(dot(n, u_sun_dir), 0.0);
   vec3 ambient = u_ambient * (0.7 + 0.3 * n.z);
 #if defined(ROAD_PROGRAM)
-  vec3 albedo = RoadAlbedo(v_uv.x, v_uv.y, v_world.xy, fwidth(v_uv.y) * 1.2, fwidth(v_uv.x) * 1.2);
+  float paved;
+  vec3 albedo =
+      RoadAlbedo(v_uv.x, v_uv.y, v_world.xy, fwidth(v_uv.y) * 1.2, fwidth(v_uv.x) * 1.2, paved);
+  // Wet asphalt: darker (the markings stay matt) and a mirror for the sky by Schlick's Fresnel
+  // for water (f0 = 0.02).
+  albedo *= 1.0 - 0.45 * u_wetness * paved;
   vec3 radiance = albedo * (u_sun_radiance * ndl + ambient + Headlights(n));
+  if (u_wetness > 0.0) {
+    float cos_v = clamp(dot(n, view), 0.0, 1.0);
+    float f = 0.02 + 0.98 * pow(1.0 - cos_v, 5.0);
+    vec3 r = reflect(-view, n);
+    radiance = mix(radiance, Sky(r), u_wetness * paved * f);
+  }
 #elif defined(TERRAIN_PROGRAM)
   vec3 radiance = TerrainAlbedo(v_uv) * (u_sun_radiance * ndl + ambient + Headlights(n));
 #else

@@ -325,6 +325,46 @@ GTEST_TEST(Renderer, TheEgosHeadlightsLightTheRoadAheadAtNight) {
   }
 }
 
+// A wet road (rain) under an overcast sky: seen steeply from above the asphalt darkens (water
+// fills its pores, little is mirrored at near-normal incidence); seen at a grazing angle from a
+// car it mirrors the bright sky; the grass beside it is as it was.
+GTEST_TEST(Renderer, AWetRoadDarkensBelowAndMirrorsTheSkyFarAhead) {
+  const CameraModel camera = CameraModel::FromFocalLength(6.0, 5.86, 1920, 1200).Rescaled(480, 300);
+  RenderOptions dry_options = WithPreset(QuietOptions(), Preset::kOvercast);
+  dry_options.trees = false;
+  dry_options.gantry_stations_m.clear();
+  RenderOptions wet_options = dry_options;
+  wet_options.road_wetness = 1.0;
+  Renderer dry(Road(), dry_options), wet(Road(), wet_options);
+  const WorldState empty;
+  const Eigen::Vector2d lane =
+      Road().PointAt(300, Road().LaneCentreOffset(Carriageway::kForward, 1));
+  auto grey = [&](const RenderResult& r, const Eigen::Isometry3d& pose, const Eigen::Vector3d& p) {
+    const Projection q = ProjectPoint(camera, pose, p);
+    EXPECT_TRUE(q.in_image) << p.transpose();
+    const cv::Vec3b c = r.bgr.at<cv::Vec3b>(PixelOf(q.uv));
+    return (c[0] + c[1] + c[2]) / 3.0;
+  };
+  // From 9 m above the lane, looking 60 deg down at it.
+  const Eigen::Isometry3d above = LookAlong({lane.x() - 5.2, lane.y(), 9.0}, 0.0, 60.0);
+  const Eigen::Vector3d below(lane.x(), lane.y(), 0.0);
+  const double dry_below = grey(dry.Render(empty, camera, above, 1), above, below);
+  const double wet_below = grey(wet.Render(empty, camera, above, 1), above, below);
+  EXPECT_LT(wet_below, dry_below - 3) << wet_below << " against " << dry_below;
+  // From a car's camera 1.4 m above the lane, 150 m ahead along it; and the verge's grass.
+  const Eigen::Isometry3d car = LookAlong({lane.x() - 150, lane.y(), 1.4}, 0.0, 1.0);
+  const RenderResult d = dry.Render(empty, camera, car, 1), w = wet.Render(empty, camera, car, 1);
+  EXPECT_GT(grey(w, car, below), grey(d, car, below) + 20)
+      << grey(w, car, below) << " against " << grey(d, car, below);
+  const double verge = Road().ShoulderOuterEdgeOffset(Carriageway::kForward) - 2.0;
+  const Eigen::Vector2d g = Road().PointAt(300 - 120, verge);
+  EXPECT_NEAR(grey(w, car, {g.x(), g.y(), 0.0}), grey(d, car, {g.x(), g.y(), 0.0}), 1.0);
+  wet_options.road_wetness = 1.5;
+  std::string why;
+  EXPECT_FALSE(wet_options.IsValid(&why));
+  EXPECT_EQ(why, "render.road_wetness must be in [0, 1], got 1.5");
+}
+
 GTEST_TEST(Renderer, VisibleFractionOfPartlyHiddenVehicle) {
   const CameraModel camera = kNative.Rescaled(480, 300);
   WorldState w;

@@ -56,6 +56,11 @@ struct RenderOptions {
   // Metres, > 0; large values (e.g. 1e6) are clear air.
   double fog_visibility_m = 8000.0;
   bool shadows = true;  // planar shadows of vehicles and gantries on the ground
+  // 0: a dry road; 1: wet after rain. The asphalt darkens (water fills its pores) and mirrors the
+  // sky by Fresnel's law for water (2 % at normal incidence, most of it at the grazing angles a
+  // camera at car height sees far road under), so the far road brightens towards the sky's
+  // colour and the near one darkens, as on a wet carriageway. The markings stay matt.
+  double road_wetness = 0.0;
 
   // Camera effects, in this order: exposure and vignetting (in the shader; vignetting by field
   // angle, so it is the same with or without distortion), lens distortion (if the camera has
