@@ -323,6 +323,7 @@ void Scenario::Validate(const Validator& c) const {
     c.InRange("environment.fog_visibility_m", env.fog_visibility_m, 10, 1e6,
               "metres (or -1: the weather's)");
   }
+  c.InRange("environment.road_wetness", env.road_wetness, 0, 1, "(0: dry, 1: wet)");
   env.effects.Validate(c.Scope("environment"));
 
   const SamplingSpec& p = sampling;

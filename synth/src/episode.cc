@@ -38,8 +38,8 @@ render::RenderOptions RenderOptionsFor(const Scenario& s) {
       break;
   }
   render::RenderOptions o = render::WithPreset(render::RenderOptions{}, preset);
-  if (s.environment.weather == Weather::kRain) o.road_wetness = 1.0;
   const EnvironmentSpec& env = s.environment;
+  o.road_wetness = env.road_wetness;
   o.time_of_day_h = env.time_of_day_h;
   if (env.fog_visibility_m > 0) o.fog_visibility_m = env.fog_visibility_m;
   o.effects = env.effects;

@@ -323,8 +323,9 @@ TEST_F(GenerateTest, GoldenDatasetOfTheDefaultScenario) {
   // default) and road.drive_left, and again with the radar's scans: (none by default); frames,
   // radar and truth did not, so the generator version stayed. Generator version 3 (2026-12-22):
   // the ids from the colour pass's middle samples moved a few truth rows by an edge pixel. The
-  // radar's dynamic-property keys (off by default) changed dataset.yaml only.
-  EXPECT_EQ(HashText(Bytes(out / "dataset.yaml")), 6842387942619152729ull);
+  // radar's dynamic-property keys (off by default) changed dataset.yaml only, and so did
+  // environment.road_wetness (0 by default).
+  EXPECT_EQ(HashText(Bytes(out / "dataset.yaml")), 12007757060312626562ull);
   EXPECT_EQ(HashText(Bytes(out / "frames.csv")), 4519735099981045474ull);
   EXPECT_EQ(HashText(radar), 6694510004963181419ull) << radar.substr(0, 300);
   EXPECT_EQ(HashText(truth), 14919147795727353377ull) << truth.substr(0, 300);

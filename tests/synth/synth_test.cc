@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "../testing/eigen.h"
+#include "radcam/core/error.h"
 #include "radcam/synth/episode.h"
 #include "radcam/synth/generate.h"
 
@@ -106,6 +107,19 @@ GTEST_TEST(Synth, RenderOptionsFollowTheScenario) {
   big.Set("sampling.image_height_px=1200");
   EXPECT_EQ(RenderOptionsFor(big.Episode(0)).supersampling, 1);
   EXPECT_EQ(o.samples, 4);
+  EXPECT_EQ(o.road_wetness, 0);  // dry unless the scenario says
+  ScenarioFile wet = file;
+  wet.Set("environment.weather=rain");
+  wet.Set("environment.road_wetness=1");
+  EXPECT_EQ(RenderOptionsFor(wet.Episode(0)).road_wetness, 1);
+  wet.Set("environment.road_wetness=2");
+  try {
+    wet.Episode(0);
+    ADD_FAILURE() << "a road wetness of 2 was taken";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("environment.road_wetness"), std::string::npos)
+        << e.what();
+  }
   // The scenery is the episode's own: another episode, other trees.
   Scenario other = s;
   other.episode = 1;

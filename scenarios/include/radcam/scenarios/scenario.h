@@ -274,6 +274,9 @@ struct EnvironmentSpec {
   double time_of_day_h = 13.0;  // local solar time, hours
   Weather weather = Weather::kClear;
   double fog_visibility_m = -1.0;  // meteorological visibility, metres; -1: the weather's
+  // 0: a dry road; 1: wet (after rain: darker asphalt mirroring the sky, docs/renderer.md). Its
+  // own key rather than part of `rain`, so that a rain dataset made before it stays the same job.
+  double road_wetness = 0.0;
   // exposure_ev, noise_sigma, blur_px, vignetting: the renderer's own fields and checks.
   CameraEffects effects;
 
@@ -282,6 +285,7 @@ struct EnvironmentSpec {
     a->Visit("time_of_day_h", &time_of_day_h);
     a->Visit("weather", &weather);
     a->Visit("fog_visibility_m", &fog_visibility_m);
+    a->Visit("road_wetness", &road_wetness);
     effects.Serialize(a);
   }
 };
