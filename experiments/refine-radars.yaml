@@ -77,6 +77,12 @@ steps:
   - {title: "rain: the cascade alone", run: [calibrate, --data, "${out}/data/rain", --model, "${model}", --decalibrate, "3,-4,2", --threads, "${threads}", --force, --out, "${out}/calibrate/rain-cascade.yaml"], creates: "${out}/calibrate/rain-cascade.yaml"}
   - {title: "rain: refined at 0.5 m", run: [calibrate, --data, "${out}/data/rain", --model, "${model}", --decalibrate, "3,-4,2", --refine, --refine-height, "0.5", --threads, "${threads}", --force, --out, "${out}/calibrate/rain-0.5.yaml"], creates: "${out}/calibrate/rain-0.5.yaml"}
   - {title: "rain: refined, the height estimated", run: [calibrate, --data, "${out}/data/rain", --model, "${model}", --decalibrate, "3,-4,2", --refine, --refine-height, "auto", --threads, "${threads}", --force, --out, "${out}/calibrate/rain-auto.yaml"], creates: "${out}/calibrate/rain-auto.yaml"}
+  - title: generate the station, rain on a wet road (mirroring the sky)
+    run: [generate, --scenario, a9-gantry, --seed, "203", --frames, "${frames}", --set, traffic.warmup_s=900, --set, sampling.image_width_px=240, --set, sampling.image_height_px=150, --set, "environment.weather=rain", --set, "environment.road_wetness=1", --out, "${out}/data/rainwet"]
+    creates: ${out}/data/rainwet/dataset.yaml
+  - {title: "rainwet: the cascade alone", run: [calibrate, --data, "${out}/data/rainwet", --model, "${model}", --decalibrate, "3,-4,2", --threads, "${threads}", --force, --out, "${out}/calibrate/rainwet-cascade.yaml"], creates: "${out}/calibrate/rainwet-cascade.yaml"}
+  - {title: "rainwet: refined at 0.5 m", run: [calibrate, --data, "${out}/data/rainwet", --model, "${model}", --decalibrate, "3,-4,2", --refine, --refine-height, "0.5", --threads, "${threads}", --force, --out, "${out}/calibrate/rainwet-0.5.yaml"], creates: "${out}/calibrate/rainwet-0.5.yaml"}
+  - {title: "rainwet: refined, the height estimated", run: [calibrate, --data, "${out}/data/rainwet", --model, "${model}", --decalibrate, "3,-4,2", --refine, --refine-height, "auto", --threads, "${threads}", --force, --out, "${out}/calibrate/rainwet-auto.yaml"], creates: "${out}/calibrate/rainwet-auto.yaml"}
   - title: generate the station, dense traffic (7,500 vehicles/h per carriageway)
     run: [generate, --scenario, a9-gantry, --seed, "203", --frames, "${frames}", --set, traffic.warmup_s=900, --set, sampling.image_width_px=240, --set, sampling.image_height_px=150, --set, "traffic.flow_forward_veh_h=7500", --set, "traffic.flow_backward_veh_h=7500", --out, "${out}/data/dense"]
     creates: ${out}/data/dense/dataset.yaml
@@ -93,6 +99,7 @@ steps:
   - {title: "dusk: per frame, eval --refine (random protocol)", run: [eval, --data, "${out}/data/dusk", --model, "${model}", --protocol, random, --refine, --seed, "2", --out, "${out}/reports/dusk-refined", --threads, "${threads}"], creates: "${out}/reports/dusk-refined/report.json"}
   - {title: "night: per frame, eval --refine (random protocol)", run: [eval, --data, "${out}/data/night", --model, "${model}", --protocol, random, --refine, --seed, "2", --out, "${out}/reports/night-refined", --threads, "${threads}"], creates: "${out}/reports/night-refined/report.json"}
   - {title: "rain: per frame, eval --refine (random protocol)", run: [eval, --data, "${out}/data/rain", --model, "${model}", --protocol, random, --refine, --seed, "2", --out, "${out}/reports/rain-refined", --threads, "${threads}"], creates: "${out}/reports/rain-refined/report.json"}
+  - {title: "rainwet: per frame, eval --refine (random protocol)", run: [eval, --data, "${out}/data/rainwet", --model, "${model}", --protocol, random, --refine, --seed, "2", --out, "${out}/reports/rainwet-refined", --threads, "${threads}"], creates: "${out}/reports/rainwet-refined/report.json"}
   - {title: "dense: per frame, eval --refine (random protocol)", run: [eval, --data, "${out}/data/dense", --model, "${model}", --protocol, random, --refine, --seed, "2", --out, "${out}/reports/dense-refined", --threads, "${threads}"], creates: "${out}/reports/dense-refined/report.json"}
   - title: the table of the per-frame reports
     run: [compare, --title, "experiments/refine-radars, per frame", --out, "${out}/per-frame.md",
@@ -106,6 +113,7 @@ steps:
           --report, "dusk (20:30, the vehicles' lights)=${out}/reports/dusk-refined",
           --report, "night (23:00, the vehicles' lights)=${out}/reports/night-refined",
           --report, "rain=${out}/reports/rain-refined",
+          --report, "rain on a wet road (mirroring the sky)=${out}/reports/rainwet-refined",
           --report, "dense traffic (7,500 vehicles/h per carriageway)=${out}/reports/dense-refined"]
 index:
   - markdown: |
@@ -127,6 +135,7 @@ index:
       | dusk (20:30, the vehicles' lights) | $[${out}/calibrate/dusk-cascade.yaml:error_corrected_deg.total] | $[${out}/calibrate/dusk-0.5.yaml:error_corrected_deg.total] | $[${out}/calibrate/dusk-auto.yaml:error_corrected_deg.total] (height $[${out}/calibrate/dusk-auto.yaml:refine_road_offset_m] m) |
       | night (23:00, the vehicles' lights) | $[${out}/calibrate/night-cascade.yaml:error_corrected_deg.total] | $[${out}/calibrate/night-0.5.yaml:error_corrected_deg.total] | $[${out}/calibrate/night-auto.yaml:error_corrected_deg.total] (height $[${out}/calibrate/night-auto.yaml:refine_road_offset_m] m) |
       | rain | $[${out}/calibrate/rain-cascade.yaml:error_corrected_deg.total] | $[${out}/calibrate/rain-0.5.yaml:error_corrected_deg.total] | $[${out}/calibrate/rain-auto.yaml:error_corrected_deg.total] (height $[${out}/calibrate/rain-auto.yaml:refine_road_offset_m] m) |
+      | rain on a wet road (mirroring the sky) | $[${out}/calibrate/rainwet-cascade.yaml:error_corrected_deg.total] | $[${out}/calibrate/rainwet-0.5.yaml:error_corrected_deg.total] | $[${out}/calibrate/rainwet-auto.yaml:error_corrected_deg.total] (height $[${out}/calibrate/rainwet-auto.yaml:refine_road_offset_m] m) |
       | dense traffic (7,500 vehicles/h per carriageway) | $[${out}/calibrate/dense-cascade.yaml:error_corrected_deg.total] | $[${out}/calibrate/dense-0.5.yaml:error_corrected_deg.total] | $[${out}/calibrate/dense-auto.yaml:error_corrected_deg.total] (height $[${out}/calibrate/dense-auto.yaml:refine_road_offset_m] m) |
   - markdown: |
       ## Per frame
