@@ -22,7 +22,8 @@ void AddCompareCommand(CLI::App& app) {
   };
   auto args = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand("compare", LearnCommandDescription("compare"));
-  cmd->add_option("--report", args->reports, "LABEL=DIR (repeatable): a row and its report folder");
+  cmd->add_option("--report", args->reports,
+                  "LABEL=DIR (repeatable): a row and its report folder (split at the last '=')");
   cmd->add_option("--score", args->scores,
                   "LABEL=DIR (repeatable): a calibrator's radcam score run, for a leaderboard");
   cmd->add_option("--out", args->out, "the markdown file to write")->required();
@@ -33,7 +34,8 @@ void AddCompareCommand(CLI::App& app) {
     }
     std::vector<eval::ReportRow> rows;
     for (const std::string& r : args->reports.empty() ? args->scores : args->reports) {
-      const auto eq = r.find('=');
+      // The last '=': a label may hold one ("z = 0"), a report folder hardly ever.
+      const auto eq = r.rfind('=');
       if (eq == std::string::npos || eq == 0 || eq + 1 == r.size())
         throw Error((args->reports.empty() ? "--score '" : "--report '") + r +
                     "': expected LABEL=DIR");

@@ -115,7 +115,8 @@ TEST_F(ScoreTest, TheTruthInAnyFormScoresZeroAndIdentityTheInitialError) {
 
   // The leaderboard ranks them: the oracle first; its picture is written beside the table.
   const std::string board = (dir_ / "board/leaderboard.md").string();
-  ASSERT_EQ(test::Shell(std::string(RADCAM_BINARY) + " compare --score identity='" +
+  // A label may hold '=' (the folder follows the last one).
+  ASSERT_EQ(test::Shell(std::string(RADCAM_BINARY) + " compare --score 'identity (R = I)=" +
                             (dir_ / "identity").string() + "' --score oracle='" +
                             (dir_ / "oracle").string() + "' --out '" + board + "'",
                         &output),
@@ -123,7 +124,7 @@ TEST_F(ScoreTest, TheTruthInAnyFormScoresZeroAndIdentityTheInitialError) {
       << output;
   const std::string md = ReadWholeFile(board);
   EXPECT_NE(md.find("| 1 | oracle | 0.00 / 0.00 |"), std::string::npos) << md;
-  EXPECT_NE(md.find("| 2 | identity |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| 2 | identity (R = I) |"), std::string::npos) << md;
   EXPECT_TRUE(fs::file_size(dir_ / "board/leaderboard.png") > 1000);
 }
 
