@@ -4,8 +4,11 @@
 
 #include <iostream>
 #include <memory>
+#include <stdexcept>
+#include <string>
 
 #include "commands.h"
+#include "radcam/core/error.h"
 #include "radcam/core/folder_lock.h"
 #include "radcam/formats/registry.h"
 #include "radcam_version.h"
@@ -19,6 +22,7 @@ void AddImportCommand(CLI::App& app) {
     AimotiveOptions aimotive;
     std::string camera, radar;  // the channels; empty: the format's default
     bool no_radar_filters = false;
+    std::string frames;  // FIRST-LAST
   };
   auto args = std::make_shared<Args>();
   CLI::App* cmd =
@@ -40,11 +44,31 @@ void AddImportCommand(CLI::App& app) {
   cmd->add_flag("--no-radar-filters", args->no_radar_filters,
                 "nuscenes: keep every radar point (default: the devkit's filters, invalid_state "
                 "0, dyn_prop 0-6, ambig_state 3)");
+  cmd->add_option("--frames", args->frames,
+                  "FIRST-LAST: only these frames, 1-based in the dataset's (time) order, e.g. "
+                  "1-25 (default: all)");
   cmd->callback([args] {
-    const std::string command =
-        "radcam " RADCAM_VERSION " import --from " + args->format + " " + args->src;
+    const std::string command = "radcam " RADCAM_VERSION " import --from " + args->format + " " +
+                                args->src +
+                                (args->frames.empty() ? "" : " --frames " + args->frames);
+    ImportRequest request;  // --frames first: a bad range leaves no folder behind
+    if (!args->frames.empty()) {
+      const auto dash = args->frames.find('-');
+      try {
+        std::size_t used = 0;
+        request.first_frame = std::stoi(args->frames.substr(0, dash), &used);
+        if (dash == std::string::npos || used != dash) throw std::invalid_argument("");
+        const std::string last = args->frames.substr(dash + 1);
+        request.last_frame = std::stoi(last, &used);
+        if (used != last.size() || request.first_frame < 1 ||
+            request.last_frame < request.first_frame)
+          throw std::invalid_argument("");
+      } catch (const std::exception&) {
+        throw Error("import --frames '" + args->frames +
+                    "': expected FIRST-LAST with 1 <= FIRST <= LAST, e.g. 1-25");
+      }
+    }
     const FolderLock lock(args->out, "radcam import");
-    ImportRequest request;
     request.camera = args->camera;
     request.radar = args->radar;
     request.nuscenes = args->nuscenes;

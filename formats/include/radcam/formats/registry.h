@@ -29,6 +29,9 @@ struct ImportRequest {
   NuscenesOptions nuscenes;
   AimotiveOptions aimotive;
   std::string command;  // recorded as the dataset's generator
+  // Part of the recording: frames first_frame..last_frame (1-based, inclusive, in the dataset's
+  // order: its time order); 0 and 0: all of it. The other frames' files are not kept.
+  int first_frame = 0, last_frame = 0;
 };
 // Throws radcam::Error naming the format and the known ones when `format` is not an importer.
 ImportSummary Import(const std::string& format, const std::string& src, const std::string& out,
