@@ -7,5 +7,6 @@ add_executable(radcam_study_tests study_test.cc)
 target_compile_definitions(radcam_study_tests PRIVATE RADCAM_BINARY="$<TARGET_FILE:radcam>")
 target_link_libraries(radcam_study_tests PRIVATE radcam::study GTest::gtest_main radcam_warnings
   radcam_test_code)
-add_dependencies(radcam_study_tests radcam)
+# The plans' learning steps (train, eval, ...) are radcam-learn's, which radcam hands them to.
+add_dependencies(radcam_study_tests radcam radcam-learn)
 gtest_discover_tests(radcam_study_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
