@@ -1,0 +1,78 @@
+# What radcam's synthetic data is worth on real sensors once a few real frames are had (docs/
+# experiments/ego-rigs.md, "What radcam's ego-rig data is worth"): each recorded set (nuScenes
+# scene-0061, 38 keyframes; the aiMotive night motorway, 50 frames) split by time, the first
+# part to train on, the rest to test on with the static protocol (the same decalibrations
+# applied to every test frame), for
+#   (a) a cascade trained from scratch on the real first part only,
+#   (b) the synthetic model fine-tuned on the real first part (--init-from),
+#   (c) the synthetic model as it is.
+# Decalibrations are redrawn every epoch, so a few dozen frames go a long way; the test parts are
+# small (13 and 20 frames): read the rows as a first measurement, not a benchmark. Validation is
+# on the training frames (fixed decalibrations, not the training draws): the test frames stay
+# unseen. Minutes on 2 cores; every step resumes.
+#
+#   radcam study run pretrain [--set model=NAME_OR_FOLDER] [--set recorded=PATH]
+#
+# `model` is the synthetic model (a shipped name or a model folder; default models/ego-nuscenes,
+# which the record uses for both sets). `recorded` is the folder holding the recordings (the
+# project's test data: never copied into the repository; each has its licence in a NOTICE).
+name: pretrain
+description: synthetic pretraining on the real recordings split by time, from scratch / fine-tuned / synthetic only
+variables:
+  - model=ego-nuscenes
+  - recorded=../shared/recorded
+  - epochs=30                # per stage, at most (early stopping)
+  - decalibrations=50        # the static protocol's
+  - threads=2
+steps:
+  - title: import nuScenes scene-0061, frames 1-25 (train)
+    run: [import, --from, nuscenes, "${recorded}/nuscenes-scene-0061", --frames, "1-25", --out, "${out}/data/nuscenes-train"]
+    creates: ${out}/data/nuscenes-train/frames.csv
+  - title: import nuScenes scene-0061, frames 26-38 (test)
+    run: [import, --from, nuscenes, "${recorded}/nuscenes-scene-0061", --frames, "26-38", --out, "${out}/data/nuscenes-test"]
+    creates: ${out}/data/nuscenes-test/frames.csv
+  - title: "nuscenes: from scratch on frames 1-25, at most ${epochs} epochs per stage"
+    run: [train, --data, "${out}/data/nuscenes-train", --val, "${out}/data/nuscenes-train", --out, "${out}/models/nuscenes-scratch", --epochs, "${epochs}", --threads, "${threads}"]
+    creates: ${out}/models/nuscenes-scratch/fine.pt
+  - title: "nuscenes: ${model} fine-tuned on frames 1-25, at most ${epochs} epochs per stage"
+    run: [train, --data, "${out}/data/nuscenes-train", --val, "${out}/data/nuscenes-train", --out, "${out}/models/nuscenes-pretrained", --epochs, "${epochs}", --threads, "${threads}", --init-from, "${model}"]
+    creates: ${out}/models/nuscenes-pretrained/fine.pt
+  - {title: "nuscenes, scratch: static protocol on frames 26-38", run: [eval, --data, "${out}/data/nuscenes-test", --model, "${out}/models/nuscenes-scratch", --protocol, static, --decalibrations, "${decalibrations}", --out, "${out}/reports/nuscenes-scratch", --threads, "${threads}"], creates: "${out}/reports/nuscenes-scratch/report.json"}
+  - {title: "nuscenes, pretrained: static protocol on frames 26-38", run: [eval, --data, "${out}/data/nuscenes-test", --model, "${out}/models/nuscenes-pretrained", --protocol, static, --decalibrations, "${decalibrations}", --out, "${out}/reports/nuscenes-pretrained", --threads, "${threads}"], creates: "${out}/reports/nuscenes-pretrained/report.json"}
+  - {title: "nuscenes, synthetic: static protocol on frames 26-38", run: [eval, --data, "${out}/data/nuscenes-test", --model, "${model}", --protocol, static, --decalibrations, "${decalibrations}", --out, "${out}/reports/nuscenes-synthetic", --threads, "${threads}"], creates: "${out}/reports/nuscenes-synthetic/report.json"}
+  - title: import the aiMotive night motorway, frames 1-30 (train)
+    run: [import, --from, aimotive, "${recorded}/aimotive-motorway-night", --frames, "1-30", --out, "${out}/data/aimotive-train"]
+    creates: ${out}/data/aimotive-train/frames.csv
+  - title: import the aiMotive night motorway, frames 31-50 (test)
+    run: [import, --from, aimotive, "${recorded}/aimotive-motorway-night", --frames, "31-50", --out, "${out}/data/aimotive-test"]
+    creates: ${out}/data/aimotive-test/frames.csv
+  - title: "aimotive: from scratch on frames 1-30, at most ${epochs} epochs per stage"
+    run: [train, --data, "${out}/data/aimotive-train", --val, "${out}/data/aimotive-train", --out, "${out}/models/aimotive-scratch", --epochs, "${epochs}", --threads, "${threads}"]
+    creates: ${out}/models/aimotive-scratch/fine.pt
+  - title: "aimotive: ${model} fine-tuned on frames 1-30, at most ${epochs} epochs per stage"
+    run: [train, --data, "${out}/data/aimotive-train", --val, "${out}/data/aimotive-train", --out, "${out}/models/aimotive-pretrained", --epochs, "${epochs}", --threads, "${threads}", --init-from, "${model}"]
+    creates: ${out}/models/aimotive-pretrained/fine.pt
+  - {title: "aimotive, scratch: static protocol on frames 31-50", run: [eval, --data, "${out}/data/aimotive-test", --model, "${out}/models/aimotive-scratch", --protocol, static, --decalibrations, "${decalibrations}", --out, "${out}/reports/aimotive-scratch", --threads, "${threads}"], creates: "${out}/reports/aimotive-scratch/report.json"}
+  - {title: "aimotive, pretrained: static protocol on frames 31-50", run: [eval, --data, "${out}/data/aimotive-test", --model, "${out}/models/aimotive-pretrained", --protocol, static, --decalibrations, "${decalibrations}", --out, "${out}/reports/aimotive-pretrained", --threads, "${threads}"], creates: "${out}/reports/aimotive-pretrained/report.json"}
+  - {title: "aimotive, synthetic: static protocol on frames 31-50", run: [eval, --data, "${out}/data/aimotive-test", --model, "${model}", --protocol, static, --decalibrations, "${decalibrations}", --out, "${out}/reports/aimotive-synthetic", --threads, "${threads}"], creates: "${out}/reports/aimotive-synthetic/report.json"}
+  - title: the table of the reports
+    run: [compare, --title, "experiments/pretrain, ${model} on the real recordings split by time", --out, "${out}/table.md",
+          --report, "nuscenes (a) from scratch=${out}/reports/nuscenes-scratch",
+          --report, "nuscenes (b) synthetic + fine-tuned=${out}/reports/nuscenes-pretrained",
+          --report, "nuscenes (c) synthetic only=${out}/reports/nuscenes-synthetic",
+          --report, "aimotive (a) from scratch=${out}/reports/aimotive-scratch",
+          --report, "aimotive (b) synthetic + fine-tuned=${out}/reports/aimotive-pretrained",
+          --report, "aimotive (c) synthetic only=${out}/reports/aimotive-synthetic"]
+index:
+  - include: ${out}/table.md
+  - markdown: |
+      ## Set-up
+
+      The synthetic model: ${model}. Fine-tuning and training from scratch: at most ${epochs}
+      epochs per stage on the first frames of each set (nuScenes 1-25, aiMotive 1-30); test: the
+      rest (26-38, 31-50), static protocol, ${decalibrations} decalibrations. The plan:
+      experiments/pretrain.yaml.
+  - say: |
+      (b) ${model} fine-tuned on the first real frames: nuScenes $[${out}/reports/nuscenes-pretrained/report.json:stages.fine.total] deg, aiMotive $[${out}/reports/aimotive-pretrained/report.json:stages.fine.total] deg; (c) as it is: $[${out}/reports/nuscenes-synthetic/report.json:stages.fine.total] and $[${out}/reports/aimotive-synthetic/report.json:stages.fine.total] deg (static protocol; initial $[${out}/reports/nuscenes-synthetic/report.json:stages.initial.total]).
+  - markdown: "## What ran"
+  - timings: true
