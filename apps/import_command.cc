@@ -60,13 +60,11 @@ void AddImportCommand(CLI::App& app) {
         if (dash == std::string::npos || used != dash) throw std::invalid_argument("");
         const std::string last = args->frames.substr(dash + 1);
         request.last_frame = std::stoi(last, &used);
-        if (used != last.size() || request.first_frame < 1 ||
-            request.last_frame < request.first_frame)
-          throw std::invalid_argument("");
+        if (used != last.size()) throw std::invalid_argument("");
       } catch (const std::exception&) {
-        throw Error("import --frames '" + args->frames +
-                    "': expected FIRST-LAST with 1 <= FIRST <= LAST, e.g. 1-25");
+        throw Error("import --frames '" + args->frames + "': expected FIRST-LAST, e.g. 1-25");
       }
+      CheckFrameRange(request);
     }
     const FolderLock lock(args->out, "radcam import");
     request.camera = args->camera;

@@ -122,16 +122,20 @@ ImportSummary ImportAll(const std::string& format, const std::string& src, const
 
 }  // namespace
 
-ImportSummary Import(const std::string& format, const std::string& src, const std::string& out,
-                     const ImportRequest& r) {
+void CheckFrameRange(const ImportRequest& r) {
   const bool part = r.first_frame != 0 || r.last_frame != 0;
   if (part && (r.first_frame < 1 || r.last_frame < r.first_frame)) {
     throw Error("import --frames " + std::to_string(r.first_frame) + "-" +
                 std::to_string(r.last_frame) +
                 ": expected FIRST-LAST with 1 <= FIRST <= LAST (the dataset's order, from 1)");
   }
+}
+
+ImportSummary Import(const std::string& format, const std::string& src, const std::string& out,
+                     const ImportRequest& r) {
+  CheckFrameRange(r);
   const ImportSummary all = ImportAll(format, src, out, r);
-  return part ? KeepFrames(out, r.first_frame, r.last_frame, all) : all;
+  return r.first_frame != 0 ? KeepFrames(out, r.first_frame, r.last_frame, all) : all;
 }
 
 ExportSummary Export(const std::string& format, const Dataset& dataset, const std::string& out,

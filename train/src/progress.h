@@ -14,10 +14,9 @@ namespace radcam::train {
 // (the step's own line follows); with the rate and the time left, counted from construction.
 class ProgressClock {
  public:
-  explicit ProgressClock(double interval_s)
-      : interval_s_(interval_s), t0_(std::chrono::steady_clock::now()), last_(t0_) {}
-  // Work that resumes with `done` of it already done: the rate counts from there.
-  ProgressClock(double interval_s, std::size_t done) : ProgressClock(interval_s) { from_ = done; }
+  // `done`: work that resumes with that much of it already done; the rate counts from there.
+  explicit ProgressClock(double interval_s, std::size_t done = 0)
+      : interval_s_(interval_s), from_(done), t0_(std::chrono::steady_clock::now()), last_(t0_) {}
   bool Due(std::size_t done, std::size_t total, double* per_s, double* left_s) {
     const auto now = std::chrono::steady_clock::now();
     if (interval_s_ <= 0 || done >= total || done <= from_ ||
@@ -32,7 +31,7 @@ class ProgressClock {
 
  private:
   double interval_s_;
-  std::size_t from_ = 0;
+  std::size_t from_;
   std::chrono::steady_clock::time_point t0_, last_;
 };
 

@@ -33,6 +33,8 @@ struct ImportRequest {
   // order: its time order); 0 and 0: all of it. The other frames' files are not kept.
   int first_frame = 0, last_frame = 0;
 };
+// Throws radcam::Error unless the request's frame range is all (0 and 0) or 1 <= first <= last.
+void CheckFrameRange(const ImportRequest& request);
 // Throws radcam::Error naming the format and the known ones when `format` is not an importer.
 ImportSummary Import(const std::string& format, const std::string& src, const std::string& out,
                      const ImportRequest& request);
