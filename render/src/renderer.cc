@@ -212,7 +212,11 @@ struct Renderer::Impl {
   RoadGeometry road;
   CrossSection cross_section;
   std::optional<GlContext> context;
-  GLuint object_program = 0, road_program = 0, terrain_program = 0, shadow_program = 0;
+  // The scene's programs per kind of surface (0 objects, 1 road, 2 terrain) and with or without
+  // the ego's headlights, built when first drawn: llvmpipe pays for every branch of a shader,
+  // so what is off (headlights, a wet road) is compiled out.
+  GLuint scene_programs[3][2] = {{0, 0}, {0, 0}, {0, 0}};
+  GLuint shadow_program = 0;
   GLuint sky_program = 0, id_program = 0;
   GLuint static_vao = 0, static_vbo = 0, dynamic_vao = 0, dynamic_vbo = 0, empty_vao = 0;
   GLsizei static_count = 0;
@@ -248,9 +252,12 @@ struct Renderer::Impl {
     glDeleteBuffers(2, buffers);
     const GLuint arrays[] = {static_vao, dynamic_vao, empty_vao};
     glDeleteVertexArrays(3, arrays);
-    for (GLuint p : {object_program, road_program, terrain_program, shadow_program}) {
-      glDeleteProgram(p);
+    for (const auto& kind : scene_programs) {
+      for (GLuint p : kind) {
+        if (p) glDeleteProgram(p);
+      }
     }
+    glDeleteProgram(shadow_program);
     glDeleteProgram(sky_program);
     glDeleteProgram(id_program);
   }
@@ -340,14 +347,9 @@ struct Renderer::Impl {
     }
     cross_section = CrossSectionOf(road);
     const std::string header = "#version 330 core\n";
-    auto variant = [&](const char* define) {
-      return BuildProgram(shaders::kSceneVertex,
-                          header + define + shaders::kCommon + shaders::kSceneFragmentMain);
-    };
-    object_program = variant("");
-    road_program = variant("#define ROAD_PROGRAM\n");
-    terrain_program = variant("#define TERRAIN_PROGRAM\n");
-    shadow_program = variant("#define SHADOW_PASS\n");
+    shadow_program =
+        BuildProgram(shaders::kSceneVertex, header + "#define SHADOW_PASS\n" + shaders::kCommon +
+                                                shaders::kSceneFragmentMain);
     sky_program =
         BuildProgram(shaders::kSkyVertex, header + shaders::kCommon + shaders::kSkyFragmentMain);
     id_program = BuildProgram(shaders::kSceneVertex, shaders::kIdFragment);
@@ -371,6 +373,21 @@ struct Renderer::Impl {
     context->ClipControl(GL_LOWER_LEFT, GL_ZERO_TO_ONE);
     glPixelStorei(GL_PACK_ALIGNMENT, 1);
     CheckGl("setting up the renderer");
+  }
+
+  // kind: 0 objects, 1 road, 2 terrain.
+  GLuint SceneProgram(int kind, bool headlights) {
+    GLuint& p = scene_programs[kind][headlights ? 1 : 0];
+    if (p == 0) {
+      std::string defines = "#version 330 core\n";
+      if (kind == 1) defines += "#define ROAD_PROGRAM\n";
+      if (kind == 2) defines += "#define TERRAIN_PROGRAM\n";
+      if (headlights) defines += "#define EGO_HEADLIGHTS\n";
+      if (kind == 1 && options.road_wetness > 0) defines += "#define WET_ROAD\n";
+      p = BuildProgram(shaders::kSceneVertex,
+                       defines + shaders::kCommon + shaders::kSceneFragmentMain);
+    }
+    return p;
   }
 
   // The ego's low beams: two lamps at its front, 0.7 m up, as one source between them.
@@ -683,16 +700,17 @@ void Renderer::Impl::ColourPass(Frame* f) {
   };
   // Vehicles and objects first, so that the depth test spares the shading of what they hide;
   // one program per kind of surface (llvmpipe pays for every branch of a shader).
-  set_scene_uniforms(object_program);
+  const bool headlights = f->world->ego && f->light.headlights > 0;
+  set_scene_uniforms(SceneProgram(0, headlights));
   if (f->vehicle_count > 0) {
     glBindVertexArray(dynamic_vao);
     glDrawArrays(GL_TRIANGLES, 0, f->vehicle_count);
   }
   glBindVertexArray(static_vao);
   f->object_list.Draw();
-  set_scene_uniforms(road_program);
+  set_scene_uniforms(SceneProgram(1, headlights));
   f->road_list.Draw();
-  set_scene_uniforms(terrain_program);
+  set_scene_uniforms(SceneProgram(2, headlights));
   f->terrain_list.Draw();
   // The sky where nothing was drawn (the cleared depth 0 is infinitely far).
   glDepthFunc(GL_GEQUAL);

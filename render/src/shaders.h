@@ -121,7 +121,7 @@ uniform vec2 u_lanes_outer;
 uniform vec2 u_shoulder_outer;
 uniform float u_median_half;
 uniform int u_lanes;
-uniform float u_wetness;  // RenderOptions::road_wetness
+uniform float u_wetness;  // RenderOptions::road_wetness (the programs built with WET_ROAD)
 
 // Fraction of [x - w/2, x + w/2] inside [x0, x1] (a box-filtered edge).
 float Band(float x, float x0, float x1, float w) {
@@ -220,6 +220,16 @@ vec3 Headlights(vec3 n) {
   return vec3(1.0, 0.96, 0.88) * (4000.0 * u_head_power * beam * ndl / (d * d + 25.0));
 }
 
+// Sun, sky and (in the programs built with EGO_HEADLIGHTS: llvmpipe runs every branch, so what
+// is off is compiled out) the ego's low beams.
+vec3 Irradiance(vec3 n, float ndl, vec3 ambient) {
+#if defined(EGO_HEADLIGHTS)
+  return u_sun_radiance * ndl + ambient + Headlights(n);
+#else
+  return u_sun_radiance * ndl + ambient;
+#endif
+}
+
 void main() {
   vec3 to_eye = u_camera_pos - v_world;
   float dist = length(to_eye);
@@ -239,16 +249,18 @@ void main() {
       RoadAlbedo(v_uv.x, v_uv.y, v_world.xy, fwidth(v_uv.y) * 1.2, fwidth(v_uv.x) * 1.2, paved);
   // Wet asphalt: darker (the markings stay matt) and a mirror for the sky by Schlick's Fresnel
   // for water (f0 = 0.02).
+#if defined(WET_ROAD)
   albedo *= 1.0 - 0.45 * u_wetness * paved;
-  vec3 radiance = albedo * (u_sun_radiance * ndl + ambient + Headlights(n));
-  if (u_wetness > 0.0) {
-    float cos_v = clamp(dot(n, view), 0.0, 1.0);
-    float f = 0.02 + 0.98 * pow(1.0 - cos_v, 5.0);
-    vec3 r = reflect(-view, n);
-    radiance = mix(radiance, Sky(r), u_wetness * paved * f);
-  }
+#endif
+  vec3 radiance = albedo * Irradiance(n, ndl, ambient);
+#if defined(WET_ROAD)
+  float cos_v = clamp(dot(n, view), 0.0, 1.0);
+  float f = 0.02 + 0.98 * pow(1.0 - cos_v, 5.0);
+  vec3 r = reflect(-view, n);
+  radiance = mix(radiance, Sky(r), u_wetness * paved * f);
+#endif
 #elif defined(TERRAIN_PROGRAM)
-  vec3 radiance = TerrainAlbedo(v_uv) * (u_sun_radiance * ndl + ambient + Headlights(n));
+  vec3 radiance = TerrainAlbedo(v_uv) * Irradiance(n, ndl, ambient);
 #else
   // Objects: per material Fresnel at normal incidence, specular strength, gloss, reflection
   // scale, emission (lamps).
@@ -262,7 +274,7 @@ void main() {
   vec3 emission = m == 4 ? v_colour * u_lamps * (v_colour.g > 0.5 ? 1.0 : 0.12) : vec3(0.0);
   if (m == 4) albedo *= 0.5;
   if (m == 8) albedo *= 0.7 + 0.6 * Hash(floor(v_world.xy * 1.3 + v_world.z));
-  vec3 radiance = albedo * (u_sun_radiance * ndl + ambient + Headlights(n)) + emission;
+  vec3 radiance = albedo * Irradiance(n, ndl, ambient) + emission;
   float cos_v = clamp(dot(n, view), 0.0, 1.0);
   float f = fresnel0 + (fresnel0 > 0.0 ? (1.0 - fresnel0) * pow(1.0 - cos_v, 5.0) : 0.0);
   vec3 r = reflect(-view, n);
