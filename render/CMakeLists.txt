@@ -13,6 +13,7 @@ find_package(tinyobjloader CONFIG REQUIRED)
 add_library(radcam_render
   src/distortion_map.cc
   src/effects.cc
+  src/ground_composite.cc
   src/gl_context.cc
   src/meshes.cc
   src/obj_mesh.cc

@@ -104,15 +104,15 @@ int main(int argc, char** argv) {
     const double per = 1.0 / frames;
     char row[256];
     std::snprintf(row, sizeof(row),
-                  "%-26s %6.1f %6.1f %6.1f %6.1f %6.1f %6.1f %6.1f %6.1f | %6.1f\n", name.c_str(),
-                  p.meshes_ms * per, p.draw_ms * per, p.readback_ms * per, p.instance_ms * per,
-                  p.coverage_ms * per, p.filter_ms * per, p.effects_ms * per, p.visibility_ms * per,
-                  p.total_ms() * per);
+                  "%-26s %6.1f %6.1f %6.1f %6.1f %6.1f %6.1f %6.1f %6.1f %6.1f | %6.1f\n",
+                  name.c_str(), p.meshes_ms * per, p.ground_ms * per, p.draw_ms * per,
+                  p.readback_ms * per, p.instance_ms * per, p.coverage_ms * per, p.filter_ms * per,
+                  p.effects_ms * per, p.visibility_ms * per, p.total_ms() * per);
     phases += row;
   }
   std::printf("\nthe renderer's phases, milliseconds per frame (FrameTimings, the stage runs):\n");
-  std::printf("%-26s %6s %6s %6s %6s %6s %6s %6s %6s | %6s\n", "scenario, size", "meshes", "draw",
-              "read", "ids", "cover", "filter", "effect", "visib", "sum");
+  std::printf("%-26s %6s %6s %6s %6s %6s %6s %6s %6s %6s | %6s\n", "scenario, size", "meshes",
+              "ground", "draw", "read", "ids", "cover", "filter", "effect", "visib", "sum");
   std::printf("%s", phases.c_str());
   std::printf(
       "\nstages in milliseconds per frame, measured one after the other on this machine (sim\n"

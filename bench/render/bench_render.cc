@@ -51,7 +51,7 @@ int main(int argc, char** argv) {
     const std::vector<Case> cases = {{240, 150, 1, 1}, {480, 300, 1, 1}, {1920, 1200, 1, 1},
                                      {240, 150, 4, 1}, {480, 300, 4, 1}, {1920, 1200, 4, 1},
                                      {240, 150, 1, 2}, {480, 300, 1, 2}, {240, 150, 1, 3},
-                                     {480, 300, 1, 3}, {48, 30, 1, 1}};
+                                     {480, 300, 1, 3}};
     const char* threads = std::getenv("LP_NUM_THREADS");
     std::printf(
         "radcam_bench_render: default station, %zu vehicles in the world, "
@@ -102,13 +102,14 @@ int main(int argc, char** argv) {
       std::printf(
           "  %4dx%-4d %6.2f fps  %6.1f ms/frame wall, %6.1f ms CPU (%d frames); %d of %zu "
           "vehicles drawn, %d visible, %d triangles\n"
-          "             per frame: meshes %.1f, draw %.1f, read-back %.1f, instance %.1f, "
+          "             per frame: meshes %.1f, ground %.1f, draw %.1f, read-back %.1f, instance "
+          "%.1f, "
           "coverage %.1f, filter %.1f, effects %.1f, visibility %.1f ms\n",
           c.width, c.height, frames / elapsed, 1000.0 * elapsed / frames, 1000.0 * cpu / frames,
           frames, drawn, st.world.vehicles.size(), visible, renderer->LastTriangleCount(),
-          t.meshes_ms / frames, t.draw_ms / frames, t.readback_ms / frames, t.instance_ms / frames,
-          t.coverage_ms / frames, t.filter_ms / frames, t.effects_ms / frames,
-          t.visibility_ms / frames);
+          t.meshes_ms / frames, t.ground_ms / frames, t.draw_ms / frames, t.readback_ms / frames,
+          t.instance_ms / frames, t.coverage_ms / frames, t.filter_ms / frames,
+          t.effects_ms / frames, t.visibility_ms / frames);
     }
     std::printf("load average at the end %s (2 cores shared: other work slows the figures)\n",
                 LoadAverage().c_str());

@@ -13,6 +13,7 @@
 #include "distortion_map.h"
 #include "effects.h"
 #include "gl_context.h"
+#include "ground_composite.h"
 #include "meshes.h"
 #include "radcam/core/error.h"
 #include "radcam/core/random.h"
@@ -212,11 +213,22 @@ struct Renderer::Impl {
   RoadGeometry road;
   CrossSection cross_section;
   std::optional<GlContext> context;
-  // The scene's programs per kind of surface (0 objects, 1 road, 2 terrain) and with or without
+  // The scene's programs per kind of surface (0 objects, 1 road, 2 terrain, 3 the road shaded
+  // once per output pixel: its markings mixed after the tone mapping) and with or without
   // the ego's headlights, built when first drawn: llvmpipe pays for every branch of a shader,
   // so what is off (headlights, a wet road) is compiled out.
-  GLuint scene_programs[3][2] = {{0, 0}, {0, 0}, {0, 0}};
+  GLuint scene_programs[4][2] = {{0, 0}, {0, 0}, {0, 0}, {0, 0}};
   GLuint shadow_program = 0;
+  // Ground per pixel (RenderOptions::ground_per_pixel, supersampled without multisampling): the
+  // road, the terrain and the sky are shaded once per output pixel in a ground pass of the output's
+  // size; the supersampled colour pass shades the vehicles and objects and marks each ground
+  // sample with its surface's code (GroundCode); Output() composites them.
+  bool ground_per_pixel = false;
+  GLuint ground_marker_program = 0;
+  GLuint ground_fbo = 0, ground_colour = 0, ground_depth = 0;
+  // The alpha of a ground sample: road (kind 1) 0, terrain (2) 1, sky (3) 2 grey levels; an
+  // object's is 255.
+  static float GroundCode(int kind) { return static_cast<float>(kind - 1) / 255.0f; }
   GLuint sky_program = 0, id_program = 0;
   GLuint static_vao = 0, static_vbo = 0, dynamic_vao = 0, dynamic_vbo = 0, empty_vao = 0;
   GLsizei static_count = 0;
@@ -258,6 +270,7 @@ struct Renderer::Impl {
       }
     }
     glDeleteProgram(shadow_program);
+    glDeleteProgram(ground_marker_program);
     glDeleteProgram(sky_program);
     glDeleteProgram(id_program);
   }
@@ -270,6 +283,12 @@ struct Renderer::Impl {
     glDeleteRenderbuffers(5, rbs);
     if (ss_id_colour) glDeleteRenderbuffers(1, &ss_id_colour);
     ss_id_colour = 0;
+    if (ground_fbo) {
+      glDeleteFramebuffers(1, &ground_fbo);
+      const GLuint ground[] = {ground_colour, ground_depth};
+      glDeleteRenderbuffers(2, ground);
+    }
+    ground_fbo = ground_colour = ground_depth = 0;
     fb_width = fb_height = id_width = id_height = 0;
   }
 
@@ -316,6 +335,13 @@ struct Renderer::Impl {
     const int ss = w / iw;
     ss_ids = samples == 0 && ss > 1 && ss % 2 == 1 && w == ss * iw && h == ss * ih ? ss : 0;
     if (ss_ids) ss_id_colour = Renderbuffer(0, GL_R32UI, w, h);
+    ground_per_pixel =
+        options.ground_per_pixel && samples == 0 && ss > 1 && w == ss * iw && h == ss * ih;
+    if (ground_per_pixel) {
+      ground_colour = Renderbuffer(0, GL_RGBA8, iw, ih);
+      ground_depth = Renderbuffer(0, GL_DEPTH32F_STENCIL8, iw, ih);
+      ground_fbo = Framebuffer(ground_colour, ground_depth);
+    }
     if (IdsInColourPass()) {
       glBindFramebuffer(GL_FRAMEBUFFER, msaa_fbo);
       glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT1, GL_RENDERBUFFER,
@@ -353,6 +379,7 @@ struct Renderer::Impl {
     sky_program =
         BuildProgram(shaders::kSkyVertex, header + shaders::kCommon + shaders::kSkyFragmentMain);
     id_program = BuildProgram(shaders::kSceneVertex, shaders::kIdFragment);
+    ground_marker_program = BuildProgram(shaders::kSceneVertex, shaders::kGroundMarkerFragment);
     const StaticScene static_scene = BuildStaticScene(road, options, roadside);
     const Mesh& scene = static_scene.mesh;
     batches = static_scene.batches;
@@ -375,15 +402,19 @@ struct Renderer::Impl {
     CheckGl("setting up the renderer");
   }
 
-  // kind: 0 objects, 1 road, 2 terrain.
+  // kind: 0 objects, 1 road, 2 terrain, 3 road per pixel.
   GLuint SceneProgram(int kind, bool headlights) {
     GLuint& p = scene_programs[kind][headlights ? 1 : 0];
     if (p == 0) {
       std::string defines = "#version 330 core\n";
-      if (kind == 1) defines += "#define ROAD_PROGRAM\n";
+      if (kind == 1 || kind == 3) defines += "#define ROAD_PROGRAM\n";
+      if (kind == 3) {
+        defines += "#define GROUND_PER_PIXEL\n#define SUBSAMPLES " +
+                   std::to_string(options.supersampling) + "\n";
+      }
       if (kind == 2) defines += "#define TERRAIN_PROGRAM\n";
       if (headlights) defines += "#define EGO_HEADLIGHTS\n";
-      if (kind == 1 && options.road_wetness > 0) defines += "#define WET_ROAD\n";
+      if ((kind == 1 || kind == 3) && options.road_wetness > 0) defines += "#define WET_ROAD\n";
       p = BuildProgram(shaders::kSceneVertex,
                        defines + shaders::kCommon + shaders::kSceneFragmentMain);
     }
@@ -428,6 +459,7 @@ struct Renderer::Impl {
     glUniform4f(loc("u_render_camera"), static_cast<float>(rc.fx), static_cast<float>(rc.fy),
                 static_cast<float>(rc.cx + 0.5), static_cast<float>(rc.cy + 0.5));
     glUniform1i(loc("u_shadow"), 0);
+    glUniform1f(loc("u_alpha"), 1.0f);
   }
 
   RenderResult Render(const WorldState& world, const CameraModel& camera,
@@ -449,12 +481,19 @@ struct Renderer::Impl {
     GLsizei vehicle_count = 0;
     DrawList scene_list, caster_list, object_list, road_list, terrain_list;
     cv::Mat rgba, ids_render;          // the colour pass's pixels; the ids at the render size
+    cv::Mat ground;                    // ground per pixel: the ground pass's pixels, codes in alpha
     std::vector<GLuint> unoccluded;    // per vehicle, pixels when drawn alone
     Clock::time_point readback_start;  // the colour pass's drawing done
   };
   void SetUpCameras(const CameraModel& camera, Frame* f);
   void BuildGeometry(const Eigen::Isometry3d& T_camera_world, Frame* f);
+  void SetSceneUniforms(GLuint program, const Frame& f, const Eigen::Matrix4f& vp,
+                        const CameraModel& cam);
+  void DrawGround(const Frame& f, const Eigen::Matrix4d& view_proj_d, const CameraModel& cam,
+                  bool markers, bool ids);
+  void GroundPass(Frame* f);
   void ColourPass(Frame* f);
+  void ReadBackColourPass(Frame* f);
   void InstancePass(Frame* f);
   void CoverageQueries(Frame* f);
   RenderResult Output(const Frame& f, std::uint64_t seed);
@@ -522,6 +561,12 @@ RenderResult Renderer::Impl::Render(const WorldState& world, const CameraModel& 
   BuildGeometry(T_camera_world, &f);
   timings.meshes_ms = MillisecondsSince(t);
   t = Clock::now();
+  timings.ground_ms = 0;
+  if (ground_per_pixel) {
+    GroundPass(&f);
+    timings.ground_ms = MillisecondsSince(t);
+    t = Clock::now();
+  }
   ColourPass(&f);
   timings.readback_ms = MillisecondsSince(f.readback_start);
   timings.draw_ms = MillisecondsSince(t) - timings.readback_ms;
@@ -658,14 +703,89 @@ void Renderer::Impl::BuildGeometry(const Eigen::Isometry3d& T_camera_world, Fram
   for (GLsizei c : f->scene_list.count) last_triangles += c / 3;
 }
 
+// The scene programs' uniforms for a pass through camera `cam` (its view-projection `vp`).
+void Renderer::Impl::SetSceneUniforms(GLuint program, const Frame& f, const Eigen::Matrix4f& vp,
+                                      const CameraModel& cam) {
+  SetCommonUniforms(program, f.light, vp, f.eye.cast<float>(), cam, f.vignette_k);
+  auto loc = [&](const char* name) { return glGetUniformLocation(program, name); };
+  glUniform1f(loc("u_lamps"), f.light.lamps);
+  SetHeadlightUniforms(loc, *f.world, f.light);
+  glUniform1f(loc("u_shadow_alpha"), f.light.shadow_alpha);
+  glUniform2f(loc("u_lanes_inner"), cross_section.lanes_inner[0], cross_section.lanes_inner[1]);
+  glUniform2f(loc("u_lanes_outer"), cross_section.lanes_outer[0], cross_section.lanes_outer[1]);
+  glUniform2f(loc("u_shoulder_outer"), cross_section.shoulder_outer[0],
+              cross_section.shoulder_outer[1]);
+  glUniform1f(loc("u_median_half"), cross_section.median_half_width);
+  glUniform1i(loc("u_lanes"), cross_section.lanes_per_direction);
+  glUniform1f(loc("u_wetness"), static_cast<float>(options.road_wetness));
+}
+
+// The road, the terrain and the sky where nothing nearer was drawn, through camera `cam` of w x h
+// pixels; shaded, or (markers) white with their codes in alpha for the ground-per-pixel
+// composite. Leaves the depth test as it found it (GL_GREATER, writing) and, with ids, the ids'
+// attachment off.
+void Renderer::Impl::DrawGround(const Frame& f, const Eigen::Matrix4d& view_proj_d,
+                                const CameraModel& cam, bool markers, bool ids) {
+  const Eigen::Matrix4f view_proj = view_proj_d.cast<float>();
+  const bool headlights = f.world->ego && f.light.headlights > 0;
+  glBindVertexArray(static_vao);
+  for (int kind : {1, 2}) {
+    const int shaded = kind == 1 && ground_per_pixel ? 3 : kind;  // in the ground pass
+    const GLuint program = markers ? ground_marker_program : SceneProgram(shaded, headlights);
+    if (markers) {
+      glUseProgram(program);
+      glUniformMatrix4fv(glGetUniformLocation(program, "u_view_proj"), 1, GL_FALSE,
+                         view_proj.data());
+      glUniform1i(glGetUniformLocation(program, "u_shadow"), 0);
+    } else {
+      SetSceneUniforms(program, f, view_proj, cam);
+    }
+    glUniform1f(glGetUniformLocation(program, "u_alpha"),
+                ground_per_pixel ? GroundCode(kind) : 1.0f);
+    (kind == 1 ? f.road_list : f.terrain_list).Draw();
+  }
+  // The sky where nothing was drawn (the cleared depth 0 is infinitely far).
+  if (ids) glDrawBuffers(2, colour_only);  // the sky and the shadows after it: no ids
+  if (markers) return;                     // the colour pass was cleared to the sky's marker
+  glDepthFunc(GL_GEQUAL);
+  glDepthMask(GL_FALSE);
+  SetCommonUniforms(sky_program, f.light, view_proj, f.eye.cast<float>(), cam, f.vignette_k);
+  const Eigen::Matrix4f inv_view_proj = view_proj_d.inverse().cast<float>();
+  glUniformMatrix4fv(glGetUniformLocation(sky_program, "u_inv_view_proj"), 1, GL_FALSE,
+                     inv_view_proj.data());
+  glUniform2f(glGetUniformLocation(sky_program, "u_viewport"), static_cast<float>(cam.width),
+              static_cast<float>(cam.height));
+  glUniform1f(glGetUniformLocation(sky_program, "u_alpha"),
+              ground_per_pixel ? GroundCode(3) : 1.0f);
+  glBindVertexArray(empty_vao);
+  glDrawArrays(GL_TRIANGLES, 0, 3);
+  glDepthMask(GL_TRUE);
+  glDepthFunc(GL_GREATER);
+}
+
+// Ground per pixel: the road, the terrain and the sky shaded once per output pixel, read back
+// into f->ground with each pixel's surface code in alpha.
+void Renderer::Impl::GroundPass(Frame* f) {
+  glBindFramebuffer(GL_FRAMEBUFFER, ground_fbo);
+  glViewport(0, 0, f->W, f->H);
+  glDisable(GL_BLEND);
+  glDisable(GL_STENCIL_TEST);
+  glDepthMask(GL_TRUE);
+  glClearDepth(0.0);
+  glClear(GL_DEPTH_BUFFER_BIT);
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_GREATER);
+  DrawGround(*f, f->view_proj_d, f->rc, false, false);
+  f->ground.create(f->H, f->W, CV_8UC4);
+  glReadPixels(0, 0, f->W, f->H, GL_RGBA, GL_UNSIGNED_BYTE, f->ground.data);
+  CheckGl("the ground pass");
+}
+
 // The colour pass (multisampled when samples > 1; with the ids too when single_pass), read back
 // into f->rgba at the colour pass's size.
 void Renderer::Impl::ColourPass(Frame* f) {
   const Eigen::Matrix4f colour_view_proj = f->colour_view_proj_d.cast<float>();
-  const Eigen::Matrix4f inv_view_proj = f->colour_view_proj_d.inverse().cast<float>();
-  const Eigen::Vector3f camera_pos = f->eye.cast<float>();
 
-  // Colour pass (multisampled when samples > 1).
   glBindFramebuffer(GL_FRAMEBUFFER, msaa_fbo);
   glViewport(0, 0, f->CW, f->CH);
   glDisable(GL_BLEND);
@@ -676,6 +796,11 @@ void Renderer::Impl::ColourPass(Frame* f) {
   glClearDepth(0.0);
   glClearStencil(0);
   glClear(GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
+  if (ground_per_pixel) {  // the sky's marker wherever nothing is drawn
+    const GLfloat sky_marker[4] = {1.0f, 1.0f, 1.0f, GroundCode(3)};
+    glDrawBuffers(1, both);
+    glClearBufferfv(GL_COLOR, 0, sky_marker);
+  }
   if (IdsInColourPass()) {
     glDrawBuffers(2, both);
     glClearBufferuiv(GL_COLOR, 1, zero_id);
@@ -684,54 +809,25 @@ void Renderer::Impl::ColourPass(Frame* f) {
   }
   glEnable(GL_DEPTH_TEST);
   glDepthFunc(GL_GREATER);
-  auto set_scene_uniforms = [&](GLuint program) {
-    SetCommonUniforms(program, f->light, colour_view_proj, camera_pos, f->cc, f->vignette_k);
-    auto loc = [&](const char* name) { return glGetUniformLocation(program, name); };
-    glUniform1f(loc("u_lamps"), f->light.lamps);
-    SetHeadlightUniforms(loc, *f->world, f->light);
-    glUniform1f(loc("u_shadow_alpha"), f->light.shadow_alpha);
-    glUniform2f(loc("u_lanes_inner"), cross_section.lanes_inner[0], cross_section.lanes_inner[1]);
-    glUniform2f(loc("u_lanes_outer"), cross_section.lanes_outer[0], cross_section.lanes_outer[1]);
-    glUniform2f(loc("u_shoulder_outer"), cross_section.shoulder_outer[0],
-                cross_section.shoulder_outer[1]);
-    glUniform1f(loc("u_median_half"), cross_section.median_half_width);
-    glUniform1i(loc("u_lanes"), cross_section.lanes_per_direction);
-    glUniform1f(loc("u_wetness"), static_cast<float>(options.road_wetness));
-  };
   // Vehicles and objects first, so that the depth test spares the shading of what they hide;
   // one program per kind of surface (llvmpipe pays for every branch of a shader).
-  const bool headlights = f->world->ego && f->light.headlights > 0;
-  set_scene_uniforms(SceneProgram(0, headlights));
+  const GLuint objects = SceneProgram(0, f->world->ego && f->light.headlights > 0);
+  SetSceneUniforms(objects, *f, colour_view_proj, f->cc);
   if (f->vehicle_count > 0) {
     glBindVertexArray(dynamic_vao);
     glDrawArrays(GL_TRIANGLES, 0, f->vehicle_count);
   }
   glBindVertexArray(static_vao);
   f->object_list.Draw();
-  set_scene_uniforms(SceneProgram(1, headlights));
-  f->road_list.Draw();
-  set_scene_uniforms(SceneProgram(2, headlights));
-  f->terrain_list.Draw();
-  // The sky where nothing was drawn (the cleared depth 0 is infinitely far).
-  glDepthFunc(GL_GEQUAL);
-  glDepthMask(GL_FALSE);
-  if (IdsInColourPass()) glDrawBuffers(2, colour_only);  // the sky and shadows: no ids
-  SetCommonUniforms(sky_program, f->light, colour_view_proj, camera_pos, f->cc, f->vignette_k);
-  glUniformMatrix4fv(glGetUniformLocation(sky_program, "u_inv_view_proj"), 1, GL_FALSE,
-                     inv_view_proj.data());
-  glUniform2f(glGetUniformLocation(sky_program, "u_viewport"), static_cast<float>(f->CW),
-              static_cast<float>(f->CH));
-  glBindVertexArray(empty_vao);
-  glDrawArrays(GL_TRIANGLES, 0, 3);
-  glDepthMask(GL_TRUE);
-  glDepthFunc(GL_GREATER);
+  DrawGround(*f, f->colour_view_proj_d, f->cc, ground_per_pixel, IdsInColourPass());
   if (f->shadows) {
-    // Planar f->shadows: flattened casters darken the ground once per sample (stencil).
-    set_scene_uniforms(shadow_program);
+    // Planar shadows: flattened casters darken the ground once per sample (stencil), its alpha
+    // (the ground's codes) kept.
+    SetSceneUniforms(shadow_program, *f, colour_view_proj, f->cc);
     glUniform1i(glGetUniformLocation(shadow_program, "u_shadow"), 1);
     glDepthMask(GL_FALSE);
     glEnable(GL_BLEND);
-    glBlendFunc(GL_ZERO, GL_ONE_MINUS_SRC_ALPHA);
+    glBlendFuncSeparate(GL_ZERO, GL_ONE_MINUS_SRC_ALPHA, GL_ZERO, GL_ONE);
     glEnable(GL_STENCIL_TEST);
     glStencilFunc(GL_EQUAL, 0, 0xFF);
     glStencilOp(GL_KEEP, GL_KEEP, GL_INCR);
@@ -747,6 +843,12 @@ void Renderer::Impl::ColourPass(Frame* f) {
   }
   glFinish();  // the drawing's cost apart from the copies' (FrameTimings)
   f->readback_start = Clock::now();
+  ReadBackColourPass(f);
+}
+
+// The colour pass's pixels into f->rgba, its ids (single pass or supersampled) into
+// f->ids_render.
+void Renderer::Impl::ReadBackColourPass(Frame* f) {
   f->ids_render.create(f->H, f->W, CV_32S);
   glBindFramebuffer(GL_READ_FRAMEBUFFER, msaa_fbo);
   if (single_pass) {
@@ -850,7 +952,9 @@ RenderResult Renderer::Impl::Output(const Frame& frame, std::uint64_t seed) {
   Clock::time_point t = Clock::now();
   RenderResult out;
   cv::Mat bgr_render;
-  if (options.supersampling > 1) {
+  if (ground_per_pixel) {
+    bgr_render = CompositeGround(f->rgba, f->ground, options.supersampling);
+  } else if (options.supersampling > 1) {
     // Box filter: each output pixel averages its ss x ss samples exactly, channel by channel, so
     // filtering before dropping alpha gives the same pixels at 1/ss^2 of the conversion's cost.
     cv::Mat small;

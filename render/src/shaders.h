@@ -49,6 +49,7 @@ uniform float u_fog_extinction;  // 1/metres
 uniform float u_exposure;      // radiance multiplier (2^ev)
 uniform float u_vignette_k;    // darkening per squared normalised radius
 uniform vec4 u_render_camera;  // fx, fy, cx + 0.5, cy + 0.5 of the framebuffer (GL pixels)
+uniform float u_alpha;         // the output's alpha: 1, or the surface's code in the ground pass
 
 vec3 Sky(vec3 d) {
   float el = d.z;
@@ -72,7 +73,7 @@ vec4 Finish(vec3 radiance) {
   float vig = max(0.0, 1.0 - u_vignette_k * dot(n, n));
   vec3 x = radiance * u_exposure * vig;
   vec3 mapped = vec3(1.0) - exp(-x);  // simple filmic shoulder
-  return vec4(pow(mapped, vec3(1.0 / 2.2)), 1.0);
+  return vec4(pow(mapped, vec3(1.0 / 2.2)), u_alpha);
 }
 
 uint HashU(uvec2 q) {
@@ -140,21 +141,18 @@ vec3 Grass(vec2 p) {
   return mix(vec3(0.045, 0.085, 0.025), vec3(0.09, 0.13, 0.04), n);
 }
 
-// `asphalt`: how much of the fragment is asphalt (not grass, gravel or paint): what rain wets.
-vec3 RoadAlbedo(float s, float lat, vec2 p, float wl, float ws, out float asphalt) {
-  asphalt = 0.0;
-  float a = abs(lat);
-  int side = lat < 0.0 ? 0 : 1;
+// The grass and the gravel strip beyond the paved edge (a: the absolute lateral offset, metres).
+vec3 VergeAlbedo(vec2 p, float a, int side) {
+  vec3 g = Grass(p);
+  float edge = a < u_median_half ? u_median_half - a : a - u_shoulder_outer[side];
+  return mix(vec3(0.11, 0.1, 0.09), g, smoothstep(0.15, 0.5, edge));
+}
+
+// Asphalt: fine grain, slab-scale blotches, darker wheel tracks, repair patches.
+vec3 AsphaltAlbedo(float s, float a, int side, vec2 p, float wl, float ws, out float grain) {
   float inner = u_lanes_inner[side], outer = u_lanes_outer[side];
-  float shoulder = u_shoulder_outer[side];
-  if (a < u_median_half || a > shoulder) {
-    vec3 g = Grass(p);
-    // Gravel strip next to the paved edge.
-    float edge = a < u_median_half ? u_median_half - a : a - shoulder;
-    return mix(vec3(0.11, 0.1, 0.09), g, smoothstep(0.15, 0.5, edge));
-  }
-  // Asphalt: fine grain, slab-scale blotches, darker wheel tracks, repair patches.
-  float grain = Noise(p, 9.0), blotch = Noise(p, 0.35);
+  grain = Noise(p, 9.0);
+  float blotch = Noise(p, 0.35);
   float base = 0.075 + 0.014 * (grain - 0.5) + 0.022 * (blotch - 0.5);
   if (a > outer) base += 0.012;  // the hard shoulder is driven less
   float lane_w = (outer - inner) / float(u_lanes);
@@ -171,21 +169,81 @@ vec3 RoadAlbedo(float s, float lat, vec2 p, float wl, float ws, out float asphal
       base -= 0.02 * Band(s, s0, s0 + 6.0 + 10.0 * h, ws) * Band(abs(q), 0.0, 1.5, wl);
     }
   }
-  vec3 albedo = vec3(base) * vec3(1.0, 0.99, 0.97);
-  asphalt = 1.0;
-  // Markings (German rules): solid 0.30 m at both edges of the lanes, dashed 0.15 m lane lines.
+  return vec3(base) * vec3(1.0, 0.99, 0.97);
+}
+
+// The markings' cover (German rules): solid 0.30 m at both edges of the lanes, dashed 0.15 m
+// lane lines.
+float Markings(float s, float a, int side, float wl, float ws) {
+  float inner = u_lanes_inner[side], outer = u_lanes_outer[side];
+  float lane_w = (outer - inner) / float(u_lanes);
   float m = Band(a, inner - 0.30, inner, wl) + Band(a, outer, outer + 0.30, wl);
   float dash = Dash(s, ws);
   for (int k = 1; k < u_lanes; ++k) {
     float x = inner + float(k) * lane_w;
     m += Band(a, x - 0.075, x + 0.075, wl) * dash;
   }
-  m = clamp(m, 0.0, 1.0);
+  return clamp(m, 0.0, 1.0);
+}
+
+// `asphalt`: how much of the fragment is asphalt (not grass, gravel or paint): what rain wets.
+vec3 RoadAlbedo(float s, float lat, vec2 p, float wl, float ws, out float asphalt) {
+  asphalt = 0.0;
+  float a = abs(lat);
+  int side = lat < 0.0 ? 0 : 1;
+  if (a < u_median_half || a > u_shoulder_outer[side]) return VergeAlbedo(p, a, side);
+  float grain;
+  vec3 albedo = AsphaltAlbedo(s, a, side, p, wl, ws, grain);
+  asphalt = 1.0;
+  float m = Markings(s, a, side, wl, ws);
   if (m <= 0.0) return albedo;
   asphalt = 1.0 - m;
   float wear = 0.8 + 0.2 * grain;
   return mix(albedo, vec3(0.62 * wear), m);
 }
+
+#if defined(GROUND_PER_PIXEL)
+// Shaded once per output pixel, the road looks at the samples a supersampled pass would shade
+// (SUBSAMPLES per side, each box-filtered as that pass filters it): the share of them on the
+// verges, and the markings' mean cover m and mean m^2 over them. The pixel's colour is then the
+// mean of the samples' tone-mapped colours, as that pass's box filter takes it, with a sample's
+// colour as a function of its cover (concave: a half-covered sample is brighter than the mean of
+// asphalt and paint) taken as the parabola through m = 0, 1/2 and 1: the markings' and the
+// verges' edges come out as supersampled. SUBSAMPLES: defined with the program (a constant
+// unrolls the loops).
+vec3 VergeAndPaintCover() {
+  vec2 dx = dFdx(v_uv), dy = dFdy(v_uv);
+  const float n = float(SUBSAMPLES);
+  float wl = fwidth(v_uv.y) * 1.2 / n, ws = fwidth(v_uv.x) * 1.2 / n;
+  // Only the marking nearest the pixel's centre can reach its samples (lanes are metres wide).
+  float a0 = abs(v_uv.y);
+  int side0 = v_uv.y < 0.0 ? 0 : 1;
+  float inner = u_lanes_inner[side0], outer = u_lanes_outer[side0];
+  float lane_w = (outer - inner) / float(u_lanes);
+  float k = clamp(floor((a0 - inner) / lane_w + 0.5), 0.0, float(u_lanes));
+  float x = inner + k * lane_w;
+  float x0 = k == 0.0 ? inner - 0.30 : (k == float(u_lanes) ? outer : x - 0.075);
+  float x1 = k == 0.0 ? inner : (k == float(u_lanes) ? outer + 0.30 : x + 0.075);
+  float dashed = k == 0.0 || k == float(u_lanes) ? 0.0 : 1.0;
+  float verge = 0.0, paint = 0.0, paint2 = 0.0;
+  for (int j = 0; j < SUBSAMPLES; ++j) {
+    for (int i = 0; i < SUBSAMPLES; ++i) {
+      vec2 o = (vec2(float(i), float(j)) + 0.5) / n - 0.5;
+      vec2 uv = v_uv + dx * o.x + dy * o.y;
+      float a = abs(uv.y);
+      int side = uv.y < 0.0 ? 0 : 1;
+      if (a < u_median_half || a > u_shoulder_outer[side]) {
+        verge += 1.0;
+      } else {
+        float m = Band(a, x0, x1, wl) * mix(1.0, Dash(uv.x, ws), dashed);
+        paint += m;
+        paint2 += m * m;
+      }
+    }
+  }
+  return vec3(verge, paint, paint2) / (n * n);
+}
+#endif
 
 vec3 TerrainAlbedo(vec2 p) {
   // A patchwork of fields, rotated against the road; meadows dominate.
@@ -243,7 +301,29 @@ void main() {
   if (dot(n, view) < 0.0) n = -n;  // y is flipped (image rows top-down): no face culling
   float ndl = max(dot(n, u_sun_dir), 0.0);
   vec3 ambient = u_ambient * (0.7 + 0.3 * n.z);
-#if defined(ROAD_PROGRAM)
+#if defined(ROAD_PROGRAM) && defined(GROUND_PER_PIXEL)
+  float a = abs(v_uv.y);
+  int side = v_uv.y < 0.0 ? 0 : 1;
+  float grain;
+  vec3 albedo = AsphaltAlbedo(v_uv.x, a, side, v_world.xy, fwidth(v_uv.y), fwidth(v_uv.x), grain);
+  vec3 irradiance = Irradiance(n, ndl, ambient);
+#if defined(WET_ROAD)
+  albedo *= 1.0 - 0.45 * u_wetness;
+#endif
+  vec3 radiance = albedo * irradiance;
+#if defined(WET_ROAD)
+  float cos_v = clamp(dot(n, view), 0.0, 1.0);
+  float f = 0.02 + 0.98 * pow(1.0 - cos_v, 5.0);
+  vec3 r = reflect(-view, n);
+  radiance = mix(radiance, Sky(r), u_wetness * f);
+#endif
+  vec3 cover = VergeAndPaintCover();
+  vec3 fog = FogColour(-view);
+  vec3 verge = Finish(mix(fog, VergeAlbedo(v_world.xy, a, side) * irradiance, transmittance)).rgb;
+  vec3 paint_radiance = vec3(0.62 * (0.8 + 0.2 * grain)) * irradiance;
+  vec3 paint = Finish(mix(fog, paint_radiance, transmittance)).rgb;
+  vec3 half_paint = Finish(mix(fog, 0.5 * (radiance + paint_radiance), transmittance)).rgb;
+#elif defined(ROAD_PROGRAM)
   float paved;
   vec3 albedo =
       RoadAlbedo(v_uv.x, v_uv.y, v_world.xy, fwidth(v_uv.y) * 1.2, fwidth(v_uv.x) * 1.2, paved);
@@ -284,6 +364,12 @@ void main() {
 #endif
   radiance = mix(FogColour(-view), radiance, transmittance);
   o_colour = Finish(radiance);
+#if defined(ROAD_PROGRAM) && defined(GROUND_PER_PIXEL)
+  vec3 asphalt = o_colour.rgb;  // g(m) = asphalt + b m + c m^2 through g(1/2), g(1) = paint
+  vec3 b = 4.0 * half_paint - 3.0 * asphalt - paint;
+  vec3 c = 2.0 * (paint + asphalt) - 4.0 * half_paint;
+  o_colour.rgb = verge * cover.x + asphalt * (1.0 - cover.x) + b * cover.y + c * cover.z;
+#endif
   o_id = v_id;
 #endif
 }
@@ -309,6 +395,20 @@ void main() {
   float haze = exp(-u_fog_extinction * 150.0 / max(d.z + 0.01, 0.01));
   c = mix(FogColour(d), c, haze);
   o_colour = Finish(c);
+}
+)";
+
+// Where the ground (road, terrain) was shaded once per output pixel beforehand: white, to be
+// multiplied by the shadows, and the surface's code in alpha (renderer.cc, "ground per pixel";
+// the sky's marker is the colour pass's clear colour).
+inline constexpr const char* kGroundMarkerFragment = R"(#version 330 core
+flat in uint v_id;
+uniform float u_alpha;
+layout(location = 0) out vec4 o_colour;
+layout(location = 1) out uint o_id;
+void main() {
+  o_colour = vec4(1.0, 1.0, 1.0, u_alpha);
+  o_id = v_id;
 }
 )";
 

@@ -48,6 +48,7 @@ render::RenderOptions RenderOptionsFor(const Scenario& s) {
   o.supersampling = std::max(
       1, std::min(s.sampling.supersampling, s.station.camera.width_px / s.sampling.image_width_px));
   o.samples = s.sampling.multisampling;
+  o.ground_per_pixel = s.sampling.ground_per_pixel;
   o.scenery_seed = DeriveSeed(s.sampling.seed, Stream::kScenery, s.episode);
   return o;
 }

@@ -324,8 +324,9 @@ TEST_F(GenerateTest, GoldenDatasetOfTheDefaultScenario) {
   // radar and truth did not, so the generator version stayed. Generator version 3 (2026-12-22):
   // the ids from the colour pass's middle samples moved a few truth rows by an edge pixel. The
   // radar's dynamic-property keys (off by default) changed dataset.yaml only, and so did
-  // environment.road_wetness (0 by default).
-  EXPECT_EQ(HashText(Bytes(out / "dataset.yaml")), 12007757060312626562ull);
+  // environment.road_wetness (0 by default). Generator version 4 (2026-12-22): the ground shaded
+  // per pixel changed the images only (and dataset.yaml's version and its sampling key).
+  EXPECT_EQ(HashText(Bytes(out / "dataset.yaml")), 18226163560342780004ull);
   EXPECT_EQ(HashText(Bytes(out / "frames.csv")), 4519735099981045474ull);
   EXPECT_EQ(HashText(radar), 6694510004963181419ull) << radar.substr(0, 300);
   EXPECT_EQ(HashText(truth), 14919147795727353377ull) << truth.substr(0, 300);

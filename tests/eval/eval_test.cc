@@ -1022,8 +1022,9 @@ TEST_F(EvalTest, ScoreRunsRadcamsCascadeOnTheCaseFolders) {
     ASSERT_TRUE(c.ok) << c.id << ": " << c.failure;
     EXPECT_EQ(c.frames, 5);
     const std::string folder = o.out + "/cases/station/" + c.id;
-    const Calibration again =
-        Calibrate({folder + "/data"}, model, CalibrateOptions{}, [](const std::string&) {});
+    CalibrateOptions same;
+    same.threads = o.threads;  // torch's sums in another order on other threads
+    const Calibration again = Calibrate({folder + "/data"}, model, same, [](const std::string&) {});
     EXPECT_NEAR(c.error.total_deg, RotationErrorDeg(again.T_camera_radar.linear(), truth).total_deg,
                 1e-6);
     EXPECT_GT(std::abs(c.error.total_deg - c.initial.total_deg), 1e-6) << "no correction";

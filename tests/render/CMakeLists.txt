@@ -2,6 +2,7 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 add_executable(radcam_render_tests
   distortion_map_test.cc
   effects_test.cc
+  ground_composite_test.cc
   meshes_test.cc
   obj_mesh_test.cc
   render_options_test.cc

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <iostream>
 
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
@@ -549,6 +550,57 @@ GTEST_TEST(Renderer, OddSupersamplingPicksTheInstanceIdsAtThePixelCentres) {
     EXPECT_EQ(a.unoccluded_pixels, b.unoccluded_pixels) << i;
     EXPECT_NEAR(a.box.x, b.box.x, 1) << i;
     EXPECT_NEAR(a.box.br().y, b.box.br().y, 1) << i;
+  }
+}
+
+// Ground per pixel (the default with supersampling) shades the road, the terrain and the sky
+// once per output pixel: the picture that shading every sample gives, within about a grey level
+// (RMS), no darker or brighter on average, nearly as close to the camera's native frame scaled
+// down, and the same ids; by day with shadows, on a wet road, at night, and through a lens with
+// distortion (the figures it prints: docs/renderer.md, "Ground per pixel").
+GTEST_TEST(Renderer, GroundPerPixelIsTheSupersampledPictureWithinAGreyLevel) {
+  const WorldState w = MixedTrafficWithFarVehicles();
+  auto rms = [](const cv::Mat& x, const cv::Mat& y) {
+    return cv::norm(x, y, cv::NORM_L2) / std::sqrt(static_cast<double>(x.total() * 3));
+  };
+  struct Case {
+    const char* name;
+    int width;
+    double road_wetness, time_of_day_h, k1;
+  };
+  for (const Case& c :
+       {Case{"day 240", 240, 0, 11, 0}, Case{"day 480", 480, 0, 11, 0}, Case{"wet", 240, 1, 11, 0},
+        Case{"night", 240, 0, 23, 0}, Case{"distorted", 240, 0, 11, -0.2}}) {
+    CameraModel camera = kNative.Rescaled(c.width, c.width * 5 / 8);
+    camera.distortion = Distortion{c.k1, 0, 0, 0, 0};
+    RenderOptions o = QuietOptions();
+    o.road_wetness = c.road_wetness;
+    o.time_of_day_h = c.time_of_day_h;
+    o.supersampling = 3;
+    o.ground_per_pixel = false;
+    Renderer every_sample(Road(), o);
+    o.ground_per_pixel = true;
+    Renderer per_pixel(Road(), o);
+    const RenderResult a = every_sample.Render(w, camera, StationPose(), 1);
+    const RenderResult b = per_pixel.Render(w, camera, StationPose(), 1);
+    const double difference = rms(a.bgr, b.bgr);
+    EXPECT_GT(difference, 0.0) << c.name;  // it is another path
+    // The wet road's mirrored sky changes fastest across a pixel (Fresnel at grazing angles).
+    EXPECT_LT(difference, c.road_wetness > 0 ? 2.0 : 1.5) << c.name;
+    std::cout << c.name << ": RMS " << difference << " grey levels against every sample\n";
+    const cv::Scalar mean_a = cv::mean(a.bgr), mean_b = cv::mean(b.bgr);
+    for (int ch = 0; ch < 3; ++ch) EXPECT_NEAR(mean_a[ch], mean_b[ch], 0.3) << c.name;
+    EXPECT_EQ(cv::norm(a.instance_ids, b.instance_ids, cv::NORM_L1), 0.0) << c.name;
+    if (c.k1 == 0 && c.time_of_day_h == 11 && c.road_wetness == 0) {
+      RenderOptions native_options = QuietOptions();
+      Renderer native_renderer(Road(), native_options);
+      const cv::Mat native = native_renderer.Render(w, kNative, StationPose(), 1).bgr;
+      cv::Mat reference;
+      cv::resize(native, reference, a.bgr.size(), 0, 0, cv::INTER_AREA);
+      EXPECT_LT(rms(b.bgr, reference), rms(a.bgr, reference) + 0.4) << c.name;
+      std::cout << c.name << ": against the native frame " << rms(a.bgr, reference)
+                << " (every sample), " << rms(b.bgr, reference) << " (per pixel)\n";
+    }
   }
 }
 

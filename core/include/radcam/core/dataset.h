@@ -25,8 +25,11 @@ inline constexpr int kDatasetFormatVersion = 1;
 // give other data. 2 (December 2026): the named random streams of random.h (1: offsets). 3
 // (2026-12-22): with an odd supersampling factor the instance ids come from the colour pass's
 // middle samples, not a pass of their own (images and radar unchanged; about 1 % of the ground
-// truth's rows move by a pixel at a vehicle's edge: its box or visible fraction).
-inline constexpr int kGeneratorVersion = 3;
+// truth's rows move by a pixel at a vehicle's edge: its box or visible fraction). 4 (2026-12-22):
+// supersampled images shade the road, the terrain and the sky once per pixel
+// (`sampling.ground_per_pixel`, within about a grey level of version 3's; false gives those);
+// radar and ground truth unchanged.
+inline constexpr int kGeneratorVersion = 4;
 
 enum class DatasetSource { kSynthetic, kRecorded };
 const std::vector<std::pair<DatasetSource, std::string_view>>& EnumNames(DatasetSource);

@@ -44,6 +44,12 @@ struct RenderOptions {
   // smooths textures). Both 1 by default: the main path renders at 1920x1200 and resizes.
   int samples = 1;
   int supersampling = 1;
+  // With supersampling (and no multisampling): the road, the terrain and the sky are shaded once
+  // per output pixel (their procedural textures filter themselves over the pixel's footprint),
+  // only the vehicles and objects and every edge between surfaces once per sample. The same
+  // picture within about a grey level (docs/renderer.md, "Ground per pixel") at a fraction of
+  // the fragment work; false: every sample shaded.
+  bool ground_per_pixel = true;
 
   // Sun position from local solar time at the site.
   double time_of_day_h = 11.0;  // local solar time, hours, [0, 24)

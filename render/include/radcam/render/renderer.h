@@ -44,6 +44,7 @@ struct RenderResult {
 // vertex work, rasterisation and fragment shading, and readback_ms only the copies.
 struct FrameTimings {
   double meshes_ms = 0;      // culling, vehicle meshes, upload
+  double ground_ms = 0;      // the ground pass and its read-back (ground per pixel only)
   double draw_ms = 0;        // the colour pass: sky, scene, shadows (geometry and fragments)
   double readback_ms = 0;    // multisample resolve, colour (and single-pass ids) read-back
   double instance_ms = 0;    // instance-id pass and read-back (supersampled or distorted only)
@@ -53,11 +54,12 @@ struct FrameTimings {
   double visibility_ms = 0;  // per-vehicle visible pixels and boxes from the instance buffer
 
   double total_ms() const {
-    return meshes_ms + draw_ms + readback_ms + instance_ms + coverage_ms + filter_ms + effects_ms +
-           visibility_ms;
+    return meshes_ms + ground_ms + draw_ms + readback_ms + instance_ms + coverage_ms + filter_ms +
+           effects_ms + visibility_ms;
   }
   FrameTimings& operator+=(const FrameTimings& o) {
-    meshes_ms += o.meshes_ms, draw_ms += o.draw_ms, readback_ms += o.readback_ms;
+    meshes_ms += o.meshes_ms, ground_ms += o.ground_ms, draw_ms += o.draw_ms,
+        readback_ms += o.readback_ms;
     instance_ms += o.instance_ms, coverage_ms += o.coverage_ms, filter_ms += o.filter_ms;
     effects_ms += o.effects_ms, visibility_ms += o.visibility_ms;
     return *this;

@@ -303,6 +303,11 @@ struct SamplingSpec {
   // `multisampling` GL samples (llvmpipe offers up to 4). Noise and blur act on the stored size.
   int supersampling = 1;  // [1, 4]
   int multisampling = 1;  // [1, 16], at most what the GL offers
+  // Supersampled (without multisampling), the road, the terrain and the sky are shaded once per
+  // stored pixel and only the vehicles, the objects and the edges between surfaces per sample:
+  // the same picture within about a grey level at a fraction of the cost (docs/renderer.md,
+  // "Ground per pixel"); false: every sample shaded, the images of generator version 3.
+  bool ground_per_pixel = true;
 
   template <class A>
   void Serialize(A* a) {
@@ -315,6 +320,7 @@ struct SamplingSpec {
     a->Visit("image_height_px", &image_height_px);
     a->Visit("supersampling", &supersampling);
     a->Visit("multisampling", &multisampling);
+    a->Visit("ground_per_pixel", &ground_per_pixel);
   }
 };
 
