@@ -521,7 +521,14 @@ void DatasetWriter::WriteFrame(const FrameEntry& frame, const cv::Mat& image,
   const fs::path base(folder_);
   const std::string image_rel = "images/" + frame.id + "." + image_extension;
   std::vector<uchar> encoded;
-  if (!cv::imencode("." + image_extension, image, encoded)) {
+  // PNG: Huffman coding alone (no string matching) over libpng's filters: the same pixels, 17-25 %
+  // less time than OpenCV's default (zlib level 1, run lengths) and files 1 % smaller, since
+  // rendered frames with sensor noise have few repeated strings (docs/experiments/speed.md).
+  std::vector<int> params;
+  if (image_extension == "png") {
+    params = {cv::IMWRITE_PNG_STRATEGY, cv::IMWRITE_PNG_STRATEGY_HUFFMAN_ONLY};
+  }
+  if (!cv::imencode("." + image_extension, image, encoded, params)) {
     throw Error(folder_ + "/" + image_rel + ": cannot encode the image as " + image_extension);
   }
   WriteFileAtomically((base / image_rel).string(), std::string(encoded.begin(), encoded.end()));

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include <opencv2/imgproc.hpp>
 
@@ -13,6 +14,19 @@ std::uint64_t SplitMix64(std::uint64_t x) {
   x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
   x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
   return x ^ (x >> 31);
+}
+
+// The draws of pixels index .. index + n - 1, apart from their use so that the 64-bit
+// multiplications vectorise (AVX2, AVX-512 where the CPU has it; the same numbers on every path).
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define RADCAM_CLONES __attribute__((target_clones("default", "arch=x86-64-v3", "arch=x86-64-v4")))
+#else
+#define RADCAM_CLONES
+#endif
+RADCAM_CLONES void Draws(std::uint64_t key, std::uint64_t index, int n, std::uint64_t* out) {
+  for (int u = 0; u < n; ++u) {
+    out[u] = SplitMix64(key ^ ((index + static_cast<std::uint64_t>(u)) * 0xd1b54a32d192ed03ull));
+  }
 }
 
 }  // namespace
@@ -34,11 +48,13 @@ void ApplyNoise(double sigma, std::uint64_t seed, cv::Mat* bgr) {
   }
   const std::uint64_t key = SplitMix64(seed);
   const int channels = std::min(bgr->channels(), 3), step = bgr->channels();
+  std::vector<std::uint64_t> draws(static_cast<std::size_t>(bgr->cols));
   std::uint64_t index = 0;
-  for (int v = 0; v < bgr->rows; ++v) {
+  for (int v = 0; v < bgr->rows; ++v, index += static_cast<std::uint64_t>(bgr->cols)) {
+    Draws(key, index, bgr->cols, draws.data());
     unsigned char* row = bgr->ptr<unsigned char>(v);
-    for (int u = 0; u < bgr->cols; ++u, ++index) {
-      std::uint64_t r = SplitMix64(key ^ (index * 0xd1b54a32d192ed03ull));
+    for (int u = 0; u < bgr->cols; ++u) {
+      std::uint64_t r = draws[static_cast<std::size_t>(u)];
       for (int c = 0; c < channels; ++c) {
         const int sum =
             static_cast<int>((r & 31u) + ((r >> 5) & 31u) + ((r >> 10) & 31u) + ((r >> 15) & 31u));
