@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <iostream>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -468,6 +469,9 @@ TEST_F(EvalTest, ShippedModelsReproduceTheirCards) {
                               : c.stage == "initial" ? EvalStage::kInitial
                                                      : EvalStage::kFine;
       EXPECT_NEAR(r.stages[stage].mean.total_deg, c.total_deg, c.tolerance_deg);
+      std::cout << name << " check " << k << " (" << c.scenario << ", seed " << c.seed
+                << "): " << r.stages[stage].mean.total_deg << " deg, the card " << c.total_deg
+                << " +- " << c.tolerance_deg << "\n";
       ++checked;
     }
   }
