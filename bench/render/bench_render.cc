@@ -80,7 +80,9 @@ int main(int argc, char** argv) {
         last_ss = c.supersampling;
       }
       const CameraModel camera = st.camera.Rescaled(c.width, c.height);
+      const auto w0 = Clock::now();
       RenderResult r = renderer->Render(st.world, camera, st.T_camera_world, 0);  // warm-up
+      const double first_s = std::chrono::duration<double>(Clock::now() - w0).count();
       int frames = 0;
       const double cpu0 = CpuSeconds();
       const auto t0 = Clock::now();
@@ -101,12 +103,12 @@ int main(int argc, char** argv) {
       }
       std::printf(
           "  %4dx%-4d %6.2f fps  %6.1f ms/frame wall, %6.1f ms CPU (%d frames); %d of %zu "
-          "vehicles drawn, %d visible, %d triangles\n"
+          "vehicles drawn, %d visible, %d triangles; the first frame %.3f s\n"
           "             per frame: meshes %.1f, ground %.1f, draw %.1f, read-back %.1f, instance "
           "%.1f, "
           "coverage %.1f, filter %.1f, effects %.1f, visibility %.1f ms\n",
           c.width, c.height, frames / elapsed, 1000.0 * elapsed / frames, 1000.0 * cpu / frames,
-          frames, drawn, st.world.vehicles.size(), visible, renderer->LastTriangleCount(),
+          frames, drawn, st.world.vehicles.size(), visible, renderer->LastTriangleCount(), first_s,
           t.meshes_ms / frames, t.ground_ms / frames, t.draw_ms / frames, t.readback_ms / frames,
           t.instance_ms / frames, t.coverage_ms / frames, t.filter_ms / frames,
           t.effects_ms / frames, t.visibility_ms / frames);

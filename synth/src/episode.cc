@@ -2,10 +2,17 @@
 
 #include <algorithm>
 #include <chrono>
+#include <condition_variable>
 #include <cstdio>
+#include <deque>
+#include <functional>
 #include <future>
+#include <mutex>
+#include <optional>
+#include <thread>
 #include <utility>
 
+#include "radcam/core/error.h"
 #include "radcam/core/random.h"
 #include "radcam/radar_model/barriers.h"
 #include "radcam/sim/traffic_simulation.h"
@@ -17,6 +24,79 @@ using Clock = std::chrono::steady_clock;
 double Since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
+
+// A renderer on a thread of its own, where its GL context is current, doing the jobs given to
+// it in order. Two of them render two frames at once: at the small sizes a frame's vertex work
+// and set-up run on the thread that draws (llvmpipe spreads only the rasterisation over the
+// cores), so one renderer leaves a core idle. Every frame's image depends on its inputs alone,
+// so which worker draws it does not change it.
+class RenderWorker {
+ public:
+  using Job = std::function<void(render::Renderer&)>;
+  RenderWorker(const RoadGeometry& road, const render::RenderOptions& options,
+               const std::vector<RoadsideObject>& roadside) {
+    thread_ = std::thread([this, road, options, roadside] { Run(road, options, roadside); });
+  }
+  ~RenderWorker() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      stopping_ = true;
+    }
+    ready_.notify_one();
+    thread_.join();
+  }
+  RenderWorker(const RenderWorker&) = delete;
+  RenderWorker& operator=(const RenderWorker&) = delete;
+
+  // Waits until the renderer is built; rethrows what building it threw.
+  void WaitUntilBuilt() { built_.get_future().get(); }
+  std::future<void> Submit(Job job) {
+    std::promise<void> done;
+    std::future<void> f = done.get_future();
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      jobs_.emplace_back(std::move(job), std::move(done));
+    }
+    ready_.notify_one();
+    return f;
+  }
+
+ private:
+  void Run(const RoadGeometry& road, const render::RenderOptions& options,
+           const std::vector<RoadsideObject>& roadside) {
+    std::optional<render::Renderer> renderer;
+    try {
+      renderer.emplace(road, options, roadside);
+      built_.set_value();
+    } catch (...) {
+      built_.set_exception(std::current_exception());
+    }
+    while (true) {
+      std::pair<Job, std::promise<void>> job;
+      {
+        std::unique_lock<std::mutex> lock(mutex_);
+        ready_.wait(lock, [this] { return stopping_ || !jobs_.empty(); });
+        if (jobs_.empty()) return;
+        job = std::move(jobs_.front());
+        jobs_.pop_front();
+      }
+      try {
+        if (!renderer) throw Error("render: the renderer could not be built");
+        job.first(*renderer);
+        job.second.set_value();
+      } catch (...) {
+        job.second.set_exception(std::current_exception());
+      }
+    }
+  }
+
+  std::promise<void> built_;
+  std::mutex mutex_;
+  std::condition_variable ready_;
+  std::deque<std::pair<Job, std::promise<void>>> jobs_;
+  bool stopping_ = false;
+  std::thread thread_;
+};
 
 }  // namespace
 
@@ -132,11 +212,22 @@ struct EpisodeGenerator::Impl {
         roadside(PlaceRoadside(road, s.roadside,
                                DeriveSeed(s.sampling.seed, Stream::kRoadside, s.episode))),
         radar(RadarOptionsFor(s), s.T_world_radar(), radar::BarrierSegments(road)),
-        renderer(road, RenderOptionsFor(s), roadside),
+        workers(MakeWorkers(road, RenderOptionsFor(s), roadside)),
         sim(s),
         episode_seed(DeriveSeed(s.sampling.seed, Stream::kEpisodeFrames, s.episode)) {
     radar.SetRoadside(roadside);
   }
+  // Built on their threads while SUMO starts on this one.
+  static std::vector<std::unique_ptr<RenderWorker>> MakeWorkers(
+      const RoadGeometry& road, const render::RenderOptions& options,
+      const std::vector<RoadsideObject>& roadside) {
+    std::vector<std::unique_ptr<RenderWorker>> w;
+    for (int k = 0; k < kRenderWorkers; ++k) {
+      w.push_back(std::make_unique<RenderWorker>(road, options, roadside));
+    }
+    return w;
+  }
+  static constexpr int kRenderWorkers = 2;
   static radar::RadarOptions RadarOptionsFor(const Scenario& s) {
     radar::RadarOptions o = s.station.radar.model;
     if (o.vehicle_rcs_seed == 0) {
@@ -150,7 +241,9 @@ struct EpisodeGenerator::Impl {
   Eigen::Isometry3d T_camera_world;
   std::vector<RoadsideObject> roadside;  // what the renderer draws and the radar reflects
   radar::RadarModel radar;
-  render::Renderer renderer;
+  std::vector<std::unique_ptr<RenderWorker>> workers;
+  std::size_t next_worker = 0;  // the one the next frame goes to, in turn
+  std::mutex times_mutex;       // the workers add their render times
   TrafficSimulation sim;
   std::uint64_t episode_seed;
   WorldState world;
@@ -163,6 +256,7 @@ struct EpisodeGenerator::Impl {
 
 EpisodeGenerator::EpisodeGenerator(const Scenario& s, int first_frame, int frames)
     : impl_(std::make_unique<Impl>(s)) {
+  for (auto& w : impl_->workers) w->WaitUntilBuilt();
   const auto t0 = Clock::now();
   if (first_frame > 0) impl_->sim.Advance(first_frame * s.sampling.frame_interval_s);
   impl_->frame = first_frame - 1;
@@ -171,6 +265,7 @@ EpisodeGenerator::EpisodeGenerator(const Scenario& s, int first_frame, int frame
 }
 
 EpisodeGenerator::~EpisodeGenerator() {
+  impl_->workers.clear();  // their last jobs add to times_, which goes before impl_
   if (impl_->next.valid()) impl_->next.wait();  // SUMO may not be closed under a running step
 }
 
@@ -197,14 +292,14 @@ std::string EpisodeGenerator::Advance() {
   return FrameId(m.scenario.episode, m.frame);
 }
 
-SynthFrame EpisodeGenerator::Make() {
+std::future<SynthFrame> EpisodeGenerator::MakeAsync() {
   Impl& m = *impl_;
   const std::uint64_t frame_seed =
       Rng::DeriveSeed(m.episode_seed, static_cast<std::uint64_t>(m.frame));
   // A moving rig: the radar scans at the frame's time from the ego's pose then; the camera
   // exposes camera_delay_s later, when the ego and the traffic have moved on.
-  const WorldState* camera_world = &m.world;
-  WorldState moved;
+  auto world = std::make_shared<const WorldState>(m.world);
+  std::shared_ptr<const WorldState> camera_world = world;
   Eigen::Isometry3d T_camera_world = m.T_camera_world, T_world_radar = m.radar.T_world_radar();
   const EgoSpec& ego = m.scenario.ego;
   if (ego.enabled) {
@@ -212,33 +307,44 @@ SynthFrame EpisodeGenerator::Make() {
     T_world_radar = m.scenario.T_world_ego(body) * m.scenario.T_ego_radar();
     const Eigen::Vector2d v = body.Forward() * body.speed_mps;
     m.radar.SetPose(T_world_radar, Eigen::Vector3d(v.x(), v.y(), 0.0));
-    moved = m.world.MovedOn(ego.camera_delay_s);
-    camera_world = &moved;
+    camera_world = std::make_shared<const WorldState>(m.world.MovedOn(ego.camera_delay_s));
     T_camera_world =
         (m.scenario.T_world_ego(body, ego.camera_delay_s) * m.scenario.T_ego_camera()).inverse();
   }
-  auto t0 = Clock::now();
+  const auto t0 = Clock::now();
   Rng radar_rng(DeriveSeed(frame_seed, Stream::kRadarScan, 0));
   const std::vector<radar::Detection> detections = m.radar.Scan(m.world, radar_rng);
   times_.radar_s += Since(t0);
-  t0 = Clock::now();
-  render::RenderResult image = m.renderer.Render(*camera_world, m.camera, T_camera_world,
-                                                 DeriveSeed(frame_seed, Stream::kRender, 0));
-  times_.render_s += Since(t0);
-  times_.render_phases += m.renderer.LastFrameTimings();
-  SynthFrame out;
+  auto out = std::make_shared<SynthFrame>();
   if (ego.enabled) {
-    out.entry.T_camera_radar = (T_camera_world * T_world_radar).matrix();
-    out.entry.T_world_camera = T_camera_world.inverse().matrix();
+    out->entry.T_camera_radar = (T_camera_world * T_world_radar).matrix();
+    out->entry.T_world_camera = T_camera_world.inverse().matrix();
   }
-  out.entry.id = FrameId(m.scenario.episode, m.frame);
-  out.entry.time_s = m.world.time_s;
-  out.entry.rig_id = m.scenario.episode;
-  out.image = std::move(image.bgr);
-  out.radar = ToRadarRecords(detections, &out.truth.detection_vehicle);
-  out.truth.vehicles = ToTruth(m.world, image.visibility);
-  ++times_.frames;
-  return out;
+  out->entry.id = FrameId(m.scenario.episode, m.frame);
+  out->entry.time_s = m.world.time_s;
+  out->entry.rig_id = m.scenario.episode;
+  out->radar = ToRadarRecords(detections, &out->truth.detection_vehicle);
+  const std::uint64_t render_seed = DeriveSeed(frame_seed, Stream::kRender, 0);
+  RenderWorker& worker = *m.workers[m.next_worker++ % m.workers.size()];
+  std::future<void> rendered = worker.Submit([this, &m, out, world, camera_world, T_camera_world,
+                                              render_seed](render::Renderer& renderer) {
+    const auto start = Clock::now();
+    render::RenderResult image =
+        renderer.Render(*camera_world, m.camera, T_camera_world, render_seed);
+    const double render_s = Since(start);
+    out->image = std::move(image.bgr);
+    out->truth.vehicles = ToTruth(*world, image.visibility);
+    std::lock_guard<std::mutex> lock(m.times_mutex);
+    times_.render_s += render_s;
+    times_.render_phases += renderer.LastFrameTimings();
+    ++times_.frames;
+  });
+  return std::async(std::launch::deferred, [rendered = std::move(rendered), out]() mutable {
+    rendered.get();
+    return std::move(*out);
+  });
 }
+
+SynthFrame EpisodeGenerator::Make() { return MakeAsync().get(); }
 
 }  // namespace radcam::synth

@@ -197,19 +197,28 @@ GenerateSummary Generate(const ScenarioFile& file, const std::string& out, const
       continue;
     }
     EpisodeGenerator episode(s, item.first_frame, item.frames);
+    // Two frames render at once (EpisodeGenerator::MakeAsync); they are written in order.
+    std::deque<std::future<SynthFrame>> rendering;
+    auto collect = [&] {
+      sink.Push(rendering.front().get());
+      rendering.pop_front();
+      ++done;
+      progress();
+    };
     for (int f = 0; f < item.frames; ++f) {
       const std::string id = episode.Advance();
       if (writer.HasFrame(id)) {
+        while (!rendering.empty()) collect();
         ++done;
         ++skipped;
         progress();
         continue;
       }
       if (stop()) break;
-      sink.Push(episode.Make());
-      ++done;
-      progress();
+      rendering.push_back(episode.MakeAsync());
+      if (rendering.size() >= 2) collect();
     }
+    while (!rendering.empty()) collect();
     const StageTimes& t = episode.times();
     summary.times.sim_s += t.sim_s;
     summary.times.render_s += t.render_s;

@@ -3,6 +3,8 @@
 // against transforms built here by hand from the ego's SUMO pose and the scenario's numbers.
 
 #include <cmath>
+#include <deque>
+#include <future>
 
 #include <gtest/gtest.h>
 
@@ -221,6 +223,48 @@ TEST_F(EgoRigTest, StaticReturnsComeFromTheRoadsideObjects) {
   }
   EXPECT_GT(statics, 10 * kFrames);
   EXPECT_GT(on_objects, statics / 3) << on_objects << " of " << statics;
+}
+
+// Two frames render at once on two renderers (MakeAsync, what `radcam generate` does): the frames
+// are those made one at a time, byte for byte, whichever renderer drew them.
+TEST_F(EgoRigTest, FramesRenderedTwoAtATimeAreTheFramesMadeOneByOne) {
+  std::vector<SynthFrame> frames;
+  {
+    EpisodeGenerator generator(*scenario_, 0, kFrames);
+    std::deque<std::future<SynthFrame>> rendering;
+    for (int f = 0; f < kFrames; ++f) {
+      generator.Advance();
+      rendering.push_back(generator.MakeAsync());
+      if (rendering.size() == 2) {
+        frames.push_back(rendering.front().get());
+        rendering.pop_front();
+      }
+    }
+    while (!rendering.empty()) {
+      frames.push_back(rendering.front().get());
+      rendering.pop_front();
+    }
+    EXPECT_EQ(generator.times().frames, kFrames);
+  }
+  ASSERT_EQ(frames.size(), frames_->size());
+  for (std::size_t k = 0; k < frames.size(); ++k) {
+    const SynthFrame &a = frames[k], &b = (*frames_)[k];
+    EXPECT_EQ(a.entry.id, b.entry.id);
+    ASSERT_EQ(a.image.size(), b.image.size());
+    EXPECT_EQ(cv::norm(a.image, b.image, cv::NORM_INF), 0.0) << a.entry.id;
+    ASSERT_EQ(a.radar.size(), b.radar.size()) << a.entry.id;
+    for (std::size_t i = 0; i < a.radar.size(); ++i) {
+      EXPECT_EQ(a.radar[i].position_m, b.radar[i].position_m) << a.entry.id;
+    }
+    EXPECT_EQ(a.truth.detection_vehicle, b.truth.detection_vehicle) << a.entry.id;
+    ASSERT_EQ(a.truth.vehicles.size(), b.truth.vehicles.size()) << a.entry.id;
+    for (std::size_t i = 0; i < a.truth.vehicles.size(); ++i) {
+      EXPECT_EQ(a.truth.vehicles[i].box_u0, b.truth.vehicles[i].box_u0) << a.entry.id;
+      EXPECT_EQ(a.truth.vehicles[i].visible_fraction, b.truth.vehicles[i].visible_fraction);
+    }
+    ASSERT_TRUE(a.entry.T_camera_radar.has_value());
+    EXPECT_EQ(*a.entry.T_camera_radar, *b.entry.T_camera_radar) << a.entry.id;
+  }
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 // (render/) and the radar scan (radar_model/) of each frame, with the ground truth. What
 // `radcam generate`, `radcam demo` and bench/generate run.
 
+#include <future>
 #include <memory>
 #include <string>
 #include <vector>
@@ -59,6 +60,11 @@ class EpisodeGenerator {
   std::string Advance();
   // Renders and scans the frame Advance() reached (skip it for frames a resumed run has).
   SynthFrame Make();
+  // The same, the rendering on one of two renderers of their own threads, in turn: with the
+  // frame before still rendering, the next can be advanced and start too. Get the frames in
+  // order; the generator must outlive them.
+  std::future<SynthFrame> MakeAsync();
+  // Complete once every frame made has been got.
   const StageTimes& times() const { return times_; }
 
  private:
