@@ -197,7 +197,8 @@ GenerateSummary Generate(const ScenarioFile& file, const std::string& out, const
       continue;
     }
     EpisodeGenerator episode(s, item.first_frame, item.frames);
-    // Two frames render at once (EpisodeGenerator::MakeAsync); they are written in order.
+    // Two frames render at once (EpisodeGenerator::MakeAsync) and a third waits, so that a
+    // renderer never idles while this thread advances; they are written in order.
     std::deque<std::future<SynthFrame>> rendering;
     auto collect = [&] {
       sink.Push(rendering.front().get());
@@ -216,7 +217,7 @@ GenerateSummary Generate(const ScenarioFile& file, const std::string& out, const
       }
       if (stop()) break;
       rendering.push_back(episode.MakeAsync());
-      if (rendering.size() >= 2) collect();
+      if (rendering.size() >= 3) collect();
     }
     while (!rendering.empty()) collect();
     const StageTimes& t = episode.times();
