@@ -107,6 +107,10 @@ GTEST_TEST(Synth, RenderOptionsFollowTheScenario) {
   big.Set("sampling.image_height_px=1200");
   EXPECT_EQ(RenderOptionsFor(big.Episode(0)).supersampling, 1);
   EXPECT_EQ(o.samples, 4);
+  EXPECT_TRUE(o.ground_per_pixel);  // generator version 4's images unless the scenario says
+  ScenarioFile every_sample = file;
+  every_sample.Set("sampling.ground_per_pixel=false");
+  EXPECT_FALSE(RenderOptionsFor(every_sample.Episode(0)).ground_per_pixel);
   EXPECT_EQ(o.road_wetness, 0);  // dry unless the scenario says
   ScenarioFile wet = file;
   wet.Set("environment.weather=rain");
