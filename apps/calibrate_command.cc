@@ -97,14 +97,7 @@ void AddCalibrateCommand(CLI::App& app) {
       options.drive_decalibration = &decalibration;
     }
     if (options.refine_from_given && !options.refine) throw Error("--refine-from needs --refine");
-    if (args->refine_height == "auto") {
-      options.refine_options.estimate_road_offset = true;
-    } else {
-      char* end = nullptr;
-      options.refine_options.road_offset_m = std::strtod(args->refine_height.c_str(), &end);
-      if (args->refine_height.empty() || *end != '\0')
-        throw Error("--refine-height: expected metres or auto, got '" + args->refine_height + "'");
-    }
+    SetRefineHeight(args->refine_height, &options.refine_options);
     const eval::Calibration c = eval::Calibrate(
         args->data, args->model, options, [](const std::string& l) { std::cerr << l << "\n"; });
     std::printf(

@@ -3,12 +3,14 @@
 // Each subcommand registers itself on the root app; its callback throws radcam::Error for bad
 // input (main turns that into a message and exit status 1).
 
+#include <cstdlib>
 #include <string>
 #include <vector>
 
 #include <CLI/CLI.hpp>
 
 #include "radcam/core/archive.h"
+#include "radcam/core/error.h"
 #include "radcam/study/runner.h"
 
 namespace radcam::apps {
@@ -43,6 +45,20 @@ inline const CLI::Validator kSeed(
       return "";
     },
     "UINT64");
+
+// --refine-height of calibrate and eval: metres above the road, or auto (estimated); sets
+// RefineOptions' road_offset_m or estimate_road_offset. Throws radcam::Error naming the option.
+template <class RefineOptions>
+void SetRefineHeight(const std::string& text, RefineOptions* options) {
+  if (text == "auto") {
+    options->estimate_road_offset = true;
+    return;
+  }
+  char* end = nullptr;
+  options->road_offset_m = std::strtod(text.c_str(), &end);
+  if (text.empty() || *end != '\0')
+    throw Error("--refine-height: expected metres or auto, got '" + text + "'");
+}
 
 void AddScenarioCommand(CLI::App& app);
 void AddInspectCommand(CLI::App& app);

@@ -1,6 +1,6 @@
 // radcam eval --data DIR[,DIR...] --model MODEL --protocol random|static|temporal --out REPORT
 //             [--decalibrations 100] [--window N]... [--seed S] [--restart-pairs N] [--refine
-//             [--refine-from initial] [--refine-accept RATIO]]
+//             [--refine-from initial] [--refine-height M|auto] [--refine-accept RATIO]]
 //             [--check thresholds.yaml]
 
 #include <cstdint>
@@ -26,6 +26,7 @@ void AddEvalCommand(CLI::App& app, int* exit_code) {
     std::optional<std::uint64_t> seed;
     std::string protocol = "random";
     std::string refine_from = "fine";
+    std::string refine_height = "0.5";
   };
   auto args = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand("eval", LearnCommandDescription("eval"));
@@ -62,6 +63,11 @@ void AddEvalCommand(CLI::App& app, int* exit_code) {
                   "sample's decalibrated extrinsic (initial: the refinement alone)")
       ->capture_default_str()
       ->check(CLI::IsMember({"fine", "initial"}));
+  cmd->add_option("--refine-height", args->refine_height,
+                  "with --refine: how far above the road the radar reflects, metres (radcam's "
+                  "radar model: 0.5), or auto: the height under which the station's frames, each "
+                  "refined alone, fit best (docs/refine.md)")
+      ->capture_default_str();
   cmd->add_option("--refine-accept", args->options.refine_accept_ratio,
                   "with --refine: keep a frame's refinement only where it brings the RMS "
                   "distance to the edges below this fraction of its start (0: keep all)")
@@ -78,6 +84,7 @@ void AddEvalCommand(CLI::App& app, int* exit_code) {
         if (!part.empty()) data.push_back(part);
       }
     }
+    SetRefineHeight(args->refine_height, &args->options.refine_options);
     const FolderLock lock(args->out, "radcam eval");
     eval::EvalOptions o = args->options;
     o.refine_from_initial = args->refine_from == "initial";

@@ -101,6 +101,18 @@ steps:
   - {title: "rain: per frame, eval --refine (random protocol)", run: [eval, --data, "${out}/data/rain", --model, "${model}", --protocol, random, --refine, --seed, "2", --out, "${out}/reports/rain-refined", --threads, "${threads}"], creates: "${out}/reports/rain-refined/report.json"}
   - {title: "rainwet: per frame, eval --refine (random protocol)", run: [eval, --data, "${out}/data/rainwet", --model, "${model}", --protocol, random, --refine, --seed, "2", --out, "${out}/reports/rainwet-refined", --threads, "${threads}"], creates: "${out}/reports/rainwet-refined/report.json"}
   - {title: "dense: per frame, eval --refine (random protocol)", run: [eval, --data, "${out}/data/dense", --model, "${model}", --protocol, random, --refine, --seed, "2", --out, "${out}/reports/dense-refined", --threads, "${threads}"], creates: "${out}/reports/dense-refined/report.json"}
+  - {title: "default: per frame, the height estimated (eval --refine --refine-height auto)", run: [eval, --data, "${out}/data/default", --model, "${model}", --protocol, random, --refine, --refine-height, auto, --seed, "2", --out, "${out}/reports/default-auto", --threads, "${threads}"], creates: "${out}/reports/default-auto/report.json"}
+  - {title: "h1.0: per frame, the height estimated (eval --refine --refine-height auto)", run: [eval, --data, "${out}/data/h1.0", --model, "${model}", --protocol, random, --refine, --refine-height, auto, --seed, "2", --out, "${out}/reports/h1.0-auto", --threads, "${threads}"], creates: "${out}/reports/h1.0-auto/report.json"}
+  - {title: "h0.2: per frame, the height estimated (eval --refine --refine-height auto)", run: [eval, --data, "${out}/data/h0.2", --model, "${model}", --protocol, random, --refine, --refine-height, auto, --seed, "2", --out, "${out}/reports/h0.2-auto", --threads, "${threads}"], creates: "${out}/reports/h0.2-auto/report.json"}
+  - {title: "clutter20: per frame, the height estimated (eval --refine --refine-height auto)", run: [eval, --data, "${out}/data/clutter20", --model, "${model}", --protocol, random, --refine, --refine-height, auto, --seed, "2", --out, "${out}/reports/clutter20-auto", --threads, "${threads}"], creates: "${out}/reports/clutter20-auto/report.json"}
+  - {title: "multi: per frame, the height estimated (eval --refine --refine-height auto)", run: [eval, --data, "${out}/data/multi", --model, "${model}", --protocol, random, --refine, --refine-height, auto, --seed, "2", --out, "${out}/reports/multi-auto", --threads, "${threads}"], creates: "${out}/reports/multi-auto/report.json"}
+  - {title: "radar2d: per frame, the height estimated (eval --refine --refine-height auto)", run: [eval, --data, "${out}/data/radar2d", --model, "${model}", --protocol, random, --refine, --refine-height, auto, --seed, "2", --out, "${out}/reports/radar2d-auto", --threads, "${threads}"], creates: "${out}/reports/radar2d-auto/report.json"}
+  - {title: "lowsun: per frame, the height estimated (eval --refine --refine-height auto)", run: [eval, --data, "${out}/data/lowsun", --model, "${model}", --protocol, random, --refine, --refine-height, auto, --seed, "2", --out, "${out}/reports/lowsun-auto", --threads, "${threads}"], creates: "${out}/reports/lowsun-auto/report.json"}
+  - {title: "dusk: per frame, the height estimated (eval --refine --refine-height auto)", run: [eval, --data, "${out}/data/dusk", --model, "${model}", --protocol, random, --refine, --refine-height, auto, --seed, "2", --out, "${out}/reports/dusk-auto", --threads, "${threads}"], creates: "${out}/reports/dusk-auto/report.json"}
+  - {title: "night: per frame, the height estimated (eval --refine --refine-height auto)", run: [eval, --data, "${out}/data/night", --model, "${model}", --protocol, random, --refine, --refine-height, auto, --seed, "2", --out, "${out}/reports/night-auto", --threads, "${threads}"], creates: "${out}/reports/night-auto/report.json"}
+  - {title: "rain: per frame, the height estimated (eval --refine --refine-height auto)", run: [eval, --data, "${out}/data/rain", --model, "${model}", --protocol, random, --refine, --refine-height, auto, --seed, "2", --out, "${out}/reports/rain-auto", --threads, "${threads}"], creates: "${out}/reports/rain-auto/report.json"}
+  - {title: "rainwet: per frame, the height estimated (eval --refine --refine-height auto)", run: [eval, --data, "${out}/data/rainwet", --model, "${model}", --protocol, random, --refine, --refine-height, auto, --seed, "2", --out, "${out}/reports/rainwet-auto", --threads, "${threads}"], creates: "${out}/reports/rainwet-auto/report.json"}
+  - {title: "dense: per frame, the height estimated (eval --refine --refine-height auto)", run: [eval, --data, "${out}/data/dense", --model, "${model}", --protocol, random, --refine, --refine-height, auto, --seed, "2", --out, "${out}/reports/dense-auto", --threads, "${threads}"], creates: "${out}/reports/dense-auto/report.json"}
   - title: the table of the per-frame reports
     run: [compare, --title, "experiments/refine-radars, per frame", --out, "${out}/per-frame.md",
           --report, "radcam's default radar (0.5 m)=${out}/reports/default-refined",
@@ -115,6 +127,20 @@ steps:
           --report, "rain=${out}/reports/rain-refined",
           --report, "rain on a wet road (mirroring the sky)=${out}/reports/rainwet-refined",
           --report, "dense traffic (7,500 vehicles/h per carriageway)=${out}/reports/dense-refined"]
+  - title: the table of the per-frame reports, the height estimated
+    run: [compare, --title, "experiments/refine-radars, per frame, the height estimated", --out, "${out}/per-frame-auto.md",
+          --report, "radcam's default radar (0.5 m)=${out}/reports/default-auto",
+          --report, "reflections 1.0 m above the road=${out}/reports/h1.0-auto",
+          --report, "reflections 0.2 m above the road=${out}/reports/h0.2-auto",
+          --report, "10x the clutter (20 false detections a scan)=${out}/reports/clutter20-auto",
+          --report, "several detections per car (up to 6, every 1.5 m)=${out}/reports/multi-auto",
+          --report, "a 2D radar storing z = 0 (as nuScenes')=${out}/reports/radar2d-auto",
+          --report, "low sun (6:30, long shadows)=${out}/reports/lowsun-auto",
+          --report, "dusk (20:30, the vehicles' lights)=${out}/reports/dusk-auto",
+          --report, "night (23:00, the vehicles' lights)=${out}/reports/night-auto",
+          --report, "rain=${out}/reports/rain-auto",
+          --report, "rain on a wet road (mirroring the sky)=${out}/reports/rainwet-auto",
+          --report, "dense traffic (7,500 vehicles/h per carriageway)=${out}/reports/dense-auto"]
 index:
   - markdown: |
       # experiments/refine-radars
@@ -145,5 +171,12 @@ index:
       believes it: `--refine-accept 0.9`): the cascade's fine stage beside the refined one, per
       axis. The goal: refined never worse than the cascade on any axis.
   - include: ${out}/per-frame.md
+  - markdown: |
+      ### Per frame, the station's reflection height estimated
+
+      `--refine-height auto`: one frame's detections do not separate the reflection height from
+      the tilt, a station's do, so the height is the one under which the station's frames, each
+      still refined alone, fit their edges best (docs/refine.md).
+  - include: ${out}/per-frame-auto.md
   - markdown: "## What ran"
   - timings: true

@@ -92,6 +92,8 @@ void RunRandom(const train::CascadeModel& model, const std::vector<Frame>& frame
   rep->sample_refine_initial_rms_px = std::move(rms.initial_px);
   rep->sample_refine_rms_px = std::move(rms.final_px);
   rep->refinements_kept = rms.kept;
+  for (const auto& [rig, height_m] : rms.road_offset_m)
+    rep->refine_road_offsets_m.push_back(height_m);
   auto record = [&](EvalStage stage, const Eigen::Matrix3d& est, const Eigen::Matrix3d& truth) {
     rep->errors[stage].push_back(RotationErrorDeg(est, truth));
     rep->signed_errors[stage].push_back(Signed(est, truth));

@@ -60,7 +60,9 @@ nlohmann::json ReportJson(const Report& rep) {
                    {"last_step_deg", r.last_step_deg},
                    {"from", rep.refined_from_initial ? "initial" : "fine"},
                    {"accept_ratio", rep.refine_accept_ratio},
-                   {"kept", rep.refinements_kept}};
+                   {"kept", rep.refinements_kept},
+                   {"estimate_road_offset", r.estimate_road_offset},
+                   {"road_offsets_m", rep.refine_road_offsets_m}};
   }
   for (EvalStage stage : kEvalStages) {
     const Summary& s = rep.stages[stage];

@@ -1,6 +1,7 @@
 #include "test_frames.h"
 
 #include <algorithm>
+#include <map>
 #include <thread>
 
 #include "radcam/core/error.h"
@@ -80,6 +81,68 @@ void ParallelFor(std::size_t n, int threads, const std::function<void(std::size_
   for (std::thread& t : pool) t.join();
 }
 
+namespace {
+
+// The used samples' refinements, each frame refined alone from its start.
+struct PerFrameRefinement {
+  const std::vector<Frame>& frames;
+  const std::vector<refine::LowerEdgeDistance>& edges;
+  const std::vector<const Frame*>& used;
+  std::vector<Eigen::Isometry3d> starts;
+  int threads = 0;
+
+  // Samples `which` (indices into used) at `options`' fixed height: results and summaries.
+  void Run(const std::vector<std::size_t>& which, const refine::RefineOptions& options,
+           std::vector<Eigen::Isometry3d>* out,
+           std::vector<refine::RefineSummary>* summaries) const {
+    ParallelFor(which.size(), threads, [&](std::size_t j) {
+      const std::size_t i = which[j];
+      const Frame& f = *used[i];
+      (*out)[i] = refine::RefineRotation(
+          f.camera, starts[i], {{&edges[used[i] - frames.data()], &f.points, &f.T_world_radar}},
+          options, &(*summaries)[i]);
+    });
+  }
+
+  // The reflection height of one rig's samples (refine.estimate_road_offset): one frame's few
+  // detections do not separate the height from the tilt (a frame refined with both free lands
+  // anywhere on that ridge), but a station's frames share their radar's height, so it is the
+  // height under which the frames, each refined on its own, fit their edges best: a grid of
+  // first_offset_step_m / 2 over [0, max_road_offset_m], then a quarter of that around the
+  // best.
+  double SharedRoadOffset(const std::vector<std::size_t>& which,
+                          refine::RefineOptions options) const {
+    options.estimate_road_offset = false;
+    std::vector<Eigen::Isometry3d> out(used.size());
+    std::vector<refine::RefineSummary> summaries(used.size());
+    auto cost = [&](double height_m) {
+      options.road_offset_m = height_m;
+      Run(which, options, &out, &summaries);
+      double sum = 0;
+      for (std::size_t i : which) {
+        sum += summaries[i].final_rms_px * summaries[i].final_rms_px * summaries[i].detections;
+      }
+      return sum;
+    };
+    const double max_m = options.max_road_offset_m, step_m = options.first_offset_step_m / 2;
+    double best_m = 0, best = cost(0);
+    for (double h = step_m; h <= max_m + 1e-9; h += step_m) {
+      const double c = cost(std::min(h, max_m));
+      if (c < best) best = c, best_m = std::min(h, max_m);
+    }
+    const double centre_m = best_m;
+    for (int k : {-3, -2, -1, 1, 2, 3}) {
+      const double h = centre_m + k * step_m / 4;
+      if (h < 0 || h > max_m) continue;
+      const double c = cost(h);
+      if (c < best) best = c, best_m = h;
+    }
+    return best_m;
+  }
+};
+
+}  // namespace
+
 std::vector<Eigen::Isometry3d> Refine(const std::vector<Frame>& frames,
                                       const std::vector<refine::LowerEdgeDistance>& edges,
                                       const std::vector<const Frame*>& used,
@@ -87,28 +150,37 @@ std::vector<Eigen::Isometry3d> Refine(const std::vector<Frame>& frames,
                                       const std::vector<train::CascadeModel::Estimate>& estimates,
                                       const EvalOptions& o, RefineRms* rms) {
   if (edges.empty()) return {};
+  PerFrameRefinement job{frames, edges, used, std::vector<Eigen::Isometry3d>(used.size()),
+                         o.threads};
+  for (std::size_t i = 0; i < used.size(); ++i)
+    job.starts[i] = o.refine_from_initial ? inputs[i].H_init : estimates[i].H_fine;
+  std::map<int, std::vector<std::size_t>> by_rig;
+  for (std::size_t i = 0; i < used.size(); ++i) by_rig[used[i]->rig].push_back(i);
   std::vector<Eigen::Isometry3d> out(used.size());
-  std::vector<double> final_rms(used.size()), start_rms(used.size());
-  std::vector<char> kept(used.size(), 1);
-  ParallelFor(used.size(), o.threads, [&](std::size_t i) {
-    const Frame& f = *used[i];
-    refine::RefineSummary summary;
-    const Eigen::Isometry3d& start = o.refine_from_initial ? inputs[i].H_init : estimates[i].H_fine;
-    out[i] = refine::RefineRotation(
-        f.camera, start, {{&edges[used[i] - frames.data()], &f.points, &f.T_world_radar}},
-        o.refine_options, &summary);
-    final_rms[i] = summary.final_rms_px;
-    start_rms[i] = summary.initial_rms_px;
-    if (o.refine_accept_ratio > 0 &&
-        !(summary.final_rms_px < o.refine_accept_ratio * summary.initial_rms_px)) {
-      out[i] = start;  // the fit did not improve enough to trust this frame's edges
-      kept[i] = 0;
+  std::vector<refine::RefineSummary> summaries(used.size());
+  std::map<int, double> offsets_m;
+  for (const auto& [rig, which] : by_rig) {
+    refine::RefineOptions options = o.refine_options;
+    if (options.estimate_road_offset) {
+      options.road_offset_m = job.SharedRoadOffset(which, options);
+      options.estimate_road_offset = false;
     }
-  });
-  if (rms) {
-    *rms = {std::move(start_rms), std::move(final_rms),
-            static_cast<long>(std::count(kept.begin(), kept.end(), 1))};
+    offsets_m[rig] = options.road_offset_m;
+    job.Run(which, options, &out, &summaries);
   }
+  std::vector<double> final_rms(used.size()), start_rms(used.size());
+  long kept = 0;
+  for (std::size_t i = 0; i < used.size(); ++i) {
+    final_rms[i] = summaries[i].final_rms_px;
+    start_rms[i] = summaries[i].initial_rms_px;
+    if (o.refine_accept_ratio > 0 &&
+        !(summaries[i].final_rms_px < o.refine_accept_ratio * summaries[i].initial_rms_px)) {
+      out[i] = job.starts[i];  // the fit did not improve enough to trust this frame's edges
+    } else {
+      ++kept;
+    }
+  }
+  if (rms) *rms = {std::move(start_rms), std::move(final_rms), kept, std::move(offsets_m)};
   return out;
 }
 

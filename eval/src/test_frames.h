@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -54,7 +55,8 @@ void ParallelFor(std::size_t n, int threads, const std::function<void(std::size_
 // after the refinement.
 struct RefineRms {
   std::vector<double> initial_px, final_px;
-  long kept = 0;  // refinements kept (EvalOptions::refine_accept_ratio)
+  long kept = 0;                        // refinements kept (EvalOptions::refine_accept_ratio)
+  std::map<int, double> road_offset_m;  // per rig, the height the detections were lowered by
 };
 
 // The cascade's fine estimate of each sample (`used`: the samples' frames, elements of

@@ -344,17 +344,53 @@ TEST_F(EvalTest, RefinementRefusesARigThatMoves) {
 
 // A real station: 40 frames of a9-gantry (SUMO, OSMesa, the radar model) at 240x150, generated
 // once for the refinement tests below.
-std::string RealStation(const fs::path& dir) {
-  const fs::path out = dir / "a9-station";
+// `height_m`: where its radar reflects above the road (radcam's default 0.5).
+std::string RealStation(const fs::path& dir, double height_m = 0.5) {
+  const fs::path out = dir / (height_m == 0.5 ? std::string("a9-station")
+                                              : "a9-station-h" + std::to_string(height_m));
   if (!fs::exists(out / "frames.csv")) {
     ScenarioFile file = ScenarioFile::Open("a9-gantry");
     for (const char* set : {"sampling.seed=9", "sampling.frames_per_episode=40",
                             "sampling.image_width_px=240", "sampling.image_height_px=150"}) {
       file.Set(set);
     }
+    file.Set("station.radar.model.reflection_height_m=" + std::to_string(height_m));
     synth::Generate(file, out.string(), {}, {});
   }
   return out.string();
+}
+
+// A radar that reflects elsewhere than radcam's 0.5 m: lowered by 0.5 m, its detections land
+// below or above the lower edges and the per-frame refinement turns the tilt to make up for it.
+// With the height estimated (refine_options.estimate_road_offset), one height for the station's
+// frames, each still refined alone, must be found near the radar's and the tilt error must
+// shrink.
+TEST_F(EvalTest, RefinementFindsTheStationsReflectionHeight) {
+  DecalibrationOptions small;
+  small.tilt_min_deg = small.pan_min_deg = small.roll_min_deg = -0.8;
+  small.tilt_max_deg = small.pan_max_deg = small.roll_max_deg = 0.8;
+  small.translation_m = 0;
+  const std::string model = TinyModel(small);
+  for (double height_m : {0.1, 1.1}) {
+    const std::string station = RealStation(dir_, height_m);
+    EvalOptions o;
+    o.threads = 2;
+    o.seed = 2;
+    o.refine = true;
+    o.refine_from_initial = true;
+    const Report fixed = Evaluate({station}, model, o, [](const std::string&) {});
+    o.refine_options.estimate_road_offset = true;
+    const Report r = Evaluate({station}, model, o, [](const std::string&) {});
+    ASSERT_EQ(fixed.refine_road_offsets_m, std::vector<double>{0.5});
+    ASSERT_EQ(r.refine_road_offsets_m.size(), 1u);
+    EXPECT_NEAR(r.refine_road_offsets_m[0], height_m, 0.15);
+    const double tilt_fixed = fixed.stages[EvalStage::kRefined].mean.tilt_deg;
+    const double tilt = r.stages[EvalStage::kRefined].mean.tilt_deg;
+    EXPECT_LT(tilt, 0.7 * tilt_fixed);
+    std::cout << "reflections at " << height_m << " m: estimated " << r.refine_road_offsets_m[0]
+              << " m; refined tilt " << tilt_fixed << " deg at 0.5 m, " << tilt
+              << " deg at the estimate\n";
+  }
 }
 
 // The tests of the stage "refined" above run on frames of one image, where the refinement has

@@ -173,6 +173,9 @@ struct Report {
   bool refined_from_initial = false;     // EvalOptions::refine_from_initial
   double refine_accept_ratio = 0;        // EvalOptions::refine_accept_ratio
   long refinements_kept = 0;             // random protocol: of the refined samples
+  // Random protocol: per rig, the height the detections were lowered by, metres (estimated with
+  // refine_options.estimate_road_offset, else as given).
+  std::vector<double> refine_road_offsets_m;
 };
 
 Report Evaluate(const std::vector<std::string>& data, const std::string& model,
