@@ -6,7 +6,8 @@
 #   no-static-world  no street lights, signs, buildings or parked cars (drawn or reflected)
 #   radar-3d         the radar measures elevation (4D) instead of nuScenes' z = 0
 #   no-delay         camera and radar simultaneous (no second timestamp)
-# About 17 minutes a profile alone on 2 cores; every step resumes.
+# About 17 minutes a profile alone on 2 cores; every step resumes. --set train_seed=2 (with
+# another --out) gives the run-to-run noise to read the differences against.
 #
 #   radcam study run ego-ablation [--profile NAME] [--set recorded=PATH] [--set threads=N]
 name: ego-ablation
@@ -17,6 +18,7 @@ variables:
   - frames=100
   - epochs=15
   - threads=2
+  - train_seed=1                # the training's seed (initialisation, samples, shuffling)
   - poles_m=30                  # roadside.pole_spacing_m (0: none)
   - signs=10                    # roadside.signs_per_km
   - frontage=0.6                # roadside.building_frontage
@@ -49,7 +51,7 @@ steps:
     run: [import, --from, nuscenes, "${recorded}/nuscenes-scene-0061", --out, "${out}/data/nuscenes"]
     creates: ${out}/data/nuscenes/frames.csv
   - title: train (at most ${epochs} epochs per stage)
-    run: [train, --data, "${out}/data/train", --val, "${out}/data/val", --out, "${out}/model", --epochs, "${epochs}", --threads, "${threads}"]
+    run: [train, --data, "${out}/data/train", --val, "${out}/data/val", --out, "${out}/model", --epochs, "${epochs}", --threads, "${threads}", --set, "seed=${train_seed}"]
     creates: ${out}/model/fine.pt
   - {title: eval the real recording (random protocol), run: [eval, --data, "${out}/data/nuscenes", --model, "${out}/model", --protocol, random, --seed, "2", --out, "${out}/reports/nuscenes-random", --threads, "${threads}"], creates: "${out}/reports/nuscenes-random/report.json"}
   - {title: eval the full rig's test drive (random protocol), run: [eval, --data, "${out}/data/test", --model, "${out}/model", --protocol, random, --seed, "2", --out, "${out}/reports/test-random", --threads, "${threads}"], creates: "${out}/reports/test-random/report.json"}
