@@ -126,9 +126,10 @@ struct PerFrameRefinement {
     };
     const double max_m = options.max_road_offset_m, step_m = options.first_offset_step_m / 2;
     double best_m = 0, best = cost(0);
-    for (double h = step_m; h <= max_m + 1e-9; h += step_m) {
-      const double c = cost(std::min(h, max_m));
-      if (c < best) best = c, best_m = std::min(h, max_m);
+    for (double grid_m = step_m; grid_m <= max_m + 1e-9; grid_m += step_m) {
+      const double h = std::min(grid_m, max_m);
+      const double c = cost(h);
+      if (c < best) best = c, best_m = h;
     }
     const double centre_m = best_m;
     for (int k : {-3, -2, -1, 1, 2, 3}) {

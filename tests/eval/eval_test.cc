@@ -360,17 +360,23 @@ std::string RealStation(const fs::path& dir, double height_m = 0.5) {
   return out.string();
 }
 
+// Decalibrations within +-deg on every axis and no translation noise: starts within the
+// refinement's reach.
+DecalibrationOptions RotationsWithin(double deg) {
+  DecalibrationOptions d;
+  d.tilt_min_deg = d.pan_min_deg = d.roll_min_deg = -deg;
+  d.tilt_max_deg = d.pan_max_deg = d.roll_max_deg = deg;
+  d.translation_m = 0;
+  return d;
+}
+
 // A radar that reflects elsewhere than radcam's 0.5 m: lowered by 0.5 m, its detections land
 // below or above the lower edges and the per-frame refinement turns the tilt to make up for it.
 // With the height estimated (refine_options.estimate_road_offset), one height for the station's
 // frames, each still refined alone, must be found near the radar's and the tilt error must
 // shrink.
 TEST_F(EvalTest, RefinementFindsTheStationsReflectionHeight) {
-  DecalibrationOptions small;
-  small.tilt_min_deg = small.pan_min_deg = small.roll_min_deg = -0.8;
-  small.tilt_max_deg = small.pan_max_deg = small.roll_max_deg = 0.8;
-  small.translation_m = 0;
-  const std::string model = TinyModel(small);
+  const std::string model = TinyModel(RotationsWithin(0.8));
   for (double height_m : {0.1, 1.1}) {
     const std::string station = RealStation(dir_, height_m);
     EvalOptions o;
@@ -399,11 +405,7 @@ TEST_F(EvalTest, RefinementFindsTheStationsReflectionHeight) {
 // dropped or ignored the refinement fails. The cascade (an untrained model) is reported beside
 // it, unchanged.
 TEST_F(EvalTest, RefinementAloneCorrectsTheSamplesOfARealStation) {
-  DecalibrationOptions small;
-  small.tilt_min_deg = small.pan_min_deg = small.roll_min_deg = -0.8;
-  small.tilt_max_deg = small.pan_max_deg = small.roll_max_deg = 0.8;
-  small.translation_m = 0;
-  const std::string model = TinyModel(small);
+  const std::string model = TinyModel(RotationsWithin(0.8));
   const std::string station = RealStation(dir_);
   EvalOptions o;
   o.threads = 2;
