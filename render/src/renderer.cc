@@ -245,6 +245,15 @@ struct Renderer::Impl {
   GLuint msaa_fbo = 0, msaa_colour = 0, msaa_depth = 0, resolve_fbo = 0, resolve_colour = 0;
   GLuint id_fbo = 0, id_colour = 0, id_depth = 0, ss_id_colour = 0;
   cv::Mat ss_ids_read;  // the colour pass's ids at its size, kept from frame to frame
+  // A fixed camera's static scene (a station: no ego) drawn once: the colour pass's colour, ids,
+  // depth and stencil after the objects, the ground, the sky and the static shadows, and the
+  // ground pass's pixels, for the view they were drawn through. Each frame through the same view
+  // starts from a copy and draws only the vehicles and their shadows on it.
+  GLuint static_fbo = 0, static_colour = 0, static_ids = 0, static_depth = 0;
+  bool static_valid = false;
+  Eigen::Matrix4d static_view_proj, static_colour_view_proj;
+  double static_vignette_k = 0;
+  cv::Mat static_ground;
   std::vector<GLuint> queries;
   std::vector<std::optional<VehicleTemplate>> templates =
       std::vector<std::optional<VehicleTemplate>>(kNumVehicleClasses);
@@ -275,7 +284,18 @@ struct Renderer::Impl {
     glDeleteProgram(id_program);
   }
 
+  void DeleteStaticScene() {
+    static_valid = false;
+    static_ground.release();
+    if (!static_fbo) return;
+    glDeleteFramebuffers(1, &static_fbo);
+    const GLuint rbs[] = {static_colour, static_ids, static_depth};
+    glDeleteRenderbuffers(3, rbs);  // names of 0 are ignored
+    static_fbo = static_colour = static_ids = static_depth = 0;
+  }
+
   void DeleteFramebuffers() {
+    DeleteStaticScene();
     if (fb_width == 0) return;
     const GLuint fbos[] = {msaa_fbo, resolve_fbo, id_fbo};
     glDeleteFramebuffers(3, fbos);
@@ -484,6 +504,8 @@ struct Renderer::Impl {
     cv::Mat ground;                    // ground per pixel: the ground pass's pixels, codes in alpha
     std::vector<GLuint> unoccluded;    // per vehicle, pixels when drawn alone
     Clock::time_point readback_start;  // the colour pass's drawing done
+    bool fixed_view = false;           // no ego: the static scene is kept from frame to frame
+    bool static_hit = false;           // ... and was kept for this frame's view
   };
   void SetUpCameras(const CameraModel& camera, Frame* f);
   void BuildGeometry(const Eigen::Isometry3d& T_camera_world, Frame* f);
@@ -493,6 +515,11 @@ struct Renderer::Impl {
                   bool markers, bool ids);
   void GroundPass(Frame* f);
   void ColourPass(Frame* f);
+  void DrawVehicles(const Frame& f);
+  void DrawShadows(const Frame& f, bool vehicles, bool statics);
+  void CopyStaticScene(bool store);
+  void StoreStaticScene(Frame* f);
+  void RestoreStaticScene();
   void ReadBackColourPass(Frame* f);
   void InstancePass(Frame* f);
   void CoverageQueries(Frame* f);
@@ -559,6 +586,10 @@ RenderResult Renderer::Impl::Render(const WorldState& world, const CameraModel& 
   f.camera = camera;
   SetUpCameras(camera, &f);
   BuildGeometry(T_camera_world, &f);
+  f.fixed_view = !world.ego.has_value();
+  f.static_hit = f.fixed_view && static_valid && f.view_proj_d == static_view_proj &&
+                 f.colour_view_proj_d == static_colour_view_proj &&
+                 f.vignette_k == static_vignette_k;
   timings.meshes_ms = MillisecondsSince(t);
   t = Clock::now();
   timings.ground_ms = 0;
@@ -766,6 +797,10 @@ void Renderer::Impl::DrawGround(const Frame& f, const Eigen::Matrix4d& view_proj
 // Ground per pixel: the road, the terrain and the sky shaded once per output pixel, read back
 // into f->ground with each pixel's surface code in alpha.
 void Renderer::Impl::GroundPass(Frame* f) {
+  if (f->static_hit) {  // nothing in it moves
+    f->ground = static_ground;
+    return;
+  }
   glBindFramebuffer(GL_FRAMEBUFFER, ground_fbo);
   glViewport(0, 0, f->W, f->H);
   glDisable(GL_BLEND);
@@ -782,10 +817,11 @@ void Renderer::Impl::GroundPass(Frame* f) {
 }
 
 // The colour pass (multisampled when samples > 1; with the ids too when single_pass), read back
-// into f->rgba at the colour pass's size.
+// into f->rgba at the colour pass's size. Through a fixed view the static scene is drawn first
+// and kept (StoreStaticScene), later frames through that view start from a copy of it: the
+// vehicles then pass the depth test where they are nearer, exactly where drawing them first would
+// have kept them, and their shadows darken only the samples no static shadow has (the stencil).
 void Renderer::Impl::ColourPass(Frame* f) {
-  const Eigen::Matrix4f colour_view_proj = f->colour_view_proj_d.cast<float>();
-
   glBindFramebuffer(GL_FRAMEBUFFER, msaa_fbo);
   glViewport(0, 0, f->CW, f->CH);
   glDisable(GL_BLEND);
@@ -793,58 +829,125 @@ void Renderer::Impl::ColourPass(Frame* f) {
   glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
   glDepthMask(GL_TRUE);
   glStencilMask(0xFF);
-  glClearDepth(0.0);
-  glClearStencil(0);
-  glClear(GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
-  if (ground_per_pixel) {  // the sky's marker wherever nothing is drawn
-    const GLfloat sky_marker[4] = {1.0f, 1.0f, 1.0f, GroundCode(3)};
-    glDrawBuffers(1, both);
-    glClearBufferfv(GL_COLOR, 0, sky_marker);
-  }
-  if (IdsInColourPass()) {
-    glDrawBuffers(2, both);
-    glClearBufferuiv(GL_COLOR, 1, zero_id);
-  } else {
-    glDrawBuffers(1, both);
-  }
   glEnable(GL_DEPTH_TEST);
   glDepthFunc(GL_GREATER);
-  // Vehicles and objects first, so that the depth test spares the shading of what they hide;
-  // one program per kind of surface (llvmpipe pays for every branch of a shader).
-  const GLuint objects = SceneProgram(0, f->world->ego && f->light.headlights > 0);
-  SetSceneUniforms(objects, *f, colour_view_proj, f->cc);
-  if (f->vehicle_count > 0) {
-    glBindVertexArray(dynamic_vao);
-    glDrawArrays(GL_TRIANGLES, 0, f->vehicle_count);
-  }
-  glBindVertexArray(static_vao);
-  f->object_list.Draw();
-  DrawGround(*f, f->colour_view_proj_d, f->cc, ground_per_pixel, IdsInColourPass());
-  if (f->shadows) {
-    // Planar shadows: flattened casters darken the ground once per sample (stencil), its alpha
-    // (the ground's codes) kept.
-    SetSceneUniforms(shadow_program, *f, colour_view_proj, f->cc);
-    glUniform1i(glGetUniformLocation(shadow_program, "u_shadow"), 1);
-    glDepthMask(GL_FALSE);
-    glEnable(GL_BLEND);
-    glBlendFuncSeparate(GL_ZERO, GL_ONE_MINUS_SRC_ALPHA, GL_ZERO, GL_ONE);
-    glEnable(GL_STENCIL_TEST);
-    glStencilFunc(GL_EQUAL, 0, 0xFF);
-    glStencilOp(GL_KEEP, GL_KEEP, GL_INCR);
-    if (f->vehicle_count > 0) {
-      glBindVertexArray(dynamic_vao);
-      glDrawArrays(GL_TRIANGLES, 0, f->vehicle_count);
+  if (f->static_hit) {
+    RestoreStaticScene();
+  } else {
+    glClearDepth(0.0);
+    glClearStencil(0);
+    glClear(GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
+    if (ground_per_pixel) {  // the sky's marker wherever nothing is drawn
+      const GLfloat sky_marker[4] = {1.0f, 1.0f, 1.0f, GroundCode(3)};
+      glDrawBuffers(1, both);
+      glClearBufferfv(GL_COLOR, 0, sky_marker);
     }
+    if (IdsInColourPass()) {
+      glDrawBuffers(2, both);
+      glClearBufferuiv(GL_COLOR, 1, zero_id);
+    } else {
+      glDrawBuffers(1, both);
+    }
+    // Vehicles and objects first, so that the depth test spares the shading of what they hide;
+    // one program per kind of surface (llvmpipe pays for every branch of a shader).
+    if (!f->fixed_view) DrawVehicles(*f);
+    const GLuint objects = SceneProgram(0, f->world->ego && f->light.headlights > 0);
+    SetSceneUniforms(objects, *f, f->colour_view_proj_d.cast<float>(), f->cc);
     glBindVertexArray(static_vao);
-    f->caster_list.Draw();
-    glDisable(GL_STENCIL_TEST);
-    glDisable(GL_BLEND);
-    glDepthMask(GL_TRUE);
+    f->object_list.Draw();
+    DrawGround(*f, f->colour_view_proj_d, f->cc, ground_per_pixel, IdsInColourPass());
+    if (f->shadows) DrawShadows(*f, !f->fixed_view, true);
+    if (f->fixed_view) StoreStaticScene(f);
+  }
+  if (f->fixed_view) {
+    glDrawBuffers(IdsInColourPass() ? 2 : 1, both);
+    DrawVehicles(*f);
+    glDrawBuffers(2, colour_only);
+    if (f->shadows) DrawShadows(*f, true, false);
   }
   glFinish();  // the drawing's cost apart from the copies' (FrameTimings)
   f->readback_start = Clock::now();
   ReadBackColourPass(f);
 }
+
+// The vehicles into the colour pass, depth-tested and writing.
+void Renderer::Impl::DrawVehicles(const Frame& f) {
+  if (f.vehicle_count == 0) return;
+  const GLuint objects = SceneProgram(0, f.world->ego && f.light.headlights > 0);
+  SetSceneUniforms(objects, f, f.colour_view_proj_d.cast<float>(), f.cc);
+  glBindVertexArray(dynamic_vao);
+  glDrawArrays(GL_TRIANGLES, 0, f.vehicle_count);
+}
+
+// Planar shadows of the vehicles and (or) the static casters: flattened casters darken the
+// ground once per sample (stencil), its alpha (the ground's codes) kept.
+void Renderer::Impl::DrawShadows(const Frame& f, bool vehicles, bool statics) {
+  SetSceneUniforms(shadow_program, f, f.colour_view_proj_d.cast<float>(), f.cc);
+  glUniform1i(glGetUniformLocation(shadow_program, "u_shadow"), 1);
+  glDepthMask(GL_FALSE);
+  glEnable(GL_BLEND);
+  glBlendFuncSeparate(GL_ZERO, GL_ONE_MINUS_SRC_ALPHA, GL_ZERO, GL_ONE);
+  glEnable(GL_STENCIL_TEST);
+  glStencilFunc(GL_EQUAL, 0, 0xFF);
+  glStencilOp(GL_KEEP, GL_KEEP, GL_INCR);
+  if (vehicles && f.vehicle_count > 0) {
+    glBindVertexArray(dynamic_vao);
+    glDrawArrays(GL_TRIANGLES, 0, f.vehicle_count);
+  }
+  if (statics) {
+    glBindVertexArray(static_vao);
+    f.caster_list.Draw();
+  }
+  glDisable(GL_STENCIL_TEST);
+  glDisable(GL_BLEND);
+  glDepthMask(GL_TRUE);
+}
+
+// The colour pass's buffers (colour, ids, depth and stencil) copied between msaa_fbo and
+// static_fbo, which is made on first use with the same formats and samples.
+void Renderer::Impl::CopyStaticScene(bool store) {
+  const GLuint from = store ? msaa_fbo : static_fbo, to = store ? static_fbo : msaa_fbo;
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, from);
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, to);
+  glReadBuffer(GL_COLOR_ATTACHMENT0);
+  glDrawBuffers(1, both);
+  glBlitFramebuffer(0, 0, fb_width, fb_height, 0, 0, fb_width, fb_height,
+                    GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT, GL_NEAREST);
+  if (IdsInColourPass()) {
+    const GLenum second[2] = {GL_NONE, GL_COLOR_ATTACHMENT1};
+    glReadBuffer(GL_COLOR_ATTACHMENT1);
+    glDrawBuffers(2, second);
+    glBlitFramebuffer(0, 0, fb_width, fb_height, 0, 0, fb_width, fb_height, GL_COLOR_BUFFER_BIT,
+                      GL_NEAREST);
+    glReadBuffer(GL_COLOR_ATTACHMENT0);
+  }
+  glBindFramebuffer(GL_FRAMEBUFFER, msaa_fbo);
+  CheckGl(store ? "keeping the static scene" : "restoring the static scene");
+}
+
+void Renderer::Impl::StoreStaticScene(Frame* f) {
+  if (!static_fbo) {
+    const int samples = fb_samples;
+    static_colour = Renderbuffer(samples, GL_RGBA8, fb_width, fb_height);
+    static_depth = Renderbuffer(samples, GL_DEPTH32F_STENCIL8, fb_width, fb_height);
+    static_fbo = Framebuffer(static_colour, static_depth);
+    if (IdsInColourPass()) {
+      static_ids = Renderbuffer(0, GL_R32UI, fb_width, fb_height);
+      glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT1, GL_RENDERBUFFER, static_ids);
+      if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
+        throw Error("render: the static scene's framebuffer (colour and ids) is incomplete");
+      }
+    }
+  }
+  CopyStaticScene(true);
+  static_view_proj = f->view_proj_d;
+  static_colour_view_proj = f->colour_view_proj_d;
+  static_vignette_k = f->vignette_k;
+  static_ground = f->ground;
+  static_valid = true;
+}
+
+void Renderer::Impl::RestoreStaticScene() { CopyStaticScene(false); }
 
 // The colour pass's pixels into f->rgba, its ids (single pass or supersampled) into
 // f->ids_render.

@@ -500,6 +500,50 @@ GTEST_TEST(Renderer, SameInputRendersByteIdenticalImages) {
   EXPECT_EQ(cv::norm(r4.instance_ids, r1.instance_ids, cv::NORM_L1), 0.0);
 }
 
+// Through a fixed view the static scene is drawn once and each later frame starts from a copy of
+// it: every frame of a sequence (vehicles moving, none, another view and back) is the frame a
+// fresh renderer draws whole, byte for byte, with supersampling (ground per pixel), with the ids
+// drawn in the colour pass, and with multisampling; by low sun, so that the vehicles' shadows
+// meet the trees' and the gantries'.
+GTEST_TEST(Renderer, FramesThroughAKeptStaticSceneAreTheFramesDrawnWhole) {
+  const CameraModel camera = kNative.Rescaled(240, 150);
+  const WorldState a = MixedTrafficWithFarVehicles();
+  WorldState b = a;
+  for (Vehicle& v : b.vehicles) v.centre_m.x() += 7.0;  // a moment later
+  const WorldState empty;
+  const Eigen::Isometry3d other = LookAlong({420.0, -0.5, 7.0}, 1.0, 4.0);
+  const std::vector<std::pair<const WorldState*, Eigen::Isometry3d>> sequence = {
+      {&a, StationPose()}, {&b, StationPose()}, {&empty, StationPose()},
+      {&a, other},         {&b, StationPose()}, {&a, StationPose()}};
+  struct Case {
+    const char* name;
+    int supersampling, samples;
+  };
+  for (const Case& c : {Case{"supersampled", 3, 1}, Case{"ids in the colour pass", 1, 1},
+                        Case{"multisampled", 1, 4}}) {
+    RenderOptions o = QuietOptions();
+    o.time_of_day_h = 8.0;
+    o.supersampling = c.supersampling;
+    o.samples = c.samples;
+    Renderer kept(Road(), o);
+    for (std::size_t k = 0; k < sequence.size(); ++k) {
+      const auto& [world, pose] = sequence[k];
+      const RenderResult r = kept.Render(*world, camera, pose, 7);
+      Renderer fresh(Road(), o);
+      const RenderResult whole = fresh.Render(*world, camera, pose, 7);
+      ASSERT_EQ(r.bgr.size(), whole.bgr.size());
+      EXPECT_EQ(cv::norm(r.bgr, whole.bgr, cv::NORM_L1), 0.0) << c.name << ", frame " << k;
+      EXPECT_EQ(cv::norm(r.instance_ids, whole.instance_ids, cv::NORM_L1), 0.0)
+          << c.name << ", frame " << k;
+      ASSERT_EQ(r.visibility.size(), whole.visibility.size());
+      for (std::size_t i = 0; i < r.visibility.size(); ++i) {
+        EXPECT_EQ(r.visibility[i].visible_pixels, whole.visibility[i].visible_pixels);
+        EXPECT_EQ(r.visibility[i].unoccluded_pixels, whole.visibility[i].unoccluded_pixels);
+      }
+    }
+  }
+}
+
 // Anti-aliasing changes the colour image only: the instance buffer stays the pixel-centre one.
 GTEST_TEST(Renderer, AntiAliasingKeepsTheInstanceBuffer) {
   CameraModel camera = kNative.Rescaled(240, 150);
