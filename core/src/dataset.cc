@@ -502,9 +502,33 @@ void DatasetWriter::PutRig(const RigRecord& rig) {
   WriteInfo();
 }
 
+std::string DatasetWriter::EncodeImage(const cv::Mat& image, const std::string& image_extension,
+                                       const std::string& where) {
+  std::vector<uchar> encoded;
+  // PNG: Huffman coding alone (no string matching) over libpng's filters: the same pixels, 17-25 %
+  // less time than OpenCV's default (zlib level 1, run lengths) and files 1 % smaller, since
+  // rendered frames with sensor noise have few repeated strings (docs/experiments/speed.md).
+  std::vector<int> params;
+  if (image_extension == "png") {
+    params = {cv::IMWRITE_PNG_STRATEGY, cv::IMWRITE_PNG_STRATEGY_HUFFMAN_ONLY};
+  }
+  if (!cv::imencode("." + image_extension, image, encoded, params)) {
+    throw Error(where + ": cannot encode the image as " + image_extension);
+  }
+  return std::string(encoded.begin(), encoded.end());
+}
+
 void DatasetWriter::WriteFrame(const FrameEntry& frame, const cv::Mat& image,
                                const std::vector<RadarRecord>& radar, const FrameTruth* truth,
                                const std::string& image_extension) {
+  const std::string where = folder_ + "/images/" + frame.id + "." + image_extension;
+  WriteEncodedFrame(frame, EncodeImage(image, image_extension, where), radar, truth,
+                    image_extension);
+}
+
+void DatasetWriter::WriteEncodedFrame(const FrameEntry& frame, const std::string& image_bytes,
+                                      const std::vector<RadarRecord>& radar,
+                                      const FrameTruth* truth, const std::string& image_extension) {
   if (!IsSafeId(frame.id))
     throw Error("frame id '" + frame.id + "' must be 1-128 of A-Z a-z 0-9 _ - .");
   if (done_.count(frame.id)) throw Error(folder_ + ": frame '" + frame.id + "' is already written");
@@ -520,18 +544,7 @@ void DatasetWriter::WriteFrame(const FrameEntry& frame, const cv::Mat& image,
                 ", which was not added");
   const fs::path base(folder_);
   const std::string image_rel = "images/" + frame.id + "." + image_extension;
-  std::vector<uchar> encoded;
-  // PNG: Huffman coding alone (no string matching) over libpng's filters: the same pixels, 17-25 %
-  // less time than OpenCV's default (zlib level 1, run lengths) and files 1 % smaller, since
-  // rendered frames with sensor noise have few repeated strings (docs/experiments/speed.md).
-  std::vector<int> params;
-  if (image_extension == "png") {
-    params = {cv::IMWRITE_PNG_STRATEGY, cv::IMWRITE_PNG_STRATEGY_HUFFMAN_ONLY};
-  }
-  if (!cv::imencode("." + image_extension, image, encoded, params)) {
-    throw Error(folder_ + "/" + image_rel + ": cannot encode the image as " + image_extension);
-  }
-  WriteFileAtomically((base / image_rel).string(), std::string(encoded.begin(), encoded.end()));
+  WriteFileAtomically((base / image_rel).string(), image_bytes);
   const std::string radar_rel = "radar/" + frame.id + ".csv";
   WriteFileAtomically((base / radar_rel).string(), RadarCsv(radar));
   std::string truth_rel;

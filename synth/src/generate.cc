@@ -7,6 +7,7 @@
 #include <deque>
 #include <exception>
 #include <filesystem>
+#include <future>
 #include <mutex>
 #include <thread>
 
@@ -21,8 +22,9 @@ namespace fs = std::filesystem;
 
 using Clock = std::chrono::steady_clock;
 
-// Finished frames wait here while the next one is simulated and rendered; one thread encodes
-// and writes them, so the two cores overlap rendering and PNG encoding.
+// Finished frames wait here while the next one is simulated and rendered. Each frame's image is
+// encoded on a thread of its own as it arrives (a 1920x1200 PNG takes longer than rendering a
+// station's frame), one thread writes the frames in order.
 class FrameSink {
  public:
   FrameSink(DatasetWriter* writer, std::string extension)
@@ -33,7 +35,12 @@ class FrameSink {
     std::unique_lock<std::mutex> lock(mutex_);
     space_.wait(lock, [this] { return queue_.size() < 4 || failure_; });
     Rethrow();
-    queue_.push_back(std::move(frame));
+    const std::string where = writer_->folder() + "/images/" + frame.entry.id + "." + extension_;
+    std::future<std::string> bytes =
+        std::async(std::launch::async, [image = frame.image, extension = extension_, where] {
+          return DatasetWriter::EncodeImage(image, extension, where);
+        });
+    queue_.push_back({std::move(frame), std::move(bytes)});
     ready_.notify_one();
   }
   // Waits for every pushed frame.
@@ -54,18 +61,19 @@ class FrameSink {
  private:
   void Loop() {
     while (true) {
-      SynthFrame f;
+      Pending p;
       {
         std::unique_lock<std::mutex> lock(mutex_);
         ready_.wait(lock, [this] { return !queue_.empty() || closing_; });
         if (queue_.empty()) return;
-        f = std::move(queue_.front());
+        p = std::move(queue_.front());
         queue_.pop_front();
         space_.notify_one();
       }
       try {
         const auto t0 = Clock::now();
-        writer_->WriteFrame(f.entry, f.image, f.radar, &f.truth, extension_);
+        const SynthFrame& f = p.frame;
+        writer_->WriteEncodedFrame(f.entry, p.bytes.get(), f.radar, &f.truth, extension_);
         write_s_ += std::chrono::duration<double>(Clock::now() - t0).count();
       } catch (...) {
         std::lock_guard<std::mutex> lock(mutex_);
@@ -77,11 +85,15 @@ class FrameSink {
     }
   }
 
+  struct Pending {
+    SynthFrame frame;
+    std::future<std::string> bytes;  // the image's file
+  };
   DatasetWriter* writer_;
   std::string extension_;
   std::mutex mutex_;
   std::condition_variable ready_, space_;
-  std::deque<SynthFrame> queue_;
+  std::deque<Pending> queue_;
   bool closing_ = false;
   std::exception_ptr failure_;
   double write_s_ = 0;  // written by the sink thread only; read after Close() joined it

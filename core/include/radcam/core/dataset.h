@@ -219,6 +219,15 @@ class DatasetWriter {
   void WriteFrame(const FrameEntry& frame, const cv::Mat& image,
                   const std::vector<RadarRecord>& radar, const FrameTruth* truth,
                   const std::string& image_extension = "png");
+  // WriteFrame with the image's file bytes already made by EncodeImage, which touches no
+  // writer's state: the encoding of several frames can run on several threads, their writing in
+  // order on one.
+  void WriteEncodedFrame(const FrameEntry& frame, const std::string& image_bytes,
+                         const std::vector<RadarRecord>& radar, const FrameTruth* truth,
+                         const std::string& image_extension = "png");
+  // Throws radcam::Error naming `where` when the image cannot be encoded as the extension says.
+  static std::string EncodeImage(const cv::Mat& image, const std::string& image_extension,
+                                 const std::string& where);
 
  private:
   void WriteInfo();
