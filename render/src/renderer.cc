@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <cstdlib>
 #include <optional>
+#include <string_view>
 #include <unordered_map>
 
 #include <opencv2/imgproc.hpp>
@@ -245,12 +246,25 @@ struct Renderer::Impl {
   GLuint msaa_fbo = 0, msaa_colour = 0, msaa_depth = 0, resolve_fbo = 0, resolve_colour = 0;
   GLuint id_fbo = 0, id_colour = 0, id_depth = 0, ss_id_colour = 0;
   cv::Mat ss_ids_read;  // the colour pass's ids at its size, kept from frame to frame
-  // A fixed camera's static scene (a station: no ego) drawn once: the colour pass's colour, ids,
+  // A fixed camera's static scene (a station: no ego) drawn once: the colour pass's colour,
   // depth and stencil after the objects, the ground, the sky and the static shadows, and the
   // ground pass's pixels, for the view they were drawn through. Each frame through the same view
   // starts from a copy and draws only the vehicles and their shadows on it.
-  GLuint static_fbo = 0, static_colour = 0, static_ids = 0, static_depth = 0;
+  GLuint static_colour = 0, static_depth = 0;  // renderbuffers
   bool static_valid = false;
+  bool copy_image = false;  // glCopyImageSubData is there (GL 4.3 or ARB_copy_image)
+  bool CopyImageAvailable() const {
+    GLint major = 0, minor = 0, n = 0;
+    glGetIntegerv(GL_MAJOR_VERSION, &major);
+    glGetIntegerv(GL_MINOR_VERSION, &minor);
+    if (major > 4 || (major == 4 && minor >= 3)) return true;
+    glGetIntegerv(GL_NUM_EXTENSIONS, &n);
+    for (GLint k = 0; k < n; ++k) {
+      const auto* name = reinterpret_cast<const char*>(glGetStringi(GL_EXTENSIONS, k));
+      if (name && std::string_view(name) == "GL_ARB_copy_image") return true;
+    }
+    return false;
+  }
   Eigen::Matrix4d static_view_proj, static_colour_view_proj;
   double static_vignette_k = 0;
   cv::Mat static_ground;
@@ -287,11 +301,9 @@ struct Renderer::Impl {
   void DeleteStaticScene() {
     static_valid = false;
     static_ground.release();
-    if (!static_fbo) return;
-    glDeleteFramebuffers(1, &static_fbo);
-    const GLuint rbs[] = {static_colour, static_ids, static_depth};
-    glDeleteRenderbuffers(3, rbs);  // names of 0 are ignored
-    static_fbo = static_colour = static_ids = static_depth = 0;
+    const GLuint rbs[] = {static_colour, static_depth};
+    glDeleteRenderbuffers(2, rbs);  // names of 0 are ignored
+    static_colour = static_depth = 0;
   }
 
   void DeleteFramebuffers() {
@@ -383,6 +395,7 @@ struct Renderer::Impl {
     options.Validate();
     PinLlvmpipeThreads();
     context.emplace(options.gl_major_version, options.gl_minor_version);
+    copy_image = CopyImageAvailable();
     if (options.samples > context->max_samples()) {
       throw Error("render.samples = " + std::to_string(options.samples) +
                   " exceeds what this OpenGL offers (GL_MAX_SAMPLES = " +
@@ -586,7 +599,7 @@ RenderResult Renderer::Impl::Render(const WorldState& world, const CameraModel& 
   f.camera = camera;
   SetUpCameras(camera, &f);
   BuildGeometry(T_camera_world, &f);
-  f.fixed_view = !world.ego.has_value();
+  f.fixed_view = !world.ego.has_value() && copy_image;
   f.static_hit = f.fixed_view && static_valid && f.view_proj_d == static_view_proj &&
                  f.colour_view_proj_d == static_colour_view_proj &&
                  f.vignette_k == static_vignette_k;
@@ -903,41 +916,31 @@ void Renderer::Impl::DrawShadows(const Frame& f, bool vehicles, bool statics) {
   glDepthMask(GL_TRUE);
 }
 
-// The colour pass's buffers (colour, ids, depth and stencil) copied between msaa_fbo and
-// static_fbo, which is made on first use with the same formats and samples.
+// The colour pass's colour, depth and stencil copied to or from the static scene's
+// renderbuffers, made on first use with the same formats and samples. glCopyImageSubData (GL
+// 4.3, ARB_copy_image) copies the memory; llvmpipe's glBlitFramebuffer draws the depth and
+// stencil through a shader (7.4 against 3.7 ms a frame at 1440x900). Without it the static scene
+// is not kept. The ids are not copied: every static surface has id 0, so the restored ids are
+// cleared.
 void Renderer::Impl::CopyStaticScene(bool store) {
-  const GLuint from = store ? msaa_fbo : static_fbo, to = store ? static_fbo : msaa_fbo;
-  glBindFramebuffer(GL_READ_FRAMEBUFFER, from);
-  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, to);
-  glReadBuffer(GL_COLOR_ATTACHMENT0);
-  glDrawBuffers(1, both);
-  glBlitFramebuffer(0, 0, fb_width, fb_height, 0, 0, fb_width, fb_height,
-                    GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT, GL_NEAREST);
-  if (IdsInColourPass()) {
-    const GLenum second[2] = {GL_NONE, GL_COLOR_ATTACHMENT1};
-    glReadBuffer(GL_COLOR_ATTACHMENT1);
-    glDrawBuffers(2, second);
-    glBlitFramebuffer(0, 0, fb_width, fb_height, 0, 0, fb_width, fb_height, GL_COLOR_BUFFER_BIT,
-                      GL_NEAREST);
-    glReadBuffer(GL_COLOR_ATTACHMENT0);
+  const std::pair<GLuint, GLuint> pairs[2] = {{msaa_colour, static_colour},
+                                              {msaa_depth, static_depth}};
+  for (const auto& [pass, kept] : pairs) {
+    glCopyImageSubData(store ? pass : kept, GL_RENDERBUFFER, 0, 0, 0, 0, store ? kept : pass,
+                       GL_RENDERBUFFER, 0, 0, 0, 0, fb_width, fb_height, 1);
   }
   glBindFramebuffer(GL_FRAMEBUFFER, msaa_fbo);
+  if (!store && IdsInColourPass()) {
+    glDrawBuffers(2, both);
+    glClearBufferuiv(GL_COLOR, 1, zero_id);
+  }
   CheckGl(store ? "keeping the static scene" : "restoring the static scene");
 }
 
 void Renderer::Impl::StoreStaticScene(Frame* f) {
-  if (!static_fbo) {
-    const int samples = fb_samples;
-    static_colour = Renderbuffer(samples, GL_RGBA8, fb_width, fb_height);
-    static_depth = Renderbuffer(samples, GL_DEPTH32F_STENCIL8, fb_width, fb_height);
-    static_fbo = Framebuffer(static_colour, static_depth);
-    if (IdsInColourPass()) {
-      static_ids = Renderbuffer(0, GL_R32UI, fb_width, fb_height);
-      glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT1, GL_RENDERBUFFER, static_ids);
-      if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
-        throw Error("render: the static scene's framebuffer (colour and ids) is incomplete");
-      }
-    }
+  if (!static_colour) {
+    static_colour = Renderbuffer(fb_samples, GL_RGBA8, fb_width, fb_height);
+    static_depth = Renderbuffer(fb_samples, GL_DEPTH32F_STENCIL8, fb_width, fb_height);
   }
   CopyStaticScene(true);
   static_view_proj = f->view_proj_d;
