@@ -27,6 +27,7 @@ void AddCalibrateCommand(CLI::App& app) {
     int restart_pairs = 0;
     bool force = false;
     bool refine = false;
+    bool pan_from_motion = false;
     std::string refine_from = "cascade";
     std::string refine_height = "0.5";
     std::vector<double> decalibrate;
@@ -54,6 +55,10 @@ void AddCalibrateCommand(CLI::App& app) {
   cmd->add_flag("--refine", args->refine,
                 "after the cascade, refine the extrinsic over the station's frames against the "
                 "lower edges of its moving vehicles (a fixed camera)");
+  cmd->add_flag("--pan-from-motion", args->pan_from_motion,
+                "a drive: take the pan from the car's motion (the camera's direction of travel "
+                "between frames against the radar's range rates), the tilt and roll from the "
+                "cascade (docs/refine.md)");
   cmd->add_option("--decalibrate", args->decalibrate,
                   "calibrate from the dataset's own extrinsic (every frame's, for a drive: an ego "
                   "rig or an imported nuScenes scene) turned by TILT,PAN,ROLL degrees on the "
@@ -90,6 +95,7 @@ void AddCalibrateCommand(CLI::App& app) {
     options.trust_margin_deg = args->trust_margin_deg;
     options.restart_pairs = args->restart_pairs;
     options.refine = args->refine;
+    options.pan_from_motion = args->pan_from_motion;
     options.refine_from_given = args->refine_from == "given";
     TiltPanRoll decalibration;
     if (!args->decalibrate.empty()) {
@@ -115,6 +121,7 @@ void AddCalibrateCommand(CLI::App& app) {
           c.refine_initial_rms_px, c.refine_final_rms_px, c.refine_road_offset_m,
           options.refine_options.estimate_road_offset ? ", estimated" : "");
     }
+    if (c.motion_panned) std::printf("of which %s\n", c.motion_pan.Report().c_str());
     if (c.has_truth) {
       std::printf(
           "error against the dataset's true extrinsic: initial tilt %.3f pan %.3f roll %.3f total "

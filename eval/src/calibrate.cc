@@ -124,6 +124,13 @@ bool CheckStationOrDrive(const Dataset& d, const std::string& data, const Calibr
                   "station's median background), and this is a drive; leave --refine out");
     }
   }
+  // A recording imported with one calibration may still be a drive (aiMotive's): its radar
+  // says whether it moves. radcam's own stations are known not to.
+  if (o.pan_from_motion && !drive && d.info().source == DatasetSource::kSynthetic) {
+    throw Error(data +
+                ": --pan-from-motion needs a drive (frames of a moving car); a fixed station "
+                "does not move");
+  }
   if (o.current && o.drive_decalibration) {
     throw Error(data +
                 ": give the extrinsic to correct (--extrinsic) or the decalibration of the "
@@ -203,7 +210,7 @@ Calibration Calibrate(const std::vector<std::string>& data, const std::string& m
   c.frames_outside_trained_range = static_cast<long>(untrusted.size());
   // With no trusted frame the average of all is still reported, but never trusted.
   const std::vector<Eigen::Quaterniond>& corrections = trusted.empty() ? untrusted : trusted;
-  const Eigen::Quaterniond avg = AverageRotations(corrections);
+  Eigen::Quaterniond avg = AverageRotations(corrections);
   double sq[3] = {0, 0, 0};
   for (const auto& q : corrections) {
     const Eigen::Matrix3d dev = (q * avg.conjugate()).toRotationMatrix();
@@ -218,6 +225,15 @@ Calibration Calibrate(const std::vector<std::string>& data, const std::string& m
   c.standard_error_deg = {std::sqrt(sq[0] / n / n), std::sqrt(sq[1] / n / n),
                           std::sqrt(sq[2] / n / n)};
   c.frames_used = static_cast<long>(trusted.size() + untrusted.size());
+  if (o.pan_from_motion) {
+    c.motion_pan = refine::EstimateMotionPan(
+        d, d.frames(),
+        [&](const FrameEntry& e) { return Eigen::Matrix3d(avg * current_of(e).linear()); },
+        o.motion_pan);
+    c.motion_panned = true;
+    avg = Eigen::Quaterniond(RotationFromTiltPanRoll({0, c.motion_pan.pan_deg, 0})) * avg;
+    log("calibrate: " + c.motion_pan.Report());
+  }
   c.correction = TiltPanRollFromRotation(avg.toRotationMatrix());
   Eigen::Isometry3d correction = Eigen::Isometry3d::Identity();
   correction.linear() = avg.toRotationMatrix();
@@ -311,6 +327,15 @@ void WriteCalibration(const Calibration& c, const std::string& path, bool force,
     text += "refine_road_offset_m: " + FormatNumber(c.refine_road_offset_m) + "\n";
   }
 
+  if (c.motion_panned) {
+    text +=
+        "# the pan taken from the car's motion (radcam calibrate --pan-from-motion; included in "
+        "the correction above), its standard error and the pairs of frames behind it\n";
+    text += "pan_from_motion_deg: " + FormatNumber(c.motion_pan.pan_deg) + "\n";
+    text += "pan_from_motion_standard_error_deg: " + FormatNumber(c.motion_pan.standard_error_deg) +
+            "\n";
+    text += "pan_from_motion_pairs: " + std::to_string(c.motion_pan.pairs.size()) + "\n";
+  }
   if (!c.trusted) text += "# not trusted: " + c.why_not_trusted + "\n";
   if (c.has_truth) {
     // Synthetic data knows the truth: say how far both extrinsics are from it.

@@ -716,6 +716,12 @@ std::vector<RadarRecord> ParseNuscenesRadarPcd(const std::string& bytes, const s
     r.rcs_dbsm = value(p, "rcs");
     r.vx_mps = value(p, "vx_comp");  // ego motion compensated, as a static sensor sees it
     r.vy_mps = value(p, "vy_comp");
+    // The range rate, the radar's own measurement, motion of the car included: the raw velocity
+    // along the line of sight (refine/motion_pan.h reads the car's motion from it).
+    if (h.at.count("vx") && h.at.count("vy")) {
+      const Eigen::Vector2d los = r.position_m.head<2>().normalized();
+      r.vr_mps = los.x() * value(p, "vx") + los.y() * value(p, "vy");
+    }
     r.dyn_prop = value(p, "dyn_prop");
     if (!(r.dyn_prop >= 0 && r.dyn_prop <= 7 && r.dyn_prop == std::floor(r.dyn_prop)))
       throw Error(name + ": point " + std::to_string(p) + " has dyn_prop " +

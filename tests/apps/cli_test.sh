@@ -36,6 +36,7 @@ check "train on CUDA says it is unavailable" 1 "CUDA is not available to this bu
 check "train without data is a usage error" 2 "--data is required" -- train --val x --out y
 check "eval --refine-height takes metres or auto" 1 "--refine-height: expected metres or auto, got '0.5m'" -- eval --data /nonexistent --model a9-gantry --out /tmp/radcam-cli-test-eval --refine --refine-height 0.5m
 check "calibrate --refine-height takes metres or auto" 1 "--refine-height: expected metres or auto, got 'high'" -- calibrate --data /nonexistent --model a9-gantry --out /tmp/radcam-cli-test-cal.yaml --refine --refine-height high
+check "calibrate --help offers the pan from the motion" 0 "--pan-from-motion" -- calibrate --help
 check "a learn command's help comes from radcam-learn" 0 "Usage: radcam train \\[OPTIONS\\]" -- train --help
 check "radcam --help lists radcam-learn's commands" 0 "calibrate +Correct a station" -- --help
 # radcam hands train, eval, ... to radcam-learn beside it; a radcam copied alone says so.

@@ -21,6 +21,7 @@
 #include "radcam/eval/compare.h"
 #include "radcam/eval/evaluate.h"
 #include "radcam/eval/score.h"
+#include "radcam/refine/motion_pan.h"
 #include "radcam/scenarios/scenario.h"
 #include "radcam/synth/generate.h"
 #include "radcam/train/model.h"
@@ -892,6 +893,66 @@ TEST_F(EvalTest, CalibrateADriveFromAKnownDecalibration) {
   EXPECT_NEAR(known.initial_error.total_deg, before.total_deg, 1e-9);
   fixed.current = &given;  // both
   EXPECT_THROW(Calibrate({fixed_data}, model, fixed, [](const std::string&) {}), Error);
+}
+
+// A drive of ego-nuscenes (SUMO, OSMesa, the radar model with its range rates; 14 frames 0.5 s
+// apart at 960x540: radcam's flat-shaded world has too few features to match at the network's
+// 480x270): the car's motion gives the rig's true pan back and a pan decalibration as its
+// negative; calibrate --pan-from-motion turns the shipped cascade's average by it, which leaves
+// the pan right. A station does not move: an error.
+TEST_F(EvalTest, ThePanFromTheMotionUndoesAPanDecalibrationOfADrive) {
+  const fs::path drive = dir_ / "ego-drive";
+  ScenarioFile file = ScenarioFile::Open("ego-nuscenes");
+  for (const char* set :
+       {"sampling.episodes=1", "sampling.frames_per_episode=14", "sampling.image_width_px=960",
+        "sampling.image_height_px=540", "ego.desired_speed_kmh=40"}) {
+    file.Set(set);
+  }
+  synth::Generate(file, drive.string(), {}, {});
+  const Dataset d = Dataset::Open(drive.string());
+  auto truth = [&](const FrameEntry& e) {
+    return Eigen::Matrix3d(d.rig(e.rig_id).T_camera_radar.topLeftCorner<3, 3>());
+  };
+  const refine::MotionPanOptions mo;
+  const refine::MotionPanSummary right = refine::EstimateMotionPan(d, d.frames(), truth, mo);
+  EXPECT_GE(right.pairs.size(), 8u) << right.Report();
+  EXPECT_LT(std::abs(right.pan_deg), 0.3) << right.Report();
+  for (double pan : {3.0, -2.0}) {
+    const Eigen::Matrix3d turn = RotationFromTiltPanRoll({0, pan, 0});
+    const refine::MotionPanSummary off = refine::EstimateMotionPan(
+        d, d.frames(), [&](const FrameEntry& e) { return Eigen::Matrix3d(turn * truth(e)); }, mo);
+    EXPECT_NEAR(off.pan_deg, -pan, 0.3) << off.Report();
+  }
+
+  const std::string model = "ego-nuscenes";
+  const TiltPanRoll angles{1.0, -3.0, 1.0};
+  CalibrateOptions o;
+  o.threads = 2;
+  o.drive_decalibration = &angles;
+  const Calibration cascade = Calibrate({drive.string()}, model, o, [](const std::string&) {});
+  o.pan_from_motion = true;
+  const Calibration c = Calibrate({drive.string()}, model, o, [](const std::string&) {});
+  EXPECT_FALSE(cascade.motion_panned);
+  ASSERT_TRUE(c.motion_panned);
+  EXPECT_GE(c.motion_pan.pairs.size(), 8u) << c.motion_pan.Report();
+  const Eigen::Matrix3d panned = RotationFromTiltPanRoll({0, c.motion_pan.pan_deg, 0}) *
+                                 RotationFromTiltPanRoll(cascade.correction);
+  EXPECT_LT((RotationFromTiltPanRoll(c.correction) - panned).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_LT(c.corrected_error.pan_deg, 0.3) << c.motion_pan.Report();
+  WriteCalibration(c, (dir_ / "panned.yaml").string());
+  EXPECT_NE(ReadWholeFile((dir_ / "panned.yaml").string()).find("\npan_from_motion_deg: "),
+            std::string::npos);
+
+  const std::string station = RealStation(dir_);
+  o.drive_decalibration = nullptr;
+  try {
+    Calibrate({station}, "a9-gantry", o, [](const std::string&) {});
+    ADD_FAILURE() << "--pan-from-motion ran on a fixed station";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find(station + ": --pan-from-motion needs a drive"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 TEST_F(EvalTest, CorrectionsOutsideTheTrainedRangeAreFlaggedAndNotWritten) {

@@ -2,6 +2,7 @@
 // here from the nuScenes description (sensor -> ego at the sensor's time -> global), not from
 // radcam's importer.
 
+#include <cmath>
 #include <cstring>
 #include <fstream>
 
@@ -109,8 +110,10 @@ class NuscenesImportTest : public test::TempDirTest {
       const float xyz[3] = {float(p[0]), float(p[1]), 0.0f};
       std::memcpy(row, xyz, 12);
       row[12] = static_cast<char>(p[2]);  // dyn_prop
-      const float rcs = 7.5f, vx_comp = -1.5f, vy_comp = 0.25f;
+      const float rcs = 7.5f, vx = -6.0f, vy = 1.0f, vx_comp = -1.5f, vy_comp = 0.25f;
       std::memcpy(row + 15, &rcs, 4);
+      std::memcpy(row + 19, &vx, 4);
+      std::memcpy(row + 23, &vy, 4);
       std::memcpy(row + 27, &vx_comp, 4);
       std::memcpy(row + 31, &vy_comp, 4);
       row[36] = static_cast<char>(p[4]);  // ambig_state
@@ -139,6 +142,9 @@ TEST_F(NuscenesImportTest, ProjectionsUseBothEgoPoses) {
   ASSERT_EQ(radar.size(), 1u);  // the devkit's filters
   EXPECT_EQ(radar[0].rcs_dbsm, 7.5);
   EXPECT_EQ(radar[0].vx_mps, -1.5);
+  // The range rate: the raw (uncompensated) velocity along the line of sight to (30, 2.5),
+  // stored to the millimetre per second.
+  EXPECT_NEAR(radar[0].vr_mps, (-6.0 * 30 + 1.0 * 2.5) / std::hypot(30.0, 2.5), 1e-3);
   const Projection p =
       ProjectPoint(rig.camera.Model(), Eigen::Isometry3d(rig.T_camera_radar), radar[0].position_m);
   ASSERT_TRUE(p.in_image);

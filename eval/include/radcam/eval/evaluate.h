@@ -19,6 +19,7 @@
 #include "radcam/core/config.h"
 #include "radcam/core/rotation.h"
 #include "radcam/formats/extrinsic_file.h"
+#include "radcam/refine/motion_pan.h"
 #include "radcam/refine/refine.h"
 
 namespace radcam::eval {
@@ -210,6 +211,11 @@ struct CalibrateOptions {
   // Refine from the given extrinsic (`current`, or the dataset's) instead of the cascade's
   // averaged correction: the refinement alone, the cascade still run and reported.
   bool refine_from_given = false;
+  // A drive: after averaging, take the pan from the car's motion (refine/motion_pan.h: the
+  // camera's direction of travel against the radar's, from its range rates), the tilt and roll
+  // from the cascade.
+  bool pan_from_motion = false;
+  refine::MotionPanOptions motion_pan;
 };
 struct Calibration {
   // A drive (CalibrateOptions::drive_decalibration): T_camera_radar and initial are its first
@@ -245,6 +251,10 @@ struct Calibration {
   long refine_frames = 0;
   double refine_initial_rms_px = 0, refine_final_rms_px = 0;
   double refine_road_offset_m = 0;  // how far the detections were lowered (estimated or given)
+  // CalibrateOptions::pan_from_motion: the pan it turned after the cascade's average (included
+  // in `correction`) and over which pairs of frames.
+  bool motion_panned = false;
+  refine::MotionPanSummary motion_pan;
 };
 Calibration Calibrate(const std::vector<std::string>& data, const std::string& model,
                       const CalibrateOptions& options,
