@@ -4,7 +4,8 @@
 # evaluated with the random and the static protocol by the fixed-station model (a9-gantry) and
 # by both car-rig models (ego-nuscenes, ego-aimotive: each on its own rig and on the other's),
 # then each drive calibrated by its own rig's model from a known decalibration of the camera
-# mount (3 / -4 / 2 deg), the corrections averaged over the drive. The reports count the samples
+# mount (3 / -4 / 2 deg), the corrections averaged over the drive, and again with the pan from the
+# car's motion (--pan-from-motion). The reports count the samples
 # the trust check flags (corrections outside the trained range). Minutes on 2 cores; every step
 # resumes.
 #
@@ -40,6 +41,12 @@ steps:
   - title: calibrate the aiMotive drive (ego-aimotive) from the same decalibration
     run: [calibrate, --data, "${out}/data/aimotive", --model, ego-aimotive, --decalibrate, "3,-4,2", --out, "${out}/reports/calibrate-aimotive.yaml", --force, --threads, "${threads}"]
     creates: ${out}/reports/calibrate-aimotive.yaml
+  - title: calibrate the nuScenes drive again, the pan taken from the car's motion
+    run: [calibrate, --data, "${out}/data/nuscenes", --model, ego-nuscenes, --decalibrate, "3,-4,2", --pan-from-motion, --out, "${out}/reports/calibrate-nuscenes-motion.yaml", --force, --threads, "${threads}"]
+    creates: ${out}/reports/calibrate-nuscenes-motion.yaml
+  - title: calibrate the aiMotive drive again, the pan taken from the car's motion
+    run: [calibrate, --data, "${out}/data/aimotive", --model, ego-aimotive, --decalibrate, "3,-4,2", --pan-from-motion, --out, "${out}/reports/calibrate-aimotive-motion.yaml", --force, --threads, "${threads}"]
+    creates: ${out}/reports/calibrate-aimotive-motion.yaml
   - title: the table of the reports
     run: [compare, --title, "experiments/real, the shipped models on the real recordings", --out, "${out}/table.md",
           --report, "nuScenes, ego-nuscenes, random=${out}/reports/nuscenes-ego-nuscenes-random",
@@ -63,6 +70,14 @@ index:
   - markdown: "The aiMotive night motorway (ego-aimotive):"
   - excerpt: ${out}/reports/calibrate-aimotive.yaml
     prefixes: [frames_used, trusted, error_]
+  - markdown: |
+      The same drives with the pan taken from the car's motion (`--pan-from-motion`: the camera's
+      direction of travel against the radar's range rates, docs/refine.md), nuScenes:
+  - excerpt: ${out}/reports/calibrate-nuscenes-motion.yaml
+    prefixes: [pan_from_motion, error_]
+  - markdown: "aiMotive:"
+  - excerpt: ${out}/reports/calibrate-aimotive-motion.yaml
+    prefixes: [pan_from_motion, error_]
   - say: |
       nuScenes scene-0061 by models/ego-nuscenes: $[${out}/reports/nuscenes-ego-nuscenes-random/report.json:stages.initial.total] -> $[${out}/reports/nuscenes-ego-nuscenes-random/report.json:stages.fine.total] deg (random protocol); aiMotive by models/ego-aimotive: $[${out}/reports/aimotive-ego-aimotive-random/report.json:stages.initial.total] -> $[${out}/reports/aimotive-ego-aimotive-random/report.json:stages.fine.total] deg.
   - markdown: "## What ran"
