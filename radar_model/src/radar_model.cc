@@ -281,8 +281,8 @@ Detection RadarModel::MakeClutter(Rng& rng) const {
       el = PlaneElevation(r, az, &reachable);
       if (reachable && r <= ReachM(az)) break;
     }
-    d.position_m =
-        r * Eigen::Vector3d(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
+    // Through PointFromPolar, as every other detection: a 2D radar (zero_z) stores z = 0.
+    d.position_m = PointFromPolar(r, az, el);
   }
   d.rcs_dbsm = rng.Normal(options_.clutter_rcs_mean_dbsm, options_.clutter_rcs_sigma_db);
   // Clutter is static (or slowly moving) in the world: a moving radar sees minus its own

@@ -326,7 +326,9 @@ TEST_F(GenerateTest, GoldenDatasetOfTheDefaultScenario) {
   // radar's dynamic-property keys (off by default) changed dataset.yaml only, and so did
   // environment.road_wetness (0 by default). Generator version 4 (2026-12-22): the ground shaded
   // per pixel changed the images only (and dataset.yaml's version and its sampling key).
-  EXPECT_EQ(HashText(Bytes(out / "dataset.yaml")), 18226163560342780004ull);
+  // Generator version 5 (2026-12-25): a 2D radar's clutter stored flat; this 3D radar's data
+  // did not move, dataset.yaml's version did.
+  EXPECT_EQ(HashText(Bytes(out / "dataset.yaml")), 6495747568192515558ull);
   EXPECT_EQ(HashText(Bytes(out / "frames.csv")), 4519735099981045474ull);
   EXPECT_EQ(HashText(radar), 6694510004963181419ull) << radar.substr(0, 300);
   EXPECT_EQ(HashText(truth), 14919147795727353377ull) << truth.substr(0, 300);

@@ -724,6 +724,17 @@ GTEST_TEST(RadarModel, ZeroZReportsTheDetectionsFlatInTheRadarFrame) {
     EXPECT_NEAR(d.position_m.norm(), centre.norm(), 0.5 * v->length_m + 2.0);
   }
   EXPECT_GT(n, 20);
+  // Its clutter too, over the field of view as on static structures (the first was 3D, 6 m
+  // below a gantry's 2D radar, until 2026-12-25).
+  RadarOptions cluttered = o;
+  cluttered.clutter_mean_per_scan = 30;
+  cluttered.clutter_static_fraction = 0;
+  int clutter = 0;
+  for (const Detection& d : RadarModel(cluttered, GantryRadar()).Scan(Highway(0, 40), rng)) {
+    ++clutter;
+    EXPECT_EQ(d.position_m.z(), 0.0);
+  }
+  EXPECT_GT(clutter, 10);
   o.output_3d = true;
   std::string why;
   EXPECT_FALSE(o.IsValid(&why));

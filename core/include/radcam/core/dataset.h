@@ -28,8 +28,10 @@ inline constexpr int kDatasetFormatVersion = 1;
 // truth's rows move by a pixel at a vehicle's edge: its box or visible fraction). 4 (2026-12-22):
 // supersampled images shade the road, the terrain and the sky once per pixel
 // (`sampling.ground_per_pixel`, within about a grey level of version 3's; false gives those);
-// radar and ground truth unchanged.
-inline constexpr int kGeneratorVersion = 4;
+// radar and ground truth unchanged. 5 (2026-12-25): a 2D radar's (zero_z) clutter drawn over its
+// field of view is stored flat as its other detections (it kept the reflection plane's z: 6 m
+// below a gantry's radar, centimetres on a car's); every other radar and all images unchanged.
+inline constexpr int kGeneratorVersion = 5;
 
 enum class DatasetSource { kSynthetic, kRecorded };
 const std::vector<std::pair<DatasetSource, std::string_view>>& EnumNames(DatasetSource);
