@@ -57,6 +57,12 @@ steps:
   - title: calibrate the aiMotive drive (the generalist) from the same decalibration
     run: [calibrate, --data, "${out}/data/aimotive", --model, "${out}/model", --decalibrate, "3,-4,2", --out, "${out}/reports/calibrate-aimotive.yaml", --force, --threads, "${threads}"]
     creates: ${out}/reports/calibrate-aimotive.yaml
+  - title: calibrate the nuScenes drive (the generalist), the pan from the car's motion
+    run: [calibrate, --data, "${out}/data/nuscenes", --model, "${out}/model", --decalibrate, "3,-4,2", --pan-from-motion, --out, "${out}/reports/calibrate-nuscenes-motion.yaml", --force, --threads, "${threads}"]
+    creates: ${out}/reports/calibrate-nuscenes-motion.yaml
+  - title: calibrate the aiMotive drive (the generalist), the pan from the car's motion
+    run: [calibrate, --data, "${out}/data/aimotive", --model, "${out}/model", --decalibrate, "3,-4,2", --pan-from-motion, --out, "${out}/reports/calibrate-aimotive-motion.yaml", --force, --threads, "${threads}"]
+    creates: ${out}/reports/calibrate-aimotive-motion.yaml
   - title: the table of the reports
     run: [compare, --title, "experiments/ego-generalist, trained on ego-perspectives", --out, "${out}/table.md",
           --report, "real nuScenes, the generalist, random=${out}/reports/nuscenes-generalist",
@@ -80,6 +86,12 @@ index:
   - markdown: "The aiMotive night motorway:"
   - excerpt: ${out}/reports/calibrate-aimotive.yaml
     prefixes: [frames_used, trusted, error_]
+  - markdown: "The same drives with the pan from the car's motion (`--pan-from-motion`), nuScenes:"
+  - excerpt: ${out}/reports/calibrate-nuscenes-motion.yaml
+    prefixes: [pan_from_motion, error_]
+  - markdown: "aiMotive:"
+  - excerpt: ${out}/reports/calibrate-aimotive-motion.yaml
+    prefixes: [pan_from_motion, error_]
   - say: |
       The generalist: nuScenes $[${out}/reports/nuscenes-generalist/report.json:stages.initial.total] -> $[${out}/reports/nuscenes-generalist/report.json:stages.fine.total] deg (models/ego-nuscenes $[${out}/reports/nuscenes-ego-nuscenes/report.json:stages.fine.total]), aiMotive $[${out}/reports/aimotive-generalist/report.json:stages.initial.total] -> $[${out}/reports/aimotive-generalist/report.json:stages.fine.total] deg (models/ego-aimotive $[${out}/reports/aimotive-ego-aimotive/report.json:stages.fine.total]), random protocol.
   - markdown: "## What ran"
