@@ -1,6 +1,7 @@
 #include "radcam/refine/refine.h"
 
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -10,6 +11,7 @@
 #include "radcam/core/error.h"
 #include "radcam/core/projection.h"
 #include "radcam/core/rotation.h"
+#include "radcam/refine/motion_pan.h"
 
 namespace radcam::refine {
 namespace {
@@ -284,4 +286,30 @@ GTEST_TEST(RefineOptions, IsValidNamesTheFieldAndValue) {
 }
 
 }  // namespace
+// A moving radar's stationary detections have range rate -u . v (u the line of sight, v the
+// radar's velocity); traffic does not. The velocity most of them agree on is found exactly,
+// whatever the traffic does, and a scan without range rates or with too few agreeing is refused.
+GTEST_TEST(RadarVelocity, IsWhatTheStationaryDetectionsAgreeOn) {
+  const Eigen::Vector2d v(12.5, -0.8);  // metres per second, in the radar frame
+  std::vector<RadarRecord> scan;
+  for (int k = 0; k < 30; ++k) {
+    RadarRecord r;
+    const double azimuth = -0.7 + 0.05 * k, range = 10 + 3 * k;
+    r.position_m = {range * std::cos(azimuth), range * std::sin(azimuth), 0};
+    r.vr_mps = -r.position_m.head<2>().normalized().dot(v);
+    if (k % 3 == 0) r.vr_mps += 4 + k;  // a third of them move
+    scan.push_back(r);
+  }
+  const MotionPanOptions o;
+  Eigen::Vector2d found;
+  int stationary = 0;
+  ASSERT_TRUE(RadarVelocity(scan, o, &found, &stationary));
+  EXPECT_EQ(stationary, 20);
+  EXPECT_LT((found - v).norm(), 1e-9);
+  std::vector<RadarRecord> few(scan.begin(), scan.begin() + 9);  // 6 stationary of 9
+  EXPECT_FALSE(RadarVelocity(few, o, &found));
+  for (RadarRecord& r : scan) r.vr_mps = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_FALSE(RadarVelocity(scan, o, &found));
+}
+
 }  // namespace radcam::refine
