@@ -1,0 +1,18 @@
+# radcam model card (docs/models.md). Every figure below was measured with the command beside it
+# on 2026-12-25 on the project's 2-core CPU machine.
+name: ego
+summary: "The car-rig generalist (coarse + fine, 240x150): one cascade for a car's front camera + radar that radcam has no rig for, trained only on radcam's ego-perspectives family (320 streets, each its own road, traffic, roadside, light, lens, camera and radar mounting, radar range, field of view, 2D (z = 0) or on the reflection plane, and timing)"
+trained_on: "ego-perspectives (scenarios/ego-perspectives.yaml): train seed 171, 320 episodes x 25 frames (7,972 samples); validation seed 172, 16 x 50; generator version 4; the paper's decalibration ranges (tilt and pan +-10, roll +-5 deg, translation noise 0.1 m)"
+command: "build/radcam study run ego-generalist --out out/study-ego-generalist-320 --set episodes=320 --set frames=25 --set epochs=60 --set recorded=../shared/recorded   (radcam train --data out/study-ego-generalist-320/data/train --val out/study-ego-generalist-320/data/val --out out/study-ego-generalist-320/model --epochs 60 --threads 2; then radcam models pack --from out/study-ego-generalist-320/model --out models/ego)"
+figures:
+  - "validation (ego-perspectives seed 172, 800 samples): coarse 4.09 deg (60 epochs, best 55, 3,132 s), fine 3.43 deg (early stop at 59, best 49, 2,971 s); random --seed 2: 0.73 / 2.86 / 1.05 / 3.44 deg (42 % of the initial 8.19)"
+  - "nuScenes scene-0061 (real, 38 keyframes, radcam import --from nuscenes), random --seed 2, tilt / pan / roll / total: initial 4.85 / 5.19 / 2.07 / 8.09, fine 1.87 / 5.72 / 2.00 / 6.75 deg (83 %; models/ego-nuscenes, built for this rig: 6.53, 81 %); 0 flagged"
+  - "aiMotive night motorway (real, 50 frames, radcam import --from aimotive), random --seed 2: initial 5.20 / 5.54 / 2.21 / 8.60, fine 2.19 / 2.21 / 1.67 / 3.86 deg (45 %; models/ego-aimotive: 3.80, 44 %); 1 flagged"
+  - "synthetic drives (seed 163, 4 x 50 frames each), random --seed 2: ego-nuscenes 8.47 -> 6.01 deg (ego-nuscenes model 2.74), ego-aimotive 8.47 -> 2.71 deg (ego-aimotive model 1.83)"
+  - "the real drives calibrated from 3 / -4 / 2 deg (5.35): nuScenes 6.20 deg (pan 5.90 left: worse than no calibration), with --pan-from-motion 2.05 deg (tilt 1.73, pan 0.86, roll 0.70); aiMotive 3.17 deg, with --pan-from-motion 2.83 (tilt 2.44, pan 0.40, roll 1.36)"
+  - "against the first generalist (80 streets x 100 frames, not shipped): real nuScenes 7.52 -> 6.75 deg, aiMotive 6.35 -> 3.86, validation 3.71 -> 3.44"
+  - "half precision (these weights) against the trained fp32 model, same samples: fine total 6.76 vs 6.75 deg on nuScenes, 3.86 vs 3.86 on aiMotive, 3.11 vs 3.08 on the check below"
+limits: "For a car's front camera and radar radcam has no rig model for; on the rigs it has one for, use that (ego-nuscenes, ego-aimotive: as good on the real recordings, far better on synthetic drives). Corrects tilt and roll per frame, pan little (5.7 deg left on real nuScenes): over a drive, take the pan from the car's motion (calibrate --pan-from-motion); without it a drive's averaged pan can be worse than none. Trained by day, dusk and night (the ego's headlights), at radcam's car heights and undistorted lenses, without 4D radars (elevation measured) or lens distortion in its family, within the paper's ranges: the trust check refuses corrections beyond them + 2 deg. Not for fixed stations (use a station model) and not refinable (--refine needs a fixed station). Not measured on a 4D radar set other than aiMotive's (no View-of-Delft frames here)."
+checks:
+  - {scenario: ego-perspectives, seed: 173, episodes: 1, frames: 40, protocol: random, eval_seed: 2,
+     stage: fine, total_deg: 3.11, tolerance_deg: 0.15}
