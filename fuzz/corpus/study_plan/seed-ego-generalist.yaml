@@ -4,9 +4,10 @@
 # and timing between the two), then measured on both real recordings (nuScenes scene-0061,
 # the aiMotive night motorway) and on synthetic drives of both built-in rigs, beside the
 # rig-specific shipped models (ego-nuscenes, ego-aimotive) on the same sets; each real drive
-# calibrated from a known decalibration of the camera mount (3 / -4 / 2 deg). Its first run (15
-# epochs, and continued to early stopping) stays behind the rig models and is not shipped
-# (docs/experiments/ego-rigs.md). About an hour alone on 2 cores; every step resumes.
+# calibrated from a known decalibration of the camera mount (3 / -4 / 2 deg), also with the pan
+# from the car's motion. Its first run (80 streets) stayed behind the rig models; the run with
+# --set episodes=320 --set frames=25 --set epochs=60 is shipped as models/ego
+# (docs/experiments/ego-rigs.md). One to two hours alone on 2 cores; every step resumes.
 #
 #   radcam study run ego-generalist [--set recorded=PATH] [--set threads=N]
 #
