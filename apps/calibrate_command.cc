@@ -30,6 +30,7 @@ void AddCalibrateCommand(CLI::App& app) {
     bool pan_from_motion = false;
     std::string refine_from = "cascade";
     std::string refine_height = "0.5";
+    int refine_roll_starts = radcam::refine::RefineOptions().roll_starts;
     std::vector<double> decalibrate;
     std::string format = "radcam";
   };
@@ -74,6 +75,10 @@ void AddCalibrateCommand(CLI::App& app) {
                   "with --refine: how far above the road the radar reflects, metres (radcam's "
                   "radar model: 0.5), or auto: estimated with the rotation (docs/refine.md)")
       ->capture_default_str();
+  cmd->add_option("--refine-roll-starts", args->refine_roll_starts,
+                  "with --refine: start the search again from this many rolls 1.5 deg apart "
+                  "around the start and keep the best fit (odd; 1: the start alone)")
+      ->capture_default_str();
   cmd->add_flag("--force", args->force, "write the correction even when it is not trusted");
   cmd->add_option("--format", args->format,
                   "radcam (the corrected extrinsic with its confidence and provenance), opencv "
@@ -104,6 +109,7 @@ void AddCalibrateCommand(CLI::App& app) {
     }
     if (options.refine_from_given && !options.refine) throw Error("--refine-from needs --refine");
     SetRefineHeight(args->refine_height, &options.refine_options);
+    options.refine_options.roll_starts = args->refine_roll_starts;
     const eval::Calibration c = eval::Calibrate(
         args->data, args->model, options, [](const std::string& l) { std::cerr << l << "\n"; });
     std::printf(

@@ -1,6 +1,7 @@
 // radcam eval --data DIR[,DIR...] --model MODEL --protocol random|static|temporal --out REPORT
 //             [--decalibrations 100] [--window N]... [--seed S] [--restart-pairs N] [--refine
-//             [--refine-from initial] [--refine-height M|auto] [--refine-accept RATIO]]
+//             [--refine-from initial] [--refine-height M|auto] [--refine-accept RATIO]
+//             [--refine-roll-starts N]]
 //             [--check thresholds.yaml]
 
 #include <cstdint>
@@ -73,6 +74,10 @@ void AddEvalCommand(CLI::App& app, int* exit_code) {
                   "distance to the edges below this fraction of its start (0: keep all)")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 1.0));
+  cmd->add_option("--refine-roll-starts", args->options.refine_options.roll_starts,
+                  "with --refine: start the search again from this many rolls 1.5 deg apart "
+                  "around the start and keep the best fit (odd; 1: the start alone)")
+      ->capture_default_str();
   cmd->add_option("--check", args->check,
                   "thresholds YAML: exit 1 listing every metric that is worse");
   cmd->callback([args, exit_code] {

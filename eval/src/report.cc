@@ -58,6 +58,8 @@ nlohmann::json ReportJson(const Report& rep) {
                    {"wide_truncation_factor", r.wide_truncation_factor},
                    {"first_step_deg", r.first_step_deg},
                    {"last_step_deg", r.last_step_deg},
+                   {"roll_starts", r.roll_starts},
+                   {"roll_start_spacing_deg", r.roll_start_spacing_deg},
                    {"from", rep.refined_from_initial ? "initial" : "fine"},
                    {"accept_ratio", rep.refine_accept_ratio},
                    {"kept", rep.refinements_kept},

@@ -42,6 +42,11 @@ void RefineOptions::Validate(const Validator& v) const {
   v.InRange("wide_truncation_factor", wide_truncation_factor, 1, 100, "");
   v.Positive("last_step_deg", last_step_deg, "degrees");
   v.InRange("first_step_deg", first_step_deg, last_step_deg, 10, "degrees");
+  if (roll_starts < 1 || roll_starts > 41 || roll_starts % 2 == 0) {
+    return v.Fail("roll_starts", " must be odd, in [1, 41] (centred on the start), got " +
+                                     std::to_string(roll_starts));
+  }
+  v.InRange("roll_start_spacing_deg", roll_start_spacing_deg, 0.1, 10, "degrees");
   v.InRange("max_foreground_share", max_foreground_share, 0, 1, "");
 }
 
@@ -238,36 +243,57 @@ Eigen::Isometry3d RefineRotation(const CameraModel& camera, const Eigen::Isometr
     return y;
   };
   const int dimensions = options.estimate_road_offset ? 4 : 3;
-  // Halving steps; at each, move along any axis while that lowers the cost.
-  int level = 0;
-  for (double step = options.first_step_deg; step >= options.last_step_deg * (1 - 1e-9);
-       step /= 2, ++level) {
-    const double truncation =
-        options.truncation_px * (level < options.wide_steps ? options.wide_truncation_factor : 1.0);
-    double best = problem.Cost(x, truncation);
-    for (bool improved = true; improved;) {
-      improved = false;
-      for (int k = 0; k < dimensions; ++k) {
-        for (double sign : {-1.0, 1.0}) {
-          const State y = moved(x, k, sign, step);
-          const double c = problem.Cost(y, truncation);
-          if (c < best - 1e-9) {
-            best = c;
-            x = y;
-            improved = true;
+  // Halving steps from `x`; at each, move along any axis while that lowers the cost.
+  auto search = [&](State x) {
+    int level = 0;
+    for (double step = options.first_step_deg; step >= options.last_step_deg * (1 - 1e-9);
+         step /= 2, ++level) {
+      const double truncation = options.truncation_px *
+                                (level < options.wide_steps ? options.wide_truncation_factor : 1.0);
+      double best = problem.Cost(x, truncation);
+      for (bool improved = true; improved;) {
+        improved = false;
+        for (int k = 0; k < dimensions; ++k) {
+          for (double sign : {-1.0, 1.0}) {
+            const State y = moved(x, k, sign, step);
+            const double c = problem.Cost(y, truncation);
+            if (c < best - 1e-9) {
+              best = c;
+              x = y;
+              improved = true;
+            }
           }
         }
       }
     }
+    return x;
+  };
+  const int half = options.roll_starts / 2;
+  State best_x = search(x);
+  double best_cost = problem.Cost(best_x, options.truncation_px);
+  int best_start = 0;
+  for (int r = -half; r <= half; ++r) {
+    if (r == 0) continue;
+    State y = x;
+    y.angles.roll_deg += r * options.roll_start_spacing_deg;
+    y = search(y);
+    const double c = problem.Cost(y, options.truncation_px);
+    if (c < best_cost - 1e-9) {
+      best_cost = c;
+      best_x = y;
+      best_start = r;
+    }
   }
+  x = best_x;
   if (summary) {
     const double n = std::max(1L, problem.detections);
     summary->correction = x.angles;
     summary->road_offset_m = x.offset_m;
     summary->initial_rms_px = std::sqrt(initial / n);
-    summary->final_rms_px = std::sqrt(problem.Cost(x, options.truncation_px) / n);
+    summary->final_rms_px = std::sqrt(best_cost / n);
     summary->detections = problem.detections;
     summary->evaluations = problem.evaluations;
+    summary->roll_start = best_start;
   }
   return problem.At(x.angles);
 }

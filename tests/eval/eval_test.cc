@@ -264,6 +264,7 @@ TEST_F(EvalTest, RefinementAddsAStageBesideTheCascade) {
   EXPECT_EQ(j["counts"]["refined"], refined.samples);
   EXPECT_EQ(j["refine"]["background_frames"], 5);
   EXPECT_EQ(j["refine"]["foreground_threshold"], refine::RefineOptions().foreground_threshold);
+  EXPECT_EQ(j["refine"]["roll_starts"], refine::RefineOptions().roll_starts);
   EXPECT_NE(ReadWholeFile((out / "report.md").string()).find("| refined |"), std::string::npos);
   const std::string csv = ReadWholeFile((out / "samples.csv").string());
   EXPECT_NE(csv.find(",trusted,refined_tilt_deg,refined_pan_deg,refined_roll_deg,refined_rms_px,"

@@ -283,6 +283,11 @@ GTEST_TEST(RefineOptions, IsValidNamesTheFieldAndValue) {
   o.background_frames = 2;
   EXPECT_FALSE(o.IsValid(&why));
   EXPECT_NE(why.find("refine.background_frames must be >= 3"), std::string::npos) << why;
+  o = {};
+  o.roll_starts = 4;
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_NE(why.find("refine.roll_starts must be odd"), std::string::npos) << why;
+  EXPECT_NE(why.find("got 4"), std::string::npos) << why;
 }
 
 }  // namespace

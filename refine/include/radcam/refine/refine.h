@@ -54,6 +54,13 @@ struct RefineOptions {
   // twice as long (a degree of roll moves a detection far less than one of tilt or pan).
   double first_step_deg = 0.8;
   double last_step_deg = 0.025;
+  // The search runs again from `roll_starts` rolls, roll_start_spacing_deg apart and centred on
+  // the start (odd; 1: the start alone), and keeps the lowest cost: a cascade that learnt no roll
+  // leaves the paper's whole +-5 deg, and one frame's few detections pull roll only from near
+  // its minimum (started at the truth, the search stays within ~1 deg of roll; started from the
+  // cascade, it stopped 2.5 deg away on unseen stations). Each start costs a search.
+  int roll_starts = 7;
+  double roll_start_spacing_deg = 1.5;
   // A station whose frames differ from its median background in more than this share of their
   // pixels, on average, is not a fixed camera (or its traffic stands still): CheckFixedCamera
   // refuses it. Moving traffic covers 3-11 % on the built-in stations.
@@ -109,6 +116,7 @@ struct RefineSummary {
   double initial_rms_px = 0, final_rms_px = 0;
   long detections = 0;  // over all frames
   int evaluations = 0;  // of the cost
+  int roll_start = 0;   // the roll start that won, in spacings from the start (0: the start)
 };
 
 // Turns H (T_camera_radar) on the camera side, as the cascade's corrections and the paper's

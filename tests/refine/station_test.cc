@@ -1,0 +1,81 @@
+// The refinement on a station radcam generates (real SUMO, OSMesa and the radar model), one
+// frame at a time, as `eval --refine` runs it.
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "../testing/temp_dir.h"
+#include "radcam/core/dataset.h"
+#include "radcam/core/decalibration.h"
+#include "radcam/core/projection.h"
+#include "radcam/core/rigid.h"
+#include "radcam/core/rotation.h"
+#include "radcam/refine/refine.h"
+#include "radcam/scenarios/scenario.h"
+#include "radcam/synth/generate.h"
+
+namespace radcam::refine {
+namespace {
+
+using RefineOnAStation = test::TempDirTest;
+
+// A cascade that learnt no roll leaves it anywhere in the paper's +-5 deg, and one frame's dozen
+// detections pull roll only from near its minimum: started 4 deg of roll away (tilt and pan
+// half a degree, what the cascade leaves), one search stops on the way; started again from rolls
+// around the start, the search finds it on most frames.
+TEST_F(RefineOnAStation, StartsAgainFromOtherRollsWhereOneFrameLeavesRollFarOff) {
+  ScenarioFile file = ScenarioFile::Open("a9-gantry");
+  for (const char* set :
+       {"sampling.image_width_px=240", "sampling.image_height_px=150", "sampling.episodes=1",
+        "sampling.frames_per_episode=30", "sampling.seed=41"}) {
+    file.Set(set);
+  }
+  const std::string out = (dir_ / "station").string();
+  synth::Generate(file, out, {});
+  const Dataset d = Dataset::Open(out);
+  std::vector<cv::Mat> images;
+  for (const FrameEntry& e : d.frames()) images.push_back(d.ReadImage(e));
+  const cv::Mat background = MedianBackground(images);
+  const RigRecord& rig = d.rig(d.frames().front().rig_id);
+  const CameraModel camera = rig.camera.Model();
+  const Eigen::Isometry3d H = ToRigidTransform(rig.T_camera_radar, "T_camera_radar");
+
+  RefineOptions single;
+  single.roll_starts = 1;
+  double single_roll = 0, starts_roll = 0;
+  int frames = 0, moved_start = 0;
+  for (std::size_t i = 0; i < images.size(); ++i) {
+    std::vector<Eigen::Vector3d> points;
+    for (const RadarRecord& r : d.ReadRadar(d.frames()[i])) points.push_back(r.position_m);
+    int in_image = 0;
+    for (const Eigen::Vector3d& p : points) in_image += ProjectPoint(camera, H, p).in_image;
+    if (in_image < 10) continue;  // what eval keeps
+    const LowerEdgeDistance edges(images[i], background, RefineOptions{});
+    Decalibration dec;
+    dec.angles = {0.5, -0.5, i % 2 ? 4.0 : -4.0};
+    const Eigen::Isometry3d start = Decalibrate(dec, H);
+    const std::vector<RefineFrame> one = {{&edges, &points}};
+    RefineSummary summary;
+    const Eigen::Isometry3d a = RefineRotation(camera, start, one, single);
+    const Eigen::Isometry3d b = RefineRotation(camera, start, one, RefineOptions{}, &summary);
+    single_roll += RotationErrorDeg(a.linear(), H.linear()).roll_deg;
+    starts_roll += RotationErrorDeg(b.linear(), H.linear()).roll_deg;
+    moved_start += summary.roll_start != 0;
+    ++frames;
+  }
+  ASSERT_GE(frames, 20);
+  single_roll /= frames;
+  starts_roll /= frames;
+  EXPECT_GT(single_roll, 0.8);                // 1.03 when written
+  EXPECT_LT(starts_roll, 0.6 * single_roll);  // 0.44
+  EXPECT_LT(starts_roll, 0.7);
+  EXPECT_GE(moved_start, frames / 6);  // 7 of 30
+  std::printf("mean roll error over %d frames from 4 deg: one start %.2f, %d starts %.2f deg\n",
+              frames, single_roll, RefineOptions{}.roll_starts, starts_roll);
+}
+
+}  // namespace
+}  // namespace radcam::refine
