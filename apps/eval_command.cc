@@ -1,7 +1,7 @@
 // radcam eval --data DIR[,DIR...] --model MODEL --protocol random|static|temporal --out REPORT
 //             [--decalibrations 100] [--window N]... [--seed S] [--restart-pairs N] [--refine
 //             [--refine-from initial] [--refine-height M|auto] [--refine-accept RATIO]
-//             [--refine-roll-starts N]]
+//             [--refine-roll-starts N]] [--pan-from-motion]
 //             [--check thresholds.yaml]
 
 #include <cstdint>
@@ -78,6 +78,11 @@ void AddEvalCommand(CLI::App& app, int* exit_code) {
                   "with --refine: start the search again from this many rolls 1.5 deg apart "
                   "around the start and keep the best fit (odd; 1: the start alone)")
       ->capture_default_str();
+  cmd->add_flag("--pan-from-motion", args->options.pan_from_motion,
+                "on a drive (a car's rig), turn each fine estimate by the pan its frame's motion "
+                "asks for (the camera's direction of travel to the next frame against the "
+                "radar's velocity from its range rates; reported as the stage \"refined\"; "
+                "docs/refine.md)");
   cmd->add_option("--check", args->check,
                   "thresholds YAML: exit 1 listing every metric that is worse");
   cmd->callback([args, exit_code] {

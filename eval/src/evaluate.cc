@@ -69,8 +69,7 @@ cv::Mat Overlay(const Frame& f, const Eigen::Isometry3d& H_init, const Eigen::Is
 
 // Random protocol: one fresh decalibration per sample, drawn with the paper's filter.
 void RunRandom(const train::CascadeModel& model, const std::vector<Frame>& frames,
-               const std::vector<refine::LowerEdgeDistance>& edges, const EvalOptions& o,
-               Report* rep) {
+               const SampleGeometry& geometry, const EvalOptions& o, Report* rep) {
   const train::SampleBuilder builder(model.sample());
   std::vector<const Frame*> used;
   std::vector<int> projected;
@@ -88,7 +87,7 @@ void RunRandom(const train::CascadeModel& model, const std::vector<Frame>& frame
   const auto estimates = model.RunBatch(inputs);
   RefineRms rms;
   const std::vector<Eigen::Isometry3d> refined =
-      Refine(frames, edges, used, inputs, estimates, o, &rms);
+      Refine(frames, geometry, used, inputs, estimates, o, &rms);
   rep->sample_refine_initial_rms_px = std::move(rms.initial_px);
   rep->sample_refine_rms_px = std::move(rms.final_px);
   rep->refinements_kept = rms.kept;
@@ -140,8 +139,8 @@ void AddTemporalWindows(const std::vector<std::pair<int, Eigen::Quaterniond>>& c
 // Static (and temporal) protocol: each decalibration applied to every sample that keeps the
 // paper's detections; its error is the mean over its samples (the paper), per axis.
 void RunStatic(const train::CascadeModel& model, const std::vector<Frame>& frames,
-               const std::vector<refine::LowerEdgeDistance>& edges, const EvalOptions& o,
-               Report* rep, const std::function<void(const std::string&)>& log) {
+               const SampleGeometry& geometry, const EvalOptions& o, Report* rep,
+               const std::function<void(const std::string&)>& log) {
   const train::SampleOptions& so = model.sample();
   DecalibrationSampler sampler(so.decalibration,
                                DeriveSeed(o.seed, Stream::kEvalDecalibrations, 0));
@@ -164,7 +163,7 @@ void RunStatic(const train::CascadeModel& model, const std::vector<Frame>& frame
     }
     const auto estimates = model.RunBatch(inputs);
     const std::vector<Eigen::Isometry3d> refined =
-        Refine(frames, edges, used, inputs, estimates, o);
+        Refine(frames, geometry, used, inputs, estimates, o);
     for (std::size_t i = 0; i < used.size(); ++i) {
       const Frame& f = *used[i];
       const Eigen::Isometry3d& H_init = inputs[i].H_init;
@@ -302,7 +301,7 @@ Report Evaluate(const std::vector<std::string>& data, const std::string& model_d
   model.set_restart_pairs(o.restart_pairs);
   const Dataset d = Dataset::Open(data);
   if (d.frames().empty()) throw Error(data.front() + ": no frames to evaluate");
-  if (o.refine) RefuseMovingRig(d, data.front());
+  if (o.refine) RefuseMovingRig(d, data.front());  // before the frames are read
   const std::vector<Frame> frames = LoadFrames(d);
   Report rep;
   rep.protocol = o.protocol;
@@ -312,17 +311,21 @@ Report Evaluate(const std::vector<std::string>& data, const std::string& model_d
   rep.frames = static_cast<long>(frames.size());
   rep.trust_margin_deg = model.trust_margin_deg();
   rep.restart_pairs = model.restart_pairs();
-  rep.refined = o.refine;
+  rep.refined = o.refine || o.pan_from_motion;
+  rep.refined_by_motion = o.pan_from_motion;
   rep.refine_options = o.refine_options;
   rep.refined_from_initial = o.refine && o.refine_from_initial;
   rep.refine_accept_ratio = o.refine ? o.refine_accept_ratio : 0;
-  const std::vector<refine::LowerEdgeDistance> edges = LowerEdgesOf(frames, o, data.front());
+  SampleGeometry geometry = GeometryOf(d, frames, o, data.front());
+  geometry.trained_range = model.sample().decalibration;
+  geometry.trust_margin_deg = model.trust_margin_deg();
+  if (geometry.motion) rep.motion_left_out = geometry.motion->left_out;
   if (o.protocol == Protocol::kRandom) {
-    RunRandom(model, frames, edges, o, &rep);
+    RunRandom(model, frames, geometry, o, &rep);
     SummariseStations(d, &rep);
     SummariseDetections(&rep);
   } else {
-    RunStatic(model, frames, edges, o, &rep, log);
+    RunStatic(model, frames, geometry, o, &rep, log);
   }
   if (rep.samples == 0) {
     throw Error(data.front() + ": no sample keeps " + std::to_string(model.sample().min_projected) +

@@ -48,9 +48,19 @@ nlohmann::json ReportJson(const Report& rep) {
   j["untrusted_samples"] = rep.untrusted_samples;
   j["trust_margin_deg"] = rep.trust_margin_deg;
   j["restart_pairs"] = rep.restart_pairs;
-  if (rep.refined) {
+  if (rep.refined_by_motion) {
+    const refine::MotionPanSummary& m = rep.motion_left_out;
+    j["refine"] = {{"method", "pan-from-motion"},
+                   {"kept", rep.refinements_kept},
+                   {"pairs_left_out",
+                    {{"gap", m.left_out_gap},
+                     {"radar", m.left_out_radar},
+                     {"matches", m.left_out_matches},
+                     {"turning", m.left_out_turning}}}};
+  } else if (rep.refined) {
     const refine::RefineOptions& r = rep.refine_options;
-    j["refine"] = {{"background_frames", r.background_frames},
+    j["refine"] = {{"method", "lower-edges"},
+                   {"background_frames", r.background_frames},
                    {"foreground_threshold", r.foreground_threshold},
                    {"road_offset_m", r.road_offset_m},
                    {"truncation_px", r.truncation_px},
@@ -118,7 +128,13 @@ std::string ReportMarkdown(const Report& rep) {
                    std::to_string(rep.restart_pairs) +
                    " opposite pairs of restarts around the first estimate"
              : "")
-     << (!rep.refined               ? ""
+     << (!rep.refined ? ""
+         : rep.refined_by_motion
+             ? "; \"refined\" is the fine estimate turned by the pan its frame's motion asks for "
+               "(the camera's direction of travel to the next frame against the radar's "
+               "velocity from its range rates; radcam eval --pan-from-motion), on " +
+                   std::to_string(rep.refinements_kept) + " of " + std::to_string(rep.samples) +
+                   " samples (the rest: no usable pair of frames, the fine estimate)"
          : rep.refined_from_initial ? "; \"refined\" is the refinement alone, from each sample's "
                                       "decalibrated extrinsic, against the lower edges of the "
                                       "moving vehicles in its frame (radcam eval --refine "

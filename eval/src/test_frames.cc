@@ -142,14 +142,72 @@ struct PerFrameRefinement {
   }
 };
 
+// Each sample's fine estimate turned by the pan its frame's pair of frames asks of it.
+std::vector<Eigen::Isometry3d> PanFromMotion(
+    const std::vector<Frame>& frames, const SampleGeometry& geometry,
+    const std::vector<const Frame*>& used, const std::vector<train::CascadeModel::Input>& inputs,
+    const std::vector<train::CascadeModel::Estimate>& estimates, RefineRms* rms) {
+  const refine::DriveMotion& motion = *geometry.motion;
+  std::vector<Eigen::Isometry3d> out(used.size());
+  long kept = 0;
+  for (std::size_t i = 0; i < used.size(); ++i) {
+    out[i] = estimates[i].H_fine;
+    const refine::PairMotion* pair =
+        motion.NearFrame(static_cast<std::size_t>(used[i] - frames.data()));
+    if (!pair) continue;
+    Eigen::Isometry3d turn = Eigen::Isometry3d::Identity();
+    turn.linear() = RotationFromTiltPanRoll({0, pair->PanDeg(out[i].linear()), 0});
+    const Eigen::Isometry3d panned = turn * out[i];
+    const TiltPanRoll implied =
+        ImpliedDecalibration(panned.linear() * inputs[i].H_init.linear().transpose());
+    if (!WithinRange(geometry.trained_range, implied, geometry.trust_margin_deg)) continue;
+    out[i] = panned;
+    ++kept;
+  }
+  if (rms) {
+    *rms = {std::vector<double>(used.size(), 0.0), std::vector<double>(used.size(), 0.0), kept, {}};
+  }
+  return out;
+}
+
 }  // namespace
 
+SampleGeometry GeometryOf(const Dataset& d, const std::vector<Frame>& frames, const EvalOptions& o,
+                          const std::string& data) {
+  SampleGeometry g;
+  if (o.refine && o.pan_from_motion) {
+    throw Error(data +
+                ": --refine and --pan-from-motion are one refinement each, for a fixed station "
+                "and for a drive; give one");
+  }
+  if (o.pan_from_motion) {
+    if (!d.info().moving_rig && d.info().rigs.size() <= 1 &&
+        d.info().source == DatasetSource::kSynthetic) {
+      throw Error(data +
+                  ": --pan-from-motion needs a drive (frames of a moving car); this is a fixed "
+                  "station, which does not move (--refine is its refinement)");
+    }
+    g.motion = refine::MeasureDriveMotion(d, d.frames(), o.motion_pan);
+    if (!g.motion->range_rates) {
+      throw Error(data +
+                  ": no range rates (vr_mps) in the radar files: the pan from the motion needs "
+                  "them (re-import a recording made before radcam stored them)");
+    }
+    return g;
+  }
+  if (o.refine) RefuseMovingRig(d, data);
+  g.edges = LowerEdgesOf(frames, o, data);
+  return g;
+}
+
 std::vector<Eigen::Isometry3d> Refine(const std::vector<Frame>& frames,
-                                      const std::vector<refine::LowerEdgeDistance>& edges,
+                                      const SampleGeometry& geometry,
                                       const std::vector<const Frame*>& used,
                                       const std::vector<train::CascadeModel::Input>& inputs,
                                       const std::vector<train::CascadeModel::Estimate>& estimates,
                                       const EvalOptions& o, RefineRms* rms) {
+  if (geometry.motion) return PanFromMotion(frames, geometry, used, inputs, estimates, rms);
+  const std::vector<refine::LowerEdgeDistance>& edges = geometry.edges;
   if (edges.empty()) return {};
   PerFrameRefinement job{frames, edges, used, std::vector<Eigen::Isometry3d>(used.size()),
                          o.threads};

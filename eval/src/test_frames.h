@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <functional>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -15,6 +16,7 @@
 
 #include "radcam/core/camera.h"
 #include "radcam/core/dataset.h"
+#include "radcam/core/decalibration.h"
 #include "radcam/core/rotation.h"
 #include "radcam/eval/evaluate.h"
 #include "radcam/refine/refine.h"
@@ -59,11 +61,30 @@ struct RefineRms {
   std::map<int, double> road_offset_m;  // per rig, the height the detections were lowered by
 };
 
+// What eval's per-sample refinement runs on: a fixed station's lower edges (EvalOptions::refine),
+// or a drive's motion between consecutive frames (pan_from_motion; frames[k]'s pairs are
+// motion->pairs[k - 1 .. k]); neither: no refinement.
+struct SampleGeometry {
+  std::vector<refine::LowerEdgeDistance> edges;
+  std::optional<refine::DriveMotion> motion;
+  // The model's trust check (its trained range, widened by the margin): a pan from the motion
+  // whose estimate it would flag is not taken (one pair of frames can be wrong by tens of
+  // degrees at night, where an estimate within the range is not).
+  DecalibrationOptions trained_range;
+  double trust_margin_deg = 2;
+};
+
+// The geometry `o` asks for, of the test set `d` whose frames LoadFrames read. Throws
+// radcam::Error naming `data` where it does not fit: --refine on a moving rig, the pan from the
+// motion on one of radcam's fixed stations, both at once.
+SampleGeometry GeometryOf(const Dataset& d, const std::vector<Frame>& frames, const EvalOptions& o,
+                          const std::string& data);
+
 // The cascade's fine estimate of each sample (`used`: the samples' frames, elements of
-// `frames`), refined in its frame; empty when the refinement is off (no edges). *rms (if given)
-// gets each one's RMS distances to the lower edges.
+// `frames`), refined in its frame; empty when the refinement is off. *rms (if given) gets each
+// one's RMS distances to the lower edges (the pan from the motion: zeros) and the count kept.
 std::vector<Eigen::Isometry3d> Refine(const std::vector<Frame>& frames,
-                                      const std::vector<refine::LowerEdgeDistance>& edges,
+                                      const SampleGeometry& geometry,
                                       const std::vector<const Frame*>& used,
                                       const std::vector<train::CascadeModel::Input>& inputs,
                                       const std::vector<train::CascadeModel::Estimate>& estimates,

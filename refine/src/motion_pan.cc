@@ -174,17 +174,30 @@ std::string MotionPanSummary::Report() const {
          std::to_string(left_out_gap) + " too far apart";
 }
 
-MotionPanSummary EstimateMotionPan(
-    const Dataset& d, const std::vector<FrameEntry>& frames,
-    const std::function<Eigen::Matrix3d(const FrameEntry&)>& R_camera_radar,
-    const MotionPanOptions& o) {
+double PairMotion::PanDeg(const Eigen::Matrix3d& R_camera_radar) const {
+  // On a turn the radar, ahead of the camera, moves faster sideways: omega x lever.
+  const Eigen::Vector3d camera_velocity_mps =
+      R_camera_radar * Eigen::Vector3d(radar_velocity_mps.x(), radar_velocity_mps.y(), 0) -
+      (turn_rad / gap_s).cross(lever_m);
+  return Wrap(PanOf(travel_direction) - PanOf(camera_velocity_mps));
+}
+
+const PairMotion* DriveMotion::NearFrame(std::size_t k) const {
+  if (k < pairs.size() && pairs[k]) return &*pairs[k];
+  if (k >= 1 && k - 1 < pairs.size() && pairs[k - 1]) return &*pairs[k - 1];
+  return nullptr;
+}
+
+DriveMotion MeasureDriveMotion(const Dataset& d, const std::vector<FrameEntry>& frames,
+                               const MotionPanOptions& o) {
   std::string why;
   if (!o.IsValid(&why)) throw Error(why);
-  MotionPanSummary s;
+  DriveMotion m;
+  MotionPanSummary& s = m.left_out;
   Features next;
   bool have_next = false;
-  bool any_rates = false;
   for (std::size_t k = 0; k + 1 < frames.size(); ++k) {
+    m.pairs.emplace_back();
     const FrameEntry &e = frames[k], &f = frames[k + 1];
     const double gap_s = f.time_s - e.time_s;
     Features current = have_next ? std::move(next) : Features{};
@@ -194,10 +207,10 @@ MotionPanSummary EstimateMotionPan(
       continue;
     }
     const std::vector<RadarRecord> scan = d.ReadRadar(e);
-    for (const RadarRecord& r : scan) any_rates = any_rates || std::isfinite(r.vr_mps);
-    MotionPanPair p;
-    Eigen::Vector2d v;
-    if (!RadarVelocity(scan, o, &v, &p.stationary) || v.norm() < o.min_speed_mps) {
+    for (const RadarRecord& r : scan) m.range_rates = m.range_rates || std::isfinite(r.vr_mps);
+    PairMotion p;
+    if (!RadarVelocity(scan, o, &p.radar_velocity_mps, &p.pair.stationary) ||
+        p.radar_velocity_mps.norm() < o.min_speed_mps) {
       ++s.left_out_radar;
       continue;
     }
@@ -207,29 +220,39 @@ MotionPanSummary EstimateMotionPan(
     have_next = true;
     std::vector<cv::Point2f> pa, pb;
     Match(current, next, camera, o, &pa, &pb);
-    Eigen::Vector3d travel, turn_rad;
-    if (!TravelFromMatches(pa, pb, camera, o, &travel, &turn_rad, &p.matches)) {
+    if (!TravelFromMatches(pa, pb, camera, o, &p.travel_direction, &p.turn_rad, &p.pair.matches)) {
       ++s.left_out_matches;
       continue;
     }
-    p.turn_deg = turn_rad.norm() * kRadToDeg;
-    if (p.turn_deg > o.max_turn_deg || travel.z() < 0.5) {
+    p.pair.turn_deg = p.turn_rad.norm() * kRadToDeg;
+    if (p.pair.turn_deg > o.max_turn_deg || p.travel_direction.z() < 0.5) {
       ++s.left_out_turning;
       continue;
     }
-    // On a turn the radar, ahead of the camera, moves faster sideways: omega x lever, the
-    // radar's position in the camera frame the lever (metres).
-    const Eigen::Vector3d lever_m = d.rig(e.rig_id).T_camera_radar.topRightCorner<3, 1>();
-    const Eigen::Vector3d camera_velocity_mps =
-        R_camera_radar(e) * Eigen::Vector3d(v.x(), v.y(), 0) - (turn_rad / gap_s).cross(lever_m);
-    p.frame = e.id;
-    p.speed_mps = v.norm();
-    p.pan_deg = Wrap(PanOf(travel) - PanOf(camera_velocity_mps));
+    p.lever_m = d.rig(e.rig_id).T_camera_radar.topRightCorner<3, 1>();
+    p.gap_s = gap_s;
+    p.pair.frame = e.id;
+    p.pair.speed_mps = p.radar_velocity_mps.norm();
+    m.pairs.back() = p;
+  }
+  return m;
+}
+
+MotionPanSummary EstimateMotionPan(
+    const Dataset& d, const std::vector<FrameEntry>& frames,
+    const std::function<Eigen::Matrix3d(const FrameEntry&)>& R_camera_radar,
+    const MotionPanOptions& o) {
+  const DriveMotion m = MeasureDriveMotion(d, frames, o);
+  MotionPanSummary s = m.left_out;
+  for (std::size_t k = 0; k < m.pairs.size(); ++k) {
+    if (!m.pairs[k]) continue;
+    MotionPanPair p = m.pairs[k]->pair;
+    p.pan_deg = m.pairs[k]->PanDeg(R_camera_radar(frames[k]));
     s.pairs.push_back(p);
   }
   if (s.pairs.empty()) {
     throw Error(frames.empty() ? std::string("motion pan: no frames")
-                : !any_rates
+                : !m.range_rates
                     ? frames.front().folder +
                           ": no range rates (vr_mps) in the radar files: the pan from the motion "
                           "needs them (re-import a recording made before radcam stored them)"

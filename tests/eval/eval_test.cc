@@ -944,7 +944,36 @@ TEST_F(EvalTest, ThePanFromTheMotionUndoesAPanDecalibrationOfADrive) {
   EXPECT_NE(ReadWholeFile((dir_ / "panned.yaml").string()).find("\npan_from_motion_deg: "),
             std::string::npos);
 
+  // Per frame (eval --pan-from-motion): each sample's fine estimate turned by the pan its own
+  // pair of frames asks for; tilt and roll stay the cascade's.
+  EvalOptions eo;
+  eo.threads = 2;
+  eo.pan_from_motion = true;
+  const Report per_frame = Evaluate({drive.string()}, model, eo, [](const std::string&) {});
+  ASSERT_TRUE(per_frame.refined_by_motion);
+  const Summary& fine = per_frame.stages[EvalStage::kFine];
+  const Summary& panned_frames = per_frame.stages[EvalStage::kRefined];
+  ASSERT_EQ(panned_frames.count, per_frame.samples);
+  EXPECT_GE(per_frame.refinements_kept * 3, per_frame.samples * 2);
+  EXPECT_LT(panned_frames.mean.pan_deg, 0.8 * fine.mean.pan_deg)  // 1.14 -> 0.76 when written
+      << "fine pan " << fine.mean.pan_deg << ", panned " << panned_frames.mean.pan_deg;
+  EXPECT_NEAR(panned_frames.mean.tilt_deg, fine.mean.tilt_deg, 0.1);
+  EXPECT_NEAR(panned_frames.mean.roll_deg, fine.mean.roll_deg, 0.1);
+  std::printf("per frame from the motion: fine pan %.2f -> %.2f deg, %ld of %ld samples panned\n",
+              fine.mean.pan_deg, panned_frames.mean.pan_deg, per_frame.refinements_kept,
+              per_frame.samples);
+
   const std::string station = RealStation(dir_);
+  try {
+    Evaluate({station}, "a9-gantry", eo, [](const std::string&) {});
+    ADD_FAILURE() << "eval --pan-from-motion ran on a fixed station";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find(station + ": --pan-from-motion needs a drive"),
+              std::string::npos)
+        << e.what();
+  }
+  eo.refine = true;
+  EXPECT_THROW(Evaluate({drive.string()}, model, eo, [](const std::string&) {}), Error);
   o.drive_decalibration = nullptr;
   try {
     Calibrate({station}, "a9-gantry", o, [](const std::string&) {});

@@ -56,6 +56,14 @@ struct EvalOptions {
   // a9-gantry model's reports (docs/results.md): 0.9 is never worse than either the cascade or
   // the refinement alone on T1, T2 and T3. 0: keep every refinement. [0, 1].
   double refine_accept_ratio = 0.9;
+  // The refinement of a drive (a moving rig, or an imported recording; not with `refine`): each
+  // sample's fine estimate turned by the pan its frame's motion asks of it (refine/motion_pan.h:
+  // the camera's direction of travel to the next frame against the radar's velocity from its
+  // range rates; the pair before it for a frame whose own pair is left out; the fine estimate
+  // where neither is usable). One frame pair at a time, what `calibrate --pan-from-motion`
+  // takes the median of over a drive. Reported as the stage "refined".
+  bool pan_from_motion = false;
+  refine::MotionPanOptions motion_pan;
 };
 
 // Mean, median and 95th percentile of absolute errors, per axis and total, degrees.
@@ -174,6 +182,8 @@ struct Report {
   bool refined_from_initial = false;     // EvalOptions::refine_from_initial
   double refine_accept_ratio = 0;        // EvalOptions::refine_accept_ratio
   long refinements_kept = 0;             // random protocol: of the refined samples
+  bool refined_by_motion = false;        // EvalOptions::pan_from_motion made the stage "refined"
+  refine::MotionPanSummary motion_left_out;  // the drive's frame pairs left out, by why
   // Random protocol: per rig, the height the detections were lowered by, metres (estimated with
   // refine_options.estimate_road_offset, else as given).
   std::vector<double> refine_road_offsets_m;

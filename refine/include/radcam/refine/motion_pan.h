@@ -10,6 +10,7 @@
 // (docs/experiments/ego-rigs.md). A 2D radar gives no tilt or roll of its direction.
 
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -72,6 +73,37 @@ struct MotionPanSummary {
   }
   std::string Report() const;
 };
+
+// One pair of consecutive frames as both sensors measured its motion, before any extrinsic:
+// the pan it asks of an extrinsic follows from that extrinsic's rotation alone (PanDeg), so a
+// drive is measured once and every estimate of its extrinsic panned from it.
+struct PairMotion {
+  MotionPanPair pair;  // its pan_deg: the one asked of the extrinsic given to EstimateMotionPan
+  Eigen::Vector3d travel_direction = Eigen::Vector3d::UnitZ();   // camera frame, unit
+  Eigen::Vector3d turn_rad = Eigen::Vector3d::Zero();            // the camera's turn, axis x angle
+  Eigen::Vector2d radar_velocity_mps = Eigen::Vector2d::Zero();  // the radar's, its frame
+  Eigen::Vector3d lever_m = Eigen::Vector3d::Zero();  // the radar in the camera frame, metres
+  double gap_s = 0;
+  // The pan correction (degrees) this pair asks of an extrinsic with this rotation.
+  double PanDeg(const Eigen::Matrix3d& R_camera_radar) const;
+};
+
+// pairs[k]: frames[k] and frames[k + 1], empty where left out (`left_out` counts why; its pan
+// and pairs are unset).
+struct DriveMotion {
+  std::vector<std::optional<PairMotion>> pairs;
+  MotionPanSummary left_out;
+  bool range_rates = false;  // whether any radar file had them
+  // The pair nearest frame k that was measured: its own (k, k + 1), else (k - 1, k); null when
+  // neither.
+  const PairMotion* NearFrame(std::size_t k) const;
+};
+
+// Over a drive's frames in time order: each pair of consecutive frames (no further apart than
+// max_gap_s), the camera's direction of travel (features matched) and the radar's velocity (its
+// stationary detections' range rates). Throws radcam::Error for invalid options.
+DriveMotion MeasureDriveMotion(const Dataset& d, const std::vector<FrameEntry>& frames,
+                               const MotionPanOptions& o);
 
 // Over a drive's frames in time order: each pair of consecutive frames (no further apart than
 // max_gap_s) compares the camera's direction of travel with the radar's velocity mapped into
