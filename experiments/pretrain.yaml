@@ -40,6 +40,8 @@ steps:
   - {title: "nuscenes, scratch: static protocol on frames 26-38", run: [eval, --data, "${out}/data/nuscenes-test", --model, "${out}/models/nuscenes-scratch", --protocol, static, --decalibrations, "${decalibrations}", --out, "${out}/reports/nuscenes-scratch", --threads, "${threads}"], creates: "${out}/reports/nuscenes-scratch/report.json"}
   - {title: "nuscenes, pretrained: static protocol on frames 26-38", run: [eval, --data, "${out}/data/nuscenes-test", --model, "${out}/models/nuscenes-pretrained", --protocol, static, --decalibrations, "${decalibrations}", --out, "${out}/reports/nuscenes-pretrained", --threads, "${threads}"], creates: "${out}/reports/nuscenes-pretrained/report.json"}
   - {title: "nuscenes, synthetic: static protocol on frames 26-38", run: [eval, --data, "${out}/data/nuscenes-test", --model, "${model}", --protocol, static, --decalibrations, "${decalibrations}", --out, "${out}/reports/nuscenes-synthetic", --threads, "${threads}"], creates: "${out}/reports/nuscenes-synthetic/report.json"}
+  - {title: "nuscenes, pretrained, each frame's pan from the car's motion (eval --pan-from-motion)", run: [eval, --data, "${out}/data/nuscenes-test", --model, "${out}/models/nuscenes-pretrained", --protocol, static, --decalibrations, "${decalibrations}", --pan-from-motion, --out, "${out}/reports/nuscenes-pretrained-motion", --threads, "${threads}"], creates: "${out}/reports/nuscenes-pretrained-motion/report.json"}
+  - {title: "nuscenes, synthetic, each frame's pan from the car's motion (eval --pan-from-motion)", run: [eval, --data, "${out}/data/nuscenes-test", --model, "${model}", --protocol, static, --decalibrations, "${decalibrations}", --pan-from-motion, --out, "${out}/reports/nuscenes-synthetic-motion", --threads, "${threads}"], creates: "${out}/reports/nuscenes-synthetic-motion/report.json"}
   - title: import the aiMotive night motorway, frames 1-30 (train)
     run: [import, --from, aimotive, "${recorded}/aimotive-motorway-night", --frames, "1-30", --out, "${out}/data/aimotive-train"]
     creates: ${out}/data/aimotive-train/frames.csv
@@ -55,6 +57,8 @@ steps:
   - {title: "aimotive, scratch: static protocol on frames 31-50", run: [eval, --data, "${out}/data/aimotive-test", --model, "${out}/models/aimotive-scratch", --protocol, static, --decalibrations, "${decalibrations}", --out, "${out}/reports/aimotive-scratch", --threads, "${threads}"], creates: "${out}/reports/aimotive-scratch/report.json"}
   - {title: "aimotive, pretrained: static protocol on frames 31-50", run: [eval, --data, "${out}/data/aimotive-test", --model, "${out}/models/aimotive-pretrained", --protocol, static, --decalibrations, "${decalibrations}", --out, "${out}/reports/aimotive-pretrained", --threads, "${threads}"], creates: "${out}/reports/aimotive-pretrained/report.json"}
   - {title: "aimotive, synthetic: static protocol on frames 31-50", run: [eval, --data, "${out}/data/aimotive-test", --model, "${model}", --protocol, static, --decalibrations, "${decalibrations}", --out, "${out}/reports/aimotive-synthetic", --threads, "${threads}"], creates: "${out}/reports/aimotive-synthetic/report.json"}
+  - {title: "aimotive, pretrained, each frame's pan from the car's motion (eval --pan-from-motion)", run: [eval, --data, "${out}/data/aimotive-test", --model, "${out}/models/aimotive-pretrained", --protocol, static, --decalibrations, "${decalibrations}", --pan-from-motion, --out, "${out}/reports/aimotive-pretrained-motion", --threads, "${threads}"], creates: "${out}/reports/aimotive-pretrained-motion/report.json"}
+  - {title: "aimotive, synthetic, each frame's pan from the car's motion (eval --pan-from-motion)", run: [eval, --data, "${out}/data/aimotive-test", --model, "${model}", --protocol, static, --decalibrations, "${decalibrations}", --pan-from-motion, --out, "${out}/reports/aimotive-synthetic-motion", --threads, "${threads}"], creates: "${out}/reports/aimotive-synthetic-motion/report.json"}
   - title: the table of the reports
     run: [compare, --title, "experiments/pretrain, ${model} on the real recordings split by time", --out, "${out}/table.md",
           --report, "nuscenes (a) from scratch=${out}/reports/nuscenes-scratch",
@@ -62,7 +66,11 @@ steps:
           --report, "nuscenes (c) synthetic only=${out}/reports/nuscenes-synthetic",
           --report, "aimotive (a) from scratch=${out}/reports/aimotive-scratch",
           --report, "aimotive (b) synthetic + fine-tuned=${out}/reports/aimotive-pretrained",
-          --report, "aimotive (c) synthetic only=${out}/reports/aimotive-synthetic"]
+          --report, "aimotive (c) synthetic only=${out}/reports/aimotive-synthetic",
+          --report, "nuscenes (b) + the pan from the motion=${out}/reports/nuscenes-pretrained-motion",
+          --report, "nuscenes (c) + the pan from the motion=${out}/reports/nuscenes-synthetic-motion",
+          --report, "aimotive (b) + the pan from the motion=${out}/reports/aimotive-pretrained-motion",
+          --report, "aimotive (c) + the pan from the motion=${out}/reports/aimotive-synthetic-motion"]
 index:
   - include: ${out}/table.md
   - markdown: |

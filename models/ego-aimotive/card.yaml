@@ -5,6 +5,7 @@ summary: "aiMotive's front camera (distorted) + Smartmicro 4D front radar rig on
 trained_on: "ego-aimotive (scenarios/ego-aimotive.yaml): train seed 161, 40 episodes x 100 frames; validation seed 162, 8 x 50; stored at 640x352, the network's input 240x150; the paper's decalibration ranges (tilt and pan +-10, roll +-5 deg, translation noise 0.1 m)"
 command: "RIG=aimotive bash bench/ego/run.sh build/radcam out/bench/ego-aimotive   (radcam train --data out/bench/ego-aimotive/data/train --val out/bench/ego-aimotive/data/val --out out/bench/ego-aimotive/model --epochs 15 --threads 2; then radcam models pack --from out/bench/ego-aimotive/model --out models/ego-aimotive)"
 figures:
+  - "per frame with each frame's pan from the car's motion (eval --pan-from-motion --seed 2, 2026-12-25): real aiMotive night motorway 1.50 / 1.83 / 1.77 / 3.36 deg (39 % of 8.60; 44 of 50 panned)"
   - "validation (ego-aimotive seed 162, 400 samples): coarse 3.20 deg (best epoch 13 of 15, 409 s), fine 1.65 deg (best epoch 11 of 15, 452 s)"
   - "ego-aimotive test set (seed 163, 4 x 50 frames), random protocol --seed 2, tilt / pan / roll / total: initial 4.90 / 5.48 / 2.39 / 8.47, coarse 0.75 / 1.55 / 2.22 / 3.15, fine 0.35 / 0.81 / 1.36 / 1.81 deg (21 %)"
   - "aiMotive night motorway (real, 50 frames, radcam import --from aimotive), random --seed 2: initial 5.20 / 5.54 / 2.21 / 8.60, coarse 1.77 / 2.37 / 2.34 / 4.23, fine 1.50 / 2.71 / 1.78 / 3.80 deg (44 %); what is left is mostly a constant offset (bias +1.50 / -2.65 / +0.29 deg; slopes 0.01 / 0.10 / 0.60), 0 of 50 flagged"
