@@ -964,25 +964,23 @@ TEST_F(EvalTest, ThePanFromTheMotionUndoesAPanDecalibrationOfADrive) {
               per_frame.samples);
 
   const std::string station = RealStation(dir_);
-  try {
-    Evaluate({station}, "a9-gantry", eo, [](const std::string&) {});
-    ADD_FAILURE() << "eval --pan-from-motion ran on a fixed station";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find(station + ": --pan-from-motion needs a drive"),
-              std::string::npos)
-        << e.what();
-  }
+  auto refused_on_the_station = [&](const std::function<void()>& run, const char* what) {
+    try {
+      run();
+      ADD_FAILURE() << what << " ran on a fixed station";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find(station + ": --pan-from-motion needs a drive"),
+                std::string::npos)
+          << e.what();
+    }
+  };
+  refused_on_the_station([&] { Evaluate({station}, "a9-gantry", eo, [](const std::string&) {}); },
+                         "eval --pan-from-motion");
+  o.drive_decalibration = nullptr;
+  refused_on_the_station([&] { Calibrate({station}, "a9-gantry", o, [](const std::string&) {}); },
+                         "calibrate --pan-from-motion");
   eo.refine = true;
   EXPECT_THROW(Evaluate({drive.string()}, model, eo, [](const std::string&) {}), Error);
-  o.drive_decalibration = nullptr;
-  try {
-    Calibrate({station}, "a9-gantry", o, [](const std::string&) {});
-    ADD_FAILURE() << "--pan-from-motion ran on a fixed station";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find(station + ": --pan-from-motion needs a drive"),
-              std::string::npos)
-        << e.what();
-  }
 }
 
 TEST_F(EvalTest, CorrectionsOutsideTheTrainedRangeAreFlaggedAndNotWritten) {
