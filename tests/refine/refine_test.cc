@@ -317,4 +317,43 @@ GTEST_TEST(RadarVelocity, IsWhatTheStationaryDetectionsAgreeOn) {
   EXPECT_FALSE(RadarVelocity(scan, o, &found));
 }
 
+// A pair's motion asks of each extrinsic the pan that maps the radar's velocity onto the camera's
+// direction of travel: none of the true one, -3 deg of one panned by 3 deg (tilt and roll do not
+// change it); on a turn, the radar's sideways omega x lever is taken off first. A frame without a
+// pair of its own borrows the one before it.
+GTEST_TEST(PairMotion, AsksOfAnExtrinsicThePanThatUndoesIt) {
+  const Eigen::Matrix3d R = TrueExtrinsic().linear();
+  PairMotion m;
+  m.radar_velocity_mps = {12.0, 1.5};
+  m.gap_s = 0.5;
+  m.travel_direction = (R * Eigen::Vector3d(12.0, 1.5, 0)).normalized();
+  EXPECT_NEAR(m.PanDeg(R), 0.0, 1e-9);
+  EXPECT_NEAR(m.PanDeg(RotationFromTiltPanRoll({0, 3, 0}) * R), -3.0, 1e-6);
+  EXPECT_NEAR(m.PanDeg(RotationFromTiltPanRoll({0.5, 3, 0}) * R), -3.0, 0.05);
+
+  // Turning at 0.2 rad/s about the camera's y axis with the radar 2 m ahead: the radar moves
+  // sideways by 0.4 m/s more than the camera.
+  PairMotion turning = m;
+  turning.turn_rad = Eigen::Vector3d(0, 0.1, 0);
+  turning.lever_m = Eigen::Vector3d(0, 0, 2);
+  const Eigen::Vector3d camera_velocity =
+      R * Eigen::Vector3d(12.0, 1.5, 0) - (turning.turn_rad / turning.gap_s).cross(turning.lever_m);
+  turning.travel_direction = camera_velocity.normalized();
+  EXPECT_NEAR(turning.PanDeg(R), 0.0, 1e-9);
+  EXPECT_GT(std::abs(m.PanDeg(R) - PairMotion{m.pair, camera_velocity.normalized(),
+                                              Eigen::Vector3d::Zero(), m.radar_velocity_mps,
+                                              Eigen::Vector3d::Zero(), m.gap_s}
+                                       .PanDeg(R)),
+            1.0);
+
+  DriveMotion drive;
+  drive.pairs = {m, std::nullopt, std::nullopt, turning};
+  EXPECT_EQ(drive.NearFrame(0), &*drive.pairs[0]);
+  EXPECT_EQ(drive.NearFrame(1), &*drive.pairs[0]);  // its own left out: the one before
+  EXPECT_EQ(drive.NearFrame(2), nullptr);
+  EXPECT_EQ(drive.NearFrame(3), &*drive.pairs[3]);
+  EXPECT_EQ(drive.NearFrame(4), &*drive.pairs[3]);  // the last frame: the pair before it
+  EXPECT_EQ(drive.NearFrame(5), nullptr);
+}
+
 }  // namespace radcam::refine
