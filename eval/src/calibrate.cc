@@ -124,13 +124,7 @@ bool CheckStationOrDrive(const Dataset& d, const std::string& data, const Calibr
                   "station's median background), and this is a drive; leave --refine out");
     }
   }
-  // A recording imported with one calibration may still be a drive (aiMotive's): its radar
-  // says whether it moves. radcam's own stations are known not to.
-  if (o.pan_from_motion && !drive && d.info().source == DatasetSource::kSynthetic) {
-    throw Error(data +
-                ": --pan-from-motion needs a drive (frames of a moving car); a fixed station "
-                "does not move");
-  }
+  if (o.pan_from_motion) RefuseMotionOnAStation(d, data);
   if (o.current && o.drive_decalibration) {
     throw Error(data +
                 ": give the extrinsic to correct (--extrinsic) or the decalibration of the "

@@ -44,6 +44,15 @@ void RefuseMovingRig(const Dataset& d, const std::string& data) {
   }
 }
 
+void RefuseMotionOnAStation(const Dataset& d, const std::string& data) {
+  const DatasetInfo& info = d.info();
+  if (!info.moving_rig && info.rigs.size() <= 1 && info.source == DatasetSource::kSynthetic) {
+    throw Error(data +
+                ": --pan-from-motion needs a drive (frames of a moving car); a fixed station "
+                "does not move (--refine is its refinement)");
+  }
+}
+
 std::vector<refine::LowerEdgeDistance> LowerEdgesOf(const std::vector<Frame>& frames,
                                                     const EvalOptions& o, const std::string& data) {
   std::vector<refine::LowerEdgeDistance> edges;
@@ -181,21 +190,10 @@ SampleGeometry GeometryOf(const Dataset& d, const std::vector<Frame>& frames, co
                 "and for a drive; give one");
   }
   if (o.pan_from_motion) {
-    if (!d.info().moving_rig && d.info().rigs.size() <= 1 &&
-        d.info().source == DatasetSource::kSynthetic) {
-      throw Error(data +
-                  ": --pan-from-motion needs a drive (frames of a moving car); this is a fixed "
-                  "station, which does not move (--refine is its refinement)");
-    }
+    RefuseMotionOnAStation(d, data);
     g.motion = refine::MeasureDriveMotion(d, d.frames(), o.motion_pan);
-    if (!g.motion->range_rates) {
-      throw Error(data +
-                  ": no range rates (vr_mps) in the radar files: the pan from the motion needs "
-                  "them (re-import a recording made before radcam stored them)");
-    }
     return g;
   }
-  if (o.refine) RefuseMovingRig(d, data);
   g.edges = LowerEdgesOf(frames, o, data);
   return g;
 }

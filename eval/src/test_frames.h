@@ -44,6 +44,11 @@ train::CascadeModel::Input InputOf(const Frame& f, const Eigen::Isometry3d& H_in
 // The refinement needs a fixed station: its background is the median of the station's frames.
 void RefuseMovingRig(const Dataset& d, const std::string& data);
 
+// The pan from the motion needs a drive: a moving rig, a rig of its own per frame, or a recording
+// imported with one calibration whose radar says it moves (aiMotive's); radcam's own fixed
+// stations are known not to move.
+void RefuseMotionOnAStation(const Dataset& d, const std::string& data);
+
 // The refinement's view of a test set (EvalOptions::refine): per frame, the distance to the
 // lower edges of what moves in it, against its station's median background (up to
 // background_frames of the station's frames, spread over them). Empty when it is off.
@@ -74,9 +79,9 @@ struct SampleGeometry {
   double trust_margin_deg = 2;
 };
 
-// The geometry `o` asks for, of the test set `d` whose frames LoadFrames read. Throws
-// radcam::Error naming `data` where it does not fit: --refine on a moving rig, the pan from the
-// motion on one of radcam's fixed stations, both at once.
+// The geometry `o` asks for, of the test set `d` whose frames LoadFrames read (Evaluate refuses
+// --refine on a moving rig before it reads them). Throws radcam::Error naming `data` where it
+// does not fit: the pan from the motion on one of radcam's fixed stations, both at once.
 SampleGeometry GeometryOf(const Dataset& d, const std::vector<Frame>& frames, const EvalOptions& o,
                           const std::string& data);
 

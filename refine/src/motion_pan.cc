@@ -196,6 +196,8 @@ DriveMotion MeasureDriveMotion(const Dataset& d, const std::vector<FrameEntry>& 
   MotionPanSummary& s = m.left_out;
   Features next;
   bool have_next = false;
+  bool range_rates = false;
+  int scans_read = 0;
   for (std::size_t k = 0; k + 1 < frames.size(); ++k) {
     m.pairs.emplace_back();
     const FrameEntry &e = frames[k], &f = frames[k + 1];
@@ -207,7 +209,8 @@ DriveMotion MeasureDriveMotion(const Dataset& d, const std::vector<FrameEntry>& 
       continue;
     }
     const std::vector<RadarRecord> scan = d.ReadRadar(e);
-    for (const RadarRecord& r : scan) m.range_rates = m.range_rates || std::isfinite(r.vr_mps);
+    ++scans_read;
+    for (const RadarRecord& r : scan) range_rates = range_rates || std::isfinite(r.vr_mps);
     PairMotion p;
     if (!RadarVelocity(scan, o, &p.radar_velocity_mps, &p.pair.stationary) ||
         p.radar_velocity_mps.norm() < o.min_speed_mps) {
@@ -235,6 +238,11 @@ DriveMotion MeasureDriveMotion(const Dataset& d, const std::vector<FrameEntry>& 
     p.pair.speed_mps = p.radar_velocity_mps.norm();
     m.pairs.back() = p;
   }
+  if (scans_read > 0 && !range_rates) {
+    throw Error(frames.front().folder +
+                ": no range rates (vr_mps) in the radar files: the pan from the motion needs them "
+                "(re-import a recording made before radcam stored them)");
+  }
   return m;
 }
 
@@ -251,11 +259,8 @@ MotionPanSummary EstimateMotionPan(
     s.pairs.push_back(p);
   }
   if (s.pairs.empty()) {
-    throw Error(frames.empty() ? std::string("motion pan: no frames")
-                : !m.range_rates
-                    ? frames.front().folder +
-                          ": no range rates (vr_mps) in the radar files: the pan from the motion "
-                          "needs them (re-import a recording made before radcam stored them)"
+    throw Error(frames.empty()
+                    ? std::string("motion pan: no frames")
                     : frames.front().folder +
                           ": no pair of consecutive frames gives a direction of travel to both "
                           "sensors (" +

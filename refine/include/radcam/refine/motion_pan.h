@@ -93,7 +93,6 @@ struct PairMotion {
 struct DriveMotion {
   std::vector<std::optional<PairMotion>> pairs;
   MotionPanSummary left_out;
-  bool range_rates = false;  // whether any radar file had them
   // The pair nearest frame k that was measured: its own (k, k + 1), else (k - 1, k); null when
   // neither.
   const PairMotion* NearFrame(std::size_t k) const;
@@ -101,7 +100,8 @@ struct DriveMotion {
 
 // Over a drive's frames in time order: each pair of consecutive frames (no further apart than
 // max_gap_s), the camera's direction of travel (features matched) and the radar's velocity (its
-// stationary detections' range rates). Throws radcam::Error for invalid options.
+// stationary detections' range rates). Throws radcam::Error for invalid options, and naming the
+// folder when no radar file read has range rates.
 DriveMotion MeasureDriveMotion(const Dataset& d, const std::vector<FrameEntry>& frames,
                                const MotionPanOptions& o);
 
