@@ -10,6 +10,7 @@ add_executable(radcam_core_tests
   core/decalibration_test.cc
   core/file_test.cc
   core/folder_lock_test.cc
+  core/png_test.cc
   core/projection_test.cc
   core/random_test.cc
   core/rigid_test.cc

@@ -19,6 +19,7 @@
 #include "radcam/core/error.h"
 #include "radcam/core/file.h"
 #include "radcam/core/format.h"
+#include "radcam/core/png.h"
 #include "radcam/core/rigid.h"
 
 namespace radcam {
@@ -504,15 +505,14 @@ void DatasetWriter::PutRig(const RigRecord& rig) {
 
 std::string DatasetWriter::EncodeImage(const cv::Mat& image, const std::string& image_extension,
                                        const std::string& where) {
-  std::vector<uchar> encoded;
-  // PNG: Huffman coding alone (no string matching) over libpng's filters: the same pixels, 17-25 %
-  // less time than OpenCV's default (zlib level 1, run lengths) and files 1 % smaller, since
-  // rendered frames with sensor noise have few repeated strings (docs/experiments/speed.md).
-  std::vector<int> params;
-  if (image_extension == "png") {
-    params = {cv::IMWRITE_PNG_STRATEGY, cv::IMWRITE_PNG_STRATEGY_HUFFMAN_ONLY};
+  // PNG of an 8-bit image: radcam's own encoder (png.h), the same pixels as OpenCV's in ~1/3 of
+  // its time and 7 % fewer bytes on generated frames (docs/experiments/speed.md).
+  if (image_extension == "png" && image.depth() == CV_8U &&
+      (image.channels() == 1 || image.channels() == 3 || image.channels() == 4)) {
+    return EncodePng(image, where);
   }
-  if (!cv::imencode("." + image_extension, image, encoded, params)) {
+  std::vector<uchar> encoded;
+  if (!cv::imencode("." + image_extension, image, encoded)) {
     throw Error(where + ": cannot encode the image as " + image_extension);
   }
   return std::string(encoded.begin(), encoded.end());

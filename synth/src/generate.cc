@@ -161,6 +161,7 @@ GenerateSummary Generate(const ScenarioFile& file, const std::string& out, const
   }
   // Every frame allocates its read-back, images and PNG buffer anew (megabytes at full size).
   KeepFreedMemoryForReuse();
+  LimitMallocArenasToCores();  // each frame's image is encoded on a thread of its own
   const Scenario first = file.Episode(0);
   const std::vector<WorkItem> items =
       PlanShard(first.sampling.episodes, first.sampling.frames_per_episode, o.shard);

@@ -9,4 +9,10 @@ namespace radcam {
 // call once, before the loop.
 void KeepFreedMemoryForReuse();
 
+// Lets no more malloc arenas be made than there are cores (glibc makes up to eight per core). A
+// process that starts a thread per item (the generator encodes each frame's image on one) gives
+// each thread's freed megabytes to the arena it happened to get, and keeps them there: an
+// ego-nuscenes run at 1600x900 peaked at 760 MB instead of 470 MB, no faster. Process-wide.
+void LimitMallocArenasToCores();
+
 }  // namespace radcam
