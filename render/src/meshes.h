@@ -29,6 +29,13 @@ enum class Material : int {
   kMatte = 9,     // diffuse only (sign boards, tarpaulins)
 };
 
+// The materials whose shading has no sky reflection and no highlight (shaders.h: fresnel0 and
+// spec are 0), drawn by a cheaper program.
+inline bool IsMatte(Material m) {
+  return m == Material::kRubber || m == Material::kConcrete || m == Material::kFoliage ||
+         m == Material::kMatte;
+}
+
 struct Vertex {
   float position[3];  // world, metres
   float normal[3];    // world, unit
@@ -60,8 +67,9 @@ struct StaticBatch {
   // Small parts (guardrail posts, rails) are skipped where this size (metres) would project to
   // less than a fraction of a pixel; 0 = always drawn.
   float detail_size_m = 0.0f;
-  bool shadow_caster = false;           // gantries and trees also cast planar shadows
-  Material shading = Material::kPaint;  // kRoad, kTerrain, or any other for objects
+  bool shadow_caster = false;  // gantries and trees also cast planar shadows
+  // kRoad, kTerrain, kMatte (every triangle IsMatte), or any other for objects
+  Material shading = Material::kPaint;
 };
 
 struct StaticScene {

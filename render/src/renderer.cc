@@ -218,7 +218,7 @@ struct Renderer::Impl {
   // once per output pixel: its markings mixed after the tone mapping) and with or without
   // the ego's headlights, built when first drawn: llvmpipe pays for every branch of a shader,
   // so what is off (headlights, a wet road) is compiled out.
-  GLuint scene_programs[4][2] = {{0, 0}, {0, 0}, {0, 0}, {0, 0}};
+  GLuint scene_programs[5][2] = {{0, 0}, {0, 0}, {0, 0}, {0, 0}, {0, 0}};
   GLuint shadow_program = 0;
   // Ground per pixel (RenderOptions::ground_per_pixel, supersampled without multisampling): the
   // road, the terrain and the sky are shaded once per output pixel in a ground pass of the output's
@@ -435,7 +435,7 @@ struct Renderer::Impl {
     CheckGl("setting up the renderer");
   }
 
-  // kind: 0 objects, 1 road, 2 terrain, 3 road per pixel.
+  // kind: 0 objects, 1 road, 2 terrain, 3 road per pixel, 4 matte objects (IsMatte).
   GLuint SceneProgram(int kind, bool headlights) {
     GLuint& p = scene_programs[kind][headlights ? 1 : 0];
     if (p == 0) {
@@ -446,6 +446,7 @@ struct Renderer::Impl {
                    std::to_string(options.supersampling) + "\n";
       }
       if (kind == 2) defines += "#define TERRAIN_PROGRAM\n";
+      if (kind == 4) defines += "#define MATTE_OBJECTS\n";
       if (headlights) defines += "#define EGO_HEADLIGHTS\n";
       if ((kind == 1 || kind == 3) && options.road_wetness > 0) defines += "#define WET_ROAD\n";
       p = BuildProgram(shaders::kSceneVertex,
@@ -512,7 +513,7 @@ struct Renderer::Impl {
     Eigen::Vector3d eye;
     std::vector<std::pair<GLint, GLsizei>> ranges;  // per vehicle, its vertices
     GLsizei vehicle_count = 0;
-    DrawList scene_list, caster_list, object_list, road_list, terrain_list;
+    DrawList scene_list, caster_list, object_list, matte_list, road_list, terrain_list;
     cv::Mat rgba, ids_render;          // the colour pass's pixels; the ids at the render size
     cv::Mat ground;                    // ground per pixel: the ground pass's pixels, codes in alpha
     std::vector<GLuint> unoccluded;    // per vehicle, pixels when drawn alone
@@ -739,6 +740,7 @@ void Renderer::Impl::BuildGeometry(const Eigen::Isometry3d& T_camera_world, Fram
     f->scene_list.Add(b.first, b.count);
     (b.shading == Material::kRoad      ? f->road_list
      : b.shading == Material::kTerrain ? f->terrain_list
+     : b.shading == Material::kMatte   ? f->matte_list
                                        : f->object_list)
         .Add(b.first, b.count);
   }
@@ -864,10 +866,13 @@ void Renderer::Impl::ColourPass(Frame* f) {
     // Vehicles and objects first, so that the depth test spares the shading of what they hide;
     // one program per kind of surface (llvmpipe pays for every branch of a shader).
     if (!f->fixed_view) DrawVehicles(*f);
-    const GLuint objects = SceneProgram(0, f->world->ego && f->light.headlights > 0);
-    SetSceneUniforms(objects, *f, f->colour_view_proj_d.cast<float>(), f->cc);
+    const bool headlights = f->world->ego && f->light.headlights > 0;
     glBindVertexArray(static_vao);
-    f->object_list.Draw();
+    for (int kind : {0, 4}) {  // the matte surfaces apart: half the objects' shading
+      SetSceneUniforms(SceneProgram(kind, headlights), *f, f->colour_view_proj_d.cast<float>(),
+                       f->cc);
+      (kind == 0 ? f->object_list : f->matte_list).Draw();
+    }
     DrawGround(*f, f->colour_view_proj_d, f->cc, ground_per_pixel, IdsInColourPass());
     if (f->shadows) DrawShadows(*f, !f->fixed_view, true);
     if (f->fixed_view) StoreStaticScene(f);
@@ -1002,6 +1007,7 @@ void Renderer::Impl::InstancePass(Frame* f) {
     }
     glBindVertexArray(static_vao);
     f->object_list.Draw();  // guardrails, gantries and trees hide vehicles too
+    f->matte_list.Draw();
     f->road_list.Draw();
     f->terrain_list.Draw();
     glReadPixels(0, 0, f->W, f->H, GL_RED_INTEGER, GL_UNSIGNED_INT, f->ids_render.data);

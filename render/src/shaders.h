@@ -355,12 +355,16 @@ void main() {
   if (m == 4) albedo *= 0.5;
   if (m == 8) albedo *= 0.7 + 0.6 * Hash(floor(v_world.xy * 1.3 + v_world.z));
   vec3 radiance = albedo * Irradiance(n, ndl, ambient) + emission;
+#if !defined(MATTE_OBJECTS)
+  // (The program built with MATTE_OBJECTS draws only the materials without either: rubber,
+  // concrete, foliage, matte, whose reflection weight and highlight are 0.)
   float cos_v = clamp(dot(n, view), 0.0, 1.0);
   float f = fresnel0 + (fresnel0 > 0.0 ? (1.0 - fresnel0) * pow(1.0 - cos_v, 5.0) : 0.0);
   vec3 r = reflect(-view, n);
   radiance = mix(radiance, Sky(r) * (r.z < 0.0 ? 0.3 : reflect_scale), f);
   vec3 h = normalize(u_sun_dir + view);
   radiance += u_sun_radiance * spec * pow(max(dot(n, h), 0.0), gloss) * ndl;
+#endif
 #endif
   radiance = mix(FogColour(-view), radiance, transmittance);
   o_colour = Finish(radiance);

@@ -112,5 +112,42 @@ GTEST_TEST(RenderMeshes, RoadRibbonFollowsRoadGeometry) {
   EXPECT_GT(casters, 0);
 }
 
+// The matte surfaces (no sky reflection, no highlight) come in batches of their own, which a
+// cheaper program draws: none of them in another object batch, nothing else in theirs.
+GTEST_TEST(RenderMeshes, MatteSurfacesComeInBatchesOfTheirOwn) {
+  RoadSpec spec;
+  spec.length_m = 600;
+  const RoadGeometry road(spec);
+  RenderOptions o;
+  o.gantry_stations_m = {100.0};
+  o.trees = true;
+  RoadsideObject building;
+  building.kind = RoadsideKind::kBuilding;
+  building.centre_m = road.PointAt(200, 40);
+  building.length_m = 20;
+  building.width_m = 10;
+  building.height_m = 12;
+  RoadsideObject sign;
+  sign.kind = RoadsideKind::kSign;
+  sign.centre_m = road.PointAt(300, 20);
+  const StaticScene scene = BuildStaticScene(road, o, {building, sign});
+  int matte_batches = 0, other_batches = 0;
+  std::size_t matte_vertices = 0, shiny_vertices = 0;
+  for (const StaticBatch& b : scene.batches) {
+    if (b.shading == Material::kRoad || b.shading == Material::kTerrain) continue;
+    const bool matte_batch = b.shading == Material::kMatte;
+    (matte_batch ? matte_batches : other_batches) += 1;
+    for (std::size_t i = b.first; i < b.first + b.count; ++i) {
+      const bool matte = IsMatte(static_cast<Material>(static_cast<int>(scene.mesh[i].material)));
+      ASSERT_EQ(matte, matte_batch) << "vertex " << i << " of material " << scene.mesh[i].material
+                                    << " in a batch of " << static_cast<int>(b.shading);
+      (matte ? matte_vertices : shiny_vertices) += 1;
+    }
+  }
+  EXPECT_GT(matte_batches, 0);
+  EXPECT_GT(other_batches, 0);  // the guardrails' galvanised steel
+  EXPECT_GT(matte_vertices, shiny_vertices) << "trees, posts, gantry steel and walls are matte";
+}
+
 }  // namespace
 }  // namespace radcam::render
