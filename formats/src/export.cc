@@ -6,12 +6,12 @@
 #include <cstring>
 #include <filesystem>
 
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "export_internal.h"
 #include "radcam/core/csv.h"
 #include "radcam/core/error.h"
+#include "radcam/core/png.h"
 #include "radcam/core/projection.h"
 #include "radcam/core/rigid.h"
 #include "radcam/formats/extrinsic_file.h"
@@ -135,9 +135,8 @@ ExportSummary WriteKittiRadar(const Dataset& d, const fs::path& tmp) {
         distorted_noted = true;
       }
     }
-    std::vector<uchar> png;
-    cv::imencode(".png", image, png);
-    Write(tmp / "image_2" / (std::string(name) + ".png"), std::string(png.begin(), png.end()));
+    const fs::path image_path = tmp / "image_2" / (std::string(name) + ".png");
+    Write(image_path, EncodePng(image, image_path.string()));
 
     std::string bin;
     for (const RadarRecord& r : d.ReadRadar(f)) {
