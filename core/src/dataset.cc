@@ -507,10 +507,7 @@ std::string DatasetWriter::EncodeImage(const cv::Mat& image, const std::string& 
                                        const std::string& where) {
   // PNG of an 8-bit image: radcam's own encoder (png.h), the same pixels as OpenCV's in ~1/3 of
   // its time and 7 % fewer bytes on generated frames (docs/experiments/speed.md).
-  if (image_extension == "png" && image.depth() == CV_8U &&
-      (image.channels() == 1 || image.channels() == 3 || image.channels() == 4)) {
-    return EncodePng(image, where);
-  }
+  if (image_extension == "png" && CanEncodePng(image)) return EncodePng(image, where);
   std::vector<uchar> encoded;
   if (!cv::imencode("." + image_extension, image, encoded)) {
     throw Error(where + ": cannot encode the image as " + image_extension);

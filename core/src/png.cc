@@ -6,11 +6,11 @@
 #include <array>
 #include <cstdint>
 #include <cstring>
-#include <memory>
 #include <vector>
 
 #include "huffman.h"
 #include "radcam/core/error.h"
+#include "radcam/core/target_clones.h"
 
 // PNG (ISO/IEC 15948) over a zlib stream (RFC 1950) of deflate blocks (RFC 1951) that use
 // literals only: each block a dynamic Huffman code of the 256 byte values and the end of block.
@@ -162,30 +162,13 @@ void DeflateBlock(const uint8_t* data, std::size_t n, bool last, BitWriter* w) {
   w->Flush();
 }
 
-// The row loops vectorise 4-wide on Debian's baseline x86-64; AVX2 and AVX-512 clones are picked at
-// load time where the CPU has them (the same bytes on every path).
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
-#define RADCAM_CLONES __attribute__((target_clones("default", "arch=x86-64-v3", "arch=x86-64-v4")))
-#else
-#define RADCAM_CLONES
-#endif
-
-int Magnitude(int residual) {  // a residual byte read as signed
-  residual &= 0xff;
-  return residual < 128 ? residual : 256 - residual;
-}
-
-int PaethPredictor(int a, int b, int c) {  // left, up, upper left
-  const int pa = std::abs(b - c), pb = std::abs(a - c), pc = std::abs(a + b - 2 * c);
-  return (pa <= pb && pa <= pc) ? a : (pb <= pc ? b : c);
-}
-
-inline uint16_t Magnitude16(int16_t residual) {
+// A residual byte read as signed; 16-bit, so that the row loops vectorise on twice the lanes.
+inline uint16_t Magnitude(int16_t residual) {
   const int16_t r = static_cast<int16_t>(residual & 0xff);
   return static_cast<uint16_t>(r < 128 ? r : 256 - r);
 }
 
-inline int16_t Paeth16(int16_t a, int16_t b, int16_t c) {
+inline int16_t Paeth(int16_t a, int16_t b, int16_t c) {  // left, up, upper left
   const int16_t pa = static_cast<int16_t>(std::abs(b - c)),
                 pb = static_cast<int16_t>(std::abs(a - c)),
                 pc = static_cast<int16_t>(std::abs(a + b - 2 * c));
@@ -210,11 +193,11 @@ RADCAM_CLONES int ChooseFilter(const uint8_t* cur, const uint8_t* prev, int n, i
     uint16_t none = 0, sub = 0, up = 0, avg = 0, paeth = 0;
     for (int i = start; i < end; ++i) {
       const int16_t x = cur[i], a = cur[i - bpp], b = prev[i], c = prev[i - bpp];
-      none += Magnitude16(x);
-      sub += Magnitude16(x - a);
-      up += Magnitude16(x - b);
-      avg += Magnitude16(x - ((a + b) >> 1));
-      paeth += Magnitude16(x - Paeth16(a, b, c));
+      none += Magnitude(x);
+      sub += Magnitude(x - a);
+      up += Magnitude(x - b);
+      avg += Magnitude(x - ((a + b) >> 1));
+      paeth += Magnitude(x - Paeth(a, b, c));
     }
     sum[0] += none;
     sum[1] += sub;
@@ -232,7 +215,7 @@ RADCAM_CLONES int ChooseFilter(const uint8_t* cur, const uint8_t* prev, int n, i
 // Row `cur` filtered by `filter` into `out`.
 RADCAM_CLONES void FilterRow(int filter, const uint8_t* cur, const uint8_t* prev, int n, int bpp,
                              uint8_t* out) {
-  for (int i = 0; i < std::min(bpp, n); ++i) {
+  for (int i = 0; i < bpp; ++i) {  // nothing to the left: the left and upper-left are 0
     const int b = prev[i];
     const int predictor = filter == 2 || filter == 4 ? b : (filter == 3 ? b >> 1 : 0);
     out[i] = static_cast<uint8_t>(cur[i] - predictor);
@@ -254,8 +237,7 @@ RADCAM_CLONES void FilterRow(int filter, const uint8_t* cur, const uint8_t* prev
       break;
     default:
       for (int i = bpp; i < n; ++i) {
-        out[i] =
-            static_cast<uint8_t>(cur[i] - PaethPredictor(cur[i - bpp], prev[i], prev[i - bpp]));
+        out[i] = static_cast<uint8_t>(cur[i] - Paeth(cur[i - bpp], prev[i], prev[i - bpp]));
       }
   }
 }
@@ -335,10 +317,16 @@ std::vector<uint8_t> LimitedHuffmanLengths(std::vector<uint64_t> freq, int max_b
   }
 }
 
+bool CanEncodePng(const cv::Mat& image) {
+  const int channels = image.channels();
+  return !image.empty() && image.depth() == CV_8U &&
+         (channels == 1 || channels == 3 || channels == 4);
+}
+
 std::string EncodePng(const cv::Mat& image, const std::string& where) {
   if (image.empty()) throw Error(where + ": cannot encode an empty image as PNG");
   const int channels = image.channels();
-  if (image.depth() != CV_8U || (channels != 1 && channels != 3 && channels != 4)) {
+  if (!CanEncodePng(image)) {
     throw Error(where + ": PNG takes 8-bit images with 1, 3 or 4 channels, not OpenCV type " +
                 std::to_string(image.type()));
   }

@@ -6,6 +6,8 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "radcam/core/target_clones.h"
+
 namespace radcam::render {
 namespace {
 
@@ -18,11 +20,6 @@ std::uint64_t SplitMix64(std::uint64_t x) {
 
 // The draws of pixels index .. index + n - 1, apart from their use so that the 64-bit
 // multiplications vectorise (AVX2, AVX-512 where the CPU has it; the same numbers on every path).
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
-#define RADCAM_CLONES __attribute__((target_clones("default", "arch=x86-64-v3", "arch=x86-64-v4")))
-#else
-#define RADCAM_CLONES
-#endif
 RADCAM_CLONES void Draws(std::uint64_t key, std::uint64_t index, int n, std::uint64_t* out) {
   for (int u = 0; u < n; ++u) {
     out[u] = SplitMix64(key ^ ((index + static_cast<std::uint64_t>(u)) * 0xd1b54a32d192ed03ull));

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <tuple>
 
 #include <Eigen/Geometry>
 
@@ -499,19 +500,6 @@ void AppendBatches(const RoadGeometry& road, const Mesh& part, double batch_leng
   }
 }
 
-// The triangles of `part` whose material neither reflects nor shines (IsMatte), and the rest, each
-// in their order.
-std::pair<Mesh, Mesh> SplitMatte(const Mesh& part) {
-  std::pair<Mesh, Mesh> out;
-  for (std::size_t t = 0; t + 2 < part.size(); t += 3) {
-    Mesh& to = IsMatte(static_cast<Material>(static_cast<int>(part[t].material + 0.5f)))
-                   ? out.first
-                   : out.second;
-    to.insert(to.end(), part.begin() + t, part.begin() + t + 3);
-  }
-  return out;
-}
-
 }  // namespace
 
 CrossSection CrossSectionOf(const RoadGeometry& road) {
@@ -634,16 +622,20 @@ StaticScene BuildStaticScene(const RoadGeometry& road, const RenderOptions& opti
   StaticScene scene;
   AppendBatches(road, mesh, batch_length_m, 0.0f, false, Material::kRoad, &scene);
   AppendBatches(road, terrain, 1e12, 0.0f, false, Material::kTerrain, &scene);
-  // The matte surfaces in batches of their own, drawn by a program without reflections.
-  const auto [matte_rails, rails_rest] = SplitMatte(rails);
-  const auto [matte_posts, posts_rest] = SplitMatte(posts);
-  const auto [matte_casters, casters_rest] = SplitMatte(casters);
-  AppendBatches(road, rails_rest, batch_length_m, 0.3f, false, Material::kMetal, &scene);
-  AppendBatches(road, matte_rails, batch_length_m, 0.3f, false, Material::kMatte, &scene);
-  AppendBatches(road, posts_rest, batch_length_m, 0.16f, false, Material::kConcrete, &scene);
-  AppendBatches(road, matte_posts, batch_length_m, 0.16f, false, Material::kMatte, &scene);
-  AppendBatches(road, casters_rest, batch_length_m, 0.0f, true, Material::kConcrete, &scene);
-  AppendBatches(road, matte_casters, batch_length_m, 0.0f, true, Material::kMatte, &scene);
+  // Objects: their matte surfaces in batches of their own, drawn by a program without reflections.
+  for (const auto& [part, detail_size_m, caster] :
+       {std::tuple<const Mesh&, float, bool>{rails, 0.3f, false},
+        {posts, 0.16f, false},
+        {casters, 0.0f, true}}) {
+    Mesh matte, rest;
+    for (std::size_t t = 0; t + 2 < part.size(); t += 3) {
+      Mesh& to =
+          IsMatte(static_cast<Material>(static_cast<int>(part[t].material + 0.5f))) ? matte : rest;
+      to.insert(to.end(), part.begin() + t, part.begin() + t + 3);
+    }
+    AppendBatches(road, rest, batch_length_m, detail_size_m, caster, Material::kPaint, &scene);
+    AppendBatches(road, matte, batch_length_m, detail_size_m, caster, Material::kMatte, &scene);
+  }
   return scene;
 }
 

@@ -4,6 +4,7 @@
 
 #include <ATen/Parallel.h>
 
+#include "radcam/core/target_clones.h"
 #include "radcam/train/network.h"
 
 namespace radcam::train {
@@ -149,12 +150,6 @@ template <class T>
     }
   }
 }
-
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
-#define RADCAM_CLONES __attribute__((target_clones("default", "arch=x86-64-v3", "arch=x86-64-v4")))
-#else
-#define RADCAM_CLONES
-#endif
 
 #define RADCAM_RANGE_KERNELS(T)                                                                 \
   RADCAM_CLONES void ForwardRange(const T* x, T* y, int64_t b, int64_t e, int64_t C,            \

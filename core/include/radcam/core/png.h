@@ -15,4 +15,7 @@ namespace radcam {
 // Throws radcam::Error for an empty image or another type; `where` names it in the message.
 std::string EncodePng(const cv::Mat& image, const std::string& where);
 
+// Whether EncodePng takes `image`: non-empty, 8-bit, 1, 3 or 4 channels.
+bool CanEncodePng(const cv::Mat& image);
+
 }  // namespace radcam
