@@ -26,7 +26,8 @@ namespace {
 // CalibrateOptions::refine: the corrected extrinsic refined over frames spread over the
 // recording, all at once.
 void RefineCalibration(const Dataset& d, const std::string& what, const CalibrateOptions& o,
-                       Calibration* c, const std::function<void(const std::string&)>& log) {
+                       const DecalibrationOptions& trained_range, Calibration* c,
+                       const std::function<void(const std::string&)>& log) {
   std::string why;
   if (!o.refine_options.IsValid(&why)) throw Error(why);
   if (o.refine_frames < 1)
@@ -61,7 +62,8 @@ void RefineCalibration(const Dataset& d, const std::string& what, const Calibrat
     frames.push_back({&edges[i], &points[i], &poses[i]});
   refine::RefineSummary summary;
   c->T_camera_radar =
-      refine::RefineRotation(c->camera, c->T_camera_radar, frames, o.refine_options, &summary);
+      refine::RefineRotation(c->camera, c->T_camera_radar, frames, o.refine_options, &summary,
+                             WithinTrainedRange(trained_range, c->initial));
   c->refined = true;
   c->refinement = summary.correction;
   c->refine_frames = static_cast<long>(used.size());
@@ -234,7 +236,7 @@ Calibration Calibrate(const std::vector<std::string>& data, const std::string& m
   c.T_camera_radar = correction * c.initial;
   if (o.refine) {
     if (o.refine_from_given) c.T_camera_radar = c.initial;
-    RefineCalibration(d, data.front(), o, &c, log);
+    RefineCalibration(d, data.front(), o, model.sample().decalibration, &c, log);
   }
   const DecalibrationOptions& range = model.sample().decalibration;
   const TiltPanRoll implied = ImpliedDecalibration(avg.toRotationMatrix());

@@ -62,6 +62,7 @@ nlohmann::json ReportJson(const Report& rep) {
     j["refine"] = {{"method", "lower-edges"},
                    {"background_frames", r.background_frames},
                    {"foreground_threshold", r.foreground_threshold},
+                   {"close_px", r.close_px},
                    {"road_offset_m", r.road_offset_m},
                    {"truncation_px", r.truncation_px},
                    {"wide_steps", r.wide_steps},

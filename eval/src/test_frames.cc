@@ -79,6 +79,14 @@ std::vector<refine::LowerEdgeDistance> LowerEdgesOf(const std::vector<Frame>& fr
   return edges;
 }
 
+refine::Admissible WithinTrainedRange(const DecalibrationOptions& trained_range,
+                                      const Eigen::Isometry3d& H_init) {
+  const Eigen::Matrix3d init_inverse = H_init.linear().transpose();
+  return [trained_range, init_inverse](const Eigen::Isometry3d& T) {
+    return WithinRange(trained_range, ImpliedDecalibration(T.linear() * init_inverse), 0);
+  };
+}
+
 void ParallelFor(std::size_t n, int threads, const std::function<void(std::size_t)>& fn) {
   const std::size_t workers = std::min<std::size_t>(
       n, threads > 0 ? threads : std::max(1u, std::thread::hardware_concurrency()));
@@ -98,6 +106,7 @@ struct PerFrameRefinement {
   const std::vector<refine::LowerEdgeDistance>& edges;
   const std::vector<const Frame*>& used;
   std::vector<Eigen::Isometry3d> starts;
+  std::vector<refine::Admissible> bounds;  // per sample: within the model's trained range
   int threads = 0;
 
   // Samples `which` (indices into used) at `options`' fixed height: results and summaries.
@@ -109,7 +118,7 @@ struct PerFrameRefinement {
       const Frame& f = *used[i];
       (*out)[i] = refine::RefineRotation(
           f.camera, starts[i], {{&edges[used[i] - frames.data()], &f.points, &f.T_world_radar}},
-          options, &(*summaries)[i]);
+          options, &(*summaries)[i], bounds[i]);
     });
   }
 
@@ -207,10 +216,16 @@ std::vector<Eigen::Isometry3d> Refine(const std::vector<Frame>& frames,
   if (geometry.motion) return PanFromMotion(frames, geometry, used, inputs, estimates, rms);
   const std::vector<refine::LowerEdgeDistance>& edges = geometry.edges;
   if (edges.empty()) return {};
-  PerFrameRefinement job{frames, edges, used, std::vector<Eigen::Isometry3d>(used.size()),
+  PerFrameRefinement job{frames,
+                         edges,
+                         used,
+                         std::vector<Eigen::Isometry3d>(used.size()),
+                         std::vector<refine::Admissible>(used.size()),
                          o.threads};
-  for (std::size_t i = 0; i < used.size(); ++i)
+  for (std::size_t i = 0; i < used.size(); ++i) {
     job.starts[i] = o.refine_from_initial ? inputs[i].H_init : estimates[i].H_fine;
+    job.bounds[i] = WithinTrainedRange(geometry.trained_range, inputs[i].H_init);
+  }
   std::map<int, std::vector<std::size_t>> by_rig;
   for (std::size_t i = 0; i < used.size(); ++i) by_rig[used[i]->rig].push_back(i);
   std::vector<Eigen::Isometry3d> out(used.size());

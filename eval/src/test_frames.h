@@ -55,6 +55,13 @@ void RefuseMotionOnAStation(const Dataset& d, const std::string& data);
 std::vector<refine::LowerEdgeDistance> LowerEdgesOf(const std::vector<Frame>& frames,
                                                     const EvalOptions& o, const std::string& data);
 
+// Where a refinement from a sample decalibrated to H_init may go: to extrinsics that undo a
+// decalibration within the model's trained range (no margin). The cascade was trained for no
+// larger one, and one frame's dozen detections can fit a roll far beyond it (on the validation
+// stations 5 % of the frames ended > 6 deg off).
+refine::Admissible WithinTrainedRange(const DecalibrationOptions& trained_range,
+                                      const Eigen::Isometry3d& H_init);
+
 // fn(i) for i in [0, n), on `threads` threads (0: every core); fn must be safe to run at once.
 void ParallelFor(std::size_t n, int threads, const std::function<void(std::size_t)>& fn);
 

@@ -28,6 +28,9 @@ void RefineOptions::Validate(const Validator& v) const {
     return v.Fail("foreground_threshold",
                   " must be in [1, 255] grey levels, got " + std::to_string(foreground_threshold));
   }
+  if (close_px < 1 || close_px > 15 || close_px % 2 == 0) {
+    return v.Fail("close_px", " must be odd, in [1, 15] pixels, got " + std::to_string(close_px));
+  }
   v.NonNegative("road_offset_m", road_offset_m, "metres");
   v.InRange("max_road_offset_m", max_road_offset_m, 0, 10, "metres");
   if (estimate_road_offset && road_offset_m > max_road_offset_m) {
@@ -88,6 +91,11 @@ LowerEdgeDistance::LowerEdgeDistance(const cv::Mat& image, const cv::Mat& backgr
   cv::Mat largest = channels[0];
   for (std::size_t c = 1; c < channels.size(); ++c) largest = cv::max(largest, channels[c]);
   foreground_ = largest >= options.foreground_threshold;
+  if (options.close_px > 1) {
+    cv::morphologyEx(
+        foreground_, foreground_, cv::MORPH_CLOSE,
+        cv::getStructuringElement(cv::MORPH_RECT, cv::Size(options.close_px, options.close_px)));
+  }
   // 0 on the lower edges (what distanceTransform measures to), 255 elsewhere.
   cv::Mat not_edge(image.size(), CV_8U, cv::Scalar(255));
   for (int y = 0; y < image.rows; ++y) {
@@ -208,7 +216,8 @@ struct Problem {
 
 Eigen::Isometry3d RefineRotation(const CameraModel& camera, const Eigen::Isometry3d& H,
                                  const std::vector<RefineFrame>& frames,
-                                 const RefineOptions& options, RefineSummary* summary) {
+                                 const RefineOptions& options, RefineSummary* summary,
+                                 const Admissible& admissible) {
   std::string why;
   if (!options.IsValid(&why)) throw Error(why);
   Problem problem{camera, H, {}, 0, 0};
@@ -231,6 +240,8 @@ Eigen::Isometry3d RefineRotation(const CameraModel& camera, const Eigen::Isometr
   double TiltPanRoll::*const axes[] = {&TiltPanRoll::tilt_deg, &TiltPanRoll::pan_deg,
                                        &TiltPanRoll::roll_deg};
   const double initial = problem.Cost(x, options.truncation_px);
+  const bool bounded = admissible && admissible(problem.At(x.angles));
+  auto allowed = [&](const State& y) { return !bounded || admissible(problem.At(y.angles)); };
   // One move of the search along axis k (0-2: tilt, pan, roll; 3: the offset) by `sign` steps.
   auto moved = [&](State y, int k, double sign, double step_deg) {
     if (k < 3) {
@@ -256,6 +267,7 @@ Eigen::Isometry3d RefineRotation(const CameraModel& camera, const Eigen::Isometr
         for (int k = 0; k < dimensions; ++k) {
           for (double sign : {-1.0, 1.0}) {
             const State y = moved(x, k, sign, step);
+            if (!allowed(y)) continue;
             const double c = problem.Cost(y, truncation);
             if (c < best - 1e-9) {
               best = c;
@@ -276,6 +288,7 @@ Eigen::Isometry3d RefineRotation(const CameraModel& camera, const Eigen::Isometr
     if (r == 0) continue;
     State y = x;
     y.angles.roll_deg += r * options.roll_start_spacing_deg;
+    if (!allowed(y)) continue;
     y = search(y);
     const double c = problem.Cost(y, options.truncation_px);
     if (c < best_cost - 1e-9) {

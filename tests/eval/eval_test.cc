@@ -435,6 +435,18 @@ TEST_F(EvalTest, RefinementAloneCorrectsTheSamplesOfARealStation) {
   const Report every = Evaluate({station}, model, all, [](const std::string&) {});
   ASSERT_EQ(every.samples, r.samples);
   EXPECT_EQ(every.refinements_kept, every.samples);
+  // No refinement undoes more decalibration than the model was trained for (+-0.8 deg here): the
+  // turn from each start, initial error minus refined error axis by axis (to first order), stays
+  // within it, where one frame's edges alone would pull some rolls degrees further.
+  double largest_turn_deg = 0;
+  for (long i = 0; i < every.samples; ++i) {
+    const RotationError& from = every.errors[EvalStage::kInitial][i];
+    const RotationError& to = every.errors[EvalStage::kRefined][i];
+    for (double turn :
+         {from.tilt_deg - to.tilt_deg, from.pan_deg - to.pan_deg, from.roll_deg - to.roll_deg})
+      largest_turn_deg = std::max(largest_turn_deg, std::abs(turn));
+  }
+  EXPECT_LT(largest_turn_deg, 0.8 + 0.05);
   long kept = 0;
   for (long i = 0; i < r.samples; ++i) {
     const bool keep = r.sample_refine_rms_px[i] < 0.9 * r.sample_refine_initial_rms_px[i];

@@ -143,6 +143,24 @@ GTEST_TEST(LowerEdgeDistance, IsZeroOnTheLowerEdgeOfWhatMovesAndGrowsBelowIt) {
   EXPECT_NEAR(d.At(115, 62.5), 3.5, 0.05);  // bilinear between rows
 }
 
+// Noise leaves pixels inside a vehicle that differ from the road by less than the threshold; a
+// row of them would put a lower edge across the vehicle's middle. Closed, the mask has its one
+// edge at the bottom again.
+GTEST_TEST(LowerEdgeDistance, HolesThatNoiseLeavesInAVehicleAreNoLowerEdges) {
+  cv::Mat frame = Background();
+  cv::rectangle(frame, cv::Rect(100, 40, 30, 20), cv::Scalar(40, 40, 200), cv::FILLED);
+  for (int x = 100; x < 130; x += 2) frame.at<cv::Vec3b>(48, x) = Background().at<cv::Vec3b>(48, x);
+  RefineOptions as_thresholded;
+  as_thresholded.close_px = 1;
+  const LowerEdgeDistance holed(frame, Background(), as_thresholded);
+  EXPECT_EQ(cv::countNonZero(holed.foreground()), 30 * 20 - 15);
+  EXPECT_NEAR(holed.At(100, 47), 0.0, 1e-6);  // above a hole: a lower edge inside the vehicle
+  const LowerEdgeDistance closed(frame, Background(), RefineOptions{});
+  EXPECT_EQ(cv::countNonZero(closed.foreground()), 30 * 20);
+  EXPECT_NEAR(closed.At(100, 47), 12.0, 0.05);  // the bottom row, 59, is the nearest edge
+  EXPECT_NEAR(closed.At(115, 59), 0.0, 1e-6);
+}
+
 GTEST_TEST(RefineRotation, TurnsADecalibratedExtrinsicBackOntoTheLowerEdges) {
   const std::vector<Scene> scenes = Traffic();
   const Station station = Prepare(scenes);
@@ -159,7 +177,9 @@ GTEST_TEST(RefineRotation, TurnsADecalibratedExtrinsicBackOntoTheLowerEdges) {
   EXPECT_LT(after.pan_deg, 0.35);
   EXPECT_LT(after.roll_deg, 0.3);
   EXPECT_EQ(summary.detections, 48);
-  EXPECT_LT(summary.final_rms_px, 1.0);
+  // (Not below 1.0 px: the closing merges vehicles less than close_px apart in the image, and a
+  // far one's lower edge is then inside the pair.)
+  EXPECT_LT(summary.final_rms_px, 1.1);
   EXPECT_GT(summary.initial_rms_px, 3.0);
   // The correction reported is the one applied: undoing it gives the start back.
   Decalibration back;
@@ -171,6 +191,37 @@ GTEST_TEST(RefineRotation, TurnsADecalibratedExtrinsicBackOntoTheLowerEdges) {
   level.road_offset_m = 0;
   const Eigen::Isometry3d unlowered = RefineRotation(Camera(), start, frames, level);
   EXPECT_GT(RotationErrorDeg(unlowered.linear(), TrueExtrinsic().linear()).tilt_deg, 0.15);
+}
+
+// The caller bounds the search (eval and calibrate: to the model's trained range): the start's
+// roll is 1.5 deg off, the search may turn it by at most 0.5 deg, and the result is at the bound,
+// not past it. A start the bound itself refuses is refined without it.
+GTEST_TEST(RefineRotation, NeverStepsWhereTheCallerWouldNotBelieveIt) {
+  const std::vector<Scene> scenes = Traffic();
+  const Station station = Prepare(scenes);
+  const Eigen::Isometry3d start = DecalibratedStart();
+  auto turned_roll = [&](const Eigen::Isometry3d& T) {
+    return TiltPanRollFromRotation(T.linear() * start.linear().transpose()).roll_deg;
+  };
+  long refused = 0;
+  const Admissible within = [&](const Eigen::Isometry3d& T) {
+    const bool ok = std::abs(turned_roll(T)) <= 0.5;
+    refused += !ok;
+    return ok;
+  };
+  const Eigen::Isometry3d free = RefineRotation(Camera(), start, station.frames, RefineOptions{});
+  EXPECT_LT(RotationErrorDeg(free.linear(), TrueExtrinsic().linear()).roll_deg, 0.3);
+  EXPECT_LT(turned_roll(free), -1.0);
+  const Eigen::Isometry3d bounded =
+      RefineRotation(Camera(), start, station.frames, RefineOptions{}, nullptr, within);
+  EXPECT_GT(refused, 0);
+  EXPECT_GE(turned_roll(bounded), -0.5 - 1e-9);
+  EXPECT_LT(turned_roll(bounded), -0.4);  // as far as it may go
+  EXPECT_GT(RotationErrorDeg(bounded.linear(), TrueExtrinsic().linear()).roll_deg, 0.9);
+  const Eigen::Isometry3d refused_start =
+      RefineRotation(Camera(), start, station.frames, RefineOptions{}, nullptr,
+                     [](const Eigen::Isometry3d&) { return false; });
+  EXPECT_TRUE(refused_start.isApprox(free, 1e-12));
 }
 
 // A radar that reflects 1.1 m above the road, not the 0.5 m the refinement assumes: told the
@@ -195,7 +246,9 @@ GTEST_TEST(RefineRotation, EstimatesAReflectionHeightItWasNotTold) {
   EXPECT_LT(after.pan_deg, 0.35);
   EXPECT_LT(after.roll_deg, 0.3);
   EXPECT_NEAR(summary.road_offset_m, 1.1, 0.15);
-  EXPECT_LT(summary.final_rms_px, 1.0);
+  // (Not below 1.0 px: the closing merges vehicles less than close_px apart in the image, and a
+  // far one's lower edge is then inside the pair.)
+  EXPECT_LT(summary.final_rms_px, 1.1);
 
   // On the radar it assumes, estimating changes nothing that matters.
   const std::vector<Scene> usual = Traffic();
@@ -283,6 +336,11 @@ GTEST_TEST(RefineOptions, IsValidNamesTheFieldAndValue) {
   o.background_frames = 2;
   EXPECT_FALSE(o.IsValid(&why));
   EXPECT_NE(why.find("refine.background_frames must be >= 3"), std::string::npos) << why;
+  o = {};
+  o.close_px = 2;
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_NE(why.find("refine.close_px must be odd"), std::string::npos) << why;
+  EXPECT_NE(why.find("got 2"), std::string::npos) << why;
   o = {};
   o.roll_starts = 4;
   EXPECT_FALSE(o.IsValid(&why));

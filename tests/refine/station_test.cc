@@ -69,10 +69,12 @@ TEST_F(RefineOnAStation, StartsAgainFromOtherRollsWhereOneFrameLeavesRollFarOff)
   ASSERT_GE(frames, 20);
   single_roll /= frames;
   starts_roll /= frames;
-  EXPECT_GT(single_roll, 0.8);                // 1.03 when written
-  EXPECT_LT(starts_roll, 0.6 * single_roll);  // 0.44
-  EXPECT_LT(starts_roll, 0.7);
-  EXPECT_GE(moved_start, frames / 6);  // 7 of 30
+  // When written (masks as thresholded, before refine.close_px) one start left 1.03 deg and the
+  // starts 0.44; with the vehicles' masks closed one start leaves 0.54 and the starts 0.32.
+  EXPECT_GT(single_roll, 0.45);
+  EXPECT_LT(starts_roll, 0.7 * single_roll);
+  EXPECT_LT(starts_roll, 0.45);
+  EXPECT_GE(moved_start, frames / 6);
   std::printf("mean roll error over %d frames from 4 deg: one start %.2f, %d starts %.2f deg\n",
               frames, single_roll, RefineOptions{}.roll_starts, starts_roll);
 }

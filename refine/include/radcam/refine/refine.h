@@ -9,6 +9,7 @@
 // estimate, which puts them within a few pixels. It needs no labels, no vehicle detector and no
 // training, only frames of a camera that does not move.
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -30,6 +31,11 @@ struct RefineOptions {
   // A pixel is part of a moving object when one of its channels differs from the background by
   // at least this much (8-bit grey levels).
   int foreground_threshold = 10;
+  // The foreground is closed by a square of close_px pixels (odd; 1: as thresholded) before its
+  // lower edges are taken: sensor noise leaves holes in a vehicle's mask (pixels that differ from
+  // the road by less than the threshold), and the upper rim of every hole would be a lower edge
+  // inside the vehicle, a place where a detection fits as well as under it.
+  int close_px = 3;
   // How far above the road the radar reports a detection, metres (the radar model's
   // reflection_height_m; docs/radar-model.md): each detection is lowered by it along the radar's
   // z axis.
@@ -119,12 +125,21 @@ struct RefineSummary {
   int roll_start = 0;   // the roll start that won, in spacings from the start (0: the start)
 };
 
+// Where the search may go: whether an extrinsic (T_camera_radar) is one the caller would
+// believe. Empty: anywhere.
+using Admissible = std::function<bool(const Eigen::Isometry3d& T_camera_radar)>;
+
 // Turns H (T_camera_radar) on the camera side, as the cascade's corrections and the paper's
 // decalibrations do (R H: its translation turns with it), to minimise the summed squared
 // truncated distances of the lowered detections of all `frames` to their lower edges.
-// `camera` describes the frames' images as stored. Throws radcam::Error for invalid options.
+// `camera` describes the frames' images as stored. The search never steps to, nor starts again
+// from, an extrinsic that `admissible` refuses (eval and calibrate: one that would undo more
+// decalibration than the model was trained for; one frame's few detections can fit a roll far
+// outside it), unless H itself is refused: then it is not bounded. Throws radcam::Error for
+// invalid options.
 Eigen::Isometry3d RefineRotation(const CameraModel& camera, const Eigen::Isometry3d& H,
                                  const std::vector<RefineFrame>& frames,
-                                 const RefineOptions& options, RefineSummary* summary = nullptr);
+                                 const RefineOptions& options, RefineSummary* summary = nullptr,
+                                 const Admissible& admissible = {});
 
 }  // namespace radcam::refine
