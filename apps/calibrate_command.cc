@@ -28,6 +28,7 @@ void AddCalibrateCommand(CLI::App& app) {
     bool force = false;
     bool refine = false;
     bool pan_from_motion = false;
+    bool roll_from_verticals = false;
     std::string refine_from = "cascade";
     std::string refine_height = "0.5";
     int refine_roll_starts = radcam::refine::RefineOptions().roll_starts;
@@ -60,6 +61,10 @@ void AddCalibrateCommand(CLI::App& app) {
                 "a drive: take the pan from the car's motion (the camera's direction of travel "
                 "between frames against the radar's range rates), the tilt and roll from the "
                 "cascade (docs/refine.md)");
+  cmd->add_flag("--roll-from-verticals", args->roll_from_verticals,
+                "take the roll from the world's verticals in the images (poles, building edges) "
+                "against the radar's up in the world (the rig's world pose: a nuScenes import's "
+                "ego poses), the median over the frames that show enough (docs/refine.md)");
   cmd->add_option("--decalibrate", args->decalibrate,
                   "calibrate from the dataset's own extrinsic (every frame's, for a drive: an ego "
                   "rig or an imported nuScenes scene) turned by TILT,PAN,ROLL degrees on the "
@@ -101,6 +106,7 @@ void AddCalibrateCommand(CLI::App& app) {
     options.restart_pairs = args->restart_pairs;
     options.refine = args->refine;
     options.pan_from_motion = args->pan_from_motion;
+    options.roll_from_verticals = args->roll_from_verticals;
     options.refine_from_given = args->refine_from == "given";
     TiltPanRoll decalibration;
     if (!args->decalibrate.empty()) {

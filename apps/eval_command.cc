@@ -83,6 +83,11 @@ void AddEvalCommand(CLI::App& app, int* exit_code) {
                 "asks for (the camera's direction of travel to the next frame against the "
                 "radar's velocity from its range rates; reported as the stage \"refined\"; "
                 "docs/refine.md)");
+  cmd->add_flag("--roll-from-verticals", args->options.roll_from_verticals,
+                "on a drive, turn each fine estimate in roll until the radar's up in the world "
+                "(the rig's world pose: a nuScenes import's ego poses) lands on the world's up its "
+                "image's verticals show (poles, building edges; before --pan-from-motion's pan; "
+                "reported as the stage \"refined\"; docs/refine.md)");
   cmd->add_option("--check", args->check,
                   "thresholds YAML: exit 1 listing every metric that is worse");
   cmd->callback([args, exit_code] {

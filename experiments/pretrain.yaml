@@ -59,6 +59,10 @@ steps:
   - {title: "aimotive, synthetic: static protocol on frames 31-50", run: [eval, --data, "${out}/data/aimotive-test", --model, "${model}", --protocol, static, --decalibrations, "${decalibrations}", --out, "${out}/reports/aimotive-synthetic", --threads, "${threads}"], creates: "${out}/reports/aimotive-synthetic/report.json"}
   - {title: "aimotive, pretrained, each frame's pan from the car's motion (eval --pan-from-motion)", run: [eval, --data, "${out}/data/aimotive-test", --model, "${out}/models/aimotive-pretrained", --protocol, static, --decalibrations, "${decalibrations}", --pan-from-motion, --out, "${out}/reports/aimotive-pretrained-motion", --threads, "${threads}"], creates: "${out}/reports/aimotive-pretrained-motion/report.json"}
   - {title: "aimotive, synthetic, each frame's pan from the car's motion (eval --pan-from-motion)", run: [eval, --data, "${out}/data/aimotive-test", --model, "${model}", --protocol, static, --decalibrations, "${decalibrations}", --pan-from-motion, --out, "${out}/reports/aimotive-synthetic-motion", --threads, "${threads}"], creates: "${out}/reports/aimotive-synthetic-motion/report.json"}
+  - {title: "nuscenes, pretrained, each frame's roll from its verticals and pan from the motion", run: [eval, --data, "${out}/data/nuscenes-test", --model, "${out}/models/nuscenes-pretrained", --protocol, static, --decalibrations, "${decalibrations}", --roll-from-verticals, --pan-from-motion, --out, "${out}/reports/nuscenes-pretrained-verticals", --threads, "${threads}"], creates: "${out}/reports/nuscenes-pretrained-verticals/report.json"}
+  - {title: "nuscenes, synthetic, each frame's roll from its verticals and pan from the motion", run: [eval, --data, "${out}/data/nuscenes-test", --model, "${model}", --protocol, static, --decalibrations, "${decalibrations}", --roll-from-verticals, --pan-from-motion, --out, "${out}/reports/nuscenes-synthetic-verticals", --threads, "${threads}"], creates: "${out}/reports/nuscenes-synthetic-verticals/report.json"}
+  - {title: "aimotive, pretrained, each frame's roll from its verticals and pan from the motion", run: [eval, --data, "${out}/data/aimotive-test", --model, "${out}/models/aimotive-pretrained", --protocol, static, --decalibrations, "${decalibrations}", --roll-from-verticals, --pan-from-motion, --out, "${out}/reports/aimotive-pretrained-verticals", --threads, "${threads}"], creates: "${out}/reports/aimotive-pretrained-verticals/report.json"}
+  - {title: "aimotive, synthetic, each frame's roll from its verticals and pan from the motion", run: [eval, --data, "${out}/data/aimotive-test", --model, "${model}", --protocol, static, --decalibrations, "${decalibrations}", --roll-from-verticals, --pan-from-motion, --out, "${out}/reports/aimotive-synthetic-verticals", --threads, "${threads}"], creates: "${out}/reports/aimotive-synthetic-verticals/report.json"}
   - title: the table of the reports
     run: [compare, --title, "experiments/pretrain, ${model} on the real recordings split by time", --out, "${out}/table.md",
           --report, "nuscenes (a) from scratch=${out}/reports/nuscenes-scratch",
@@ -70,7 +74,11 @@ steps:
           --report, "nuscenes (b) + the pan from the motion=${out}/reports/nuscenes-pretrained-motion",
           --report, "nuscenes (c) + the pan from the motion=${out}/reports/nuscenes-synthetic-motion",
           --report, "aimotive (b) + the pan from the motion=${out}/reports/aimotive-pretrained-motion",
-          --report, "aimotive (c) + the pan from the motion=${out}/reports/aimotive-synthetic-motion"]
+          --report, "aimotive (c) + the pan from the motion=${out}/reports/aimotive-synthetic-motion",
+          --report, "nuscenes (b) + the roll from the verticals and the pan from the motion=${out}/reports/nuscenes-pretrained-verticals",
+          --report, "nuscenes (c) + the roll from the verticals and the pan from the motion=${out}/reports/nuscenes-synthetic-verticals",
+          --report, "aimotive (b) + the roll from the verticals and the pan from the motion=${out}/reports/aimotive-pretrained-verticals",
+          --report, "aimotive (c) + the roll from the verticals and the pan from the motion=${out}/reports/aimotive-synthetic-verticals"]
 index:
   - include: ${out}/table.md
   - markdown: |

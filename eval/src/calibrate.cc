@@ -1,6 +1,8 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <functional>
+#include <optional>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -99,6 +101,34 @@ struct CalibrationFile {
     a->Visit("restart_pairs", &restart_pairs);
   }
 };
+
+// CalibrateOptions::roll_from_verticals: the median over the frames whose image shows enough
+// verticals of the roll that carries each frame's radar world up onto them, with `current_of`
+// each frame's extrinsic as calibrated so far. *frames: how many had enough.
+double DriveRollFromVerticals(const Dataset& d,
+                              const std::function<Eigen::Matrix3d(const FrameEntry&)>& current_of,
+                              const CalibrateOptions& o, long* frames) {
+  std::string why;
+  if (!o.verticals.IsValid(&why)) throw Error(why);
+  const std::vector<FrameEntry>& all = d.frames();
+  std::vector<std::optional<double>> rolls(all.size());
+  ParallelFor(all.size(), o.threads, [&](std::size_t k) {
+    const RigRecord& rig = d.rig(all[k].rig_id);
+    const std::optional<refine::Verticals> v =
+        refine::MeasureVerticals(d.ReadImage(all[k]), rig.camera.Model(), o.verticals, k);
+    if (!v) return;
+    const Eigen::Vector3d up_radar =
+        rig.T_world_radar.topLeftCorner<3, 3>().transpose() * Eigen::Vector3d::UnitZ();
+    rolls[k] = refine::RollToVerticals(current_of(all[k]), up_radar, v->up_camera);
+  });
+  std::vector<double> found;
+  for (const std::optional<double>& r : rolls)
+    if (r) found.push_back(*r);
+  *frames = static_cast<long>(found.size());
+  if (found.empty()) return 0;
+  std::nth_element(found.begin(), found.begin() + found.size() / 2, found.end());
+  return found[found.size() / 2];
+}
 
 }  // namespace
 
@@ -221,6 +251,16 @@ Calibration Calibrate(const std::vector<std::string>& data, const std::string& m
   c.standard_error_deg = {std::sqrt(sq[0] / n / n), std::sqrt(sq[1] / n / n),
                           std::sqrt(sq[2] / n / n)};
   c.frames_used = static_cast<long>(trusted.size() + untrusted.size());
+  if (o.roll_from_verticals) {
+    c.verticals_roll_deg = DriveRollFromVerticals(
+        d, [&](const FrameEntry& e) { return Eigen::Matrix3d(avg * current_of(e).linear()); }, o,
+        &c.verticals_frames);
+    c.rolled_by_verticals = true;
+    avg = Eigen::Quaterniond(RotationFromTiltPanRoll({0, 0, c.verticals_roll_deg})) * avg;
+    log("calibrate: roll from the verticals of " + std::to_string(c.verticals_frames) + " of " +
+        std::to_string(d.frames().size()) + " frames: " + FormatNumber(c.verticals_roll_deg) +
+        " deg");
+  }
   if (o.pan_from_motion) {
     c.motion_pan = refine::EstimateMotionPan(
         d, d.frames(),
@@ -323,6 +363,13 @@ void WriteCalibration(const Calibration& c, const std::string& path, bool force,
     text += "refine_road_offset_m: " + FormatNumber(c.refine_road_offset_m) + "\n";
   }
 
+  if (c.rolled_by_verticals) {
+    text +=
+        "# the roll taken from the world's verticals in the images (radcam calibrate "
+        "--roll-from-verticals; included in the correction above) and the frames behind it\n";
+    text += "roll_from_verticals_deg: " + FormatNumber(c.verticals_roll_deg) + "\n";
+    text += "roll_from_verticals_frames: " + std::to_string(c.verticals_frames) + "\n";
+  }
   if (c.motion_panned) {
     text +=
         "# the pan taken from the car's motion (radcam calibrate --pan-from-motion; included in "

@@ -91,6 +91,7 @@ void RunRandom(const train::CascadeModel& model, const std::vector<Frame>& frame
   rep->sample_refine_initial_rms_px = std::move(rms.initial_px);
   rep->sample_refine_rms_px = std::move(rms.final_px);
   rep->refinements_kept = rms.kept;
+  rep->rolled_by_verticals = rms.rolled;
   for (const auto& [rig, height_m] : rms.road_offset_m)
     rep->refine_road_offsets_m.push_back(height_m);
   auto record = [&](EvalStage stage, const Eigen::Matrix3d& est, const Eigen::Matrix3d& truth) {
@@ -311,8 +312,9 @@ Report Evaluate(const std::vector<std::string>& data, const std::string& model_d
   rep.frames = static_cast<long>(frames.size());
   rep.trust_margin_deg = model.trust_margin_deg();
   rep.restart_pairs = model.restart_pairs();
-  rep.refined = o.refine || o.pan_from_motion;
+  rep.refined = o.refine || o.pan_from_motion || o.roll_from_verticals;
   rep.refined_by_motion = o.pan_from_motion;
+  rep.refined_by_verticals = o.roll_from_verticals;
   rep.refine_options = o.refine_options;
   rep.refined_from_initial = o.refine && o.refine_from_initial;
   rep.refine_accept_ratio = o.refine ? o.refine_accept_ratio : 0;

@@ -48,15 +48,20 @@ nlohmann::json ReportJson(const Report& rep) {
   j["untrusted_samples"] = rep.untrusted_samples;
   j["trust_margin_deg"] = rep.trust_margin_deg;
   j["restart_pairs"] = rep.restart_pairs;
-  if (rep.refined_by_motion) {
+  if (rep.refined_by_motion || rep.refined_by_verticals) {
     const refine::MotionPanSummary& m = rep.motion_left_out;
-    j["refine"] = {{"method", "pan-from-motion"},
+    j["refine"] = {{"method", rep.refined_by_verticals
+                                  ? (rep.refined_by_motion ? "roll-from-verticals+pan-from-motion"
+                                                           : "roll-from-verticals")
+                                  : "pan-from-motion"},
                    {"kept", rep.refinements_kept},
-                   {"pairs_left_out",
-                    {{"gap", m.left_out_gap},
-                     {"radar", m.left_out_radar},
-                     {"matches", m.left_out_matches},
-                     {"turning", m.left_out_turning}}}};
+                   {"rolled_by_verticals", rep.rolled_by_verticals}};
+    if (rep.refined_by_motion) {
+      j["refine"]["pairs_left_out"] = {{"gap", m.left_out_gap},
+                                       {"radar", m.left_out_radar},
+                                       {"matches", m.left_out_matches},
+                                       {"turning", m.left_out_turning}};
+    }
   } else if (rep.refined) {
     const refine::RefineOptions& r = rep.refine_options;
     j["refine"] = {{"method", "lower-edges"},
@@ -114,6 +119,33 @@ nlohmann::json ReportJson(const Report& rep) {
   return j;
 }
 
+// What the stage "refined" of a report is, as a clause of its opening sentence ("" if none).
+std::string RefinedNote(const Report& rep) {
+  return !rep.refined ? ""
+         : rep.refined_by_verticals
+             ? "; \"refined\" is the fine estimate turned in roll until the radar's world up "
+               "lands on its image's verticals (radcam eval --roll-from-verticals), on " +
+                   std::to_string(rep.rolled_by_verticals) + " of " + std::to_string(rep.samples) +
+                   " samples" +
+                   (rep.refined_by_motion
+                        ? ", then by the pan its frame's motion asks for (--pan-from-motion) on " +
+                              std::to_string(rep.refinements_kept)
+                        : std::string())
+         : rep.refined_by_motion
+             ? "; \"refined\" is the fine estimate turned by the pan its frame's motion asks for "
+               "(the camera's direction of travel to the next frame against the radar's "
+               "velocity from its range rates; radcam eval --pan-from-motion), on " +
+                   std::to_string(rep.refinements_kept) + " of " + std::to_string(rep.samples) +
+                   " samples (the rest: no usable pair of frames, the fine estimate)"
+         : rep.refined_from_initial ? "; \"refined\" is the refinement alone, from each sample's "
+                                      "decalibrated extrinsic, against the lower edges of the "
+                                      "moving vehicles in its frame (radcam eval --refine "
+                                      "--refine-from initial)"
+                                    : "; \"refined\" is the fine estimate refined in its frame "
+                                      "against the lower edges of the moving vehicles (radcam "
+                                      "eval --refine)";
+}
+
 std::string ReportMarkdown(const Report& rep) {
   std::ostringstream md;
   char line[256];
@@ -129,20 +161,7 @@ std::string ReportMarkdown(const Report& rep) {
                    std::to_string(rep.restart_pairs) +
                    " opposite pairs of restarts around the first estimate"
              : "")
-     << (!rep.refined ? ""
-         : rep.refined_by_motion
-             ? "; \"refined\" is the fine estimate turned by the pan its frame's motion asks for "
-               "(the camera's direction of travel to the next frame against the radar's "
-               "velocity from its range rates; radcam eval --pan-from-motion), on " +
-                   std::to_string(rep.refinements_kept) + " of " + std::to_string(rep.samples) +
-                   " samples (the rest: no usable pair of frames, the fine estimate)"
-         : rep.refined_from_initial ? "; \"refined\" is the refinement alone, from each sample's "
-                                      "decalibrated extrinsic, against the lower edges of the "
-                                      "moving vehicles in its frame (radcam eval --refine "
-                                      "--refine-from initial)"
-                                    : "; \"refined\" is the fine estimate refined in its frame "
-                                      "against the lower edges of the moving vehicles (radcam "
-                                      "eval --refine)")
+     << RefinedNote(rep)
      << (rep.refined && rep.refine_accept_ratio > 0 && !rep.sample_refine_rms_px.empty()
              ? ", kept where it lowered the RMS distance to the edges below " +
                    FormatNumber(rep.refine_accept_ratio) + "x its start (" +

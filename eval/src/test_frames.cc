@@ -160,30 +160,47 @@ struct PerFrameRefinement {
   }
 };
 
-// Each sample's fine estimate turned by the pan its frame's pair of frames asks of it.
-std::vector<Eigen::Isometry3d> PanFromMotion(
+// Each sample's fine estimate turned about the optical axis until the radar's world up lands on
+// its image's verticals, then by the pan its frame's pair of frames asks of it; each turn only
+// where the trust check would not flag the estimate it makes (one pair of frames can be off by
+// tens of degrees at night, a frame's few verticals by degrees).
+std::vector<Eigen::Isometry3d> TurnByDrive(
     const std::vector<Frame>& frames, const SampleGeometry& geometry,
     const std::vector<const Frame*>& used, const std::vector<train::CascadeModel::Input>& inputs,
     const std::vector<train::CascadeModel::Estimate>& estimates, RefineRms* rms) {
-  const refine::DriveMotion& motion = *geometry.motion;
   std::vector<Eigen::Isometry3d> out(used.size());
-  long kept = 0;
+  long kept = 0, rolled = 0;
   for (std::size_t i = 0; i < used.size(); ++i) {
     out[i] = estimates[i].H_fine;
-    const refine::PairMotion* pair =
-        motion.NearFrame(static_cast<std::size_t>(used[i] - frames.data()));
-    if (!pair) continue;
-    Eigen::Isometry3d turn = Eigen::Isometry3d::Identity();
-    turn.linear() = RotationFromTiltPanRoll({0, pair->PanDeg(out[i].linear()), 0});
-    const Eigen::Isometry3d panned = turn * out[i];
-    const TiltPanRoll implied =
-        ImpliedDecalibration(panned.linear() * inputs[i].H_init.linear().transpose());
-    if (!WithinRange(geometry.trained_range, implied, geometry.trust_margin_deg)) continue;
-    out[i] = panned;
-    ++kept;
+    const std::size_t k = static_cast<std::size_t>(used[i] - frames.data());
+    auto take = [&](const TiltPanRoll& angles) {
+      Eigen::Isometry3d turn = Eigen::Isometry3d::Identity();
+      turn.linear() = RotationFromTiltPanRoll(angles);
+      const Eigen::Isometry3d turned = turn * out[i];
+      const TiltPanRoll implied =
+          ImpliedDecalibration(turned.linear() * inputs[i].H_init.linear().transpose());
+      if (!WithinRange(geometry.trained_range, implied, geometry.trust_margin_deg)) return false;
+      out[i] = turned;
+      return true;
+    };
+    if (!geometry.verticals.empty() && geometry.verticals[k]) {
+      const Eigen::Vector3d up_radar =
+          used[i]->T_world_radar.linear().transpose() * Eigen::Vector3d::UnitZ();
+      rolled += take(
+          {0, 0,
+           refine::RollToVerticals(out[i].linear(), up_radar, geometry.verticals[k]->up_camera)});
+    }
+    if (geometry.motion) {
+      const refine::PairMotion* pair = geometry.motion->NearFrame(k);
+      if (pair) kept += take({0, pair->PanDeg(out[i].linear()), 0});
+    }
   }
   if (rms) {
-    *rms = {std::vector<double>(used.size(), 0.0), std::vector<double>(used.size(), 0.0), kept, {}};
+    *rms = {std::vector<double>(used.size(), 0.0),
+            std::vector<double>(used.size(), 0.0),
+            geometry.motion ? kept : rolled,
+            {},
+            rolled};
   }
   return out;
 }
@@ -193,17 +210,24 @@ std::vector<Eigen::Isometry3d> PanFromMotion(
 SampleGeometry GeometryOf(const Dataset& d, const std::vector<Frame>& frames, const EvalOptions& o,
                           const std::string& data) {
   SampleGeometry g;
-  if (o.refine && o.pan_from_motion) {
-    throw Error(data +
-                ": --refine and --pan-from-motion are one refinement each, for a fixed station "
-                "and for a drive; give one");
+  if (o.refine && (o.pan_from_motion || o.roll_from_verticals)) {
+    throw Error(data + ": --refine and --" +
+                (o.pan_from_motion ? "pan-from-motion" : "roll-from-verticals") +
+                " are one refinement each, for a fixed station and for a drive; give one");
+  }
+  if (o.roll_from_verticals) {
+    std::string why;
+    if (!o.verticals.IsValid(&why)) throw Error(why);
+    g.verticals.resize(frames.size());
+    ParallelFor(frames.size(), o.threads, [&](std::size_t k) {
+      g.verticals[k] = refine::MeasureVerticals(frames[k].image, frames[k].camera, o.verticals, k);
+    });
   }
   if (o.pan_from_motion) {
     RefuseMotionOnAStation(d, data);
     g.motion = refine::MeasureDriveMotion(d, d.frames(), o.motion_pan);
-    return g;
   }
-  g.edges = LowerEdgesOf(frames, o, data);
+  if (!o.pan_from_motion && !o.roll_from_verticals) g.edges = LowerEdgesOf(frames, o, data);
   return g;
 }
 
@@ -213,7 +237,9 @@ std::vector<Eigen::Isometry3d> Refine(const std::vector<Frame>& frames,
                                       const std::vector<train::CascadeModel::Input>& inputs,
                                       const std::vector<train::CascadeModel::Estimate>& estimates,
                                       const EvalOptions& o, RefineRms* rms) {
-  if (geometry.motion) return PanFromMotion(frames, geometry, used, inputs, estimates, rms);
+  if (geometry.motion || !geometry.verticals.empty()) {
+    return TurnByDrive(frames, geometry, used, inputs, estimates, rms);
+  }
   const std::vector<refine::LowerEdgeDistance>& edges = geometry.edges;
   if (edges.empty()) return {};
   PerFrameRefinement job{frames,

@@ -71,6 +71,7 @@ struct RefineRms {
   std::vector<double> initial_px, final_px;
   long kept = 0;                        // refinements kept (EvalOptions::refine_accept_ratio)
   std::map<int, double> road_offset_m;  // per rig, the height the detections were lowered by
+  long rolled = 0;                      // samples whose roll the verticals set
 };
 
 // What eval's per-sample refinement runs on: a fixed station's lower edges (EvalOptions::refine),
@@ -79,6 +80,8 @@ struct RefineRms {
 struct SampleGeometry {
   std::vector<refine::LowerEdgeDistance> edges;
   std::optional<refine::DriveMotion> motion;
+  // EvalOptions::roll_from_verticals: per frame (frames' order), the world's up its image shows.
+  std::vector<std::optional<refine::Verticals>> verticals;
   // The model's trust check (its trained range, widened by the margin): a pan from the motion
   // whose estimate it would flag is not taken (one pair of frames can be wrong by tens of
   // degrees at night, where an estimate within the range is not).

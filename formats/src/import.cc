@@ -167,8 +167,9 @@ class RigTable {
     std::ostringstream key;
     key.precision(17);
     const CameraRecord& c = rig.camera;
-    key << rig.T_camera_radar << ' ' << c.width_px << 'x' << c.height_px << ' ' << c.fx_px << ' '
-        << c.fy_px << ' ' << c.cx_px << ' ' << c.cy_px;
+    key << rig.T_camera_radar << ' ' << rig.T_world_camera << ' ' << rig.T_world_radar << ' '
+        << c.width_px << 'x' << c.height_px << ' ' << c.fx_px << ' ' << c.fy_px << ' ' << c.cx_px
+        << ' ' << c.cy_px;
     for (double d : c.distortion) key << ' ' << d;
     const auto [it, added] = ids_.emplace(key.str(), static_cast<int>(info_->rigs.size()));
     if (added) {
@@ -812,8 +813,13 @@ ImportSummary ImportNuscenes(const std::string& src_folder, const std::string& o
         const fs::path pcd = src / Text(*radar, "sample_data", "filename");
         const cv::Mat probe = cv::imread(image.string());
         if (probe.empty()) throw Error(image.string() + ": cannot read the image");
-        const int rig_id = rigs.Add(PinholeRig(K, probe.cols, probe.rows, T_cam_radar.matrix(),
-                                               cs_name + ": camera_intrinsic"));
+        RigRecord rig = PinholeRig(K, probe.cols, probe.rows, T_cam_radar.matrix(),
+                                   cs_name + ": camera_intrinsic");
+        // Each sensor's pose in nuScenes' global frame (z up) at its own time: the attitude a
+        // vertical seen in the image is compared with (eval --roll-from-verticals).
+        rig.T_world_camera = (T_global_ego_cam * T_ego_cam).matrix();
+        rig.T_world_radar = (T_global_ego_radar * T_ego_radar).matrix();
+        const int rig_id = rigs.Add(rig);
         std::vector<RadarRecord> points =
             ParseNuscenesRadarPcd(ReadText(pcd), pcd.string(), o.devkit_filters);
         FrameEntry e;

@@ -952,6 +952,20 @@ TEST_F(EvalTest, ThePanFromTheMotionUndoesAPanDecalibrationOfADrive) {
                                  RotationFromTiltPanRoll(cascade.correction);
   EXPECT_LT((RotationFromTiltPanRoll(c.correction) - panned).cwiseAbs().maxCoeff(), 1e-9);
   EXPECT_LT(c.corrected_error.pan_deg, 0.3) << c.motion_pan.Report();
+  o.roll_from_verticals = true;
+  const Calibration upright = Calibrate({drive.string()}, model, o, [](const std::string&) {});
+  ASSERT_TRUE(upright.rolled_by_verticals);
+  EXPECT_GE(upright.verticals_frames * 2, static_cast<long>(d.frames().size()));
+  EXPECT_LT(upright.corrected_error.roll_deg, 0.5 * c.corrected_error.roll_deg);  // 0.28 -> 0.01
+  EXPECT_LT(upright.corrected_error.roll_deg, 0.15);
+  EXPECT_LT(std::abs(upright.corrected_error.pan_deg - c.corrected_error.pan_deg), 0.1);
+  WriteCalibration(upright, (dir_ / "upright.yaml").string());
+  EXPECT_NE(ReadWholeFile((dir_ / "upright.yaml").string()).find("\nroll_from_verticals_deg: "),
+            std::string::npos);
+  std::printf("drive roll: the cascade's %.2f, from the verticals of %ld frames %.2f deg\n",
+              c.corrected_error.roll_deg, upright.verticals_frames,
+              upright.corrected_error.roll_deg);
+  o.roll_from_verticals = false;
   WriteCalibration(c, (dir_ / "panned.yaml").string());
   EXPECT_NE(ReadWholeFile((dir_ / "panned.yaml").string()).find("\npan_from_motion_deg: "),
             std::string::npos);
@@ -975,6 +989,26 @@ TEST_F(EvalTest, ThePanFromTheMotionUndoesAPanDecalibrationOfADrive) {
               fine.mean.pan_deg, panned_frames.mean.pan_deg, per_frame.refinements_kept,
               per_frame.samples);
 
+  // The world's verticals (poles, posts, buildings beside the street) give each frame's roll:
+  // with --roll-from-verticals too, roll drops where the pan from the motion leaves it.
+  eo.roll_from_verticals = true;
+  const Report rolled = Evaluate({drive.string()}, model, eo, [](const std::string&) {});
+  ASSERT_TRUE(rolled.refined_by_verticals);
+  const Summary& rolled_frames = rolled.stages[EvalStage::kRefined];
+  EXPECT_GE(rolled.rolled_by_verticals * 2, rolled.samples);
+  EXPECT_LT(rolled_frames.mean.roll_deg, 0.5 * panned_frames.mean.roll_deg)
+      << "panned roll " << panned_frames.mean.roll_deg << ", rolled "
+      << rolled_frames.mean.roll_deg;
+  EXPECT_NEAR(rolled_frames.mean.pan_deg, panned_frames.mean.pan_deg, 0.15);
+  std::printf("per frame from the verticals: roll %.2f -> %.2f deg, %ld of %ld samples rolled\n",
+              panned_frames.mean.roll_deg, rolled_frames.mean.roll_deg, rolled.rolled_by_verticals,
+              rolled.samples);
+  WriteReport(rolled, (dir_ / "rolled").string());
+  EXPECT_NE(ReadWholeFile((dir_ / "rolled/report.md").string())
+                .find("turned in roll until the radar's world up lands on its image's verticals"),
+            std::string::npos);
+  eo.roll_from_verticals = false;
+
   const std::string station = RealStation(dir_);
   auto refused_on_the_station = [&](const std::function<void()>& run, const char* what) {
     try {
@@ -993,6 +1027,14 @@ TEST_F(EvalTest, ThePanFromTheMotionUndoesAPanDecalibrationOfADrive) {
                          "calibrate --pan-from-motion");
   eo.refine = true;
   EXPECT_THROW(Evaluate({drive.string()}, model, eo, [](const std::string&) {}), Error);
+  eo.pan_from_motion = false;
+  eo.roll_from_verticals = true;
+  try {
+    Evaluate({drive.string()}, model, eo, [](const std::string&) {});
+    ADD_FAILURE() << "--refine ran with --roll-from-verticals";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("--refine"), std::string::npos) << e.what();
+  }
 }
 
 TEST_F(EvalTest, CorrectionsOutsideTheTrainedRangeAreFlaggedAndNotWritten) {

@@ -152,6 +152,18 @@ TEST_F(NuscenesImportTest, ProjectionsUseBothEgoPoses) {
   // The single-pose chain a careless importer would use puts it pixels away.
   EXPECT_GT((p.uv - Expected({30, 2.5, 0}, false)).norm(), 5.0);
   EXPECT_NEAR(d.frames()[0].time_s, 1.05, 1e-9);  // the camera's timestamp, seconds
+  // Each sensor's pose in the global frame at its own time (the attitude eval
+  // --roll-from-verticals compares the image's verticals with): a radar point goes to the same
+  // global point through the rig's T_world_radar as through the ego pose and the calibration.
+  const Eigen::Vector3d p_radar(30, 2.5, 0);
+  const Eigen::Vector3d global = radar_pose_ * (radar_cs_ * p_radar);
+  EXPECT_LT((Eigen::Isometry3d(rig.T_world_radar) * p_radar - global).norm(), 1e-9);
+  EXPECT_LT((Eigen::Isometry3d(rig.T_world_camera) * Eigen::Vector3d(1, 2, 3) -
+             cam_pose_ * (cam_cs_ * Eigen::Vector3d(1, 2, 3)))
+                .norm(),
+            1e-9);
+  EXPECT_LT((rig.T_world_camera * rig.T_camera_radar - rig.T_world_radar).cwiseAbs().maxCoeff(),
+            1e-9);
 }
 
 TEST_F(NuscenesImportTest, FiltersScenesAndErrorsAreNamed) {

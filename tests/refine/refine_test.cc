@@ -12,6 +12,7 @@
 #include "radcam/core/projection.h"
 #include "radcam/core/rotation.h"
 #include "radcam/refine/motion_pan.h"
+#include "radcam/refine/verticals.h"
 
 namespace radcam::refine {
 namespace {
@@ -318,6 +319,58 @@ GTEST_TEST(CheckFixedCamera, RefusesFramesThatAreNotTheirBackground) {
               std::string::npos)
         << e.what();
   }
+}
+
+// Poles standing along a street, seen by a camera pitched 4 deg down and rolled 3 deg: their
+// image lines meet where the world's up points, and MeasureVerticals finds that direction. The
+// roll that carries a level radar's up onto it undoes the camera's roll; an image without
+// verticals gives no measurement.
+GTEST_TEST(MeasureVerticals, FindsTheWorldsUpWherePolesMeet) {
+  CameraModel camera = CameraModel::FromFocalLength(6, 3.0, 1280, 720);
+  Eigen::Matrix3d axes;  // world x right, y ahead, z up; camera x right, y down, z ahead
+  axes << 1, 0, 0, 0, 0, -1, 0, 1, 0;
+  const Eigen::Matrix3d R_camera_world = RotationFromTiltPanRoll({-4, 0, 3}) * axes;
+  const Eigen::Vector3d up = R_camera_world * Eigen::Vector3d::UnitZ();
+  cv::Mat image(camera.height, camera.width, CV_8UC3, cv::Scalar(90, 100, 110));
+  int poles = 0;
+  for (double ahead_m : {8.0, 11.0, 15.0, 20.0, 26.0, 33.0}) {
+    for (double side_m : {-6.0, 5.0}) {
+      const Eigen::Vector3d foot = R_camera_world * Eigen::Vector3d(side_m, ahead_m, -1.5);
+      const Eigen::Vector3d top = foot + 5.0 * up;
+      auto pixel = [&](const Eigen::Vector3d& p) {
+        const Eigen::Vector3d q = camera.K() * p;
+        return cv::Point2d(q.x() / q.z(), q.y() / q.z());
+      };
+      cv::line(image, pixel(foot), pixel(top), cv::Scalar(230, 230, 230), 3, cv::LINE_AA);
+      ++poles;
+    }
+  }
+  const std::optional<Verticals> seen = MeasureVerticals(image, camera, VerticalOptions{}, 1);
+  ASSERT_TRUE(seen.has_value());
+  EXPECT_GE(seen->lines, 8);
+  EXPECT_LE(seen->lines, 2 * poles);  // each pole's two sides at most
+  EXPECT_LT(std::acos(std::min(1.0, seen->up_camera.dot(up))) * 180 / M_PI, 0.2);
+
+  // A radar level in the world, the extrinsic right but for 3 deg of roll on the camera side: the
+  // roll to the verticals is minus that, and applied it leaves none.
+  const Eigen::Matrix3d R_camera_radar = R_camera_world;  // radar axes = world axes here
+  const Eigen::Matrix3d wrong = RotationFromTiltPanRoll({0, 0, 3}) * R_camera_radar;
+  const double roll = RollToVerticals(wrong, Eigen::Vector3d::UnitZ(), seen->up_camera);
+  EXPECT_NEAR(roll, -3.0, 0.2);
+  const Eigen::Matrix3d mended = RotationFromTiltPanRoll({0, 0, roll}) * wrong;
+  EXPECT_NEAR(RollToVerticals(mended, Eigen::Vector3d::UnitZ(), seen->up_camera), 0.0, 1e-9);
+  EXPECT_LT(RotationErrorDeg(mended, R_camera_radar).roll_deg, 0.2);
+
+  cv::Mat flat(camera.height, camera.width, CV_8UC3, cv::Scalar(90, 100, 110));
+  for (int y = 100; y < 700; y += 60)
+    cv::line(flat, {100, y}, {1100, y + 20}, cv::Scalar(230, 230, 230), 3, cv::LINE_AA);
+  EXPECT_FALSE(MeasureVerticals(flat, camera, VerticalOptions{}, 1).has_value());
+  EXPECT_THROW(MeasureVerticals(cv::Mat(10, 10, CV_8UC3), camera, VerticalOptions{}, 1), Error);
+  VerticalOptions bad;
+  bad.min_lines = 1;
+  std::string why;
+  EXPECT_FALSE(bad.IsValid(&why));
+  EXPECT_NE(why.find("verticals.min_lines must be >= 2, got 1"), std::string::npos) << why;
 }
 
 GTEST_TEST(RefineOptions, IsValidNamesTheFieldAndValue) {

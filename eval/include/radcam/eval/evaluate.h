@@ -21,6 +21,7 @@
 #include "radcam/formats/extrinsic_file.h"
 #include "radcam/refine/motion_pan.h"
 #include "radcam/refine/refine.h"
+#include "radcam/refine/verticals.h"
 
 namespace radcam::eval {
 
@@ -64,6 +65,13 @@ struct EvalOptions {
   // takes the median of over a drive. Reported as the stage "refined".
   bool pan_from_motion = false;
   refine::MotionPanOptions motion_pan;
+  // Each sample's fine estimate turned about the camera's optical axis until it carries the
+  // radar's up in the world (its rig's T_world_radar: a nuScenes import's ego poses) onto the
+  // world's up that its own image's verticals show (refine/verticals.h); before the pan from
+  // the motion when both are asked for; not with `refine`. A frame with too few verticals, or
+  // a roll the trust check would flag, keeps its estimate. Reported as the stage "refined".
+  bool roll_from_verticals = false;
+  refine::VerticalOptions verticals;
 };
 
 // Mean, median and 95th percentile of absolute errors, per axis and total, degrees.
@@ -183,6 +191,8 @@ struct Report {
   double refine_accept_ratio = 0;        // EvalOptions::refine_accept_ratio
   long refinements_kept = 0;             // random protocol: of the refined samples
   bool refined_by_motion = false;        // EvalOptions::pan_from_motion made the stage "refined"
+  bool refined_by_verticals = false;     // EvalOptions::roll_from_verticals, alone or with it
+  long rolled_by_verticals = 0;          // random protocol: samples whose roll the verticals set
   refine::MotionPanSummary motion_left_out;  // the drive's frame pairs left out, by why
   // Random protocol: per rig, the height the detections were lowered by, metres (estimated with
   // refine_options.estimate_road_offset, else as given).
@@ -226,6 +236,12 @@ struct CalibrateOptions {
   // from the cascade.
   bool pan_from_motion = false;
   refine::MotionPanOptions motion_pan;
+  // After averaging and before the pan from the motion, turn the correction in roll by the
+  // median over the frames with enough verticals of the roll that carries each frame's radar
+  // world up (its rig's T_world_radar) onto the world's up its image's verticals show
+  // (refine/verticals.h; EvalOptions::roll_from_verticals does it per sample).
+  bool roll_from_verticals = false;
+  refine::VerticalOptions verticals;
 };
 struct Calibration {
   // A drive (CalibrateOptions::drive_decalibration): T_camera_radar and initial are its first
@@ -261,6 +277,11 @@ struct Calibration {
   long refine_frames = 0;
   double refine_initial_rms_px = 0, refine_final_rms_px = 0;
   double refine_road_offset_m = 0;  // how far the detections were lowered (estimated or given)
+  // CalibrateOptions::roll_from_verticals: the roll it turned after the cascade's average
+  // (included in `correction`), degrees, and over how many frames' verticals.
+  bool rolled_by_verticals = false;
+  double verticals_roll_deg = 0;
+  long verticals_frames = 0;
   // CalibrateOptions::pan_from_motion: the pan it turned after the cascade's average (included
   // in `correction`) and over which pairs of frames.
   bool motion_panned = false;
