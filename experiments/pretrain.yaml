@@ -7,9 +7,10 @@
 #   (b) the synthetic model fine-tuned on the real first part (--init-from),
 #   (c) the synthetic model as it is.
 # Decalibrations are redrawn every epoch, so a few dozen frames go a long way; the test parts are
-# small (13 and 20 frames): read the rows as a first measurement, not a benchmark. Validation is
-# on the training frames (fixed decalibrations, not the training draws): the test frames stay
-# unseen. Minutes on 2 cores; every step resumes.
+# small (13 and 20 frames): read the rows as a first measurement, not a benchmark. Training stops
+# early on the first part's last quarter (nuScenes 20-25, aiMotive 23-30; since 2026-12-25:
+# before, validation was on the training frames themselves, which let a fine-tuning fit them for
+# its whole budget); the test frames stay unseen. Minutes on 2 cores; every step resumes.
 #
 #   radcam study run pretrain [--set model=NAME_OR_FOLDER] [--set recorded=PATH]
 #
@@ -25,34 +26,40 @@ variables:
   - decalibrations=50        # the static protocol's
   - threads=2
 steps:
-  - title: import nuScenes scene-0061, frames 1-25 (train)
-    run: [import, --from, nuscenes, "${recorded}/nuscenes-scene-0061", --frames, "1-25", --out, "${out}/data/nuscenes-train"]
-    creates: ${out}/data/nuscenes-train/frames.csv
+  - title: import nuScenes scene-0061, frames 1-19 (train, the first part less its last quarter)
+    run: [import, --from, nuscenes, "${recorded}/nuscenes-scene-0061", --frames, "1-19", --out, "${out}/data/nuscenes-fit"]
+    creates: ${out}/data/nuscenes-fit/frames.csv
+  - title: import nuScenes scene-0061, frames 20-25 (validation, for early stopping)
+    run: [import, --from, nuscenes, "${recorded}/nuscenes-scene-0061", --frames, "20-25", --out, "${out}/data/nuscenes-val"]
+    creates: ${out}/data/nuscenes-val/frames.csv
   - title: import nuScenes scene-0061, frames 26-38 (test)
     run: [import, --from, nuscenes, "${recorded}/nuscenes-scene-0061", --frames, "26-38", --out, "${out}/data/nuscenes-test"]
     creates: ${out}/data/nuscenes-test/frames.csv
-  - title: "nuscenes: from scratch on frames 1-25, at most ${epochs} epochs per stage"
-    run: [train, --data, "${out}/data/nuscenes-train", --val, "${out}/data/nuscenes-train", --out, "${out}/models/nuscenes-scratch", --epochs, "${epochs}", --threads, "${threads}"]
+  - title: "nuscenes: from scratch on frames 1-19 (early stopping on 20-25), at most ${epochs} epochs per stage"
+    run: [train, --data, "${out}/data/nuscenes-fit", --val, "${out}/data/nuscenes-val", --out, "${out}/models/nuscenes-scratch", --epochs, "${epochs}", --threads, "${threads}"]
     creates: ${out}/models/nuscenes-scratch/fine.pt
-  - title: "nuscenes: ${model} fine-tuned on frames 1-25, at most ${epochs} epochs per stage"
-    run: [train, --data, "${out}/data/nuscenes-train", --val, "${out}/data/nuscenes-train", --out, "${out}/models/nuscenes-pretrained", --epochs, "${epochs}", --threads, "${threads}", --init-from, "${model}"]
+  - title: "nuscenes: ${model} fine-tuned on frames 1-19 (early stopping on 20-25), at most ${epochs} epochs per stage"
+    run: [train, --data, "${out}/data/nuscenes-fit", --val, "${out}/data/nuscenes-val", --out, "${out}/models/nuscenes-pretrained", --epochs, "${epochs}", --threads, "${threads}", --init-from, "${model}"]
     creates: ${out}/models/nuscenes-pretrained/fine.pt
   - {title: "nuscenes, scratch: static protocol on frames 26-38", run: [eval, --data, "${out}/data/nuscenes-test", --model, "${out}/models/nuscenes-scratch", --protocol, static, --decalibrations, "${decalibrations}", --out, "${out}/reports/nuscenes-scratch", --threads, "${threads}"], creates: "${out}/reports/nuscenes-scratch/report.json"}
   - {title: "nuscenes, pretrained: static protocol on frames 26-38", run: [eval, --data, "${out}/data/nuscenes-test", --model, "${out}/models/nuscenes-pretrained", --protocol, static, --decalibrations, "${decalibrations}", --out, "${out}/reports/nuscenes-pretrained", --threads, "${threads}"], creates: "${out}/reports/nuscenes-pretrained/report.json"}
   - {title: "nuscenes, synthetic: static protocol on frames 26-38", run: [eval, --data, "${out}/data/nuscenes-test", --model, "${model}", --protocol, static, --decalibrations, "${decalibrations}", --out, "${out}/reports/nuscenes-synthetic", --threads, "${threads}"], creates: "${out}/reports/nuscenes-synthetic/report.json"}
   - {title: "nuscenes, pretrained, each frame's pan from the car's motion (eval --pan-from-motion)", run: [eval, --data, "${out}/data/nuscenes-test", --model, "${out}/models/nuscenes-pretrained", --protocol, static, --decalibrations, "${decalibrations}", --pan-from-motion, --out, "${out}/reports/nuscenes-pretrained-motion", --threads, "${threads}"], creates: "${out}/reports/nuscenes-pretrained-motion/report.json"}
   - {title: "nuscenes, synthetic, each frame's pan from the car's motion (eval --pan-from-motion)", run: [eval, --data, "${out}/data/nuscenes-test", --model, "${model}", --protocol, static, --decalibrations, "${decalibrations}", --pan-from-motion, --out, "${out}/reports/nuscenes-synthetic-motion", --threads, "${threads}"], creates: "${out}/reports/nuscenes-synthetic-motion/report.json"}
-  - title: import the aiMotive night motorway, frames 1-30 (train)
-    run: [import, --from, aimotive, "${recorded}/aimotive-motorway-night", --frames, "1-30", --out, "${out}/data/aimotive-train"]
-    creates: ${out}/data/aimotive-train/frames.csv
+  - title: import the aiMotive night motorway, frames 1-22 (train, the first part less its last quarter)
+    run: [import, --from, aimotive, "${recorded}/aimotive-motorway-night", --frames, "1-22", --out, "${out}/data/aimotive-fit"]
+    creates: ${out}/data/aimotive-fit/frames.csv
+  - title: import the aiMotive night motorway, frames 23-30 (validation, for early stopping)
+    run: [import, --from, aimotive, "${recorded}/aimotive-motorway-night", --frames, "23-30", --out, "${out}/data/aimotive-val"]
+    creates: ${out}/data/aimotive-val/frames.csv
   - title: import the aiMotive night motorway, frames 31-50 (test)
     run: [import, --from, aimotive, "${recorded}/aimotive-motorway-night", --frames, "31-50", --out, "${out}/data/aimotive-test"]
     creates: ${out}/data/aimotive-test/frames.csv
-  - title: "aimotive: from scratch on frames 1-30, at most ${epochs} epochs per stage"
-    run: [train, --data, "${out}/data/aimotive-train", --val, "${out}/data/aimotive-train", --out, "${out}/models/aimotive-scratch", --epochs, "${epochs}", --threads, "${threads}"]
+  - title: "aimotive: from scratch on frames 1-22 (early stopping on 23-30), at most ${epochs} epochs per stage"
+    run: [train, --data, "${out}/data/aimotive-fit", --val, "${out}/data/aimotive-val", --out, "${out}/models/aimotive-scratch", --epochs, "${epochs}", --threads, "${threads}"]
     creates: ${out}/models/aimotive-scratch/fine.pt
-  - title: "aimotive: ${model} fine-tuned on frames 1-30, at most ${epochs} epochs per stage"
-    run: [train, --data, "${out}/data/aimotive-train", --val, "${out}/data/aimotive-train", --out, "${out}/models/aimotive-pretrained", --epochs, "${epochs}", --threads, "${threads}", --init-from, "${model}"]
+  - title: "aimotive: ${model} fine-tuned on frames 1-22 (early stopping on 23-30), at most ${epochs} epochs per stage"
+    run: [train, --data, "${out}/data/aimotive-fit", --val, "${out}/data/aimotive-val", --out, "${out}/models/aimotive-pretrained", --epochs, "${epochs}", --threads, "${threads}", --init-from, "${model}"]
     creates: ${out}/models/aimotive-pretrained/fine.pt
   - {title: "aimotive, scratch: static protocol on frames 31-50", run: [eval, --data, "${out}/data/aimotive-test", --model, "${out}/models/aimotive-scratch", --protocol, static, --decalibrations, "${decalibrations}", --out, "${out}/reports/aimotive-scratch", --threads, "${threads}"], creates: "${out}/reports/aimotive-scratch/report.json"}
   - {title: "aimotive, pretrained: static protocol on frames 31-50", run: [eval, --data, "${out}/data/aimotive-test", --model, "${out}/models/aimotive-pretrained", --protocol, static, --decalibrations, "${decalibrations}", --out, "${out}/reports/aimotive-pretrained", --threads, "${threads}"], creates: "${out}/reports/aimotive-pretrained/report.json"}
@@ -85,7 +92,8 @@ index:
       ## Set-up
 
       The synthetic model: ${model}. Fine-tuning and training from scratch: at most ${epochs}
-      epochs per stage on the first frames of each set (nuScenes 1-25, aiMotive 1-30); test: the
+      epochs per stage on the first frames of each set (nuScenes 1-19, aiMotive 1-22), stopping
+      early on the rest of the first part (20-25, 23-30); test: the
       rest (26-38, 31-50), static protocol, ${decalibrations} decalibrations. The plan:
       experiments/pretrain.yaml.
   - say: |
