@@ -252,6 +252,8 @@ Calibration Calibrate(const std::vector<std::string>& data, const std::string& m
                           std::sqrt(sq[2] / n / n)};
   c.frames_used = static_cast<long>(trusted.size() + untrusted.size());
   if (o.roll_from_verticals) {
+    const std::string note = LevelRadarNote(d, data.front());
+    if (!note.empty()) log("calibrate: " + note);
     c.verticals_roll_deg = DriveRollFromVerticals(
         d, [&](const FrameEntry& e) { return Eigen::Matrix3d(avg * current_of(e).linear()); }, o,
         &c.verticals_frames);

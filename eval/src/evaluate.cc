@@ -318,6 +318,10 @@ Report Evaluate(const std::vector<std::string>& data, const std::string& model_d
   rep.refine_options = o.refine_options;
   rep.refined_from_initial = o.refine && o.refine_from_initial;
   rep.refine_accept_ratio = o.refine ? o.refine_accept_ratio : 0;
+  if (o.roll_from_verticals) {
+    const std::string note = LevelRadarNote(d, data.front());
+    if (!note.empty()) log("eval: " + note);
+  }
   SampleGeometry geometry = GeometryOf(d, frames, o, data.front());
   geometry.trained_range = model.sample().decalibration;
   geometry.trust_margin_deg = model.trust_margin_deg();

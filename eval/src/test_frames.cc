@@ -87,6 +87,16 @@ refine::Admissible WithinTrainedRange(const DecalibrationOptions& trained_range,
   };
 }
 
+std::string LevelRadarNote(const Dataset& d, const std::string& data) {
+  for (const RigRecord& rig : d.info().rigs) {
+    if (!rig.T_world_radar.topLeftCorner<3, 3>().isIdentity(1e-12)) return "";
+  }
+  return data +
+         ": no rig has a world pose (T_world_radar), so --roll-from-verticals takes the radar as "
+         "level with the world; a car rolls on its road by degrees (re-import a nuScenes scene "
+         "imported before 2026-12-25 to get its ego poses)";
+}
+
 void ParallelFor(std::size_t n, int threads, const std::function<void(std::size_t)>& fn) {
   const std::size_t workers = std::min<std::size_t>(
       n, threads > 0 ? threads : std::max(1u, std::thread::hardware_concurrency()));

@@ -62,6 +62,11 @@ std::vector<refine::LowerEdgeDistance> LowerEdgesOf(const std::vector<Frame>& fr
 refine::Admissible WithinTrainedRange(const DecalibrationOptions& trained_range,
                                       const Eigen::Isometry3d& H_init);
 
+// What --roll-from-verticals takes the radar's world up from, for the log: "" when some rig has
+// a world pose, else a sentence saying that the radar is taken as level with the world (a
+// recording without poses, or a nuScenes scene imported before the importer wrote them).
+std::string LevelRadarNote(const Dataset& d, const std::string& data);
+
 // fn(i) for i in [0, n), on `threads` threads (0: every core); fn must be safe to run at once.
 void ParallelFor(std::size_t n, int threads, const std::function<void(std::size_t)>& fn);
 
