@@ -76,6 +76,8 @@ nlohmann::json ReportJson(const Report& rep) {
                    {"last_step_deg", r.last_step_deg},
                    {"roll_starts", r.roll_starts},
                    {"roll_start_spacing_deg", r.roll_start_spacing_deg},
+                   {"polish_truncation_px", r.polish_truncation_px},
+                   {"polish_first_step_deg", r.polish_first_step_deg},
                    {"from", rep.refined_from_initial ? "initial" : "fine"},
                    {"accept_ratio", rep.refine_accept_ratio},
                    {"kept", rep.refinements_kept},

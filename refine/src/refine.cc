@@ -50,6 +50,11 @@ void RefineOptions::Validate(const Validator& v) const {
                                      std::to_string(roll_starts));
   }
   v.InRange("roll_start_spacing_deg", roll_start_spacing_deg, 0.1, 10, "degrees");
+  v.NonNegative("polish_truncation_px", polish_truncation_px, "pixels");
+  if (polish_truncation_px > 0) {
+    v.InRange("polish_first_step_deg", polish_first_step_deg, last_step_deg, first_step_deg,
+              "degrees");
+  }
   v.InRange("max_foreground_share", max_foreground_share, 0, 1, "");
 }
 
@@ -254,13 +259,13 @@ Eigen::Isometry3d RefineRotation(const CameraModel& camera, const Eigen::Isometr
     return y;
   };
   const int dimensions = options.estimate_road_offset ? 4 : 3;
-  // Halving steps from `x`; at each, move along any axis while that lowers the cost.
-  auto search = [&](State x) {
+  // Halving steps from `first_step_deg` down to last_step_deg from `x`; at each, move along any
+  // axis while that lowers the cost truncated at truncation_at(the step's level).
+  auto search = [&](State x, double first_step_deg, auto truncation_at) {
     int level = 0;
-    for (double step = options.first_step_deg; step >= options.last_step_deg * (1 - 1e-9);
+    for (double step = first_step_deg; step >= options.last_step_deg * (1 - 1e-9);
          step /= 2, ++level) {
-      const double truncation = options.truncation_px *
-                                (level < options.wide_steps ? options.wide_truncation_factor : 1.0);
+      const double truncation = truncation_at(level);
       double best = problem.Cost(x, truncation);
       for (bool improved = true; improved;) {
         improved = false;
@@ -280,8 +285,13 @@ Eigen::Isometry3d RefineRotation(const CameraModel& camera, const Eigen::Isometr
     }
     return x;
   };
+  auto usual = [&](int level) {
+    return options.truncation_px *
+           (level < options.wide_steps ? options.wide_truncation_factor : 1.0);
+  };
+  auto polish = [&](int) { return options.polish_truncation_px; };
   const int half = options.roll_starts / 2;
-  State best_x = search(x);
+  State best_x = search(x, options.first_step_deg, usual);
   double best_cost = problem.Cost(best_x, options.truncation_px);
   int best_start = 0;
   for (int r = -half; r <= half; ++r) {
@@ -289,13 +299,17 @@ Eigen::Isometry3d RefineRotation(const CameraModel& camera, const Eigen::Isometr
     State y = x;
     y.angles.roll_deg += r * options.roll_start_spacing_deg;
     if (!allowed(y)) continue;
-    y = search(y);
+    y = search(y, options.first_step_deg, usual);
     const double c = problem.Cost(y, options.truncation_px);
     if (c < best_cost - 1e-9) {
       best_cost = c;
       best_x = y;
       best_start = r;
     }
+  }
+  if (options.polish_truncation_px > 0) {
+    best_x = search(best_x, options.polish_first_step_deg, polish);
+    best_cost = problem.Cost(best_x, options.truncation_px);
   }
   x = best_x;
   if (summary) {

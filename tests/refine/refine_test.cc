@@ -248,8 +248,9 @@ GTEST_TEST(RefineRotation, EstimatesAReflectionHeightItWasNotTold) {
   EXPECT_LT(after.roll_deg, 0.3);
   EXPECT_NEAR(summary.road_offset_m, 1.1, 0.15);
   // (Not below 1.0 px: the closing merges vehicles less than close_px apart in the image, and a
-  // far one's lower edge is then inside the pair.)
-  EXPECT_LT(summary.final_rms_px, 1.1);
+  // far one's lower edge is then inside the pair; and the RMS is at truncation_px, which the
+  // final polish at 2 px does not minimise.)
+  EXPECT_LT(summary.final_rms_px, 1.2);
 
   // On the radar it assumes, estimating changes nothing that matters.
   const std::vector<Scene> usual = Traffic();

@@ -43,9 +43,13 @@ TEST_F(RefineOnAStation, StartsAgainFromOtherRollsWhereOneFrameLeavesRollFarOff)
   const CameraModel camera = rig.camera.Model();
   const Eigen::Isometry3d H = ToRigidTransform(rig.T_camera_radar, "T_camera_radar");
 
-  RefineOptions single;
+  // The starts without the final polish, which hides part of what they do (it takes one start
+  // alone to 0.29 deg here).
+  RefineOptions unpolished;
+  unpolished.polish_truncation_px = 0;
+  RefineOptions single = unpolished;
   single.roll_starts = 1;
-  double single_roll = 0, starts_roll = 0;
+  double single_roll = 0, starts_roll = 0, unpolished_total = 0, polished_total = 0;
   int frames = 0, moved_start = 0;
   for (std::size_t i = 0; i < images.size(); ++i) {
     std::vector<Eigen::Vector3d> points;
@@ -60,9 +64,12 @@ TEST_F(RefineOnAStation, StartsAgainFromOtherRollsWhereOneFrameLeavesRollFarOff)
     const std::vector<RefineFrame> one = {{&edges, &points}};
     RefineSummary summary;
     const Eigen::Isometry3d a = RefineRotation(camera, start, one, single);
-    const Eigen::Isometry3d b = RefineRotation(camera, start, one, RefineOptions{}, &summary);
+    const Eigen::Isometry3d b = RefineRotation(camera, start, one, unpolished, &summary);
+    const Eigen::Isometry3d c = RefineRotation(camera, start, one, RefineOptions{});
     single_roll += RotationErrorDeg(a.linear(), H.linear()).roll_deg;
     starts_roll += RotationErrorDeg(b.linear(), H.linear()).roll_deg;
+    unpolished_total += RotationErrorDeg(b.linear(), H.linear()).total_deg;
+    polished_total += RotationErrorDeg(c.linear(), H.linear()).total_deg;
     moved_start += summary.roll_start != 0;
     ++frames;
   }
@@ -75,8 +82,12 @@ TEST_F(RefineOnAStation, StartsAgainFromOtherRollsWhereOneFrameLeavesRollFarOff)
   EXPECT_LT(starts_roll, 0.7 * single_roll);
   EXPECT_LT(starts_roll, 0.45);
   EXPECT_GE(moved_start, frames / 6);
+  // The polish (a last search truncated at 2 px) on top: 0.39 -> 0.32 deg when written.
+  EXPECT_LT(polished_total, 0.9 * unpolished_total);
   std::printf("mean roll error over %d frames from 4 deg: one start %.2f, %d starts %.2f deg\n",
               frames, single_roll, RefineOptions{}.roll_starts, starts_roll);
+  std::printf("mean total error: unpolished %.3f, polished %.3f deg\n", unpolished_total / frames,
+              polished_total / frames);
 }
 
 }  // namespace

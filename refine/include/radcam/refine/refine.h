@@ -67,6 +67,14 @@ struct RefineOptions {
   // cascade, it stopped 2.5 deg away on unseen stations). Each start costs a search.
   int roll_starts = 7;
   double roll_start_spacing_deg = 1.5;
+  // The winner is polished by one more search from steps of polish_first_step_deg down to
+  // last_step_deg with the distances truncated at polish_truncation_px (0: no polish): the
+  // wider truncation lets detections a few pixels off pull the search to their edges; once they
+  // are there, a tighter one lets the detections that fit nothing (clutter, vehicles the
+  // background hides) count for less. Measured: the stations model per frame T1 / T2 / T3 /
+  // validation 0.49 / 0.72 / 0.84 / 1.35 -> 0.40 / 0.66 / 0.73 / 1.28 deg.
+  double polish_truncation_px = 2.0;
+  double polish_first_step_deg = 0.4;
   // A station whose frames differ from its median background in more than this share of their
   // pixels, on average, is not a fixed camera (or its traffic stands still): CheckFixedCamera
   // refuses it. Moving traffic covers 3-11 % on the built-in stations.
