@@ -198,9 +198,10 @@ struct Problem {
   }
   // Summed squared truncated distances of the detections lowered by the state's offset, pixels
   // squared.
-  double Cost(const State& x, double truncation_px) {
+  double Cost(const State& x, double truncation_px) { return Cost(x, At(x.angles), truncation_px); }
+  // The same with the state's extrinsic T = At(x.angles) already at hand.
+  double Cost(const State& x, const Eigen::Isometry3d& T, double truncation_px) {
     ++evaluations;
-    const Eigen::Isometry3d T = At(x.angles);
     const Eigen::Vector3d down(0, 0, x.offset_m);
     double cost = 0;
     for (const ProblemFrame& f : frames) {
@@ -246,7 +247,7 @@ Eigen::Isometry3d RefineRotation(const CameraModel& camera, const Eigen::Isometr
                                        &TiltPanRoll::roll_deg};
   const double initial = problem.Cost(x, options.truncation_px);
   const bool bounded = admissible && admissible(problem.At(x.angles));
-  auto allowed = [&](const State& y) { return !bounded || admissible(problem.At(y.angles)); };
+  auto allowed = [&](const Eigen::Isometry3d& T) { return !bounded || admissible(T); };
   // One move of the search along axis k (0-2: tilt, pan, roll; 3: the offset) by `sign` steps.
   auto moved = [&](State y, int k, double sign, double step_deg) {
     if (k < 3) {
@@ -272,8 +273,9 @@ Eigen::Isometry3d RefineRotation(const CameraModel& camera, const Eigen::Isometr
         for (int k = 0; k < dimensions; ++k) {
           for (double sign : {-1.0, 1.0}) {
             const State y = moved(x, k, sign, step);
-            if (!allowed(y)) continue;
-            const double c = problem.Cost(y, truncation);
+            const Eigen::Isometry3d T = problem.At(y.angles);
+            if (!allowed(T)) continue;
+            const double c = problem.Cost(y, T, truncation);
             if (c < best - 1e-9) {
               best = c;
               x = y;
@@ -298,7 +300,7 @@ Eigen::Isometry3d RefineRotation(const CameraModel& camera, const Eigen::Isometr
     if (r == 0) continue;
     State y = x;
     y.angles.roll_deg += r * options.roll_start_spacing_deg;
-    if (!allowed(y)) continue;
+    if (!allowed(problem.At(y.angles))) continue;
     y = search(y, options.first_step_deg, usual);
     const double c = problem.Cost(y, options.truncation_px);
     if (c < best_cost - 1e-9) {

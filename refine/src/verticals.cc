@@ -56,9 +56,7 @@ std::optional<Verticals> MeasureVerticals(const cv::Mat& image, const CameraMode
     ends.emplace_back(s[2], s[3]);
     lengths.push_back(std::hypot(dx, dy));
   }
-  Verticals out;
-  out.candidates = static_cast<int>(lengths.size());
-  if (out.candidates < options.min_lines) return std::nullopt;
+  if (static_cast<int>(lengths.size()) < options.min_lines) return std::nullopt;
   // Each segment's plane through the camera centre, by the normal of its undistorted ends' rays.
   cv::Mat K;
   cv::eigen2cv(camera.K(), K);
@@ -99,9 +97,7 @@ std::optional<Verticals> MeasureVerticals(const cv::Mat& image, const CameraMode
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(scatter);
   Eigen::Vector3d up = eigen.eigenvectors().col(0);  // the smallest eigenvalue's
   if (up.y() > 0) up = -up;                          // up is -y in the camera frame
-  out.up_camera = up;
-  out.lines = static_cast<int>(best.size());
-  return out;
+  return Verticals{up, static_cast<int>(best.size())};
 }
 
 double RollToVerticals(const Eigen::Matrix3d& R_camera_radar, const Eigen::Vector3d& up_radar,

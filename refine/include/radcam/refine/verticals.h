@@ -37,7 +37,6 @@ struct VerticalOptions {
 struct Verticals {
   Eigen::Vector3d up_camera = -Eigen::Vector3d::UnitY();  // unit, camera frame (y down)
   int lines = 0;                                          // segments that agree with it
-  int candidates = 0;                                     // near-vertical segments found
 };
 
 // The world's up in the camera frame from an 8-bit image's line segments (OpenCV's LSD), the
