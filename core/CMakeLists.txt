@@ -9,6 +9,7 @@ add_library(radcam_core
   src/csv.cc
   src/dataset.cc
   src/file.cc
+  src/flat_radar.cc
   src/decalibration.cc
   src/folder_lock.cc
   src/memory.cc

@@ -9,6 +9,7 @@ add_executable(radcam_core_tests
   core/dataset_test.cc
   core/decalibration_test.cc
   core/file_test.cc
+  core/flat_radar_test.cc
   core/folder_lock_test.cc
   core/png_test.cc
   core/projection_test.cc

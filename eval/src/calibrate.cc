@@ -217,9 +217,11 @@ Calibration Calibrate(const std::vector<std::string>& data, const std::string& m
     points.clear();
     currents.clear();
   };
+  const bool lift = LiftsFlatFrames(model);
   for (const FrameEntry& e : d.frames()) {
     std::vector<Eigen::Vector3d> p;
     for (const RadarRecord& r : d.ReadRadar(e)) p.push_back(r.position_m);
+    p = NetworkPoints(lift, p, Eigen::Isometry3d(d.rig(e.rig_id).T_world_radar));
     const Eigen::Isometry3d current = current_of(e);
     // The network was trained on frames with at least this many.
     if (train::ProjectedDetections(net, current, p) < model.sample().min_projected) continue;

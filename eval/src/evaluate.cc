@@ -49,7 +49,7 @@ cv::Mat Overlay(const Frame& f, const Eigen::Isometry3d& H_init, const Eigen::Is
   for (const auto& [name, H] :
        {std::pair{"initial", H_init}, std::pair{"coarse", H_coarse}, std::pair{"fine", H_fine}}) {
     cv::Mat p = f.image.clone();
-    for (const Eigen::Vector3d& x : f.points) {
+    for (const Eigen::Vector3d& x : f.net_points) {
       const Projection truth = ProjectPoint(f.camera, f.H, x), est = ProjectPoint(f.camera, H, x);
       if (truth.in_image)
         cv::circle(p, {int(std::lround(truth.uv.x())), int(std::lround(truth.uv.y()))}, r,
@@ -78,7 +78,7 @@ void RunRandom(const train::CascadeModel& model, const std::vector<Frame>& frame
     const Frame& f = frames[i];
     const std::uint64_t seed = DeriveSeed(o.seed, Stream::kEvalSamples, i);
     Rng rng(seed);
-    const auto s = builder.Build(cv::Mat(), f.camera, f.H, f.points, rng);
+    const auto s = builder.Build(cv::Mat(), f.camera, f.H, f.net_points, rng);
     if (!s) continue;
     used.push_back(&f);
     projected.push_back(s->projected);
@@ -158,7 +158,7 @@ void RunStatic(const train::CascadeModel& model, const std::vector<Frame>& frame
       const Frame& f = frames[i];
       const Eigen::Isometry3d H_init = Decalibrate(dec, f.H);
       const CameraModel net = f.camera.Rescaled(so.width_px, so.height_px);
-      if (train::ProjectedDetections(net, H_init, f.points) < so.min_projected) continue;
+      if (train::ProjectedDetections(net, H_init, f.net_points) < so.min_projected) continue;
       used.push_back(&f);
       inputs.push_back(InputOf(f, H_init, Rng::DeriveSeed(restart_seeds, i)));
     }
@@ -303,7 +303,7 @@ Report Evaluate(const std::vector<std::string>& data, const std::string& model_d
   const Dataset d = Dataset::Open(data);
   if (d.frames().empty()) throw Error(data.front() + ": no frames to evaluate");
   if (o.refine) RefuseMovingRig(d, data.front());  // before the frames are read
-  const std::vector<Frame> frames = LoadFrames(d);
+  const std::vector<Frame> frames = LoadFrames(d, model);
   Report rep;
   rep.protocol = o.protocol;
   rep.dataset = data.front();

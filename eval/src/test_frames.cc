@@ -5,6 +5,7 @@
 #include <thread>
 
 #include "radcam/core/error.h"
+#include "radcam/core/flat_radar.h"
 #include "radcam/core/rigid.h"
 
 namespace radcam::eval {
@@ -13,7 +14,20 @@ TiltPanRoll Signed(const Eigen::Matrix3d& estimate, const Eigen::Matrix3d& truth
   return TiltPanRollFromRotation(estimate * truth.transpose());
 }
 
-std::vector<Frame> LoadFrames(const Dataset& d) {
+bool LiftsFlatFrames(const train::CascadeModel& model) {
+  const double share = model.normalisation().flat_radar_share;
+  return share >= 0 && share < 0.05;
+}
+
+std::vector<Eigen::Vector3d> NetworkPoints(bool lift, const std::vector<Eigen::Vector3d>& points,
+                                           const Eigen::Isometry3d& T_world_radar) {
+  constexpr double kReflectionHeightM = 0.5;  // radar::RadarOptions::reflection_height_m
+  if (!lift || !AllFlat(points) || T_world_radar.matrix().isIdentity(1e-12)) return points;
+  return OnPlane(points, T_world_radar, kReflectionHeightM);
+}
+
+std::vector<Frame> LoadFrames(const Dataset& d, const train::CascadeModel& model) {
+  const bool lift = LiftsFlatFrames(model);
   std::vector<Frame> frames;
   for (const FrameEntry& e : d.frames()) {
     Frame f;
@@ -25,6 +39,7 @@ std::vector<Frame> LoadFrames(const Dataset& d) {
     for (const RadarRecord& r : d.ReadRadar(e)) f.points.push_back(r.position_m);
     f.rig = e.rig_id;
     f.T_world_radar = Eigen::Isometry3d(rig.T_world_radar);
+    f.net_points = NetworkPoints(lift, f.points, f.T_world_radar);
     frames.push_back(std::move(f));
   }
   return frames;
@@ -32,7 +47,7 @@ std::vector<Frame> LoadFrames(const Dataset& d) {
 
 train::CascadeModel::Input InputOf(const Frame& f, const Eigen::Isometry3d& H_init,
                                    std::uint64_t seed) {
-  return train::CascadeModel::Input{&f.image, &f.camera, H_init, &f.points, seed};
+  return train::CascadeModel::Input{&f.image, &f.camera, H_init, &f.net_points, seed};
 }
 
 void RefuseMovingRig(const Dataset& d, const std::string& data) {

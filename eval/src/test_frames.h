@@ -29,14 +29,30 @@ struct Frame {
   cv::Mat image;
   CameraModel camera;
   Eigen::Isometry3d H;
-  std::vector<Eigen::Vector3d> points;
+  std::vector<Eigen::Vector3d> points;      // as stored: the refinement's
+  std::vector<Eigen::Vector3d> net_points;  // what the network takes (NetworkPoints)
   int rig = 0;
   Eigen::Isometry3d T_world_radar = Eigen::Isometry3d::Identity();  // the refinement's 2D radars
 };
 
 TiltPanRoll Signed(const Eigen::Matrix3d& estimate, const Eigen::Matrix3d& truth);
 
-std::vector<Frame> LoadFrames(const Dataset& d);
+// Each frame's net_points as NetworkPoints gives them to `model`.
+std::vector<Frame> LoadFrames(const Dataset& d, const train::CascadeModel& model);
+
+// Whether `model` is given a flat frame's detections (a 2D radar storing z = 0,
+// core/flat_radar.h) put back on their plane: it saw hardly any in training
+// (Normalisation::flat_radar_share < 0.05). A network trained on radcam's station radar, whose
+// detections lie on the plane of their reflections, reads flat ones as metres off their
+// vehicles (refine-radars' 2D radar: the cascade 5.2 deg from 7.8). A model that does not record
+// the share gets them as stored.
+bool LiftsFlatFrames(const train::CascadeModel& model);
+
+// A frame's detections as `model` takes them: as stored, or, where LiftsFlatFrames and they are
+// all flat and the rig's pose over the road (T_world_radar) is known, on the plane 0.5 m above
+// the road that radcam's radar reflects in (its reflection_height_m).
+std::vector<Eigen::Vector3d> NetworkPoints(bool lift, const std::vector<Eigen::Vector3d>& points,
+                                           const Eigen::Isometry3d& T_world_radar);
 
 train::CascadeModel::Input InputOf(const Frame& f, const Eigen::Isometry3d& H_init,
                                    std::uint64_t seed);

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "radcam/core/error.h"
+#include "radcam/core/flat_radar.h"
 #include "radcam/core/rigid.h"
 
 namespace radcam::radar {
@@ -176,29 +177,8 @@ double RadarModel::ReachM(double azimuth_rad) const {
 }
 
 double RadarModel::PlaneElevation(double range_m, double azimuth_rad, bool* reachable) const {
-  // The elevation at which the ray (range, azimuth) meets the plane reflection_height_m above the
-  // road: t_z + r (a cos el + b sin el) = h, with a, b from the world z row of R.
-  const Eigen::Matrix3d& R = T_world_radar_.linear();
-  const double a = R(2, 0) * std::cos(azimuth_rad) + R(2, 1) * std::sin(azimuth_rad);
-  const double b = R(2, 2);
-  const double amplitude = std::hypot(a, b);
-  if (reachable) *reachable = false;
-  if (!(amplitude > 1e-12 && range_m > 0)) return 0.0;
-  const double c = (options_.reflection_height_m - T_world_radar_.translation().z()) / range_m;
-  const double phi = std::atan2(b, a);
-  if (reachable) *reachable = std::abs(c) <= amplitude;
-  // Out of reach (|c| > amplitude): the ray's closest approach to the plane.
-  const double delta = std::acos(std::clamp(c / amplitude, -1.0, 1.0));
-  // Of the two solutions, the one nearest the boresight plane with |el| <= 90 degrees.
-  double best = 0.0, best_abs = 1e9;
-  for (double candidate : {phi + delta, phi - delta}) {
-    candidate = std::remainder(candidate, 2.0 * M_PI);
-    if (std::abs(candidate) <= 0.5 * M_PI + 1e-12 && std::abs(candidate) < best_abs) {
-      best = candidate;
-      best_abs = std::abs(candidate);
-    }
-  }
-  return best;
+  return radcam::PlaneElevation(T_world_radar_, options_.reflection_height_m, range_m, azimuth_rad,
+                                reachable);
 }
 
 Eigen::Vector3d RadarModel::PointFromPolar(double range_m, double azimuth_rad,

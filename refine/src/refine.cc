@@ -8,6 +8,7 @@
 
 #include "radcam/core/decalibration.h"
 #include "radcam/core/error.h"
+#include "radcam/core/flat_radar.h"
 #include "radcam/core/projection.h"
 #include "radcam/core/validator.h"
 
@@ -152,36 +153,21 @@ struct State {
   double offset_m = 0;
 };
 
-// One frame of the problem. `planar`: a 2D radar's z = 0 detections, with the world's up in the
-// radar frame and the radar's height above the road to put them back on a plane.
+// One frame of the problem. `planar`: a 2D radar's z = 0 detections, with the radar's pose over
+// the road to put them back on a plane.
 struct ProblemFrame {
   const LowerEdgeDistance* edges = nullptr;
   std::vector<Eigen::Vector3d> points;
   bool planar = false;
-  Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
-  double radar_height_m = 0;
+  Eigen::Isometry3d T_world_radar = Eigen::Isometry3d::Identity();
 };
 
 // The road point under a 2D detection (x, y, 0): the point at its slant range and azimuth that
-// lies height_m above the road, lowered onto the road along the world's up. Of the two
-// elevations that reach the plane, the one nearer the boresight; out of reach, the nearest.
+// lies height_m above the road, lowered onto the road along the world's up.
 Eigen::Vector3d RoadPointOfPlanar(const Eigen::Vector3d& p, const ProblemFrame& f,
                                   double height_m) {
-  const double range = p.head<2>().norm(), azimuth = std::atan2(p.y(), p.x());
-  const double a = f.up.x() * std::cos(azimuth) + f.up.y() * std::sin(azimuth), b = f.up.z();
-  const double amplitude = std::hypot(a, b);
-  double elevation = 0;
-  if (amplitude > 1e-12 && range > 0) {
-    const double c = std::clamp((height_m - f.radar_height_m) / range / amplitude, -1.0, 1.0);
-    const double phi = std::atan2(b, a), delta = std::acos(c);
-    const double e1 = std::remainder(phi + delta, 2 * M_PI),
-                 e2 = std::remainder(phi - delta, 2 * M_PI);
-    elevation = std::abs(e1) < std::abs(e2) ? e1 : e2;
-  }
-  const Eigen::Vector3d on_plane =
-      range * Eigen::Vector3d(std::cos(elevation) * std::cos(azimuth),
-                              std::cos(elevation) * std::sin(azimuth), std::sin(elevation));
-  return on_plane - height_m * f.up;
+  return OnPlane(p, f.T_world_radar, height_m) -
+         height_m * f.T_world_radar.linear().transpose() * Eigen::Vector3d::UnitZ();
 }
 
 struct Problem {
@@ -232,13 +218,8 @@ Eigen::Isometry3d RefineRotation(const CameraModel& camera, const Eigen::Isometr
     ProblemFrame pf;
     pf.edges = f.edges;
     pf.points = *f.points_radar;
-    pf.planar = f.T_world_radar && !pf.points.empty() &&
-                std::all_of(pf.points.begin(), pf.points.end(),
-                            [](const Eigen::Vector3d& p) { return p.z() == 0; });
-    if (f.T_world_radar) {
-      pf.up = f.T_world_radar->linear().transpose() * Eigen::Vector3d::UnitZ();
-      pf.radar_height_m = f.T_world_radar->translation().z();
-    }
+    pf.planar = f.T_world_radar && AllFlat(pf.points);
+    if (f.T_world_radar) pf.T_world_radar = *f.T_world_radar;
     problem.frames.push_back(std::move(pf));
   }
   State x;

@@ -362,6 +362,65 @@ std::string RealStation(const fs::path& dir, double height_m = 0.5) {
   return out.string();
 }
 
+// A station model saw no flat frame in training (its normalisation's flat_radar_share 0): a 2D
+// radar that stores z = 0 (nuScenes' storage) must reach it on the plane its reflections lie in,
+// as the same radar reporting that plane's points does. The same station and seed, one radar
+// flat and one not: the same samples, the same estimates, per frame and over the station. A copy
+// of the model that says it was trained on flat frames gets them as stored, and is far off.
+TEST_F(EvalTest, AStationModelReadsA2DRadarsFlatDetectionsOnTheirPlane) {
+  auto station = [&](bool flat) {
+    const fs::path out = dir_ / (flat ? "flat" : "plane");
+    ScenarioFile file = ScenarioFile::Open("a9-gantry");
+    for (const char* set : {"sampling.seed=9", "sampling.frames_per_episode=12",
+                            "sampling.image_width_px=240", "sampling.image_height_px=150"}) {
+      file.Set(set);
+    }
+    file.Set(std::string("station.radar.model.zero_z=") + (flat ? "true" : "false"));
+    synth::Generate(file, out.string(), {}, {});
+    return out.string();
+  };
+  const std::string plane = station(false), flat = station(true);
+  {
+    const Dataset d = Dataset::Open(flat);
+    for (const FrameEntry& e : d.frames()) {
+      for (const RadarRecord& r : d.ReadRadar(e)) ASSERT_EQ(r.position_m.z(), 0) << e.id;
+    }
+  }
+  EvalOptions o;
+  o.threads = 2;
+  o.seed = 2;
+  auto quiet = [](const std::string&) {};
+  const Report a = Evaluate({plane}, "a9-gantry", o, quiet),
+               b = Evaluate({flat}, "a9-gantry", o, quiet);
+  ASSERT_EQ(a.samples, b.samples);
+  for (EvalStage stage : {EvalStage::kInitial, EvalStage::kCoarse, EvalStage::kFine}) {
+    EXPECT_NEAR(a.stages[stage].mean.total_deg, b.stages[stage].mean.total_deg, 0.01);
+  }
+  CalibrateOptions co;
+  co.threads = 2;
+  const TiltPanRoll dec{3.0, -4.0, 2.0};
+  co.drive_decalibration = &dec;
+  const Calibration ca = Calibrate({plane}, "a9-gantry", co, quiet),
+                    cb = Calibrate({flat}, "a9-gantry", co, quiet);
+  EXPECT_EQ(ca.frames_used, cb.frames_used);
+  EXPECT_NEAR(ca.corrected_error.total_deg, cb.corrected_error.total_deg, 0.01);
+
+  const fs::path told = dir_ / "told-flat";
+  fs::copy(train::ResolveModel("a9-gantry"), told);
+  std::string norm = ReadWholeFile((told / "normalisation.yaml").string());
+  const std::size_t at = norm.find("flat_radar_share: 0");
+  ASSERT_NE(at, std::string::npos) << norm;
+  norm.replace(at, std::string("flat_radar_share: 0").size(), "flat_radar_share: 1");
+  std::ofstream((told / "normalisation.yaml").string()) << norm;
+  const Report c = Evaluate({flat}, told.string(), o, quiet);
+  EXPECT_GT(c.stages[EvalStage::kFine].mean.total_deg,
+            b.stages[EvalStage::kFine].mean.total_deg + 1.0);
+  std::cout << "fine on the plane " << a.stages[EvalStage::kFine].mean.total_deg << ", flat "
+            << b.stages[EvalStage::kFine].mean.total_deg << ", flat as stored "
+            << c.stages[EvalStage::kFine].mean.total_deg << " deg; calibrate "
+            << ca.corrected_error.total_deg << " / " << cb.corrected_error.total_deg << "\n";
+}
+
 // Decalibrations within +-deg on every axis and no translation noise: starts within the
 // refinement's reach.
 DecalibrationOptions RotationsWithin(double deg) {

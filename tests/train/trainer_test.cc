@@ -378,6 +378,33 @@ TEST_F(TrainerTest, DetectionDropoutThinsTheTrainingSamplesOnly) {
   EXPECT_EQ(why, "train.detection_dropout must be in [0, 1) (the largest share dropped), got 1");
 }
 
+// The share of training frames a flat radar stored (z = 0) goes with the model: eval and
+// calibrate put a flat frame's detections back on their plane for a model that saw none.
+TEST_F(TrainerTest, TheShareOfFlatFramesGoesWithTheModel) {
+  for (const bool flat : {false, true}) {
+    TrainRequest r = Request(1);
+    if (flat) {  // the same frames, every detection stored with z = 0
+      const Dataset d = Dataset::Open(r.train_data);
+      DatasetInfo info = d.info();
+      info.fingerprint += "-flat";
+      DatasetWriter w((dir_ / "train-flat").string(), info);
+      for (const RigRecord& rig : d.info().rigs) w.PutRig(rig);
+      for (const FrameEntry& e : d.frames()) {
+        std::vector<RadarRecord> radar = d.ReadRadar(e);
+        for (RadarRecord& x : radar) x.position_m.z() = 0;
+        w.WriteFrame(e, d.ReadImage(e), radar, nullptr);
+      }
+      r.train_data = {(dir_ / "train-flat").string()};
+    }
+    r.out = (dir_ / (flat ? "flat" : "plane")).string();
+    Train(r, [](const std::string&) {});
+    Normalisation n;
+    ConfigDocument::FromFile((fs::path(r.out) / "normalisation.yaml").string()).Read(&n);
+    EXPECT_EQ(n.flat_radar_share, flat ? 1 : 0);
+    EXPECT_EQ(CascadeModel::Load(r.out, 1).normalisation().flat_radar_share, flat ? 1 : 0);
+  }
+}
+
 // radar_per_detection stores the training samples' mean count as the reference, and inference
 // scales each input by reference / its detections in the image: at a reference equal to a
 // frame's count its coarse estimate is the summed model's, at twice the count it is not.

@@ -135,6 +135,7 @@ CascadeModel CascadeModel::Load(const std::string& name_or_folder, int threads,
 bool CascadeModel::has_fine() const { return !impl_->fine.empty(); }
 int CascadeModel::fine_stages() const { return static_cast<int>(impl_->fine.size()); }
 const SampleOptions& CascadeModel::sample() const { return impl_->options.sample; }
+const Normalisation& CascadeModel::normalisation() const { return impl_->norm; }
 
 CascadeModel::Estimate CascadeModel::Run(const cv::Mat& image, const CameraModel& camera,
                                          const Eigen::Isometry3d& H_init,

@@ -129,6 +129,8 @@ Normalisation StartingNormalisation(const TrainRequest& req, const fs::path& nor
   } else {
     norm = ComputeNormalisation(train_frames, train_items, o.radar_per_detection);
   }
+  // A model folder written before the share was recorded, resumed or fine-tuned: these frames'.
+  if (norm.flat_radar_share < 0) norm.flat_radar_share = FlatRadarShare(train_frames);
   return norm;
 }
 

@@ -11,6 +11,7 @@
 
 #include "radcam/core/dataset.h"
 #include "radcam/core/error.h"
+#include "radcam/core/flat_radar.h"
 #include "radcam/core/random.h"
 #include "radcam/core/rigid.h"
 #include "radcam/core/rotation.h"
@@ -171,7 +172,15 @@ Normalisation ComputeNormalisation(const std::vector<Frame>& frames, const std::
   }
   n.radar_scale = cells > 0 && inv_depth > 0 ? cells / inv_depth : 1.0;  // nonzero cells ~ 1
   if (per_detection) n.radar_reference_detections = MeanProjected(items);
+  n.flat_radar_share = FlatRadarShare(frames);
   return n;
+}
+
+double FlatRadarShare(const std::vector<Frame>& frames) {
+  if (frames.empty()) return 0;
+  const auto flat =
+      std::count_if(frames.begin(), frames.end(), [](const Frame& f) { return AllFlat(f.points); });
+  return static_cast<double>(flat) / static_cast<double>(frames.size());
 }
 
 std::vector<int> ShuffledOrder(std::size_t n, std::uint64_t seed, int epoch) {

@@ -93,6 +93,8 @@ double MeanProjected(const std::vector<Item>& items);
 // count of detections in the image.
 Normalisation ComputeNormalisation(const std::vector<Frame>& frames, const std::vector<Item>& items,
                                    bool per_detection);
+// The share of `frames` whose detections are all flat (core/flat_radar.h: AllFlat), 0-1.
+double FlatRadarShare(const std::vector<Frame>& frames);
 
 // Epoch e's order of the training samples, from its own seed (a resumed run sees the same).
 std::vector<int> ShuffledOrder(std::size_t n, std::uint64_t seed, int epoch);

@@ -27,6 +27,10 @@ struct Normalisation {
   // radar_per_detection): each sample's input also times this / its detections in the image, so
   // the embedding is an average per detection at this count (the training samples' mean).
   double radar_reference_detections = 0;
+  // The share of the training frames whose detections were all flat (a 2D radar storing z = 0,
+  // core/flat_radar.h), 0-1; -1: not recorded (models trained before 2026-12-25). A model that
+  // saw none is given a flat frame's detections put back on their plane (eval, calibrate).
+  double flat_radar_share = -1;
   // The factor of a sample's inverse depths with `projected` detections in the image.
   double RadarFactor(int projected) const {
     return radar_reference_detections > 0
@@ -40,6 +44,7 @@ struct Normalisation {
     a->Visit("std_bgr", &s);
     a->Visit("radar_scale", &radar_scale);
     a->Visit("radar_reference_detections", &radar_reference_detections);
+    a->Visit("flat_radar_share", &flat_radar_share);
     for (int i = 0; i < 3 && m.size() == 3 && s.size() == 3; ++i) mean[i] = m[i], stddev[i] = s[i];
   }
 };
@@ -75,6 +80,7 @@ class CascadeModel {
   bool has_fine() const;
   int fine_stages() const;  // 0 for a coarse-only model
   const SampleOptions& sample() const;
+  const Normalisation& normalisation() const;
 
   struct Estimate {
     Eigen::Quaterniond q_coarse = Eigen::Quaterniond::Identity();
