@@ -378,8 +378,9 @@ TEST_F(TrainerTest, DetectionDropoutThinsTheTrainingSamplesOnly) {
   EXPECT_EQ(why, "train.detection_dropout must be in [0, 1) (the largest share dropped), got 1");
 }
 
-// The share of training frames a flat radar stored (z = 0) goes with the model: eval and
-// calibrate put a flat frame's detections back on their plane for a model that saw none.
+// The share of training frames a flat radar stored (z = 0) goes with the model, the frames it
+// was last trained on: eval and calibrate put a flat frame's detections back on their plane for
+// a model that saw none.
 TEST_F(TrainerTest, TheShareOfFlatFramesGoesWithTheModel) {
   for (const bool flat : {false, true}) {
     TrainRequest r = Request(1);
@@ -395,6 +396,7 @@ TEST_F(TrainerTest, TheShareOfFlatFramesGoesWithTheModel) {
         w.WriteFrame(e, d.ReadImage(e), radar, nullptr);
       }
       r.train_data = {(dir_ / "train-flat").string()};
+      r.init_from = (dir_ / "plane").string();  // fine-tuned from the model that saw none
     }
     r.out = (dir_ / (flat ? "flat" : "plane")).string();
     Train(r, [](const std::string&) {});

@@ -129,8 +129,9 @@ Normalisation StartingNormalisation(const TrainRequest& req, const fs::path& nor
   } else {
     norm = ComputeNormalisation(train_frames, train_items, o.radar_per_detection);
   }
-  // A model folder written before the share was recorded, resumed or fine-tuned: these frames'.
-  if (norm.flat_radar_share < 0) norm.flat_radar_share = FlatRadarShare(train_frames);
+  // What this run's network learns from, whatever the model it starts from saw: a station model
+  // fine-tuned on a 2D radar's flat frames (as stored; training never lifts them) expects them.
+  norm.flat_radar_share = FlatRadarShare(train_frames);
   return norm;
 }
 
