@@ -6,8 +6,10 @@
 #   (a) a cascade trained from scratch on the real first part only,
 #   (b) the synthetic model fine-tuned on the real first part (--init-from),
 #   (c) the synthetic model as it is.
-# Decalibrations are redrawn every epoch, so a few dozen frames go a long way; the test parts are
-# small (13 and 20 frames): read the rows as a first measurement, not a benchmark. Training stops
+# Decalibrations are redrawn every epoch, samples_per_frame of them from each frame (since
+# 2026-12-25; before, one: aiMotive's 22 samples an epoch and 8 to stop on), so a few dozen
+# frames go a long way; the test parts are small (13 and 20 frames): read the rows as a first
+# measurement, not a benchmark. Training stops
 # early on the first part's last quarter (nuScenes 20-25, aiMotive 23-30; since 2026-12-25:
 # before, validation was on the training frames themselves, which let a fine-tuning fit them for
 # its whole budget); the test frames stay unseen. Minutes on 2 cores; every step resumes.
@@ -23,6 +25,7 @@ variables:
   - model=ego-nuscenes
   - recorded=../shared/recorded
   - epochs=30                # per stage, at most (early stopping)
+  - samples_per_frame=20     # decalibrated samples drawn from each real frame per epoch, training and validation
   - decalibrations=50        # the static protocol's
   - threads=2
 steps:
@@ -36,10 +39,10 @@ steps:
     run: [import, --from, nuscenes, "${recorded}/nuscenes-scene-0061", --frames, "26-38", --out, "${out}/data/nuscenes-test"]
     creates: ${out}/data/nuscenes-test/frames.csv
   - title: "nuscenes: from scratch on frames 1-19 (early stopping on 20-25), at most ${epochs} epochs per stage"
-    run: [train, --data, "${out}/data/nuscenes-fit", --val, "${out}/data/nuscenes-val", --out, "${out}/models/nuscenes-scratch", --epochs, "${epochs}", --threads, "${threads}"]
+    run: [train, --data, "${out}/data/nuscenes-fit", --val, "${out}/data/nuscenes-val", --out, "${out}/models/nuscenes-scratch", --epochs, "${epochs}", --threads, "${threads}", --set, "samples_per_frame=${samples_per_frame}"]
     creates: ${out}/models/nuscenes-scratch/fine.pt
   - title: "nuscenes: ${model} fine-tuned on frames 1-19 (early stopping on 20-25), at most ${epochs} epochs per stage"
-    run: [train, --data, "${out}/data/nuscenes-fit", --val, "${out}/data/nuscenes-val", --out, "${out}/models/nuscenes-pretrained", --epochs, "${epochs}", --threads, "${threads}", --init-from, "${model}"]
+    run: [train, --data, "${out}/data/nuscenes-fit", --val, "${out}/data/nuscenes-val", --out, "${out}/models/nuscenes-pretrained", --epochs, "${epochs}", --threads, "${threads}", --set, "samples_per_frame=${samples_per_frame}", --init-from, "${model}"]
     creates: ${out}/models/nuscenes-pretrained/fine.pt
   - {title: "nuscenes, scratch: static protocol on frames 26-38", run: [eval, --data, "${out}/data/nuscenes-test", --model, "${out}/models/nuscenes-scratch", --protocol, static, --decalibrations, "${decalibrations}", --out, "${out}/reports/nuscenes-scratch", --threads, "${threads}"], creates: "${out}/reports/nuscenes-scratch/report.json"}
   - {title: "nuscenes, pretrained: static protocol on frames 26-38", run: [eval, --data, "${out}/data/nuscenes-test", --model, "${out}/models/nuscenes-pretrained", --protocol, static, --decalibrations, "${decalibrations}", --out, "${out}/reports/nuscenes-pretrained", --threads, "${threads}"], creates: "${out}/reports/nuscenes-pretrained/report.json"}
@@ -56,10 +59,10 @@ steps:
     run: [import, --from, aimotive, "${recorded}/aimotive-motorway-night", --frames, "31-50", --out, "${out}/data/aimotive-test"]
     creates: ${out}/data/aimotive-test/frames.csv
   - title: "aimotive: from scratch on frames 1-22 (early stopping on 23-30), at most ${epochs} epochs per stage"
-    run: [train, --data, "${out}/data/aimotive-fit", --val, "${out}/data/aimotive-val", --out, "${out}/models/aimotive-scratch", --epochs, "${epochs}", --threads, "${threads}"]
+    run: [train, --data, "${out}/data/aimotive-fit", --val, "${out}/data/aimotive-val", --out, "${out}/models/aimotive-scratch", --epochs, "${epochs}", --threads, "${threads}", --set, "samples_per_frame=${samples_per_frame}"]
     creates: ${out}/models/aimotive-scratch/fine.pt
   - title: "aimotive: ${model} fine-tuned on frames 1-22 (early stopping on 23-30), at most ${epochs} epochs per stage"
-    run: [train, --data, "${out}/data/aimotive-fit", --val, "${out}/data/aimotive-val", --out, "${out}/models/aimotive-pretrained", --epochs, "${epochs}", --threads, "${threads}", --init-from, "${model}"]
+    run: [train, --data, "${out}/data/aimotive-fit", --val, "${out}/data/aimotive-val", --out, "${out}/models/aimotive-pretrained", --epochs, "${epochs}", --threads, "${threads}", --set, "samples_per_frame=${samples_per_frame}", --init-from, "${model}"]
     creates: ${out}/models/aimotive-pretrained/fine.pt
   - {title: "aimotive, scratch: static protocol on frames 31-50", run: [eval, --data, "${out}/data/aimotive-test", --model, "${out}/models/aimotive-scratch", --protocol, static, --decalibrations, "${decalibrations}", --out, "${out}/reports/aimotive-scratch", --threads, "${threads}"], creates: "${out}/reports/aimotive-scratch/report.json"}
   - {title: "aimotive, pretrained: static protocol on frames 31-50", run: [eval, --data, "${out}/data/aimotive-test", --model, "${out}/models/aimotive-pretrained", --protocol, static, --decalibrations, "${decalibrations}", --out, "${out}/reports/aimotive-pretrained", --threads, "${threads}"], creates: "${out}/reports/aimotive-pretrained/report.json"}
@@ -92,7 +95,7 @@ index:
       ## Set-up
 
       The synthetic model: ${model}. Fine-tuning and training from scratch: at most ${epochs}
-      epochs per stage on the first frames of each set (nuScenes 1-19, aiMotive 1-22), stopping
+      epochs per stage, ${samples_per_frame} decalibrated samples of each frame, on the first frames of each set (nuScenes 1-19, aiMotive 1-22), stopping
       early on the rest of the first part (20-25, 23-30); test: the
       rest (26-38, 31-50), static protocol, ${decalibrations} decalibrations. The plan:
       experiments/pretrain.yaml.
