@@ -78,6 +78,7 @@ nlohmann::json ReportJson(const Report& rep) {
                    {"roll_start_spacing_deg", r.roll_start_spacing_deg},
                    {"polish_truncation_px", r.polish_truncation_px},
                    {"polish_first_step_deg", r.polish_first_step_deg},
+                   {"diagonal_moves", r.diagonal_moves},
                    {"from", rep.refined_from_initial ? "initial" : "fine"},
                    {"accept_ratio", rep.refine_accept_ratio},
                    {"kept", rep.refinements_kept},

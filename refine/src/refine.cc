@@ -170,6 +170,30 @@ Eigen::Vector3d RoadPointOfPlanar(const Eigen::Vector3d& p, const ProblemFrame& 
          height_m * f.T_world_radar.linear().transpose() * Eigen::Vector3d::UnitZ();
 }
 
+// The moves along two and then three of the angles at once (tilt, pan, roll signs), in the
+// order the search tries them.
+std::vector<Eigen::Vector3d> Diagonals() {
+  std::vector<Eigen::Vector3d> out;
+  for (int k = 0; k < 3; ++k) {
+    for (int l = k + 1; l < 3; ++l) {
+      for (double sk : {-1.0, 1.0}) {
+        for (double sl : {-1.0, 1.0}) {
+          Eigen::Vector3d d = Eigen::Vector3d::Zero();
+          d[k] = sk;
+          d[l] = sl;
+          out.push_back(d);
+        }
+      }
+    }
+  }
+  for (double s0 : {-1.0, 1.0}) {
+    for (double s1 : {-1.0, 1.0}) {
+      for (double s2 : {-1.0, 1.0}) out.emplace_back(s0, s1, s2);
+    }
+  }
+  return out;
+}
+
 struct Problem {
   const CameraModel& camera;
   const Eigen::Isometry3d& H;
@@ -241,28 +265,37 @@ Eigen::Isometry3d RefineRotation(const CameraModel& camera, const Eigen::Isometr
     return y;
   };
   const int dimensions = options.estimate_road_offset ? 4 : 3;
+  const std::vector<Eigen::Vector3d> diagonals =
+      options.diagonal_moves ? Diagonals() : std::vector<Eigen::Vector3d>();
   // Halving steps from `first_step_deg` down to last_step_deg from `x`; at each, move along any
-  // axis while that lowers the cost truncated at truncation_at(the step's level).
+  // axis while that lowers the cost truncated at truncation_at(the step's level), and where no
+  // axis does, along the first diagonal that does.
   auto search = [&](State x, double first_step_deg, auto truncation_at) {
     int level = 0;
     for (double step = first_step_deg; step >= options.last_step_deg * (1 - 1e-9);
          step /= 2, ++level) {
       const double truncation = truncation_at(level);
       double best = problem.Cost(x, truncation);
+      auto tried = [&](const State& y) {
+        const Eigen::Isometry3d T = problem.At(y.angles);
+        if (!allowed(T)) return false;
+        const double c = problem.Cost(y, T, truncation);
+        if (!(c < best - 1e-9)) return false;
+        best = c;
+        x = y;
+        return true;
+      };
       for (bool improved = true; improved;) {
         improved = false;
         for (int k = 0; k < dimensions; ++k) {
-          for (double sign : {-1.0, 1.0}) {
-            const State y = moved(x, k, sign, step);
-            const Eigen::Isometry3d T = problem.At(y.angles);
-            if (!allowed(T)) continue;
-            const double c = problem.Cost(y, T, truncation);
-            if (c < best - 1e-9) {
-              best = c;
-              x = y;
-              improved = true;
-            }
+          for (double sign : {-1.0, 1.0}) improved = tried(moved(x, k, sign, step)) || improved;
+        }
+        for (std::size_t d = 0; d < diagonals.size() && !improved; ++d) {
+          State y = x;
+          for (int k = 0; k < 3; ++k) {
+            if (diagonals[d][k] != 0) y = moved(y, k, diagonals[d][k], step);
           }
+          improved = tried(y);
         }
       }
     }

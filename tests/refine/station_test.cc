@@ -90,5 +90,66 @@ TEST_F(RefineOnAStation, StartsAgainFromOtherRollsWhereOneFrameLeavesRollFarOff)
               polished_total / frames);
 }
 
+// Under real lower edges one frame's fit trades pan against roll (and tilt) along valleys where a
+// move along one axis goes up and a move along two goes down. Four stations (16 and 35 mm lenses,
+// two seeds, 30 frames each), every frame refined alone from tilt 0.5, pan -0.5, roll +-4 deg:
+// the search with the diagonal moves ends nearer the truth over them (when written: 1.40 against
+// 1.52 deg summed over the four stations' means; not on every station, 0.45 against 0.43 on one).
+TEST_F(RefineOnAStation, DiagonalMovesEndNearerTheTruthPerFrame) {
+  RefineOptions axes;
+  axes.diagonal_moves = false;
+  double diagonal_sum = 0, axes_sum = 0;
+  for (const char* lens : {"16", "35"}) {
+    for (const char* seed : {"41", "42"}) {
+      ScenarioFile file = ScenarioFile::Open("a9-gantry");
+      for (const std::string& set :
+           {std::string("sampling.image_width_px=240"), std::string("sampling.image_height_px=150"),
+            std::string("sampling.episodes=1"), std::string("sampling.frames_per_episode=30"),
+            std::string("sampling.seed=") + seed,
+            std::string("station.camera.focal_length_mm=") + lens}) {
+        file.Set(set);
+      }
+      const std::string out = (dir_ / (std::string("station-") + lens + "-" + seed)).string();
+      synth::Generate(file, out, {});
+      const Dataset d = Dataset::Open(out);
+      std::vector<cv::Mat> images;
+      for (const FrameEntry& e : d.frames()) images.push_back(d.ReadImage(e));
+      const cv::Mat background = MedianBackground(images);
+      const RigRecord& rig = d.rig(d.frames().front().rig_id);
+      const CameraModel camera = rig.camera.Model();
+      const Eigen::Isometry3d H = ToRigidTransform(rig.T_camera_radar, "T_camera_radar");
+      double diagonal = 0, along_axes = 0;
+      int frames = 0;
+      for (std::size_t i = 0; i < images.size(); ++i) {
+        std::vector<Eigen::Vector3d> points;
+        for (const RadarRecord& r : d.ReadRadar(d.frames()[i])) points.push_back(r.position_m);
+        int in_image = 0;
+        for (const Eigen::Vector3d& p : points) in_image += ProjectPoint(camera, H, p).in_image;
+        if (in_image < 10) continue;
+        const LowerEdgeDistance edges(images[i], background, RefineOptions{});
+        Decalibration dec;
+        dec.angles = {0.5, -0.5, i % 2 ? 4.0 : -4.0};
+        const Eigen::Isometry3d start = Decalibrate(dec, H);
+        const std::vector<RefineFrame> one = {{&edges, &points}};
+        diagonal += RotationErrorDeg(RefineRotation(camera, start, one, RefineOptions{}).linear(),
+                                     H.linear())
+                        .total_deg;
+        along_axes +=
+            RotationErrorDeg(RefineRotation(camera, start, one, axes).linear(), H.linear())
+                .total_deg;
+        ++frames;
+      }
+      ASSERT_GE(frames, 10) << lens << " mm, seed " << seed;
+      std::printf(
+          "%s mm, seed %s, %d frames: mean total error %.3f with the diagonal moves, "
+          "%.3f along one axis at a time\n",
+          lens, seed, frames, diagonal / frames, along_axes / frames);
+      diagonal_sum += diagonal / frames;
+      axes_sum += along_axes / frames;
+    }
+  }
+  EXPECT_LT(diagonal_sum, 0.95 * axes_sum);
+}
+
 }  // namespace
 }  // namespace radcam::refine

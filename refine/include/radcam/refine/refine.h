@@ -75,6 +75,11 @@ struct RefineOptions {
   // validation 0.49 / 0.72 / 0.84 / 1.35 -> 0.40 / 0.66 / 0.73 / 1.28 deg.
   double polish_truncation_px = 2.0;
   double polish_first_step_deg = 0.4;
+  // Where no single axis lowers the cost, try the moves along two and then three of the angles
+  // at once (the 20 diagonals of the step's neighbourhood) before halving the step: under a long
+  // lens a frame's lower edges pin neither pan nor roll alone, and their trade runs along a valley
+  // where moves along one axis stall (the validation stations per frame 1.28 -> 1.21 deg).
+  bool diagonal_moves = true;
   // A station whose frames differ from its median background in more than this share of their
   // pixels, on average, is not a fixed camera (or its traffic stands still): CheckFixedCamera
   // refuses it. Moving traffic covers 3-11 % on the built-in stations.
