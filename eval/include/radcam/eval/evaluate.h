@@ -226,7 +226,14 @@ struct CalibrateOptions {
   // frames at once (spread over the recording) against the lower edges of its moving vehicles
   // (refine/; EvalOptions::refine does it per sample).
   bool refine = false;
-  refine::RefineOptions refine_options;
+  // Over a station's frames at once the search moves along one axis at a time: the diagonal
+  // moves that help one frame (refine::RefineOptions::diagonal_moves) did not help a station
+  // (score's stations suite, T2 median 0.16 -> 0.22 deg with them; T1 the same).
+  refine::RefineOptions refine_options = [] {
+    refine::RefineOptions o;
+    o.diagonal_moves = false;
+    return o;
+  }();
   int refine_frames = 400;
   // Refine from the given extrinsic (`current`, or the dataset's) instead of the cascade's
   // averaged correction: the refinement alone, the cascade still run and reported.
