@@ -2,6 +2,7 @@
 // frame at a time, as `eval --refine` runs it.
 
 #include <cmath>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -22,26 +23,56 @@ namespace {
 
 using RefineOnAStation = test::TempDirTest;
 
+// An a9-gantry station generated at 240x150 (30 frames; `lens`: its focal length in mm, "" the
+// scenario's): every frame's image and detections, their median background, the camera and the
+// true extrinsic.
+struct GeneratedStation {
+  std::vector<cv::Mat> images;
+  std::vector<std::vector<Eigen::Vector3d>> points;
+  cv::Mat background;
+  CameraModel camera;
+  Eigen::Isometry3d H;
+
+  // What eval keeps: at least 10 of frame i's detections in the image through the truth.
+  bool Kept(std::size_t i) const {
+    int in_image = 0;
+    for (const Eigen::Vector3d& p : points[i]) in_image += ProjectPoint(camera, H, p).in_image;
+    return in_image >= 10;
+  }
+};
+GeneratedStation Generate(const std::filesystem::path& out, const std::string& seed,
+                          const std::string& lens = "") {
+  ScenarioFile file = ScenarioFile::Open("a9-gantry");
+  for (const char* set : {"sampling.image_width_px=240", "sampling.image_height_px=150",
+                          "sampling.episodes=1", "sampling.frames_per_episode=30"}) {
+    file.Set(set);
+  }
+  file.Set("sampling.seed=" + seed);
+  if (!lens.empty()) file.Set("station.camera.focal_length_mm=" + lens);
+  synth::Generate(file, out.string(), {});
+  const Dataset d = Dataset::Open(out.string());
+  GeneratedStation st;
+  for (const FrameEntry& e : d.frames()) {
+    st.images.push_back(d.ReadImage(e));
+    st.points.emplace_back();
+    for (const RadarRecord& r : d.ReadRadar(e)) st.points.back().push_back(r.position_m);
+  }
+  st.background = MedianBackground(st.images);
+  const RigRecord& rig = d.rig(d.frames().front().rig_id);
+  st.camera = rig.camera.Model();
+  st.H = ToRigidTransform(rig.T_camera_radar, "T_camera_radar");
+  return st;
+}
+
 // A cascade that learnt no roll leaves it anywhere in the paper's +-5 deg, and one frame's dozen
 // detections pull roll only from near its minimum: started 4 deg of roll away (tilt and pan
 // half a degree, what the cascade leaves), one search stops on the way; started again from rolls
 // around the start, the search finds it on most frames.
 TEST_F(RefineOnAStation, StartsAgainFromOtherRollsWhereOneFrameLeavesRollFarOff) {
-  ScenarioFile file = ScenarioFile::Open("a9-gantry");
-  for (const char* set :
-       {"sampling.image_width_px=240", "sampling.image_height_px=150", "sampling.episodes=1",
-        "sampling.frames_per_episode=30", "sampling.seed=41"}) {
-    file.Set(set);
-  }
-  const std::string out = (dir_ / "station").string();
-  synth::Generate(file, out, {});
-  const Dataset d = Dataset::Open(out);
-  std::vector<cv::Mat> images;
-  for (const FrameEntry& e : d.frames()) images.push_back(d.ReadImage(e));
-  const cv::Mat background = MedianBackground(images);
-  const RigRecord& rig = d.rig(d.frames().front().rig_id);
-  const CameraModel camera = rig.camera.Model();
-  const Eigen::Isometry3d H = ToRigidTransform(rig.T_camera_radar, "T_camera_radar");
+  const GeneratedStation st = Generate(dir_ / "station", "41");
+  const std::vector<cv::Mat>& images = st.images;
+  const CameraModel& camera = st.camera;
+  const Eigen::Isometry3d& H = st.H;
 
   // The starts without the final polish, which hides part of what they do (it takes one start
   // alone to 0.29 deg here).
@@ -52,12 +83,9 @@ TEST_F(RefineOnAStation, StartsAgainFromOtherRollsWhereOneFrameLeavesRollFarOff)
   double single_roll = 0, starts_roll = 0, unpolished_total = 0, polished_total = 0;
   int frames = 0, moved_start = 0;
   for (std::size_t i = 0; i < images.size(); ++i) {
-    std::vector<Eigen::Vector3d> points;
-    for (const RadarRecord& r : d.ReadRadar(d.frames()[i])) points.push_back(r.position_m);
-    int in_image = 0;
-    for (const Eigen::Vector3d& p : points) in_image += ProjectPoint(camera, H, p).in_image;
-    if (in_image < 10) continue;  // what eval keeps
-    const LowerEdgeDistance edges(images[i], background, RefineOptions{});
+    if (!st.Kept(i)) continue;
+    const std::vector<Eigen::Vector3d>& points = st.points[i];
+    const LowerEdgeDistance edges(images[i], st.background, RefineOptions{});
     Decalibration dec;
     dec.angles = {0.5, -0.5, i % 2 ? 4.0 : -4.0};
     const Eigen::Isometry3d start = Decalibrate(dec, H);
@@ -101,32 +129,16 @@ TEST_F(RefineOnAStation, DiagonalMovesEndNearerTheTruthPerFrame) {
   double diagonal_sum = 0, axes_sum = 0;
   for (const char* lens : {"16", "35"}) {
     for (const char* seed : {"41", "42"}) {
-      ScenarioFile file = ScenarioFile::Open("a9-gantry");
-      for (const std::string& set :
-           {std::string("sampling.image_width_px=240"), std::string("sampling.image_height_px=150"),
-            std::string("sampling.episodes=1"), std::string("sampling.frames_per_episode=30"),
-            std::string("sampling.seed=") + seed,
-            std::string("station.camera.focal_length_mm=") + lens}) {
-        file.Set(set);
-      }
-      const std::string out = (dir_ / (std::string("station-") + lens + "-" + seed)).string();
-      synth::Generate(file, out, {});
-      const Dataset d = Dataset::Open(out);
-      std::vector<cv::Mat> images;
-      for (const FrameEntry& e : d.frames()) images.push_back(d.ReadImage(e));
-      const cv::Mat background = MedianBackground(images);
-      const RigRecord& rig = d.rig(d.frames().front().rig_id);
-      const CameraModel camera = rig.camera.Model();
-      const Eigen::Isometry3d H = ToRigidTransform(rig.T_camera_radar, "T_camera_radar");
+      const GeneratedStation st =
+          Generate(dir_ / (std::string("station-") + lens + "-" + seed), seed, lens);
       double diagonal = 0, along_axes = 0;
       int frames = 0;
-      for (std::size_t i = 0; i < images.size(); ++i) {
-        std::vector<Eigen::Vector3d> points;
-        for (const RadarRecord& r : d.ReadRadar(d.frames()[i])) points.push_back(r.position_m);
-        int in_image = 0;
-        for (const Eigen::Vector3d& p : points) in_image += ProjectPoint(camera, H, p).in_image;
-        if (in_image < 10) continue;
-        const LowerEdgeDistance edges(images[i], background, RefineOptions{});
+      const CameraModel& camera = st.camera;
+      const Eigen::Isometry3d& H = st.H;
+      for (std::size_t i = 0; i < st.images.size(); ++i) {
+        if (!st.Kept(i)) continue;
+        const std::vector<Eigen::Vector3d>& points = st.points[i];
+        const LowerEdgeDistance edges(st.images[i], st.background, RefineOptions{});
         Decalibration dec;
         dec.angles = {0.5, -0.5, i % 2 ? 4.0 : -4.0};
         const Eigen::Isometry3d start = Decalibrate(dec, H);
