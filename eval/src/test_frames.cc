@@ -14,6 +14,13 @@ TiltPanRoll Signed(const Eigen::Matrix3d& estimate, const Eigen::Matrix3d& truth
   return TiltPanRollFromRotation(estimate * truth.transpose());
 }
 
+namespace {
+
+// A rig whose T_world_radar is the identity has no world pose (a recording without one).
+bool HasWorldPose(const Eigen::Matrix4d& T_world_radar) { return !T_world_radar.isIdentity(1e-12); }
+
+}  // namespace
+
 bool LiftsFlatFrames(const train::CascadeModel& model) {
   const double share = model.normalisation().flat_radar_share;
   return share >= 0 && share < 0.05;
@@ -22,7 +29,7 @@ bool LiftsFlatFrames(const train::CascadeModel& model) {
 std::vector<Eigen::Vector3d> NetworkPoints(bool lift, const std::vector<Eigen::Vector3d>& points,
                                            const Eigen::Isometry3d& T_world_radar) {
   constexpr double kReflectionHeightM = 0.5;  // radar::RadarOptions::reflection_height_m
-  if (!lift || !AllFlat(points) || T_world_radar.matrix().isIdentity(1e-12)) return points;
+  if (!lift || !AllFlat(points) || !HasWorldPose(T_world_radar.matrix())) return points;
   return OnPlane(points, T_world_radar, kReflectionHeightM);
 }
 
@@ -104,7 +111,7 @@ refine::Admissible WithinTrainedRange(const DecalibrationOptions& trained_range,
 
 std::string LevelRadarNote(const Dataset& d, const std::string& data) {
   for (const RigRecord& rig : d.info().rigs) {
-    if (!rig.T_world_radar.topLeftCorner<3, 3>().isIdentity(1e-12)) return "";
+    if (HasWorldPose(rig.T_world_radar)) return "";
   }
   return data +
          ": no rig has a world pose (T_world_radar), so --roll-from-verticals takes the radar as "
@@ -252,7 +259,7 @@ SampleGeometry GeometryOf(const Dataset& d, const std::vector<Frame>& frames, co
     RefuseMotionOnAStation(d, data);
     g.motion = refine::MeasureDriveMotion(d, d.frames(), o.motion_pan);
   }
-  if (!o.pan_from_motion && !o.roll_from_verticals) g.edges = LowerEdgesOf(frames, o, data);
+  g.edges = LowerEdgesOf(frames, o, data);  // empty without --refine
   return g;
 }
 

@@ -10,7 +10,6 @@
 #include <opencv2/imgproc.hpp>
 
 #include "radcam/core/error.h"
-#include "radcam/core/rotation.h"
 #include "radcam/core/validator.h"
 
 namespace radcam::refine {
@@ -48,13 +47,11 @@ std::optional<Verticals> MeasureVerticals(const cv::Mat& image, const CameraMode
   std::vector<cv::Point2f> ends;
   std::vector<double> lengths;
   for (const cv::Vec4f& s : segments) {
-    const double dx = s[2] - s[0], dy = s[3] - s[1];
-    if (std::hypot(dx, dy) < options.min_length_px || std::abs(dx) > max_tan * std::abs(dy)) {
-      continue;
-    }
+    const double dx = s[2] - s[0], dy = s[3] - s[1], length = std::hypot(dx, dy);
+    if (length < options.min_length_px || std::abs(dx) > max_tan * std::abs(dy)) continue;
     ends.emplace_back(s[0], s[1]);
     ends.emplace_back(s[2], s[3]);
-    lengths.push_back(std::hypot(dx, dy));
+    lengths.push_back(length);
   }
   if (static_cast<int>(lengths.size()) < options.min_lines) return std::nullopt;
   // Each segment's plane through the camera centre, by the normal of its undistorted ends' rays.

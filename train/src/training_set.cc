@@ -172,7 +172,6 @@ Normalisation ComputeNormalisation(const std::vector<Frame>& frames, const std::
   }
   n.radar_scale = cells > 0 && inv_depth > 0 ? cells / inv_depth : 1.0;  // nonzero cells ~ 1
   if (per_detection) n.radar_reference_detections = MeanProjected(items);
-  n.flat_radar_share = FlatRadarShare(frames);
   return n;
 }
 
